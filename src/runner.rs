@@ -1,0 +1,372 @@
+//! Drives a solver through a scenario's schedule: snapshots, the diagnostics time series,
+//! steady-state and deposit diagnostics, progress, checkpoints and the final result.
+//!
+//! Pure: the caller (the offline `run` command or a service worker) does all I/O. It calls
+//! [`Run::advance`] repeatedly; each call runs a bounded number of steps, so the caller can
+//! report progress and cancel between calls.
+
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::Scenario;
+use crate::solver::diagnostics::{self, DepositDiagnostics, FlowDiagnostics};
+use crate::solver::{Fields, MassBudget, Solver, SolverError, SolverState};
+use crate::theory::{self, Predictions, TheoryInput};
+
+/// `inflow` group of a result.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InflowResult {
+    pub thickness_m: f64,
+    pub velocity_m_s: f64,
+    pub froude: f64,
+}
+
+/// `mass_balance` group of a result (m³).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct MassBalance {
+    pub inflow_m3: f64,
+    pub outflow_m3: f64,
+    pub in_domain_m3: f64,
+    pub initial_m3: f64,
+    pub clamp_m3: f64,
+    pub relative_error: f64,
+}
+
+impl From<MassBudget> for MassBalance {
+    fn from(b: MassBudget) -> Self {
+        MassBalance {
+            inflow_m3: b.inflow_m3,
+            outflow_m3: b.outflow_m3,
+            in_domain_m3: b.in_domain_m3,
+            initial_m3: b.initial_m3,
+            clamp_m3: b.clamp_m3,
+            relative_error: b.relative_error(),
+        }
+    }
+}
+
+/// `run` group of a result.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RunStats {
+    pub steps: u64,
+    pub cells: usize,
+    pub wall_time_s: f64,
+    /// Solver throughput: active-or-not grid cells × steps per wall-clock second.
+    pub cell_steps_per_s: f64,
+    pub simulated_time_s: f64,
+    /// True when `stop_when_static` ended the run before `end_time_s`.
+    pub stopped_when_static: bool,
+    pub threads: usize,
+}
+
+/// One row of the diagnostics time series (sampled at the snapshot interval).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    pub time_s: f64,
+    pub step: u64,
+    #[serde(flatten)]
+    pub flow: FlowDiagnostics,
+    pub in_domain_m3: f64,
+    pub inflow_m3: f64,
+    pub outflow_m3: f64,
+}
+
+/// The complete result of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    pub inflow: InflowResult,
+    /// Flow diagnostics at steady state (just before drainage, or at the end without drainage).
+    pub steady: Option<FlowDiagnostics>,
+    pub deposit: DepositDiagnostics,
+    pub theory: Predictions,
+    pub mass_balance: MassBalance,
+    pub run: RunStats,
+}
+
+/// A stored snapshot of the fields.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    pub index: usize,
+    pub time_s: f64,
+    pub fields: Fields,
+}
+
+/// What one call of [`Run::advance`] produced.
+#[derive(Debug)]
+pub enum Advance {
+    /// Steps were taken; nothing to store.
+    Running,
+    /// A snapshot is due: store it (the time series gained a sample too).
+    Snapshot(Box<Snapshot>),
+    /// The run is complete; call [`Run::finish`].
+    Finished,
+}
+
+/// Progress of a run, for status reports.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    pub time_s: f64,
+    pub end_time_s: f64,
+    pub step: u64,
+    /// 0–100.
+    pub percent: f64,
+    pub cell_steps_per_s: f64,
+    pub eta_s: Option<f64>,
+}
+
+/// Runner state that must survive a checkpoint besides the solver state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct RunnerState {
+    next_snapshot_index: usize,
+    next_snapshot_time_s: f64,
+    series: Vec<Sample>,
+    steady: Option<FlowDiagnostics>,
+    steps_before: u64,
+    wall_before_s: f64,
+    finished: bool,
+    stopped_when_static: bool,
+}
+
+/// A run in progress.
+pub struct Run {
+    scenario: Scenario,
+    solver: Solver<f32>,
+    state: RunnerState,
+    started: Instant,
+    steps_at_start: u64,
+    time_at_start_s: f64,
+    threads: usize,
+}
+
+/// Steps per [`Run::advance`] call at most; keeps cancellation latency well below a second.
+const MAX_STEPS_PER_ADVANCE: u64 = 200;
+/// Wall-time budget of one [`Run::advance`] call.
+const MAX_ADVANCE_WALL: Duration = Duration::from_millis(250);
+
+impl Run {
+    /// Sets up a run of a validated scenario on `threads` solver threads.
+    pub fn new(scenario: &Scenario, threads: usize) -> Result<Run, SolverError> {
+        let solver = Solver::<f32>::with_threads(&scenario.solver_config(), threads)?;
+        let state = RunnerState {
+            next_snapshot_index: 0,
+            next_snapshot_time_s: 0.0,
+            series: Vec::new(),
+            steady: None,
+            steps_before: 0,
+            wall_before_s: 0.0,
+            finished: false,
+            stopped_when_static: false,
+        };
+        Ok(Run {
+            scenario: scenario.clone(),
+            solver,
+            state,
+            started: Instant::now(),
+            steps_at_start: 0,
+            time_at_start_s: 0.0,
+            threads,
+        })
+    }
+
+    /// Resumes a run from [`Run::checkpoint`] bytes.
+    pub fn resume(scenario: &Scenario, threads: usize, checkpoint: &[u8]) -> Result<Run, SolverError> {
+        let bad = |why: &str| SolverError::Config(format!("unreadable checkpoint: {why}"));
+        if checkpoint.len() < 8 {
+            return Err(bad("too short"));
+        }
+        let meta_len = u64::from_le_bytes(checkpoint[..8].try_into().unwrap()) as usize;
+        let meta = checkpoint.get(8..8 + meta_len).ok_or_else(|| bad("truncated"))?;
+        let (runner, solver_state): (RunnerState, SolverState) =
+            serde_json::from_slice(meta).map_err(|e| bad(&e.to_string()))?;
+        let mut run = Run::new(scenario, threads)?;
+        run.solver.restore(&solver_state, &checkpoint[8 + meta_len..])?;
+        run.steps_at_start = run.solver.steps();
+        run.time_at_start_s = run.solver.time_s();
+        run.state = runner;
+        Ok(run)
+    }
+
+    /// Serialises everything needed to resume: solver fields and runner state.
+    pub fn checkpoint(&self) -> Vec<u8> {
+        let mut runner = self.state.clone();
+        runner.wall_before_s = self.wall_time_s();
+        runner.steps_before = self.solver.steps();
+        let (solver_state, fields) = self.solver.save();
+        let meta = serde_json::to_vec(&(runner, solver_state)).expect("checkpoint metadata serialises");
+        let mut out = Vec::with_capacity(8 + meta.len() + fields.len());
+        out.extend_from_slice(&(meta.len() as u64).to_le_bytes());
+        out.extend_from_slice(&meta);
+        out.extend_from_slice(&fields);
+        out
+    }
+
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    pub fn solver(&self) -> &Solver<f32> {
+        &self.solver
+    }
+
+    /// Wall time spent solving, including before a resume (s).
+    pub fn wall_time_s(&self) -> f64 {
+        self.state.wall_before_s + self.started.elapsed().as_secs_f64()
+    }
+
+    fn end_time_s(&self) -> f64 {
+        self.scenario.schedule.end_time_s
+    }
+
+    /// Runs steps until a snapshot is due, the run ends, or the per-call budget is spent.
+    pub fn advance(&mut self) -> Result<Advance, SolverError> {
+        if self.state.finished {
+            return Ok(Advance::Finished);
+        }
+        let call_start = Instant::now();
+        for _ in 0..MAX_STEPS_PER_ADVANCE {
+            let t = self.solver.time_s();
+            if t + 1e-12 >= self.state.next_snapshot_time_s {
+                return Ok(Advance::Snapshot(Box::new(self.take_snapshot())));
+            }
+            if let Some(start) = self.scenario.schedule.drain_start_s {
+                if self.state.steady.is_none() && t + 1e-12 >= start {
+                    self.state.steady = Some(self.flow_diagnostics());
+                }
+            }
+            if t + 1e-12 >= self.end_time_s() || self.stop_now_static() {
+                return Ok(self.complete());
+            }
+            // Land exactly on the next event time.
+            let mut next_event = self.state.next_snapshot_time_s.min(self.end_time_s());
+            if let (Some(start), None) = (self.scenario.schedule.drain_start_s, self.state.steady) {
+                next_event = next_event.min(start);
+            }
+            self.solver.step_until(next_event)?;
+            if call_start.elapsed() > MAX_ADVANCE_WALL {
+                break;
+            }
+        }
+        Ok(Advance::Running)
+    }
+
+    fn stop_now_static(&mut self) -> bool {
+        let schedule = &self.scenario.schedule;
+        let Some(start) = schedule.drain_start_s else { return false };
+        let drained = self.solver.time_s() >= start + schedule.drain_duration_s;
+        // Checking is O(cells); do it every 50 steps.
+        if schedule.stop_when_static && drained && self.solver.steps() % 50 == 0 && self.solver.all_static() {
+            self.state.stopped_when_static = true;
+            return true;
+        }
+        false
+    }
+
+    fn complete(&mut self) -> Advance {
+        if self.state.steady.is_none() {
+            self.state.steady = Some(self.flow_diagnostics());
+        }
+        // Make sure the final state is in the series.
+        let t = self.solver.time_s();
+        if self.state.series.last().is_none_or(|s| s.time_s < t) {
+            let sample = self.sample();
+            self.state.series.push(sample);
+        }
+        self.state.finished = true;
+        Advance::Finished
+    }
+
+    fn flow_diagnostics(&self) -> FlowDiagnostics {
+        diagnostics::flow(&self.solver.fields(), &self.solver.diagnostics_context())
+    }
+
+    fn sample(&self) -> Sample {
+        let b = self.solver.mass_budget();
+        Sample {
+            time_s: self.solver.time_s(),
+            step: self.solver.steps(),
+            flow: self.flow_diagnostics(),
+            in_domain_m3: b.in_domain_m3,
+            inflow_m3: b.inflow_m3,
+            outflow_m3: b.outflow_m3,
+        }
+    }
+
+    fn take_snapshot(&mut self) -> Snapshot {
+        let fields = self.solver.fields();
+        let sample = self.sample();
+        self.state.series.push(sample);
+        let snap = Snapshot { index: self.state.next_snapshot_index, time_s: self.solver.time_s(), fields };
+        self.state.next_snapshot_index += 1;
+        self.state.next_snapshot_time_s =
+            self.state.next_snapshot_index as f64 * self.scenario.schedule.snapshot_interval_s;
+        snap
+    }
+
+    /// The diagnostics time series so far.
+    pub fn series(&self) -> &[Sample] {
+        &self.state.series
+    }
+
+    /// Progress for status reports.
+    pub fn progress(&self) -> Progress {
+        let t = self.solver.time_s();
+        let end = self.end_time_s();
+        let wall = self.started.elapsed().as_secs_f64();
+        let steps_here = self.solver.steps() - self.steps_at_start;
+        let rate = if wall > 0.0 { steps_here as f64 * self.solver.cells() as f64 / wall } else { 0.0 };
+        let sim_rate = if wall > 0.0 { (t - self.time_at_start_s) / wall } else { 0.0 };
+        Progress {
+            time_s: t,
+            end_time_s: end,
+            step: self.solver.steps(),
+            percent: (100.0 * t / end).clamp(0.0, 100.0),
+            cell_steps_per_s: rate,
+            eta_s: (sim_rate > 0.0).then(|| (end - t).max(0.0) / sim_rate),
+        }
+    }
+
+    /// The final state's fields (the deposit at the end of a run).
+    pub fn fields(&self) -> Fields {
+        self.solver.fields()
+    }
+
+    /// Builds the result; call after [`Advance::Finished`].
+    pub fn finish(&self) -> RunResult {
+        let (h0, u0, froude) = self.scenario.inflow_state();
+        let fields = self.solver.fields();
+        let ctx = self.solver.diagnostics_context();
+        let steps = self.solver.steps();
+        let wall = self.wall_time_s();
+        let cells = self.solver.cells();
+        RunResult {
+            inflow: InflowResult { thickness_m: h0, velocity_m_s: u0, froude },
+            steady: self.state.steady,
+            deposit: diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
+            theory: theory::predict(&theory_input(&self.scenario)),
+            mass_balance: self.solver.mass_budget().into(),
+            run: RunStats {
+                steps,
+                cells,
+                wall_time_s: wall,
+                cell_steps_per_s: if wall > 0.0 { steps as f64 * cells as f64 / wall } else { 0.0 },
+                simulated_time_s: self.solver.time_s(),
+                stopped_when_static: self.state.stopped_when_static,
+                threads: self.threads,
+            },
+        }
+    }
+}
+
+/// The theory's inputs for a scenario (the first rectangular obstacle's width).
+pub fn theory_input(scenario: &Scenario) -> TheoryInput {
+    let (h0, u0, froude) = scenario.inflow_state();
+    TheoryInput {
+        material: scenario.material.material(),
+        zeta: scenario.zeta(),
+        h0,
+        u0,
+        froude,
+        obstacle_width_m: diagnostics::first_rectangle(&scenario.obstacles).map(|r| r.width_m),
+    }
+}

@@ -1,0 +1,220 @@
+//! The user-facing scenario: snake-case JSON with SI units in the names, its defaults
+//! (the paper's supercritical case) and its translation into a [`SolverConfig`].
+//!
+//! Parsing and validation live in [`validate`]; every problem is reported with the JSON
+//! pointer of the offending field.
+
+pub mod validate;
+
+use serde::{Deserialize, Serialize};
+
+use crate::solver::config::{Drainage, EndBoundary, InitialState, Numerics, SolverConfig};
+use crate::solver::geometry::Obstacle;
+use crate::solver::material::Material;
+
+pub use validate::{FieldError, ValidationErrors, parse_scenario};
+
+/// A simulation scenario as submitted by users.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    /// Slope inclination ζ (degrees); must lie strictly between ζ1 and ζ2 of the material.
+    pub slope_deg: f64,
+    pub material: MaterialSpec,
+    pub inflow: InflowSpec,
+    pub domain: DomainSpec,
+    pub obstacles: Vec<Obstacle>,
+    pub schedule: ScheduleSpec,
+    pub initial: InitialSpec,
+    pub numerics: NumericsSpec,
+}
+
+/// `{"preset": "masonry_sand" | "glass_beads"}` or a full custom parameter set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MaterialSpec {
+    Preset { preset: MaterialPreset },
+    Custom(Material),
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MaterialPreset {
+    MasonrySand,
+    GlassBeads,
+}
+
+impl MaterialSpec {
+    pub fn material(&self) -> Material {
+        match self {
+            MaterialSpec::Preset { preset: MaterialPreset::MasonrySand } => Material::MASONRY_SAND,
+            MaterialSpec::Preset { preset: MaterialPreset::GlassBeads } => Material::GLASS_BEADS,
+            MaterialSpec::Custom(m) => *m,
+        }
+    }
+}
+
+/// Inflow at x = 0: a steady uniform flow given by its Froude number (thickness from the
+/// flow rule (2.9), velocity from (1.1)) or by its thickness.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum InflowSpec {
+    Froude { froude: f64 },
+    Thickness { thickness_m: f64 },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DomainSpec {
+    pub length_m: f64,
+    pub width_m: f64,
+    pub cells_x: usize,
+    pub cells_y: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ScheduleSpec {
+    pub end_time_s: f64,
+    /// Start of inflow drainage (s); `null` keeps the inflow on for the whole run.
+    pub drain_start_s: Option<f64>,
+    pub drain_duration_s: f64,
+    /// Interval between stored snapshots and time-series samples (s).
+    pub snapshot_interval_s: f64,
+    /// After drainage, end the run as soon as all material is static.
+    pub stop_when_static: bool,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum InitialSpec {
+    Precursor,
+    UniformFlow,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NumericsSpec {
+    pub cfl: f64,
+    /// Time-step cap (s); `null` = CFL-limited only.
+    pub max_time_step_s: Option<f64>,
+    pub precursor_thickness_m: f64,
+    pub limiter_theta: f64,
+}
+
+impl Default for Scenario {
+    /// The paper's supercritical case (§5): 35°, Fr 2.35, masonry sand, 3 × 8 cm block.
+    fn default() -> Self {
+        Scenario {
+            name: "supercritical".into(),
+            slope_deg: 35.0,
+            material: MaterialSpec::Preset { preset: MaterialPreset::MasonrySand },
+            inflow: InflowSpec::Froude { froude: 2.35 },
+            domain: DomainSpec::default(),
+            obstacles: vec![Obstacle::Rectangle {
+                front_x_m: 0.7,
+                center_y_m: 0.0,
+                length_m: 0.03,
+                width_m: 0.08,
+            }],
+            schedule: ScheduleSpec::default(),
+            initial: InitialSpec::Precursor,
+            numerics: NumericsSpec::default(),
+        }
+    }
+}
+
+impl Default for DomainSpec {
+    fn default() -> Self {
+        DomainSpec { length_m: 2.0, width_m: 0.6, cells_x: 1200, cells_y: 360 }
+    }
+}
+
+impl Default for ScheduleSpec {
+    fn default() -> Self {
+        ScheduleSpec {
+            end_time_s: 60.0,
+            drain_start_s: Some(45.0),
+            drain_duration_s: 0.5,
+            snapshot_interval_s: 5.0,
+            stop_when_static: false,
+        }
+    }
+}
+
+impl Default for InitialSpec {
+    fn default() -> Self {
+        InitialSpec::Precursor
+    }
+}
+
+impl Default for NumericsSpec {
+    fn default() -> Self {
+        let n = Numerics::default();
+        NumericsSpec {
+            cfl: n.cfl,
+            max_time_step_s: n.max_time_step_s,
+            precursor_thickness_m: n.precursor_thickness_m,
+            limiter_theta: n.limiter_theta,
+        }
+    }
+}
+
+impl Scenario {
+    pub fn zeta(&self) -> f64 {
+        self.slope_deg.to_radians()
+    }
+
+    /// Inflow thickness h0 (m) and velocity u0 (m/s) of the steady uniform inflow.
+    /// For a given Froude number h0 follows from the flow rule (2.9); for a given thickness
+    /// the Froude number does. u0 = Fr √(g h0 cos ζ), eq. (1.1).
+    pub fn inflow_state(&self) -> (f64, f64, f64) {
+        let m = self.material.material();
+        let z = self.zeta();
+        let (h0, fr) = match self.inflow {
+            InflowSpec::Froude { froude } => (m.flow_rule_thickness(z, froude), froude),
+            InflowSpec::Thickness { thickness_m } => (thickness_m, m.flow_rule_froude(z, thickness_m)),
+        };
+        let u0 = fr * (crate::solver::material::GRAVITY * h0 * z.cos()).sqrt();
+        (h0, u0, fr)
+    }
+
+    /// Number of grid cells.
+    pub fn cells(&self) -> usize {
+        self.domain.cells_x * self.domain.cells_y
+    }
+
+    /// The solver configuration for this scenario (assumes it passed validation).
+    pub fn solver_config(&self) -> SolverConfig {
+        let (h0, u0, _) = self.inflow_state();
+        SolverConfig {
+            slope_deg: self.slope_deg,
+            material: self.material.material(),
+            length_m: self.domain.length_m,
+            width_m: self.domain.width_m,
+            cells_x: self.domain.cells_x,
+            cells_y: self.domain.cells_y,
+            obstacles: self.obstacles.clone(),
+            inflow_thickness_m: h0,
+            inflow_velocity_m_s: u0,
+            ends: EndBoundary::Open,
+            periodic_sides: true,
+            drainage: self
+                .schedule
+                .drain_start_s
+                .map(|start_s| Drainage { start_s, duration_s: self.schedule.drain_duration_s }),
+            initial: match self.initial {
+                InitialSpec::Precursor => InitialState::Precursor,
+                InitialSpec::UniformFlow => InitialState::UniformFlow,
+            },
+            numerics: Numerics {
+                cfl: self.numerics.cfl,
+                max_time_step_s: self.numerics.max_time_step_s,
+                precursor_thickness_m: self.numerics.precursor_thickness_m,
+                limiter_theta: self.numerics.limiter_theta,
+                ..Numerics::default()
+            },
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! Everything the solver needs to know about one run, in SI units, already validated.
+//! The service's scenario JSON is translated into this by `crate::scenario`.
+
+use super::geometry::Obstacle;
+use super::material::Material;
+
+/// How the upstream (x = 0) and downstream (x = L) ends of the domain behave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum EndBoundary {
+    /// x = 0: prescribed steady uniform inflow (h0, h0·u0, 0) in the ghost cells (paper §4).
+    /// x = L: zero-gradient outflow.
+    Open,
+    /// Periodic in x (used by the uniform-flow and conservation tests).
+    Periodic,
+    /// A reflective wall (closed box).
+    Wall,
+}
+
+/// Inflow drainage (paper §4): after `start_s` the inflow thickness and flux decay
+/// exponentially towards the precursor, with e-folding time `duration_s / 5`, and are
+/// exactly the precursor (no flux) from `start_s + duration_s` on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Drainage {
+    pub start_s: f64,
+    pub duration_s: f64,
+}
+
+impl Drainage {
+    /// Number of e-foldings over the drainage duration (factor e⁻⁵ ≈ 0.7 % at its end).
+    pub const E_FOLDINGS: f64 = 5.0;
+
+    /// Factor in [0, 1] applied to the inflow excess thickness and flux at time `t`.
+    pub fn factor(&self, t: f64) -> f64 {
+        if t <= self.start_s {
+            1.0
+        } else if t >= self.start_s + self.duration_s {
+            0.0
+        } else {
+            (-(t - self.start_s) * Self::E_FOLDINGS / self.duration_s).exp()
+        }
+    }
+}
+
+/// The state the run starts from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InitialState {
+    /// Static precursor layer everywhere (the paper).
+    Precursor,
+    /// The whole fluid domain filled with the inflow state (h0, u0, 0).
+    UniformFlow,
+    /// Given fields (row-major [cells_y][cells_x]): thickness (m) and velocities (m/s).
+    Fields { h: Vec<f64>, u: Vec<f64>, v: Vec<f64> },
+}
+
+/// Interface flux formula.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FluxScheme {
+    /// Kurganov–Tadmor (2000) central flux, the paper's choice.
+    KurganovTadmor,
+    /// Kurganov–Noelle–Petrova (2001) central-upwind flux, less dissipative.
+    CentralUpwind,
+}
+
+/// Numerical parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Numerics {
+    /// CFL number (paper: 0.25, also the 2-D positivity bound of the scheme).
+    pub cfl: f64,
+    /// Upper bound on the time step (s); `None` = CFL-limited only. Paper: 1e-4 s.
+    pub max_time_step_s: Option<f64>,
+    /// Precursor thickness (m), paper: 0.1 mm.
+    pub precursor_thickness_m: f64,
+    /// θ of the generalised minmod limiter, in [1, 2] (1 = classic minmod).
+    pub limiter_theta: f64,
+    /// h_ε (m) of the velocity desingularisation u = √2 h m / √(h⁴ + max(h⁴, h_ε⁴)).
+    pub desingularisation_m: f64,
+    /// Cells thinner than this (m) carry no momentum.
+    pub dry_thickness_m: f64,
+    pub flux: FluxScheme,
+    /// Include the depth-averaged viscous term ∇·(ν h^{3/2} D) (2.2).
+    pub viscosity: bool,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            cfl: 0.25,
+            max_time_step_s: Some(1e-4),
+            precursor_thickness_m: 1e-4,
+            limiter_theta: 1.0,
+            desingularisation_m: 1e-5,
+            dry_thickness_m: 1e-6,
+            flux: FluxScheme::KurganovTadmor,
+            viscosity: true,
+        }
+    }
+}
+
+/// A complete, validated solver configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolverConfig {
+    /// Slope inclination ζ (degrees).
+    pub slope_deg: f64,
+    pub material: Material,
+    /// Domain length along x (m), downslope.
+    pub length_m: f64,
+    /// Domain width along y (m); y = 0 is the centre line, y ∈ [−W/2, W/2].
+    pub width_m: f64,
+    pub cells_x: usize,
+    pub cells_y: usize,
+    pub obstacles: Vec<Obstacle>,
+    /// Inflow thickness h0 (m) and downslope velocity u0 (m/s).
+    pub inflow_thickness_m: f64,
+    pub inflow_velocity_m_s: f64,
+    pub ends: EndBoundary,
+    /// Side boundaries: periodic (true, the paper) or reflective walls.
+    pub periodic_sides: bool,
+    pub drainage: Option<Drainage>,
+    pub initial: InitialState,
+    pub numerics: Numerics,
+}
+
+impl SolverConfig {
+    /// ζ in radians.
+    pub fn zeta(&self) -> f64 {
+        self.slope_deg.to_radians()
+    }
+    pub fn dx(&self) -> f64 {
+        self.length_m / self.cells_x as f64
+    }
+    pub fn dy(&self) -> f64 {
+        self.width_m / self.cells_y as f64
+    }
+    /// ν of (2.11) at this slope.
+    pub fn nu(&self) -> f64 {
+        self.material.nu(self.zeta())
+    }
+}

@@ -1,0 +1,99 @@
+//! The solver: depth-averaged granular avalanche equations (2.1)–(2.4) with the hysteretic
+//! rough-bed friction law (2.5)–(2.10) and the viscous term of (2.2)/(2.11), discretised with
+//! the Kurganov–Tadmor (2000) central scheme, SSP-RK2 in time and a well-balanced friction
+//! projection inside every stage. Pure computation: no I/O, no async, no service types.
+
+pub mod config;
+pub mod diagnostics;
+pub mod geometry;
+pub mod material;
+
+use config::SolverConfig;
+use geometry::Grid;
+
+/// Errors a run can end with.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolverError {
+    #[error("invalid solver configuration: {0}")]
+    Config(String),
+    #[error("the solution became non-finite at step {step} (t = {time_s:.4} s)")]
+    NonFinite { step: u64, time_s: f64 },
+    #[error("the time step collapsed to {dt_s:e} s at step {step} (t = {time_s:.4} s)")]
+    TimeStepCollapsed { step: u64, time_s: f64, dt_s: f64 },
+}
+
+/// Volume budget (m³), accumulated in f64.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MassBudget {
+    pub initial_m3: f64,
+    pub inflow_m3: f64,
+    pub outflow_m3: f64,
+    pub in_domain_m3: f64,
+    /// Volume added by the positivity clamp (should stay ~0).
+    pub clamp_m3: f64,
+}
+
+impl MassBudget {
+    /// |in_domain − (initial + inflow − outflow)| / max(initial + inflow, tiny).
+    pub fn relative_error(&self) -> f64 {
+        let expected = self.initial_m3 + self.inflow_m3 - self.outflow_m3;
+        (self.in_domain_m3 - expected).abs() / (self.initial_m3 + self.inflow_m3).max(1e-300)
+    }
+}
+
+/// Cell fields of the current state, row-major [cells_y][cells_x], f32 like the downloads.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fields {
+    pub cells_x: usize,
+    pub cells_y: usize,
+    /// Thickness h (m); 0 in solid cells.
+    pub h: Vec<f32>,
+    /// Depth-averaged velocities (m/s), desingularised; 0 in solid cells.
+    pub u: Vec<f32>,
+    pub v: Vec<f32>,
+    /// 1 where the material is static (momentum exactly zero) in a fluid cell, else 0.
+    pub static_mask: Vec<f32>,
+    /// true in obstacle cells.
+    pub solid: Vec<bool>,
+}
+
+/// Solver state besides the fields, for checkpoints.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SolverState {
+    pub time_s: f64,
+    pub steps: u64,
+    pub budget: MassBudget,
+}
+
+/// The time-stepper. `R` is the storage/compute precision of the fields (f32 or f64);
+/// budgets and time are always f64.
+pub struct Solver<R> {
+    _r: std::marker::PhantomData<R>,
+}
+
+impl<R> Solver<R> {
+    /// Builds a solver on a dedicated pool of `threads` threads.
+    pub fn with_threads(config: &SolverConfig, threads: usize) -> Result<Self, SolverError> {
+        let _ = (config, threads);
+        todo!("solver owner")
+    }
+    /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
+    pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
+        let _ = t_target;
+        todo!("solver owner")
+    }
+    pub fn time_s(&self) -> f64 { todo!() }
+    pub fn steps(&self) -> u64 { todo!() }
+    pub fn cells(&self) -> usize { todo!() }
+    pub fn grid(&self) -> Grid { todo!() }
+    pub fn fields(&self) -> Fields { todo!() }
+    pub fn mass_budget(&self) -> MassBudget { todo!() }
+    pub fn all_static(&self) -> bool { todo!() }
+    pub fn diagnostics_context(&self) -> diagnostics::Context { todo!() }
+    /// State for a checkpoint: metadata and the fields as little-endian bytes.
+    pub fn save(&self) -> (SolverState, Vec<u8>) { todo!() }
+    pub fn restore(&mut self, state: &SolverState, fields: &[u8]) -> Result<(), SolverError> {
+        let _ = (state, fields);
+        todo!()
+    }
+}
