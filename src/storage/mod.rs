@@ -1,1 +1,61 @@
-//! SQLite persistence (sqlx).
+//! SQLite persistence (sqlx, runtime-checked queries only).
+//!
+//! One database file in WAL mode: readers (the API) never wait for the workers' writes,
+//! which are short transactions. [`jobs`] holds the job rows and their state changes,
+//! [`blobs`] the field arrays (snapshots, deposit, solid mask), the time-series samples and
+//! the checkpoints.
+
+pub mod blobs;
+pub mod jobs;
+// SHIM: remove after merging main (crate::fields from branch pure).
+pub(crate) mod fields_shim;
+
+use std::path::Path;
+use std::str::FromStr;
+use std::time::Duration;
+
+use sqlx::SqlitePool;
+use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+
+/// The service's database.
+#[derive(Debug, Clone)]
+pub struct Db {
+    pool: SqlitePool,
+}
+
+impl Db {
+    /// Opens (creating if missing) and migrates the database file.
+    pub async fn open(path: &Path, connections: u32) -> Result<Db, sqlx::Error> {
+        let options = SqliteConnectOptions::from_str("sqlite:")?
+            .filename(path)
+            .create_if_missing(true)
+            .journal_mode(SqliteJournalMode::Wal)
+            .synchronous(SqliteSynchronous::Normal)
+            .foreign_keys(true)
+            .busy_timeout(Duration::from_secs(10));
+        let pool = SqlitePoolOptions::new()
+            .max_connections(connections.max(2))
+            .min_connections(1)
+            .acquire_timeout(Duration::from_secs(30))
+            .connect_with(options)
+            .await?;
+        sqlx::migrate!("./migrations").run(&pool).await?;
+        Ok(Db { pool })
+    }
+
+    pub fn pool(&self) -> &SqlitePool {
+        &self.pool
+    }
+
+    /// Closes the pool (waits for connections to be returned).
+    pub async fn close(&self) {
+        self.pool.close().await;
+    }
+}
+
+/// Now as stored: RFC 3339 UTC with microseconds, so that text order is time order.
+pub fn now() -> String {
+    chrono::Utc::now()
+        .format("%Y-%m-%dT%H:%M:%S%.6fZ")
+        .to_string()
+}

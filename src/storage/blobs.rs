@@ -1,0 +1,315 @@
+//! Field arrays, time-series samples and checkpoints of jobs.
+//!
+//! Fields are stored as raw little-endian f32 arrays (the solid mask as one byte per cell),
+//! zlib-compressed at rest when larger than [`COMPRESS_ABOVE`] bytes. The write helpers take
+//! a connection so that callers can group them in one transaction.
+
+use sqlx::{SqliteConnection, SqlitePool};
+
+use crate::solver::Fields;
+use crate::storage::fields_shim as fields; // SHIM: crate::fields after merging main
+
+/// Blobs larger than this (bytes) are compressed at rest.
+pub const COMPRESS_ABOVE: usize = 16 * 1024;
+
+/// Downloadable fields of a snapshot or deposit, in storage order.
+pub const FIELD_NAMES: [&str; 4] = ["h", "u", "v", "static"];
+
+/// What a blob belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BlobKind {
+    Snapshot(i64),
+    Deposit,
+    Solid,
+}
+
+impl BlobKind {
+    fn key(self) -> (&'static str, i64) {
+        match self {
+            BlobKind::Snapshot(i) => ("snapshot", i),
+            BlobKind::Deposit => ("deposit", 0),
+            BlobKind::Solid => ("solid", 0),
+        }
+    }
+}
+
+/// One stored array.
+#[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
+pub struct FieldBlob {
+    pub rows: i64,
+    pub cols: i64,
+    pub compressed: bool,
+    pub raw_len: i64,
+    pub data: Vec<u8>,
+}
+
+impl FieldBlob {
+    /// Packs raw bytes, compressing them when large (and only if that makes them smaller).
+    pub fn pack(raw: Vec<u8>, rows: usize, cols: usize) -> FieldBlob {
+        let raw_len = raw.len() as i64;
+        let (compressed, data) = if raw.len() > COMPRESS_ABOVE {
+            let packed = fields::compress(&raw);
+            if packed.len() < raw.len() {
+                (true, packed)
+            } else {
+                (false, raw)
+            }
+        } else {
+            (false, raw)
+        };
+        FieldBlob {
+            rows: rows as i64,
+            cols: cols as i64,
+            compressed,
+            raw_len,
+            data,
+        }
+    }
+
+    /// The raw bytes.
+    pub fn unpack(self) -> anyhow::Result<Vec<u8>> {
+        let raw = if self.compressed {
+            fields::decompress(&self.data)?
+        } else {
+            self.data
+        };
+        anyhow::ensure!(
+            raw.len() as i64 == self.raw_len,
+            "stored blob has {} bytes, expected {}",
+            raw.len(),
+            self.raw_len
+        );
+        Ok(raw)
+    }
+
+    /// The values of an f32 field.
+    pub fn into_f32(self) -> anyhow::Result<Vec<f32>> {
+        Ok(self
+            .unpack()?
+            .chunks_exact(4)
+            .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+            .collect())
+    }
+
+    /// The solid mask.
+    pub fn into_mask(self) -> anyhow::Result<Vec<bool>> {
+        Ok(self.unpack()?.into_iter().map(|b| b != 0).collect())
+    }
+}
+
+/// The fields of one state, packed for storage: (name, blob) in [`FIELD_NAMES`] order, and
+/// the solid mask.
+pub struct PackedFields {
+    pub fields: Vec<(&'static str, FieldBlob)>,
+    pub solid: FieldBlob,
+}
+
+impl PackedFields {
+    /// Encodes and compresses (CPU work: call it off the async threads).
+    pub fn pack(f: &Fields) -> PackedFields {
+        let (rows, cols) = (f.cells_y, f.cells_x);
+        let arrays: [&[f32]; 4] = [&f.h, &f.u, &f.v, &f.static_mask];
+        let fields = FIELD_NAMES
+            .iter()
+            .zip(arrays)
+            .map(|(name, data)| {
+                (
+                    *name,
+                    FieldBlob::pack(fields::encode_raw_le(data), rows, cols),
+                )
+            })
+            .collect();
+        let mask = f.solid.iter().map(|s| u8::from(*s)).collect();
+        PackedFields {
+            fields,
+            solid: FieldBlob::pack(mask, rows, cols),
+        }
+    }
+
+    /// Stored bytes (after compression).
+    pub fn stored_bytes(&self) -> usize {
+        self.solid.data.len() + self.fields.iter().map(|(_, b)| b.data.len()).sum::<usize>()
+    }
+
+    /// Writes the fields under `kind` and the job's solid mask.
+    pub async fn write(
+        &self,
+        conn: &mut SqliteConnection,
+        job_seq: i64,
+        kind: BlobKind,
+    ) -> sqlx::Result<()> {
+        for (name, blob) in &self.fields {
+            put_blob(conn, job_seq, kind, name, blob).await?;
+        }
+        put_blob(conn, job_seq, BlobKind::Solid, "solid", &self.solid).await
+    }
+}
+
+async fn put_blob(
+    conn: &mut SqliteConnection,
+    job_seq: i64,
+    kind: BlobKind,
+    field: &str,
+    blob: &FieldBlob,
+) -> sqlx::Result<()> {
+    let (kind, idx) = kind.key();
+    sqlx::query(
+        "INSERT OR REPLACE INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data) \
+         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+    )
+    .bind(job_seq)
+    .bind(kind)
+    .bind(idx)
+    .bind(field)
+    .bind(blob.rows)
+    .bind(blob.cols)
+    .bind(blob.compressed)
+    .bind(blob.raw_len)
+    .bind(&blob.data[..])
+    .execute(conn)
+    .await?;
+    Ok(())
+}
+
+/// One stored array, if present.
+pub async fn get_blob(
+    pool: &SqlitePool,
+    job_seq: i64,
+    kind: BlobKind,
+    field: &str,
+) -> sqlx::Result<Option<FieldBlob>> {
+    let (kind, idx) = kind.key();
+    sqlx::query_as("SELECT rows, cols, compressed, raw_len, data FROM blobs WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?")
+        .bind(job_seq)
+        .bind(kind)
+        .bind(idx)
+        .bind(field)
+        .fetch_optional(pool)
+        .await
+}
+
+/// Records snapshot `idx` (its fields are written with [`PackedFields::write`]).
+pub async fn put_snapshot(
+    conn: &mut SqliteConnection,
+    job_seq: i64,
+    idx: i64,
+    time_s: f64,
+) -> sqlx::Result<()> {
+    sqlx::query("INSERT OR REPLACE INTO snapshots (job_seq, idx, time_s) VALUES (?, ?, ?)")
+        .bind(job_seq)
+        .bind(idx)
+        .bind(time_s)
+        .execute(conn)
+        .await?;
+    Ok(())
+}
+
+/// Stored snapshots of a job: (index, simulated time), in index order.
+pub async fn list_snapshots(pool: &SqlitePool, job_seq: i64) -> sqlx::Result<Vec<(i64, f64)>> {
+    sqlx::query_as("SELECT idx, time_s FROM snapshots WHERE job_seq = ? ORDER BY idx")
+        .bind(job_seq)
+        .fetch_all(pool)
+        .await
+}
+
+/// Whether snapshot `idx` exists.
+pub async fn snapshot_exists(pool: &SqlitePool, job_seq: i64, idx: i64) -> sqlx::Result<bool> {
+    let row: Option<(i64,)> =
+        sqlx::query_as("SELECT idx FROM snapshots WHERE job_seq = ? AND idx = ?")
+            .bind(job_seq)
+            .bind(idx)
+            .fetch_optional(pool)
+            .await?;
+    Ok(row.is_some())
+}
+
+/// Writes time-series samples (JSON objects) starting at index `start`.
+pub async fn put_samples(
+    conn: &mut SqliteConnection,
+    job_seq: i64,
+    start: usize,
+    samples: &[String],
+) -> sqlx::Result<()> {
+    for (i, sample) in samples.iter().enumerate() {
+        sqlx::query("INSERT OR REPLACE INTO samples (job_seq, idx, data) VALUES (?, ?, ?)")
+            .bind(job_seq)
+            .bind((start + i) as i64)
+            .bind(sample)
+            .execute(&mut *conn)
+            .await?;
+    }
+    Ok(())
+}
+
+/// Replaces the whole time series of a job.
+pub async fn replace_samples(
+    conn: &mut SqliteConnection,
+    job_seq: i64,
+    samples: &[String],
+) -> sqlx::Result<()> {
+    sqlx::query("DELETE FROM samples WHERE job_seq = ?")
+        .bind(job_seq)
+        .execute(&mut *conn)
+        .await?;
+    put_samples(conn, job_seq, 0, samples).await
+}
+
+/// The time series of a job (JSON objects), in order.
+pub async fn samples(pool: &SqlitePool, job_seq: i64) -> sqlx::Result<Vec<String>> {
+    let rows: Vec<(String,)> =
+        sqlx::query_as("SELECT data FROM samples WHERE job_seq = ? ORDER BY idx")
+            .bind(job_seq)
+            .fetch_all(pool)
+            .await?;
+    Ok(rows.into_iter().map(|(s,)| s).collect())
+}
+
+/// Stores the latest checkpoint of a job (replacing the previous one).
+pub async fn put_checkpoint(
+    pool: &SqlitePool,
+    job_seq: i64,
+    time_s: f64,
+    data: &[u8],
+) -> sqlx::Result<()> {
+    sqlx::query(
+        "INSERT OR REPLACE INTO checkpoints (job_seq, time_s, created, data) VALUES (?, ?, ?, ?)",
+    )
+    .bind(job_seq)
+    .bind(time_s)
+    .bind(super::now())
+    .bind(data)
+    .execute(pool)
+    .await?;
+    Ok(())
+}
+
+/// The latest checkpoint of a job: (simulated time, compressed bytes).
+pub async fn checkpoint(pool: &SqlitePool, job_seq: i64) -> sqlx::Result<Option<(f64, Vec<u8>)>> {
+    sqlx::query_as("SELECT time_s, data FROM checkpoints WHERE job_seq = ?")
+        .bind(job_seq)
+        .fetch_optional(pool)
+        .await
+}
+
+/// Deletes a job's checkpoint.
+pub async fn delete_checkpoint(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
+    sqlx::query("DELETE FROM checkpoints WHERE job_seq = ?")
+        .bind(job_seq)
+        .execute(conn)
+        .await?;
+    Ok(())
+}
+
+/// Deletes everything stored for a job besides its row: blobs, snapshots, samples and
+/// checkpoint.
+pub async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
+    for sql in [
+        "DELETE FROM blobs WHERE job_seq = ?",
+        "DELETE FROM snapshots WHERE job_seq = ?",
+        "DELETE FROM samples WHERE job_seq = ?",
+        "DELETE FROM checkpoints WHERE job_seq = ?",
+    ] {
+        sqlx::query(sql).bind(job_seq).execute(&mut *conn).await?;
+    }
+    Ok(())
+}
