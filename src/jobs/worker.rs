@@ -1,0 +1,171 @@
+//! The solver side of a job: runs on its own OS thread (the solver's rayon pool has the
+//! job's threads), drives [`Run::advance`], and hands everything to store to the async
+//! writer through a bounded channel. A panic anywhere in the solver is caught and becomes
+//! a failed job.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use tokio::sync::mpsc;
+use tokio_util::sync::CancellationToken;
+
+use super::writer::WriterMsg;
+use crate::runner::{Advance, Progress, Run, RunResult, Sample};
+use crate::scenario::Scenario;
+use crate::solver::Fields;
+
+/// Progress is written at most this often.
+pub const PROGRESS_INTERVAL: Duration = Duration::from_secs(1);
+
+/// Everything the solver thread needs.
+pub struct JobRun {
+    pub scenario: Scenario,
+    pub threads: usize,
+    /// Decompressed checkpoint bytes to resume from, with the simulated time they hold.
+    pub checkpoint: Option<(f64, Vec<u8>)>,
+    pub cancel: Arc<AtomicBool>,
+    pub shutdown: CancellationToken,
+    pub tx: mpsc::Sender<WriterMsg>,
+    pub checkpoint_interval: Duration,
+}
+
+/// A completed run.
+pub struct Finished {
+    pub result: RunResult,
+    pub deposit: Fields,
+    pub series: Vec<Sample>,
+    pub progress: Progress,
+    /// Wall time the solver thread spent handing snapshots and checkpoints over (s).
+    pub handover_s: f64,
+    /// Wall time of this attempt on the solver thread (s).
+    pub wall_s: f64,
+}
+
+/// How the solver thread ended.
+pub enum Outcome {
+    Finished(Box<Finished>),
+    /// The cancel flag was raised (the job was dismissed).
+    Cancelled,
+    /// The server is shutting down; a checkpoint was handed to the writer.
+    Interrupted {
+        time_s: f64,
+    },
+    /// The solver failed or panicked, or the writer stopped.
+    Failed(String),
+}
+
+/// Runs a job to its end; never panics.
+pub fn run(job: JobRun) -> Outcome {
+    match catch_unwind(AssertUnwindSafe(|| run_inner(job))) {
+        Ok(outcome) => outcome,
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Outcome::Failed(format!("the solver panicked: {what}"))
+        }
+    }
+}
+
+const WRITER_GONE: &str = "storing the job's outputs failed (see the server log)";
+
+fn run_inner(job: JobRun) -> Outcome {
+    let started = Instant::now();
+    let (mut run, resumed_from_s) = match start(&job) {
+        Ok(r) => r,
+        Err(e) => return Outcome::Failed(e),
+    };
+    if job
+        .tx
+        .blocking_send(WriterMsg::Started {
+            resumed_from_s,
+            progress: run.progress(),
+        })
+        .is_err()
+    {
+        return Outcome::Failed(WRITER_GONE.into());
+    }
+    let mut samples_sent = run.series().len();
+    let mut handover = Duration::ZERO;
+    let mut last_progress = Instant::now();
+    let mut last_checkpoint = Instant::now();
+    loop {
+        if job.cancel.load(Ordering::SeqCst) {
+            return Outcome::Cancelled;
+        }
+        if job.shutdown.is_cancelled() {
+            let time_s = run.progress().time_s;
+            let msg = WriterMsg::Checkpoint {
+                time_s,
+                bytes: run.checkpoint(),
+            };
+            if job.tx.blocking_send(msg).is_err() {
+                return Outcome::Failed(WRITER_GONE.into());
+            }
+            return Outcome::Interrupted { time_s };
+        }
+        match run.advance() {
+            Err(e) => return Outcome::Failed(e.to_string()),
+            Ok(Advance::Finished) => break,
+            Ok(Advance::Running) => {}
+            Ok(Advance::Snapshot(snapshot)) => {
+                let t = Instant::now();
+                let samples = run.series()[samples_sent..].to_vec();
+                let msg = WriterMsg::Snapshot {
+                    snapshot,
+                    samples_start: samples_sent,
+                    samples,
+                };
+                samples_sent = run.series().len();
+                if job.tx.blocking_send(msg).is_err() {
+                    return Outcome::Failed(WRITER_GONE.into());
+                }
+                handover += t.elapsed();
+            }
+        }
+        if last_progress.elapsed() >= PROGRESS_INTERVAL {
+            last_progress = Instant::now();
+            // Progress is best-effort: skip it if the writer is busy.
+            let _ = job.tx.try_send(WriterMsg::Progress(run.progress()));
+        }
+        if last_checkpoint.elapsed() >= job.checkpoint_interval {
+            let t = Instant::now();
+            let msg = WriterMsg::Checkpoint {
+                time_s: run.progress().time_s,
+                bytes: run.checkpoint(),
+            };
+            if job.tx.blocking_send(msg).is_err() {
+                return Outcome::Failed(WRITER_GONE.into());
+            }
+            handover += t.elapsed();
+            last_checkpoint = Instant::now();
+        }
+    }
+    Outcome::Finished(Box::new(Finished {
+        result: run.finish(),
+        deposit: run.fields(),
+        series: run.series().to_vec(),
+        progress: run.progress(),
+        handover_s: handover.as_secs_f64(),
+        wall_s: started.elapsed().as_secs_f64(),
+    }))
+}
+
+/// Sets the run up: resumes from the checkpoint when there is a usable one.
+fn start(job: &JobRun) -> Result<(Run, Option<f64>), String> {
+    if let Some((time_s, bytes)) = &job.checkpoint {
+        match Run::resume(&job.scenario, job.threads, bytes) {
+            Ok(run) => return Ok((run, Some(*time_s))),
+            Err(e) => {
+                tracing::warn!(error = %e, "checkpoint unusable; restarting the job from t = 0")
+            }
+        }
+    }
+    Run::new(&job.scenario, job.threads)
+        .map(|run| (run, None))
+        .map_err(|e| e.to_string())
+}
