@@ -1,16 +1,115 @@
 //! Service configuration: flags and environment variables with documented defaults.
+//!
+//! Every option can be given as a `chuteflow serve` flag or as the environment variable
+//! named beside it; the README's configuration table lists them all. Log verbosity comes
+//! from `RUST_LOG` (default `info`).
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use clap::Parser;
 
 /// `chuteflow serve` options.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ServeArgs {
-    /// Address to listen on.
+    /// Address to listen on (`127.0.0.1:0` picks a free port).
     #[arg(long, env = "CHUTEFLOW_BIND", default_value = "127.0.0.1:8080")]
     pub bind: String,
+    /// SQLite database file; created and migrated at start-up.
+    #[arg(long, env = "CHUTEFLOW_DATABASE", default_value = "chuteflow.db")]
+    pub database: PathBuf,
+    /// Number of jobs solved at the same time.
+    #[arg(long, env = "CHUTEFLOW_WORKERS", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=64))]
+    pub workers: u32,
+    /// Solver threads per job (default: available cores / workers, at least 1).
+    #[arg(long, env = "CHUTEFLOW_SOLVER_THREADS", value_parser = clap::value_parser!(u32).range(1..=256))]
+    pub solver_threads: Option<u32>,
+    /// Largest accepted request body (bytes).
+    #[arg(long, env = "CHUTEFLOW_MAX_BODY_BYTES", default_value_t = 1024 * 1024)]
+    pub max_body_bytes: usize,
+    /// Largest grid (cells_x × cells_y) a job may have.
+    #[arg(long, env = "CHUTEFLOW_MAX_CELLS", default_value_t = 4_000_000)]
+    pub max_cells: usize,
+    /// Most snapshots one job may store (end_time_s / snapshot_interval_s + 1).
+    #[arg(long, env = "CHUTEFLOW_MAX_SNAPSHOTS", default_value_t = 200)]
+    pub max_snapshots: usize,
+    /// Most jobs waiting in the queue; further submissions get 503 with Retry-After.
+    #[arg(long, env = "CHUTEFLOW_MAX_QUEUED", default_value_t = 100)]
+    pub max_queued: usize,
+    /// Bearer token required to create and dismiss jobs (reads stay open). Unset: no auth.
+    #[arg(long, env = "CHUTEFLOW_TOKEN", hide_env_values = true)]
+    pub token: Option<String>,
+    /// Origins allowed by CORS, comma-separated, or `*` for any. Unset: no CORS headers.
+    #[arg(long, env = "CHUTEFLOW_CORS_ORIGINS", value_delimiter = ',')]
+    pub cors_origins: Vec<String>,
+    /// Wall-clock seconds between checkpoints of a running job.
+    #[arg(long, env = "CHUTEFLOW_CHECKPOINT_INTERVAL_S", default_value_t = 30.0)]
+    pub checkpoint_interval_s: f64,
+    /// Connections in the SQLite pool (readers run in parallel with the workers' writes).
+    #[arg(long, env = "CHUTEFLOW_DB_CONNECTIONS", default_value_t = 8)]
+    pub db_connections: u32,
+}
+
+/// Wrapper to parse [`ServeArgs`] on their own (from the environment only).
+#[derive(Parser)]
+struct EnvOnly {
+    #[command(flatten)]
+    args: ServeArgs,
 }
 
 impl ServeArgs {
     /// Defaults overridden by the environment (used when no subcommand is given).
     pub fn from_env() -> Self {
-        todo!("service helper")
+        EnvOnly::parse_from(["chuteflow"]).args
+    }
+
+    /// Solver threads per job: the configured value, or the available cores shared among
+    /// the workers (at least 1).
+    pub fn threads_per_job(&self) -> usize {
+        match self.solver_threads {
+            Some(n) => n as usize,
+            None => {
+                let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+                (cores / self.workers.max(1) as usize).max(1)
+            }
+        }
+    }
+
+    /// The checkpoint interval as a duration (at least 10 ms).
+    pub fn checkpoint_interval(&self) -> Duration {
+        Duration::from_secs_f64(self.checkpoint_interval_s.max(0.01))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_match_the_documentation() {
+        let args = EnvOnly::parse_from(["chuteflow"]).args;
+        // The environment of `cargo test` may set none of these; check the documented ones.
+        if std::env::vars().all(|(k, _)| !k.starts_with("CHUTEFLOW_")) {
+            assert_eq!(args.bind, "127.0.0.1:8080");
+            assert_eq!(args.database, PathBuf::from("chuteflow.db"));
+            assert_eq!(args.workers, 1);
+            assert_eq!(args.max_cells, 4_000_000);
+            assert_eq!(args.max_snapshots, 200);
+            assert_eq!(args.max_queued, 100);
+            assert_eq!(args.checkpoint_interval_s, 30.0);
+            assert!(args.token.is_none());
+            assert!(args.cors_origins.is_empty());
+            assert!(args.threads_per_job() >= 1);
+        }
+    }
+
+    #[test]
+    fn threads_are_shared_among_workers() {
+        let mut args = EnvOnly::parse_from(["chuteflow"]).args;
+        args.solver_threads = None;
+        args.workers = 64;
+        assert_eq!(args.threads_per_job(), 1);
+        args.solver_threads = Some(3);
+        assert_eq!(args.threads_per_job(), 3);
     }
 }

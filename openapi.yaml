@@ -1,0 +1,919 @@
+openapi: 3.0.3
+info:
+  title: chuteflow
+  version: 0.1.0
+  description: |
+    Simulation service for granular avalanches flowing around obstacles on rough slopes
+    (depth-averaged model of Tregaskis, Johnson, Cui & Gray, J. Fluid Mech. 933, 2022),
+    following the conventions of OGC API – Processes – Part 1: Core (1.0).
+
+    Submit a scenario to `POST /processes/obstacle-flow/execution`, poll `GET /jobs/{jobId}`,
+    then read `GET /jobs/{jobId}/results` and download fields. Errors are RFC 9457
+    `application/problem+json` documents.
+
+    Authentication: when the server runs with `CHUTEFLOW_TOKEN` set, creating and dismissing
+    jobs require `Authorization: Bearer <token>`; all reads stay open.
+  license:
+    name: MIT OR Apache-2.0
+servers:
+  - url: /
+tags:
+  - name: service
+  - name: processes
+  - name: jobs
+paths:
+  /:
+    get:
+      tags: [service]
+      operationId: getLandingPage
+      summary: Landing page with links
+      responses:
+        "200":
+          description: Links to the API definition, conformance, processes and jobs.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/LandingPage" }
+        default: { $ref: "#/components/responses/Problem" }
+  /conformance:
+    get:
+      tags: [service]
+      operationId: getConformance
+      summary: OGC conformance classes implemented
+      responses:
+        "200":
+          description: Conformance classes.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Conformance" }
+        default: { $ref: "#/components/responses/Problem" }
+  /openapi.yaml:
+    get:
+      tags: [service]
+      operationId: getOpenApi
+      summary: This API definition
+      responses:
+        "200":
+          description: The OpenAPI document.
+          content:
+            application/yaml:
+              schema: { type: string }
+        default: { $ref: "#/components/responses/Problem" }
+  /health:
+    get:
+      tags: [service]
+      operationId: getHealth
+      summary: Health check (database reachable, queue sizes)
+      responses:
+        "200":
+          description: The service is up.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Health" }
+        "503": { $ref: "#/components/responses/Unavailable" }
+        default: { $ref: "#/components/responses/Problem" }
+  /processes:
+    get:
+      tags: [processes]
+      operationId: getProcesses
+      summary: The processes offered (one, obstacle-flow)
+      responses:
+        "200":
+          description: Process summaries.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/ProcessList" }
+        default: { $ref: "#/components/responses/Problem" }
+  /processes/obstacle-flow:
+    get:
+      tags: [processes]
+      operationId: getProcessDescription
+      summary: Description of the obstacle-flow process and its inputs
+      description: The inputs are the members of the Scenario schema of this document.
+      responses:
+        "200":
+          description: Process description.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/ProcessDescription" }
+        default: { $ref: "#/components/responses/Problem" }
+  /processes/obstacle-flow/execution:
+    post:
+      tags: [processes]
+      operationId: execute
+      summary: Create a job (asynchronous execution)
+      description: |
+        Validates the scenario, queues a job and answers `201 Created` with its status;
+        the job row is committed before the response.
+      security:
+        - bearerAuth: []
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/ExecuteRequest" }
+            example:
+              inputs:
+                name: quick
+                domain: { length_m: 0.6, width_m: 0.2, cells_x: 48, cells_y: 16 }
+                obstacles:
+                  - { type: rectangle, front_x_m: 0.2, center_y_m: 0.0, length_m: 0.03, width_m: 0.08 }
+                schedule: { end_time_s: 0.5, drain_start_s: null, snapshot_interval_s: 0.25 }
+                numerics: { max_time_step_s: null }
+      responses:
+        "201":
+          description: The job was created and queued.
+          headers:
+            Location:
+              description: The job's status URL, `/jobs/{jobId}`.
+              required: true
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StatusInfo" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "413": { $ref: "#/components/responses/PayloadTooLarge" }
+        "415": { $ref: "#/components/responses/UnsupportedMediaType" }
+        "422": { $ref: "#/components/responses/InvalidScenario" }
+        "503": { $ref: "#/components/responses/QueueFull" }
+        default: { $ref: "#/components/responses/Problem" }
+  /scenarios/validate:
+    post:
+      tags: [processes]
+      operationId: validateScenario
+      summary: Dry run; derived inflow, theory predictions and a cost estimate
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/ExecuteRequest" }
+      responses:
+        "200":
+          description: The scenario is valid.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/ValidationReport" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "413": { $ref: "#/components/responses/PayloadTooLarge" }
+        "415": { $ref: "#/components/responses/UnsupportedMediaType" }
+        "422": { $ref: "#/components/responses/InvalidScenario" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs:
+    get:
+      tags: [jobs]
+      operationId: getJobs
+      summary: Jobs, newest first, with cursor paging
+      parameters:
+        - name: status
+          in: query
+          description: Only jobs with one of these statuses (comma-separated).
+          required: false
+          style: form
+          explode: false
+          schema:
+            type: array
+            items: { $ref: "#/components/schemas/JobStatus" }
+        - name: limit
+          in: query
+          description: Page size.
+          required: false
+          schema: { type: integer, minimum: 1, maximum: 1000, default: 100 }
+        - name: cursor
+          in: query
+          description: Opaque position from the `next` link of the previous page.
+          required: false
+          schema: { type: integer, minimum: 1, maximum: 9223372036854775807 }
+      responses:
+        "200":
+          description: One page of jobs; a `next` link when more follow.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/JobList" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getStatus
+      summary: Status of a job
+      responses:
+        "200":
+          description: The job's statusInfo.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StatusInfo" }
+        "404": { $ref: "#/components/responses/NoSuchJob" }
+        default: { $ref: "#/components/responses/Problem" }
+    delete:
+      tags: [jobs]
+      operationId: dismiss
+      summary: Dismiss a job
+      description: |
+        Cancels a queued or running job (the solver stops within a second), or removes the
+        result, fields and time series of a finished one. The job stays listed with status
+        `dismissed`.
+      security:
+        - bearerAuth: []
+      responses:
+        "200":
+          description: The job's statusInfo, status `dismissed`.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StatusInfo" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "404": { $ref: "#/components/responses/NoSuchJob" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/results:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getResult
+      summary: Result of a successful job, with links to the field outputs
+      responses:
+        "200":
+          description: The result groups.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/Result" }
+        "404": { $ref: "#/components/responses/NotReady" }
+        "409": { $ref: "#/components/responses/JobFailed" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/results/deposit:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getDeposit
+      summary: A field of the final deposit
+      parameters:
+        - name: field
+          in: query
+          required: false
+          schema: { $ref: "#/components/schemas/FieldName" }
+      responses:
+        "200": { $ref: "#/components/responses/Field" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "404": { $ref: "#/components/responses/NotReady" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        "409": { $ref: "#/components/responses/JobFailed" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/timeseries:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getTimeSeries
+      summary: Diagnostics time series (sampled at the snapshot interval; grows while running)
+      responses:
+        "200":
+          description: "The samples, as JSON or as CSV (`Accept: text/csv`)."
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/TimeSeries" }
+            text/csv:
+              schema: { type: string }
+        "404": { $ref: "#/components/responses/NoSuchJob" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/snapshots:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getSnapshots
+      summary: Stored snapshots (grows while running)
+      responses:
+        "200":
+          description: Snapshot index.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/SnapshotList" }
+        "404": { $ref: "#/components/responses/NoSuchJob" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/snapshots/{index}/{field}:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+      - name: index
+        in: path
+        required: true
+        schema: { type: integer, minimum: 0, maximum: 9223372036854775807 }
+      - name: field
+        in: path
+        required: true
+        schema: { $ref: "#/components/schemas/FieldName" }
+    get:
+      tags: [jobs]
+      operationId: getSnapshotField
+      summary: A field of a stored snapshot
+      responses:
+        "200": { $ref: "#/components/responses/Field" }
+        "404": { $ref: "#/components/responses/NoSuchJob" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        default: { $ref: "#/components/responses/Problem" }
+
+components:
+  securitySchemes:
+    bearerAuth:
+      type: http
+      scheme: bearer
+      description: Required for POST execution and DELETE only when the server has CHUTEFLOW_TOKEN set.
+  parameters:
+    jobId:
+      name: jobId
+      in: path
+      required: true
+      schema: { type: string, format: uuid }
+  headers:
+    ArrayShape:
+      description: "`rows,cols` = `cells_y,cells_x`."
+      required: true
+      schema: { type: string, pattern: "^[0-9]+,[0-9]+$" }
+    ArrayDtype:
+      description: Always `<f4` (little-endian float32).
+      required: true
+      schema: { type: string, enum: ["<f4"] }
+    GridSpacing:
+      description: "`dx,dy`: cell sizes (m) along x (downslope) and y (cross-slope)."
+      required: true
+      schema: { type: string }
+    GridOrigin:
+      description: "`x0,y0`: centre of the first cell (row 0, column 0) in metres; y = 0 is the centre line."
+      required: true
+      schema: { type: string }
+  responses:
+    Field:
+      description: |
+        The field as NPY 1.0 (`<f4`, C order, shape [cells_y, cells_x]; the default), raw
+        little-endian float32 in the same order, or a colour-mapped PNG (obstacle grey,
+        grain-free purple), by the `Accept` header. Velocities u, v in m/s, thickness h in m,
+        static 1 where the material is at rest and 0 elsewhere.
+      headers:
+        X-Array-Shape: { $ref: "#/components/headers/ArrayShape" }
+        X-Array-Dtype: { $ref: "#/components/headers/ArrayDtype" }
+        X-Grid-Spacing: { $ref: "#/components/headers/GridSpacing" }
+        X-Grid-Origin: { $ref: "#/components/headers/GridOrigin" }
+      content:
+        application/x-npy:
+          schema: { type: string, format: binary }
+        application/octet-stream:
+          schema: { type: string, format: binary }
+        image/png:
+          schema: { type: string, format: binary }
+    Problem:
+      description: An error (RFC 9457 problem details).
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    BadRequest:
+      description: Malformed JSON or invalid query parameters.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    Unauthorized:
+      description: A token is configured and the request lacks it or has a wrong one.
+      headers:
+        WWW-Authenticate:
+          required: true
+          schema: { type: string }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    NoSuchJob:
+      description: No such job (type `.../no-such-job`), or no such snapshot or field.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    NotReady:
+      description: |
+        No such job or the job was dismissed (type `.../no-such-job`), or the job is still
+        queued or running (type `.../result-not-ready`).
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    JobFailed:
+      description: The job failed; `detail` says why (type `urn:chuteflow:problem:job-failed`).
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    NotAcceptable:
+      description: None of the offered media types is acceptable.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    PayloadTooLarge:
+      description: The body exceeds CHUTEFLOW_MAX_BODY_BYTES.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    UnsupportedMediaType:
+      description: The body is not `application/json`.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    InvalidScenario:
+      description: |
+        The scenario is invalid or exceeds this server's limits (cells, snapshots); `errors`
+        names every bad field by its JSON pointer in the request body (`/inputs/...`).
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/ValidationProblem" }
+    QueueFull:
+      description: CHUTEFLOW_MAX_QUEUED jobs are already waiting.
+      headers:
+        Retry-After:
+          description: Seconds to wait before retrying.
+          required: true
+          schema: { type: integer, minimum: 0 }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    Unavailable:
+      description: The database is unavailable.
+      headers:
+        Retry-After:
+          required: true
+          schema: { type: integer, minimum: 0 }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+
+  schemas:
+    Link:
+      type: object
+      required: [href]
+      properties:
+        href: { type: string }
+        rel: { type: string }
+        type: { type: string }
+        title: { type: string }
+    Links:
+      type: array
+      items: { $ref: "#/components/schemas/Link" }
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status, detail]
+      properties:
+        type: { type: string, description: "OGC exception URI, `urn:chuteflow:problem:*` or `about:blank`." }
+        title: { type: string }
+        status: { type: integer, minimum: 400, maximum: 599 }
+        detail: { type: string }
+    ValidationProblem:
+      allOf:
+        - $ref: "#/components/schemas/Problem"
+        - type: object
+          required: [errors]
+          properties:
+            errors:
+              type: array
+              minItems: 1
+              items:
+                type: object
+                required: [pointer, reason]
+                properties:
+                  pointer: { type: string, description: "RFC 6901 JSON pointer into the request body." }
+                  reason: { type: string }
+    LandingPage:
+      type: object
+      required: [title, links]
+      properties:
+        title: { type: string }
+        description: { type: string }
+        links: { $ref: "#/components/schemas/Links" }
+    Conformance:
+      type: object
+      required: [conformsTo]
+      properties:
+        conformsTo:
+          type: array
+          items: { type: string }
+    Health:
+      type: object
+      required: [status, version, queued_jobs, running_jobs, workers, solver_threads_per_job]
+      properties:
+        status: { type: string, enum: [ok] }
+        version: { type: string }
+        queued_jobs: { type: integer, minimum: 0 }
+        running_jobs: { type: integer, minimum: 0 }
+        workers: { type: integer, minimum: 1 }
+        solver_threads_per_job: { type: integer, minimum: 1 }
+    ProcessSummary:
+      type: object
+      required: [id, version, jobControlOptions, links]
+      properties:
+        id: { type: string }
+        title: { type: string }
+        description: { type: string }
+        version: { type: string }
+        jobControlOptions:
+          type: array
+          items: { type: string, enum: [sync-execute, async-execute, dismiss] }
+        outputTransmission:
+          type: array
+          items: { type: string, enum: [value, reference] }
+        links: { $ref: "#/components/schemas/Links" }
+    ProcessList:
+      type: object
+      required: [processes, links]
+      properties:
+        processes:
+          type: array
+          items: { $ref: "#/components/schemas/ProcessSummary" }
+        links: { $ref: "#/components/schemas/Links" }
+    ProcessDescription:
+      allOf:
+        - $ref: "#/components/schemas/ProcessSummary"
+        - type: object
+          required: [inputs, outputs]
+          properties:
+            inputs:
+              type: object
+              description: One entry per member of the Scenario schema.
+              additionalProperties:
+                type: object
+                required: [schema]
+                properties:
+                  title: { type: string }
+                  description: { type: string, nullable: true }
+                  minOccurs: { type: integer }
+                  maxOccurs: { type: integer }
+                  schema: { type: object }
+            outputs:
+              type: object
+              additionalProperties:
+                type: object
+                required: [schema]
+                properties:
+                  title: { type: string }
+                  schema: { type: object }
+    JobStatus:
+      type: string
+      enum: [accepted, running, successful, failed, dismissed]
+    FieldName:
+      type: string
+      enum: [h, u, v, static]
+      default: h
+    StatusInfo:
+      type: object
+      description: OGC statusInfo plus the solver's progress figures.
+      required: [jobID, processID, type, status, created, updated, progress, simulated_time_s, end_time_s, step, links]
+      properties:
+        jobID: { type: string, format: uuid }
+        processID: { type: string, enum: [obstacle-flow] }
+        type: { type: string, enum: [process] }
+        status: { $ref: "#/components/schemas/JobStatus" }
+        message: { type: string, nullable: true }
+        created: { type: string, format: date-time }
+        started: { type: string, format: date-time, nullable: true }
+        finished: { type: string, format: date-time, nullable: true }
+        updated: { type: string, format: date-time }
+        progress: { type: integer, minimum: 0, maximum: 100 }
+        simulated_time_s: { type: number, description: "Simulated time reached (s)." }
+        end_time_s: { type: number, description: "Simulated end time (s)." }
+        step: { type: integer, minimum: 0 }
+        eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds to the end." }
+        cell_steps_per_s: { type: number, nullable: true, description: "Solver throughput." }
+        resumed_from_s: { type: number, nullable: true, description: "Simulated time of the checkpoint the job was last resumed from after a restart." }
+        links: { $ref: "#/components/schemas/Links" }
+    JobList:
+      type: object
+      required: [jobs, links]
+      properties:
+        jobs:
+          type: array
+          items: { $ref: "#/components/schemas/StatusInfo" }
+        links: { $ref: "#/components/schemas/Links" }
+    ExecuteRequest:
+      type: object
+      required: [inputs]
+      additionalProperties: false
+      properties:
+        inputs: { $ref: "#/components/schemas/Scenario" }
+    Scenario:
+      type: object
+      additionalProperties: false
+      description: |
+        A simulation scenario; every member is optional and defaults to the paper's
+        supercritical case (35°, Fr 2.35, masonry sand, 2 m × 0.6 m at 1200 × 360 cells,
+        3 × 8 cm block at x = 0.7 m, drainage at 45 s, end at 60 s). SI units in the names;
+        x downslope from the inflow, y cross-slope with y = 0 on the centre line.
+      properties:
+        name:
+          type: string
+          minLength: 1
+          maxLength: 200
+          default: supercritical
+          description: A label for the run.
+        slope_deg:
+          type: number
+          exclusiveMinimum: true
+          minimum: 0
+          exclusiveMaximum: true
+          maximum: 90
+          default: 35.0
+          description: Slope inclination ζ (degrees); must lie strictly between ζ1 and ζ2 of the material.
+        material: { $ref: "#/components/schemas/Material" }
+        inflow: { $ref: "#/components/schemas/Inflow" }
+        domain: { $ref: "#/components/schemas/Domain" }
+        obstacles:
+          type: array
+          description: Obstacles (solid, reflective). Each must cover at least one cell centre.
+          items: { $ref: "#/components/schemas/Obstacle" }
+          default:
+            - { type: rectangle, front_x_m: 0.7, center_y_m: 0.0, length_m: 0.03, width_m: 0.08 }
+        schedule: { $ref: "#/components/schemas/Schedule" }
+        initial: { $ref: "#/components/schemas/Initial" }
+        numerics: { $ref: "#/components/schemas/Numerics" }
+    Material:
+      description: A preset (Table 1 masonry sand, §2.1 glass beads) or a full custom parameter set.
+      default: { preset: masonry_sand }
+      oneOf:
+        - $ref: "#/components/schemas/MaterialPreset"
+        - $ref: "#/components/schemas/CustomMaterial"
+    MaterialPreset:
+      type: object
+      additionalProperties: false
+      required: [preset]
+      properties:
+        preset: { type: string, enum: [masonry_sand, glass_beads] }
+    CustomMaterial:
+      type: object
+      additionalProperties: false
+      required: [zeta1_deg, zeta2_deg, zeta3_deg, beta, beta_star, gamma, friction_length_m, kappa, grain_diameter_m]
+      description: Friction-law parameters (2.5)–(2.11); ζ1 < ζ3 < ζ2.
+      properties:
+        zeta1_deg: { type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 90, description: "ζ1 (degrees): thick/fast-flow friction angle." }
+        zeta2_deg: { type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 90, description: "ζ2 (degrees): thin-flow friction angle, > ζ1." }
+        zeta3_deg: { type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 90, description: "ζ3 (degrees): static friction angle, between ζ1 and ζ2." }
+        beta: { type: number, exclusiveMinimum: true, minimum: 0, description: "β of the flow rule (2.9)." }
+        beta_star: { type: number, exclusiveMinimum: true, minimum: 0, description: "β*: Froude number of the dynamic/intermediate transition." }
+        gamma: { type: number, minimum: 0, description: "Γ: intercept of the flow rule (2.9)." }
+        friction_length_m: { type: number, exclusiveMinimum: true, minimum: 0, description: "𝓛: frictional length scale (m)." }
+        kappa: { type: number, exclusiveMinimum: true, minimum: 0, description: "κ: exponent of the intermediate regime (2.7)." }
+        grain_diameter_m: { type: number, exclusiveMinimum: true, minimum: 0, description: "Grain diameter (m); the grain-free threshold." }
+    Inflow:
+      description: Steady uniform inflow at x = 0, by its Froude number or its thickness.
+      default: { froude: 2.35 }
+      oneOf:
+        - type: object
+          additionalProperties: false
+          required: [froude]
+          properties:
+            froude: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 10, description: "Inflow Froude number (thickness from the flow rule (2.9))." }
+        - type: object
+          additionalProperties: false
+          required: [thickness_m]
+          properties:
+            thickness_m: { type: number, exclusiveMinimum: true, minimum: 0, description: "Inflow thickness h0 (m); its Froude number must be in (0, 10]." }
+    Domain:
+      type: object
+      additionalProperties: false
+      description: The plane [0, length_m] × [−width_m/2, width_m/2] and its grid.
+      default: { length_m: 2.0, width_m: 0.6, cells_x: 1200, cells_y: 360 }
+      properties:
+        length_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 2.0, description: "Length along x, downslope (m)." }
+        width_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.6, description: "Width along y (m)." }
+        cells_x: { type: integer, minimum: 4, default: 1200, description: "Cells along x. cells_x × cells_y is limited by CHUTEFLOW_MAX_CELLS." }
+        cells_y: { type: integer, minimum: 4, default: 360, description: "Cells along y." }
+    Obstacle:
+      description: An impermeable obstacle, tagged by `type`.
+      oneOf:
+        - $ref: "#/components/schemas/RectangleObstacle"
+        - $ref: "#/components/schemas/CircleObstacle"
+        - $ref: "#/components/schemas/PolygonObstacle"
+      discriminator:
+        propertyName: type
+        mapping:
+          rectangle: "#/components/schemas/RectangleObstacle"
+          circle: "#/components/schemas/CircleObstacle"
+          polygon: "#/components/schemas/PolygonObstacle"
+    RectangleObstacle:
+      type: object
+      additionalProperties: false
+      required: [type, front_x_m, center_y_m, length_m, width_m]
+      description: Axis-aligned block inside the domain; front_x_m is its upstream face.
+      properties:
+        type: { type: string, enum: [rectangle] }
+        front_x_m: { type: number }
+        center_y_m: { type: number }
+        length_m: { type: number, exclusiveMinimum: true, minimum: 0 }
+        width_m: { type: number, exclusiveMinimum: true, minimum: 0 }
+    CircleObstacle:
+      type: object
+      additionalProperties: false
+      required: [type, center_x_m, center_y_m, radius_m]
+      description: Circle whose centre lies inside the domain.
+      properties:
+        type: { type: string, enum: [circle] }
+        center_x_m: { type: number }
+        center_y_m: { type: number }
+        radius_m: { type: number, exclusiveMinimum: true, minimum: 0 }
+    PolygonObstacle:
+      type: object
+      additionalProperties: false
+      required: [type, vertices_m]
+      description: Simple (non-self-intersecting) polygon with vertices inside the domain, in order.
+      properties:
+        type: { type: string, enum: [polygon] }
+        vertices_m:
+          type: array
+          minItems: 3
+          maxItems: 10000
+          items:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: { type: number }
+    Schedule:
+      type: object
+      additionalProperties: false
+      default: { end_time_s: 60.0, drain_start_s: 45.0, drain_duration_s: 0.5, snapshot_interval_s: 5.0, stop_when_static: false }
+      properties:
+        end_time_s: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 10000, default: 60.0, description: "Simulated end time (s)." }
+        drain_start_s:
+          type: number
+          minimum: 0
+          nullable: true
+          default: 45.0
+          description: Start of inflow drainage (s), before end_time_s; null keeps the inflow on.
+        drain_duration_s: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.5, description: "Drainage duration (s); exponential decay with e-folding time duration/5." }
+        snapshot_interval_s:
+          type: number
+          exclusiveMinimum: true
+          minimum: 0
+          default: 5.0
+          description: Interval between stored snapshots and time-series samples (s); end_time_s / snapshot_interval_s + 1 is limited by CHUTEFLOW_MAX_SNAPSHOTS.
+        stop_when_static: { type: boolean, default: false, description: "After drainage, end the run once all material is static." }
+    Initial:
+      type: object
+      additionalProperties: false
+      required: [type]
+      default: { type: precursor }
+      description: Precursor layer only (the paper), or the domain filled with the uniform inflow.
+      properties:
+        type: { type: string, enum: [precursor, uniform_flow] }
+    Numerics:
+      type: object
+      additionalProperties: false
+      default: { cfl: 0.25, max_time_step_s: 0.0001, precursor_thickness_m: 0.0001, limiter_theta: 1.0 }
+      properties:
+        cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
+        max_time_step_s:
+          type: number
+          exclusiveMinimum: true
+          minimum: 0
+          nullable: true
+          default: 0.0001
+          description: Time-step cap (s); null = CFL-limited only.
+        precursor_thickness_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.0001, description: "Precursor layer thickness (m), thinner than the inflow." }
+        limiter_theta: { type: number, minimum: 1, maximum: 2, default: 1.0, description: "θ of the generalised minmod limiter." }
+    InflowState:
+      type: object
+      required: [thickness_m, velocity_m_s, froude]
+      properties:
+        thickness_m: { type: number }
+        velocity_m_s: { type: number }
+        froude: { type: number }
+    Theory:
+      type: object
+      description: The paper's predictions for the scenario (lengths in m).
+      required: [h_stop_m, h_start_m, inflow_thickness_m, inflow_velocity_m_s, nu, stagnation_thickness_m, eta0]
+      properties:
+        h_stop_m: { type: number }
+        h_start_m: { type: number }
+        inflow_thickness_m: { type: number }
+        inflow_velocity_m_s: { type: number }
+        nu: { type: number }
+        shock_thickness_m: { type: number, nullable: true }
+        stagnation_thickness_m: { type: number }
+        effective_width_m: { type: number, nullable: true }
+        dead_zone_length_m: { type: number, nullable: true }
+        eta0: { type: number }
+        vacuum_length_m: { type: number, nullable: true }
+    CostEstimate:
+      type: object
+      required: [cells, time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, estimated_seconds]
+      properties:
+        cells: { type: integer }
+        time_step_s: { type: number }
+        estimated_steps: { type: number }
+        solver_threads: { type: integer }
+        throughput_cell_steps_per_s: { type: number }
+        estimated_seconds: { type: number }
+    ValidationReport:
+      type: object
+      required: [valid, scenario, inflow, theory, cost]
+      properties:
+        valid: { type: boolean, enum: [true] }
+        scenario: { $ref: "#/components/schemas/Scenario" }
+        inflow: { $ref: "#/components/schemas/InflowState" }
+        theory: { $ref: "#/components/schemas/Theory" }
+        cost: { $ref: "#/components/schemas/CostEstimate" }
+    FlowDiagnostics:
+      type: object
+      required: [max_thickness_m, static_volume_m3]
+      properties:
+        dead_zone_length_m: { type: number, nullable: true }
+        vacuum_length_m: { type: number, nullable: true }
+        stagnation_thickness_m: { type: number, nullable: true }
+        corner_thickness_m: { type: number, nullable: true }
+        bow_shock_standoff_m: { type: number, nullable: true }
+        max_thickness_m: { type: number }
+        static_volume_m3: { type: number }
+    Result:
+      type: object
+      required: [inflow, deposit, theory, mass_balance, run]
+      properties:
+        inflow: { $ref: "#/components/schemas/InflowState" }
+        steady:
+          description: Flow diagnostics at steady state (just before drainage, or at the end).
+          nullable: true
+          allOf:
+            - $ref: "#/components/schemas/FlowDiagnostics"
+        deposit:
+          type: object
+          required: [time_s, max_thickness_m, volume_m3]
+          properties:
+            time_s: { type: number }
+            pile_length_m: { type: number, nullable: true }
+            vacuum_length_m: { type: number, nullable: true }
+            max_thickness_m: { type: number }
+            far_field_thickness_m: { type: number, nullable: true }
+            volume_m3: { type: number }
+        theory: { $ref: "#/components/schemas/Theory" }
+        mass_balance:
+          type: object
+          required: [inflow_m3, outflow_m3, in_domain_m3, initial_m3, relative_error]
+          properties:
+            inflow_m3: { type: number }
+            outflow_m3: { type: number }
+            in_domain_m3: { type: number }
+            initial_m3: { type: number }
+            clamp_m3: { type: number }
+            relative_error: { type: number }
+        run:
+          type: object
+          required: [steps, cells, wall_time_s, cell_steps_per_s]
+          properties:
+            steps: { type: integer }
+            cells: { type: integer }
+            wall_time_s: { type: number }
+            cell_steps_per_s: { type: number }
+            simulated_time_s: { type: number }
+            stopped_when_static: { type: boolean }
+            threads: { type: integer }
+        storage:
+          type: object
+          description: What storing snapshots and checkpoints cost the last attempt of the run.
+          properties:
+            snapshots_stored: { type: integer }
+            snapshot_bytes_stored: { type: integer }
+            checkpoints_stored: { type: integer }
+            solver_wait_s: { type: number, description: "Wall time the solver thread spent handing data over (s)." }
+            background_encode_s: { type: number }
+            background_write_s: { type: number }
+            attempt_wall_s: { type: number }
+            solver_wait_fraction: { type: number }
+        links: { $ref: "#/components/schemas/Links" }
+    Sample:
+      allOf:
+        - $ref: "#/components/schemas/FlowDiagnostics"
+        - type: object
+          required: [time_s, step, in_domain_m3, inflow_m3, outflow_m3]
+          properties:
+            time_s: { type: number }
+            step: { type: integer }
+            in_domain_m3: { type: number }
+            inflow_m3: { type: number }
+            outflow_m3: { type: number }
+    TimeSeries:
+      type: object
+      required: [jobID, status, samples, links]
+      properties:
+        jobID: { type: string, format: uuid }
+        status: { $ref: "#/components/schemas/JobStatus" }
+        samples:
+          type: array
+          items: { $ref: "#/components/schemas/Sample" }
+        links: { $ref: "#/components/schemas/Links" }
+    SnapshotList:
+      type: object
+      required: [jobID, snapshots, links]
+      properties:
+        jobID: { type: string, format: uuid }
+        snapshots:
+          type: array
+          items:
+            type: object
+            required: [index, time_s, fields, links]
+            properties:
+              index: { type: integer, minimum: 0 }
+              time_s: { type: number }
+              fields:
+                type: array
+                items: { $ref: "#/components/schemas/FieldName" }
+              links: { $ref: "#/components/schemas/Links" }
+        links: { $ref: "#/components/schemas/Links" }

@@ -1,0 +1,214 @@
+//! Stored snapshots and field downloads: NPY (default), raw little-endian f32 with shape
+//! and grid headers, or a PNG picture, chosen by the `Accept` header. Bodies stream in
+//! chunks.
+
+use std::convert::Infallible;
+
+use axum::Json;
+use axum::body::Body;
+use axum::extract::{Path, State};
+use axum::http::{HeaderMap, HeaderValue, header};
+use axum::response::Response;
+use bytes::Bytes;
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+use super::AppState;
+use super::error::ApiError;
+use super::extract::Query;
+use super::jobs::find;
+use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
+use super::results::require_successful;
+use crate::scenario::Scenario;
+use crate::storage::blobs::{self, BlobKind, FIELD_NAMES, FieldBlob};
+use crate::storage::fields_shim as fields; // SHIM: crate::fields after merging main
+use crate::storage::jobs;
+
+/// Download bodies are sent in chunks of this size.
+const CHUNK: usize = 64 * 1024;
+
+fn field_links(id: &str, index: i64) -> Vec<Value> {
+    FIELD_NAMES
+        .iter()
+        .flat_map(|field| {
+            FIELD_TYPES.iter().map(move |media| {
+                json!({
+                    "href": format!("/jobs/{id}/snapshots/{index}/{field}"),
+                    "rel": "item",
+                    "type": media,
+                    "title": format!("field {field} of snapshot {index}"),
+                })
+            })
+        })
+        .collect()
+}
+
+pub async fn snapshots(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let row = find(&state, &id).await?;
+    let stored = blobs::list_snapshots(state.db().pool(), row.seq).await?;
+    let list: Vec<Value> = stored
+        .iter()
+        .map(|(index, time_s)| json!({ "index": index, "time_s": time_s, "fields": FIELD_NAMES, "links": field_links(&row.id, *index) }))
+        .collect();
+    Ok(Json(json!({
+        "jobID": row.id,
+        "snapshots": list,
+        "links": [{ "href": format!("/jobs/{}/snapshots", row.id), "rel": "self", "type": "application/json", "title": "stored snapshots" }],
+    })))
+}
+
+pub async fn snapshot_field(
+    State(state): State<AppState>,
+    Path((id, index, field)): Path<(String, String, String)>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let row = find(&state, &id).await?;
+    let missing = || {
+        ApiError::NotFound(format!(
+            "job {} has no snapshot {index:?} with a field {field:?}",
+            row.id
+        ))
+    };
+    let index: i64 = index.parse().ok().filter(|i| *i >= 0).ok_or_else(missing)?;
+    if !FIELD_NAMES.contains(&field.as_str())
+        || !blobs::snapshot_exists(state.db().pool(), row.seq, index).await?
+    {
+        return Err(missing());
+    }
+    let media = negotiate::choose(&headers, &FIELD_TYPES)?;
+    let name = format!("{}-snapshot{index}-{field}", row.id);
+    field_response(
+        &state,
+        row.seq,
+        BlobKind::Snapshot(index),
+        &field,
+        media,
+        &name,
+    )
+    .await
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DepositQuery {
+    field: Option<String>,
+}
+
+pub async fn deposit(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    Query(q): Query<DepositQuery>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let row = find(&state, &id).await?;
+    let field = q.field.unwrap_or_else(|| "h".into());
+    if !FIELD_NAMES.contains(&field.as_str()) {
+        return Err(ApiError::BadRequest(format!(
+            "field must be one of {}",
+            FIELD_NAMES.join(", ")
+        )));
+    }
+    require_successful(&row)?;
+    let media = negotiate::choose(&headers, &FIELD_TYPES)?;
+    let name = format!("{}-deposit-{field}", row.id);
+    field_response(&state, row.seq, BlobKind::Deposit, &field, media, &name).await
+}
+
+/// Encodes a stored field as `media` and streams it.
+async fn field_response(
+    state: &AppState,
+    seq: i64,
+    kind: BlobKind,
+    field: &str,
+    media: &'static str,
+    name: &str,
+) -> Result<Response, ApiError> {
+    let pool = state.db().pool();
+    let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
+    let blob = blobs::get_blob(pool, seq, kind, field)
+        .await?
+        .ok_or_else(gone)?;
+    let scenario: Scenario = jobs::scenario(pool, seq)
+        .await?
+        .and_then(|s| serde_json::from_str(&s).ok())
+        .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?;
+    let solid = if media == PNG {
+        blobs::get_blob(pool, seq, BlobKind::Solid, "solid").await?
+    } else {
+        None
+    };
+    let field_name = field.to_string();
+    let grain = scenario.material.material().grain_diameter_m;
+    let (rows, cols) = (blob.rows as usize, blob.cols as usize);
+    let body = tokio::task::spawn_blocking(move || encode(blob, solid, &field_name, media, grain))
+        .await
+        .map_err(anyhow::Error::from)??;
+    let dx = scenario.domain.length_m / cols as f64;
+    let dy = scenario.domain.width_m / rows as f64;
+    let extension = match media {
+        NPY => "npy",
+        RAW => "f32",
+        _ => "png",
+    };
+    let mut response = Response::new(stream(body));
+    let h = response.headers_mut();
+    let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
+    h.insert(header::CONTENT_TYPE, HeaderValue::from_static(media));
+    h.insert(
+        header::CONTENT_DISPOSITION,
+        value(format!("attachment; filename=\"{name}.{extension}\""))?,
+    );
+    h.insert("x-array-shape", value(format!("{rows},{cols}"))?);
+    h.insert("x-array-dtype", HeaderValue::from_static("<f4"));
+    h.insert("x-grid-spacing", value(format!("{dx},{dy}"))?);
+    h.insert(
+        "x-grid-origin",
+        value(format!(
+            "{},{}",
+            0.5 * dx,
+            -0.5 * scenario.domain.width_m + 0.5 * dy
+        ))?,
+    );
+    h.insert(header::VARY, HeaderValue::from_static("accept"));
+    Ok(response)
+}
+
+fn encode(
+    blob: FieldBlob,
+    solid: Option<FieldBlob>,
+    field: &str,
+    media: &str,
+    grain: f64,
+) -> anyhow::Result<Bytes> {
+    let (rows, cols) = (blob.rows as usize, blob.cols as usize);
+    let values = blob.into_f32()?;
+    anyhow::ensure!(
+        values.len() == rows * cols,
+        "stored field has {} values, expected {rows} × {cols}",
+        values.len()
+    );
+    Ok(Bytes::from(match media {
+        NPY => fields::encode_npy(&values, rows, cols),
+        RAW => fields::encode_raw_le(&values),
+        _ => {
+            let solid = match solid {
+                Some(b) => b.into_mask()?,
+                None => vec![false; values.len()],
+            };
+            let scale = fields::auto_scale(field, &values, grain);
+            fields::encode_png(&values, rows, cols, &solid, scale)
+        }
+    }))
+}
+
+/// A body that streams `bytes` in [`CHUNK`]-sized pieces.
+fn stream(bytes: Bytes) -> Body {
+    let chunks: Vec<Result<Bytes, Infallible>> = (0..bytes.len())
+        .step_by(CHUNK)
+        .map(|start| Ok(bytes.slice(start..(start + CHUNK).min(bytes.len()))))
+        .collect();
+    Body::from_stream(futures_util::stream::iter(chunks))
+}

@@ -1,0 +1,162 @@
+//! The API's one error type and its mapping to RFC 9457 problem+json responses.
+
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde_json::{Value, json};
+
+use crate::scenario::FieldError;
+
+/// OGC API – Processes exception types.
+pub const NO_SUCH_JOB: &str =
+    "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/no-such-job";
+pub const RESULT_NOT_READY: &str =
+    "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/result-not-ready";
+/// This service's own problem types.
+pub const INVALID_SCENARIO: &str = "urn:chuteflow:problem:invalid-scenario";
+pub const JOB_FAILED: &str = "urn:chuteflow:problem:job-failed";
+pub const QUEUE_FULL: &str = "urn:chuteflow:problem:queue-full";
+
+/// Seconds a client is asked to wait when the queue is full.
+pub const RETRY_AFTER_S: u32 = 30;
+
+pub const PROBLEM_JSON: &str = "application/problem+json";
+
+/// Everything a request can fail with.
+#[derive(Debug, thiserror::Error)]
+pub enum ApiError {
+    #[error("no job with id {0:?}")]
+    NoSuchJob(String),
+    #[error("job {id} was dismissed; it has no results")]
+    Dismissed { id: String },
+    #[error("job {id} is {status}; its results are not ready yet")]
+    ResultNotReady { id: String, status: &'static str },
+    #[error("job {id} failed: {message}")]
+    JobFailed { id: String, message: String },
+    #[error("{0}")]
+    NotFound(String),
+    #[error("the scenario is invalid: {} problem(s)", .0.len())]
+    InvalidScenario(Vec<FieldError>),
+    #[error("{0}")]
+    BadRequest(String),
+    #[error("{0}")]
+    PayloadTooLarge(String),
+    #[error("{0}")]
+    UnsupportedMediaType(String),
+    #[error("{0}")]
+    NotAcceptable(String),
+    #[error("the job queue is full ({0} jobs waiting); retry later")]
+    QueueFull(usize),
+    #[error("a valid bearer token is required to create or dismiss jobs")]
+    Unauthorized,
+    #[error("the database is unavailable: {0}")]
+    Database(#[from] sqlx::Error),
+    #[error("internal error: {0:#}")]
+    Internal(#[from] anyhow::Error),
+}
+
+impl ApiError {
+    fn status(&self) -> StatusCode {
+        match self {
+            ApiError::NoSuchJob(_)
+            | ApiError::Dismissed { .. }
+            | ApiError::ResultNotReady { .. } => StatusCode::NOT_FOUND,
+            ApiError::NotFound(_) => StatusCode::NOT_FOUND,
+            ApiError::JobFailed { .. } => StatusCode::CONFLICT,
+            ApiError::InvalidScenario(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
+            ApiError::PayloadTooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
+            ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
+            ApiError::NotAcceptable(_) => StatusCode::NOT_ACCEPTABLE,
+            ApiError::QueueFull(_) | ApiError::Database(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
+            ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
+        }
+    }
+
+    fn type_uri(&self) -> &'static str {
+        match self {
+            ApiError::NoSuchJob(_) | ApiError::Dismissed { .. } => NO_SUCH_JOB,
+            ApiError::ResultNotReady { .. } => RESULT_NOT_READY,
+            ApiError::JobFailed { .. } => JOB_FAILED,
+            ApiError::InvalidScenario(_) => INVALID_SCENARIO,
+            ApiError::QueueFull(_) => QUEUE_FULL,
+            _ => "about:blank",
+        }
+    }
+}
+
+/// A problem+json response.
+pub fn problem(
+    status: StatusCode,
+    type_uri: &str,
+    detail: &str,
+    extra: Option<(&str, Value)>,
+) -> Response {
+    let mut body = json!({
+        "type": type_uri,
+        "title": status.canonical_reason().unwrap_or("Error"),
+        "status": status.as_u16(),
+        "detail": detail,
+    });
+    if let Some((key, value)) = extra {
+        body[key] = value;
+    }
+    let mut response = (status, body.to_string()).into_response();
+    response
+        .headers_mut()
+        .insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
+    response
+}
+
+impl IntoResponse for ApiError {
+    fn into_response(self) -> Response {
+        let status = self.status();
+        if status.is_server_error() {
+            tracing::error!(error = %self, "request failed");
+        }
+        let extra = match &self {
+            ApiError::InvalidScenario(errors) => Some(("errors", json!(errors))),
+            _ => None,
+        };
+        let mut response = problem(status, self.type_uri(), &self.to_string(), extra);
+        let headers = response.headers_mut();
+        match self {
+            ApiError::QueueFull(_) => {
+                headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_S));
+            }
+            ApiError::Database(_) => {
+                headers.insert(header::RETRY_AFTER, HeaderValue::from(5));
+            }
+            ApiError::Unauthorized => {
+                headers.insert(header::WWW_AUTHENTICATE, HeaderValue::from_static("Bearer"));
+            }
+            _ => {}
+        }
+        response
+    }
+}
+
+/// Middleware: error responses produced outside the handlers (405 from the router, ...)
+/// without a body type get a problem+json body; their headers (e.g. `Allow`) are kept.
+pub async fn problemize(response: Response) -> Response {
+    let status = response.status();
+    if !(status.is_client_error() || status.is_server_error())
+        || response.headers().contains_key(header::CONTENT_TYPE)
+    {
+        return response;
+    }
+    let (mut parts, _) = response.into_parts();
+    let detail = match status {
+        StatusCode::METHOD_NOT_ALLOWED => "this method is not allowed on this resource",
+        StatusCode::NOT_FOUND => "no such resource",
+        _ => status.canonical_reason().unwrap_or("error"),
+    };
+    let fresh = problem(status, "about:blank", detail, None);
+    let (fresh_parts, body) = fresh.into_parts();
+    parts.headers.insert(
+        header::CONTENT_TYPE,
+        fresh_parts.headers[header::CONTENT_TYPE].clone(),
+    );
+    parts.headers.remove(header::CONTENT_LENGTH);
+    Response::from_parts(parts, body)
+}

@@ -1,0 +1,191 @@
+//! Job creation (`POST /processes/obstacle-flow/execution`) and the dry run
+//! (`POST /scenarios/validate`). Both check a `{"inputs": <scenario>}` body the same way.
+
+use axum::Json;
+use axum::extract::State;
+use axum::http::{StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde_json::{Value, json};
+
+use super::auth::Authorized;
+use super::error::ApiError;
+use super::extract::JsonBody;
+use super::jobs::status_info;
+use super::{AppState, PROCESS_ID};
+use crate::config::ServeArgs;
+use crate::runner::theory_input;
+use crate::scenario::{FieldError, Scenario, parse_scenario};
+use crate::solver::material::GRAVITY;
+use crate::storage::jobs;
+use crate::theory;
+
+/// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
+/// benchmark's 1.0e8 cell-steps/s on 2 threads of this machine, shared evenly.
+pub const THROUGHPUT_PER_THREAD: f64 = 5.0e7;
+/// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
+pub const WAVE_SPEED_SAFETY: f64 = 1.5;
+
+pub async fn execute(
+    State(state): State<AppState>,
+    _auth: Authorized,
+    JsonBody(body): JsonBody,
+) -> Result<Response, ApiError> {
+    let scenario = checked_scenario(state.config(), &body)?;
+    let id = uuid::Uuid::new_v4().to_string();
+    let stored = serde_json::to_string(&scenario).map_err(anyhow::Error::from)?;
+    let max_queued = state.config().max_queued;
+    let row = jobs::insert(
+        state.db().pool(),
+        &id,
+        PROCESS_ID,
+        &stored,
+        scenario.schedule.end_time_s,
+        max_queued,
+    )
+    .await?
+    .ok_or(ApiError::QueueFull(max_queued))?;
+    state.jobs().notify_queued();
+    tracing::info!(job = %id, cells = scenario.cells(), "job queued");
+    Ok((
+        StatusCode::CREATED,
+        [(header::LOCATION, format!("/jobs/{id}"))],
+        Json(status_info(&row)),
+    )
+        .into_response())
+}
+
+pub async fn validate(
+    State(state): State<AppState>,
+    JsonBody(body): JsonBody,
+) -> Result<Json<Value>, ApiError> {
+    let scenario = checked_scenario(state.config(), &body)?;
+    let (h0, u0, froude) = scenario.inflow_state();
+    let predictions = theory::predict(&theory_input(&scenario));
+    Ok(Json(json!({
+        "valid": true,
+        "scenario": scenario,
+        "inflow": { "thickness_m": h0, "velocity_m_s": u0, "froude": froude },
+        "theory": predictions,
+        "cost": estimate(&scenario, state.threads_per_job()),
+    })))
+}
+
+/// Parses and validates `{"inputs": <scenario>}` and applies this server's limits; every
+/// problem is reported with its JSON pointer in the request body.
+pub fn checked_scenario(config: &ServeArgs, body: &Value) -> Result<Scenario, ApiError> {
+    let invalid = |pointer: &str, reason: &str| {
+        ApiError::InvalidScenario(vec![FieldError {
+            pointer: pointer.into(),
+            reason: reason.into(),
+        }])
+    };
+    let object = body
+        .as_object()
+        .ok_or_else(|| invalid("", "the body must be an object {\"inputs\": <scenario>}"))?;
+    let unknown: Vec<FieldError> = object
+        .keys()
+        .filter(|k| k.as_str() != "inputs")
+        .map(|k| FieldError {
+            pointer: format!("/{}", escape_pointer(k)),
+            reason: "unknown member".into(),
+        })
+        .collect();
+    if !unknown.is_empty() {
+        return Err(ApiError::InvalidScenario(unknown));
+    }
+    let inputs = object
+        .get("inputs")
+        .ok_or_else(|| invalid("/inputs", "required: the scenario"))?;
+    let scenario = parse_scenario(inputs).map_err(|errors| {
+        ApiError::InvalidScenario(
+            errors
+                .0
+                .into_iter()
+                .map(|e| FieldError {
+                    pointer: format!("/inputs{}", e.pointer),
+                    reason: e.reason,
+                })
+                .collect(),
+        )
+    })?;
+    let problems = limit_problems(config, &scenario);
+    if problems.is_empty() {
+        Ok(scenario)
+    } else {
+        Err(ApiError::InvalidScenario(problems))
+    }
+}
+
+/// This server's limits on a valid scenario.
+fn limit_problems(config: &ServeArgs, s: &Scenario) -> Vec<FieldError> {
+    let mut problems = Vec::new();
+    let cells = s.domain.cells_x.saturating_mul(s.domain.cells_y);
+    if cells > config.max_cells {
+        problems.push(FieldError {
+            pointer: "/inputs/domain".into(),
+            reason: format!(
+                "cells_x × cells_y = {cells} exceeds this server's limit of {} cells",
+                config.max_cells
+            ),
+        });
+    }
+    let (end, interval) = (s.schedule.end_time_s, s.schedule.snapshot_interval_s);
+    if interval > 0.0 && end.is_finite() {
+        let snapshots = (end / interval).floor() + 1.0;
+        if snapshots > config.max_snapshots as f64 {
+            problems.push(FieldError {
+                pointer: "/inputs/schedule/snapshot_interval_s".into(),
+                reason: format!(
+                    "end_time_s / snapshot_interval_s + 1 = {snapshots} snapshots exceeds this server's limit of {}",
+                    config.max_snapshots
+                ),
+            });
+        }
+    }
+    problems
+}
+
+fn escape_pointer(key: &str) -> String {
+    key.replace('~', "~0").replace('/', "~1")
+}
+
+/// Cost estimate of a scenario: steps from the CFL limit of the inflow wave speed (with a
+/// safety factor for thickening at the obstacle) or the time-step cap, whichever is
+/// smaller; seconds from the benchmark throughput.
+pub fn estimate(s: &Scenario, threads: usize) -> Value {
+    let (h0, u0, _) = s.inflow_state();
+    let wave_speed = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
+    let dx = s.domain.length_m / s.domain.cells_x as f64;
+    let dy = s.domain.width_m / s.domain.cells_y as f64;
+    let cfl_dt = s.numerics.cfl * dx.min(dy) / wave_speed;
+    let dt = s
+        .numerics
+        .max_time_step_s
+        .map_or(cfl_dt, |cap| cap.min(cfl_dt));
+    let steps = (s.schedule.end_time_s / dt).ceil();
+    let throughput = THROUGHPUT_PER_THREAD * threads as f64;
+    let cells = s.cells();
+    json!({
+        "cells": cells,
+        "time_step_s": dt,
+        "estimated_steps": steps,
+        "solver_threads": threads,
+        "throughput_cell_steps_per_s": throughput,
+        "estimated_seconds": cells as f64 * steps / throughput,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_case_estimate() {
+        let s = Scenario::default();
+        let e = estimate(&s, 2);
+        // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
+        assert_eq!(e["estimated_steps"], json!(600_000.0));
+        let secs = e["estimated_seconds"].as_f64().unwrap();
+        assert!((secs - 432_000.0 * 6e5 / 1e8).abs() < 1e-6, "{secs}");
+    }
+}

@@ -1,0 +1,124 @@
+//! Content negotiation on the `Accept` header (RFC 9110 §12.5.1): q-values, `type/*` and
+//! `*/*` wildcards; without an `Accept` header the first offered type wins.
+
+use axum::http::{HeaderMap, header};
+
+use super::error::ApiError;
+
+/// Media types of field downloads, the default first.
+pub const NPY: &str = "application/x-npy";
+pub const RAW: &str = "application/octet-stream";
+pub const PNG: &str = "image/png";
+pub const FIELD_TYPES: [&str; 3] = [NPY, RAW, PNG];
+
+pub const JSON: &str = "application/json";
+pub const CSV: &str = "text/csv";
+
+/// The offered type the client prefers, or 406.
+pub fn choose(headers: &HeaderMap, offered: &[&'static str]) -> Result<&'static str, ApiError> {
+    let accept = headers
+        .get_all(header::ACCEPT)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .collect::<Vec<_>>()
+        .join(",");
+    preferred(&accept, offered).ok_or_else(|| {
+        ApiError::NotAcceptable(format!(
+            "this resource is available as {}",
+            offered.join(", ")
+        ))
+    })
+}
+
+/// The offered type with the highest quality in `accept` (ties: the earlier offered type).
+pub fn preferred(accept: &str, offered: &[&'static str]) -> Option<&'static str> {
+    if accept.trim().is_empty() {
+        return offered.first().copied();
+    }
+    let ranges: Vec<(String, f32)> = accept.split(',').filter_map(parse_range).collect();
+    let mut best: Option<(&'static str, f32)> = None;
+    for &candidate in offered {
+        // The most specific matching range decides the candidate's quality.
+        let q = ranges
+            .iter()
+            .filter_map(|(range, q)| specificity(range, candidate).map(|s| (s, *q)))
+            .max_by_key(|(s, _)| *s)
+            .map(|(_, q)| q);
+        if let Some(q) = q.filter(|q| *q > 0.0) {
+            if best.is_none_or(|(_, bq)| q > bq) {
+                best = Some((candidate, q));
+            }
+        }
+    }
+    best.map(|(t, _)| t)
+}
+
+/// `(media range, q)` of one Accept element.
+fn parse_range(element: &str) -> Option<(String, f32)> {
+    let mut parts = element.split(';');
+    let range = parts.next()?.trim().to_ascii_lowercase();
+    if range.is_empty() {
+        return None;
+    }
+    let mut q = 1.0;
+    for p in parts {
+        if let Some((k, v)) = p.split_once('=') {
+            if k.trim().eq_ignore_ascii_case("q") {
+                q = v.trim().parse().unwrap_or(0.0);
+            }
+        }
+    }
+    Some((range, q))
+}
+
+/// How specifically `range` matches `media_type`: 2 exact, 1 `type/*`, 0 `*/*`.
+fn specificity(range: &str, media_type: &str) -> Option<u8> {
+    if range == media_type {
+        return Some(2);
+    }
+    if range == "*/*" || range == "*" {
+        return Some(0);
+    }
+    let (rt, rs) = range.split_once('/')?;
+    let (mt, _) = media_type.split_once('/')?;
+    (rs == "*" && rt == mt).then_some(1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_the_first_offer() {
+        assert_eq!(preferred("", &FIELD_TYPES), Some(NPY));
+        assert_eq!(preferred("*/*", &FIELD_TYPES), Some(NPY));
+    }
+
+    #[test]
+    fn exact_and_wildcards() {
+        assert_eq!(preferred("image/png", &FIELD_TYPES), Some(PNG));
+        assert_eq!(preferred("image/*", &FIELD_TYPES), Some(PNG));
+        assert_eq!(
+            preferred("text/html,image/avif,image/webp,*/*;q=0.8", &FIELD_TYPES),
+            Some(NPY)
+        );
+        assert_eq!(
+            preferred(
+                "application/octet-stream;q=0.9, application/x-npy;q=0.5",
+                &FIELD_TYPES
+            ),
+            Some(RAW)
+        );
+        assert_eq!(preferred("text/csv", &[JSON, CSV]), Some(CSV));
+    }
+
+    #[test]
+    fn refusals() {
+        assert_eq!(preferred("text/html", &FIELD_TYPES), None);
+        assert_eq!(preferred("image/png;q=0, */*;q=0", &FIELD_TYPES), None);
+        assert_eq!(
+            preferred("*/*, application/x-npy;q=0", &FIELD_TYPES),
+            Some(RAW)
+        );
+    }
+}
