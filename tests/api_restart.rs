@@ -1,0 +1,168 @@
+//! Restart safety: a graceful shutdown checkpoints and requeues running jobs; a killed
+//! server's running jobs are requeued at start-up and resume from their latest checkpoint;
+//! SIGTERM stops the binary cleanly. Resumed jobs finish with the same deposit.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use common::{assert_close, config, read_npy, run_directly, spawn, temp_db};
+use serde_json::{Value, json};
+
+/// A run long enough (a few seconds on one thread) to be interrupted mid-way.
+fn restart_scenario() -> Value {
+    json!({
+        "name": "restart",
+        "domain": { "length_m": 0.6, "width_m": 0.2, "cells_x": 96, "cells_y": 32 },
+        "obstacles": [{ "type": "rectangle", "front_x_m": 0.2, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08 }],
+        "schedule": { "end_time_s": 1.0, "drain_start_s": null, "snapshot_interval_s": 0.25 },
+        "numerics": { "max_time_step_s": 0.0001 }
+    })
+}
+
+/// Waits until the job has run for a while and a checkpoint (interval 0.2 s) was taken.
+async fn wait_mid_run(app: &common::Api, id: &str) -> Value {
+    let status = app
+        .wait_for(id, Duration::from_secs(60), |b| {
+            assert_ne!(
+                b["status"], "successful",
+                "the job finished before it could be interrupted: {b}"
+            );
+            b["status"] == "running" && b["progress"].as_i64().unwrap() >= 5
+        })
+        .await;
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    status
+}
+
+async fn check_finished_like_the_solver(app: &common::Api, id: &str, scenario: &Value) {
+    let done = app
+        .wait_status(id, "successful", Duration::from_secs(120))
+        .await;
+    let resumed = done["resumed_from_s"]
+        .as_f64()
+        .expect("the job was resumed from a checkpoint");
+    assert!(resumed > 0.0 && resumed < 1.0, "{done}");
+    let (_, result) = app.get_json(&format!("/jobs/{id}/results")).await;
+    assert!(
+        (result["run"]["simulated_time_s"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        "{result}"
+    );
+    let (_, snaps) = app.get_json(&format!("/jobs/{id}/snapshots")).await;
+    assert_eq!(snaps["snapshots"].as_array().unwrap().len(), 5, "{snaps}");
+    let npy = app
+        .get(&format!("/jobs/{id}/results/deposit"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    let (h, _, _) = read_npy(&npy);
+    let (expected, _) = run_directly(scenario, 1);
+    assert_close(&h, &expected.h, 1e-6, "resumed deposit h");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn graceful_restart_resumes_from_the_checkpoint() {
+    let (_dir, db) = temp_db();
+    let mut cfg = config(&db);
+    cfg.checkpoint_interval_s = 0.2;
+    let app = spawn(cfg.clone()).await;
+    let scenario = restart_scenario();
+    let id = app.submit_ok(&scenario).await;
+    wait_mid_run(&app, &id).await;
+    app.stop().await;
+
+    let app = spawn(cfg).await;
+    check_finished_like_the_solver(&app, &id, &scenario).await;
+    app.stop().await;
+}
+
+/// The `chuteflow` binary serving on a free port.
+struct Server {
+    child: Child,
+    base: String,
+}
+
+fn start_binary(db: &Path) -> Server {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_chuteflow"))
+        .arg("serve")
+        .env("CHUTEFLOW_BIND", "127.0.0.1:0")
+        .env("CHUTEFLOW_DATABASE", db)
+        .env("CHUTEFLOW_WORKERS", "1")
+        .env("CHUTEFLOW_SOLVER_THREADS", "1")
+        .env("CHUTEFLOW_CHECKPOINT_INTERVAL_S", "0.2")
+        .env("RUST_LOG", "info")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary starts");
+    let stderr = child.stderr.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(stderr).lines().map_while(Result::ok) {
+            if let Some(rest) = line.split("listening on http://").nth(1) {
+                let _ = tx.send(
+                    rest.split_whitespace()
+                        .next()
+                        .unwrap_or_default()
+                        .to_string(),
+                );
+            }
+        }
+    });
+    let address = rx
+        .recv_timeout(Duration::from_secs(30))
+        .expect("server reports its address");
+    Server {
+        child,
+        base: format!("http://{address}"),
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn killed_server_resumes_the_running_job() {
+    let (_dir, db) = temp_db();
+    let scenario = restart_scenario();
+    let mut server = start_binary(&db);
+    let client = common::Api::new(&server.base);
+    let id = client.submit_ok(&scenario).await;
+    wait_mid_run(&client, &id).await;
+    server.child.kill().expect("SIGKILL");
+    server.child.wait().unwrap();
+
+    let mut server = start_binary(&db);
+    let client = common::Api::new(&server.base);
+    check_finished_like_the_solver(&client, &id, &scenario).await;
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_checkpoints_and_requeues() {
+    let (_dir, db) = temp_db();
+    let scenario = restart_scenario();
+    let mut server = start_binary(&db);
+    let client = common::Api::new(&server.base);
+    let id = client.submit_ok(&scenario).await;
+    wait_mid_run(&client, &id).await;
+    let status = Command::new("kill")
+        .args(["-TERM", &server.child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let exit = tokio::task::spawn_blocking(move || server.child.wait())
+        .await
+        .unwrap()
+        .unwrap();
+    assert!(exit.success(), "graceful exit: {exit:?}");
+
+    let mut server = start_binary(&db);
+    let client = common::Api::new(&server.base);
+    check_finished_like_the_solver(&client, &id, &scenario).await;
+    server.child.kill().unwrap();
+    server.child.wait().unwrap();
+}

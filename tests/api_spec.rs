@@ -1,0 +1,146 @@
+//! The router and `openapi.yaml` must not drift apart: same paths and methods, declared
+//! path parameters, problem+json error responses, and a Scenario schema that lists exactly
+//! the scenario's fields with the same defaults.
+
+use std::collections::BTreeSet;
+
+use chuteflow::api::meta::OPENAPI_YAML;
+use chuteflow::api::route_table;
+use chuteflow::scenario::Scenario;
+use chuteflow::solver::material::Material;
+use serde_json::Value;
+
+const METHODS: [&str; 8] = [
+    "get", "put", "post", "delete", "patch", "head", "options", "trace",
+];
+
+fn spec() -> Value {
+    serde_yaml_ng::from_str(OPENAPI_YAML).expect("openapi.yaml parses")
+}
+
+fn operations(doc: &Value) -> Vec<(String, String, Value)> {
+    let paths = doc["paths"].as_object().expect("paths");
+    paths
+        .iter()
+        .flat_map(|(path, item)| {
+            METHODS.iter().filter_map(move |m| {
+                item.get(*m)
+                    .map(|op| (m.to_uppercase(), path.clone(), op.clone()))
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn router_routes_and_openapi_operations_agree() {
+    let doc = spec();
+    assert!(
+        doc["openapi"].as_str().unwrap().starts_with("3.0"),
+        "OpenAPI 3.0.x"
+    );
+    let in_spec: BTreeSet<(String, String)> = operations(&doc)
+        .into_iter()
+        .map(|(m, p, _)| (m, p))
+        .collect();
+    let in_router: BTreeSet<(String, String)> = route_table()
+        .into_iter()
+        .map(|(m, p)| (m, p.to_string()))
+        .collect();
+    let missing_in_spec: Vec<_> = in_router.difference(&in_spec).collect();
+    let missing_in_router: Vec<_> = in_spec.difference(&in_router).collect();
+    assert!(
+        missing_in_spec.is_empty() && missing_in_router.is_empty(),
+        "routes not in openapi.yaml: {missing_in_spec:?}; operations not routed: {missing_in_router:?}"
+    );
+}
+
+#[test]
+fn path_parameters_are_declared_and_errors_are_problems() {
+    let doc = spec();
+    for (method, path, op) in operations(&doc) {
+        let names: Vec<&str> = path
+            .split('/')
+            .filter_map(|seg| seg.strip_prefix('{')?.strip_suffix('}'))
+            .collect();
+        let declared: Vec<String> = doc["paths"][&path]["parameters"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .chain(op["parameters"].as_array().into_iter().flatten())
+            .map(|p| match p.get("$ref").and_then(Value::as_str) {
+                Some(r) => doc
+                    .pointer(r.trim_start_matches('#'))
+                    .expect("parameter ref")["name"]
+                    .as_str()
+                    .unwrap()
+                    .to_string(),
+                None => p["name"].as_str().unwrap().to_string(),
+            })
+            .collect();
+        for name in names {
+            assert!(
+                declared.iter().any(|d| d == name),
+                "{method} {path}: path parameter {name} not declared"
+            );
+        }
+        let responses = op["responses"]
+            .as_object()
+            .unwrap_or_else(|| panic!("{method} {path}: no responses"));
+        assert!(
+            responses.contains_key("default"),
+            "{method} {path}: no default (problem) response"
+        );
+        for (code, response) in responses {
+            if code.starts_with('4') || code.starts_with('5') || code == "default" {
+                let r = response["$ref"]
+                    .as_str()
+                    .map(|r| doc.pointer(r.trim_start_matches('#')).unwrap())
+                    .unwrap_or(response);
+                assert!(
+                    r["content"].get("application/problem+json").is_some(),
+                    "{method} {path} {code}: not problem+json"
+                );
+            }
+        }
+    }
+}
+
+/// The properties and defaults of a schema in the spec against a serialised default value.
+fn assert_schema_matches(doc: &Value, schema: &str, value: &Value, check_defaults: bool) {
+    let props = doc["components"]["schemas"][schema]["properties"]
+        .as_object()
+        .unwrap_or_else(|| panic!("{schema}"));
+    let fields = value.as_object().unwrap();
+    let spec_keys: BTreeSet<&String> = props.keys().collect();
+    let value_keys: BTreeSet<&String> = fields.keys().collect();
+    assert_eq!(
+        spec_keys, value_keys,
+        "{schema}: spec properties vs. struct fields"
+    );
+    if check_defaults {
+        for (k, v) in fields {
+            let prop = &props[k];
+            let default = match prop.get("$ref").and_then(Value::as_str) {
+                Some(r) => doc.pointer(r.trim_start_matches('#')).unwrap()["default"].clone(),
+                None => prop["default"].clone(),
+            };
+            assert_eq!(&default, v, "{schema}.{k}: documented default");
+        }
+    }
+}
+
+#[test]
+fn scenario_schema_lists_the_scenario_fields_and_defaults() {
+    let doc = spec();
+    let s = serde_json::to_value(Scenario::default()).unwrap();
+    assert_schema_matches(&doc, "Scenario", &s, true);
+    assert_schema_matches(&doc, "Domain", &s["domain"], true);
+    assert_schema_matches(&doc, "Schedule", &s["schedule"], true);
+    assert_schema_matches(&doc, "Numerics", &s["numerics"], true);
+    assert_schema_matches(
+        &doc,
+        "CustomMaterial",
+        &serde_json::to_value(Material::MASONRY_SAND).unwrap(),
+        false,
+    );
+}
