@@ -4,7 +4,11 @@
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "chuteflow", version, about = "Granular avalanche flow around obstacles on rough slopes")]
+#[command(
+    name = "chuteflow",
+    version,
+    about = "Granular avalanche flow around obstacles on rough slopes"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,

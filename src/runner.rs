@@ -170,17 +170,24 @@ impl Run {
     }
 
     /// Resumes a run from [`Run::checkpoint`] bytes.
-    pub fn resume(scenario: &Scenario, threads: usize, checkpoint: &[u8]) -> Result<Run, SolverError> {
+    pub fn resume(
+        scenario: &Scenario,
+        threads: usize,
+        checkpoint: &[u8],
+    ) -> Result<Run, SolverError> {
         let bad = |why: &str| SolverError::Config(format!("unreadable checkpoint: {why}"));
         if checkpoint.len() < 8 {
             return Err(bad("too short"));
         }
         let meta_len = u64::from_le_bytes(checkpoint[..8].try_into().unwrap()) as usize;
-        let meta = checkpoint.get(8..8 + meta_len).ok_or_else(|| bad("truncated"))?;
+        let meta = checkpoint
+            .get(8..8 + meta_len)
+            .ok_or_else(|| bad("truncated"))?;
         let (runner, solver_state): (RunnerState, SolverState) =
             serde_json::from_slice(meta).map_err(|e| bad(&e.to_string()))?;
         let mut run = Run::new(scenario, threads)?;
-        run.solver.restore(&solver_state, &checkpoint[8 + meta_len..])?;
+        run.solver
+            .restore(&solver_state, &checkpoint[8 + meta_len..])?;
         run.steps_at_start = run.solver.steps();
         run.time_at_start_s = run.solver.time_s();
         run.state = runner;
@@ -193,7 +200,8 @@ impl Run {
         runner.wall_before_s = self.wall_time_s();
         runner.steps_before = self.solver.steps();
         let (solver_state, fields) = self.solver.save();
-        let meta = serde_json::to_vec(&(runner, solver_state)).expect("checkpoint metadata serialises");
+        let meta =
+            serde_json::to_vec(&(runner, solver_state)).expect("checkpoint metadata serialises");
         let mut out = Vec::with_capacity(8 + meta.len() + fields.len());
         out.extend_from_slice(&(meta.len() as u64).to_le_bytes());
         out.extend_from_slice(&meta);
@@ -252,10 +260,16 @@ impl Run {
 
     fn stop_now_static(&mut self) -> bool {
         let schedule = &self.scenario.schedule;
-        let Some(start) = schedule.drain_start_s else { return false };
+        let Some(start) = schedule.drain_start_s else {
+            return false;
+        };
         let drained = self.solver.time_s() >= start + schedule.drain_duration_s;
         // Checking is O(cells); do it every 50 steps.
-        if schedule.stop_when_static && drained && self.solver.steps() % 50 == 0 && self.solver.all_static() {
+        if schedule.stop_when_static
+            && drained
+            && self.solver.steps() % 50 == 0
+            && self.solver.all_static()
+        {
             self.state.stopped_when_static = true;
             return true;
         }
@@ -296,7 +310,11 @@ impl Run {
         let fields = self.solver.fields();
         let sample = self.sample();
         self.state.series.push(sample);
-        let snap = Snapshot { index: self.state.next_snapshot_index, time_s: self.solver.time_s(), fields };
+        let snap = Snapshot {
+            index: self.state.next_snapshot_index,
+            time_s: self.solver.time_s(),
+            fields,
+        };
         self.state.next_snapshot_index += 1;
         self.state.next_snapshot_time_s =
             self.state.next_snapshot_index as f64 * self.scenario.schedule.snapshot_interval_s;
@@ -314,8 +332,16 @@ impl Run {
         let end = self.end_time_s();
         let wall = self.started.elapsed().as_secs_f64();
         let steps_here = self.solver.steps() - self.steps_at_start;
-        let rate = if wall > 0.0 { steps_here as f64 * self.solver.cells() as f64 / wall } else { 0.0 };
-        let sim_rate = if wall > 0.0 { (t - self.time_at_start_s) / wall } else { 0.0 };
+        let rate = if wall > 0.0 {
+            steps_here as f64 * self.solver.cells() as f64 / wall
+        } else {
+            0.0
+        };
+        let sim_rate = if wall > 0.0 {
+            (t - self.time_at_start_s) / wall
+        } else {
+            0.0
+        };
         Progress {
             time_s: t,
             end_time_s: end,
@@ -340,7 +366,11 @@ impl Run {
         let wall = self.wall_time_s();
         let cells = self.solver.cells();
         RunResult {
-            inflow: InflowResult { thickness_m: h0, velocity_m_s: u0, froude },
+            inflow: InflowResult {
+                thickness_m: h0,
+                velocity_m_s: u0,
+                froude,
+            },
             steady: self.state.steady,
             deposit: diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
             theory: theory::predict(&theory_input(&self.scenario)),
@@ -349,7 +379,11 @@ impl Run {
                 steps,
                 cells,
                 wall_time_s: wall,
-                cell_steps_per_s: if wall > 0.0 { steps as f64 * cells as f64 / wall } else { 0.0 },
+                cell_steps_per_s: if wall > 0.0 {
+                    steps as f64 * cells as f64 / wall
+                } else {
+                    0.0
+                },
                 simulated_time_s: self.solver.time_s(),
                 stopped_when_static: self.state.stopped_when_static,
                 threads: self.threads,

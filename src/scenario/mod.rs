@@ -48,8 +48,12 @@ pub enum MaterialPreset {
 impl MaterialSpec {
     pub fn material(&self) -> Material {
         match self {
-            MaterialSpec::Preset { preset: MaterialPreset::MasonrySand } => Material::MASONRY_SAND,
-            MaterialSpec::Preset { preset: MaterialPreset::GlassBeads } => Material::GLASS_BEADS,
+            MaterialSpec::Preset {
+                preset: MaterialPreset::MasonrySand,
+            } => Material::MASONRY_SAND,
+            MaterialSpec::Preset {
+                preset: MaterialPreset::GlassBeads,
+            } => Material::GLASS_BEADS,
             MaterialSpec::Custom(m) => *m,
         }
     }
@@ -109,7 +113,9 @@ impl Default for Scenario {
         Scenario {
             name: "supercritical".into(),
             slope_deg: 35.0,
-            material: MaterialSpec::Preset { preset: MaterialPreset::MasonrySand },
+            material: MaterialSpec::Preset {
+                preset: MaterialPreset::MasonrySand,
+            },
             inflow: InflowSpec::Froude { froude: 2.35 },
             domain: DomainSpec::default(),
             obstacles: vec![Obstacle::Rectangle {
@@ -127,7 +133,12 @@ impl Default for Scenario {
 
 impl Default for DomainSpec {
     fn default() -> Self {
-        DomainSpec { length_m: 2.0, width_m: 0.6, cells_x: 1200, cells_y: 360 }
+        DomainSpec {
+            length_m: 2.0,
+            width_m: 0.6,
+            cells_x: 1200,
+            cells_y: 360,
+        }
     }
 }
 
@@ -174,7 +185,9 @@ impl Scenario {
         let z = self.zeta();
         let (h0, fr) = match self.inflow {
             InflowSpec::Froude { froude } => (m.flow_rule_thickness(z, froude), froude),
-            InflowSpec::Thickness { thickness_m } => (thickness_m, m.flow_rule_froude(z, thickness_m)),
+            InflowSpec::Thickness { thickness_m } => {
+                (thickness_m, m.flow_rule_froude(z, thickness_m))
+            }
         };
         let u0 = fr * (crate::solver::material::GRAVITY * h0 * z.cos()).sqrt();
         (h0, u0, fr)
@@ -200,10 +213,10 @@ impl Scenario {
             inflow_velocity_m_s: u0,
             ends: EndBoundary::Open,
             periodic_sides: true,
-            drainage: self
-                .schedule
-                .drain_start_s
-                .map(|start_s| Drainage { start_s, duration_s: self.schedule.drain_duration_s }),
+            drainage: self.schedule.drain_start_s.map(|start_s| Drainage {
+                start_s,
+                duration_s: self.schedule.drain_duration_s,
+            }),
             initial: match self.initial {
                 InitialSpec::Precursor => InitialState::Precursor,
                 InitialSpec::UniformFlow => InitialState::UniformFlow,

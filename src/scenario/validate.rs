@@ -20,7 +20,10 @@ pub struct ValidationErrors(pub Vec<FieldError>);
 /// Parses a scenario from JSON (absent fields take their defaults) and validates it.
 pub fn parse_scenario(json: &serde_json::Value) -> Result<Scenario, ValidationErrors> {
     let scenario: Scenario = serde_json::from_value(json.clone()).map_err(|e| {
-        ValidationErrors(vec![FieldError { pointer: String::new(), reason: e.to_string() }])
+        ValidationErrors(vec![FieldError {
+            pointer: String::new(),
+            reason: e.to_string(),
+        }])
     })?;
     scenario.validate()?;
     Ok(scenario)
@@ -40,6 +43,10 @@ impl Scenario {
                 ),
             });
         }
-        if errors.is_empty() { Ok(()) } else { Err(ValidationErrors(errors)) }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(ValidationErrors(errors))
+        }
     }
 }

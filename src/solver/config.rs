@@ -49,16 +49,11 @@ pub enum InitialState {
     /// The whole fluid domain filled with the inflow state (h0, u0, 0).
     UniformFlow,
     /// Given fields (row-major [cells_y][cells_x]): thickness (m) and velocities (m/s).
-    Fields { h: Vec<f64>, u: Vec<f64>, v: Vec<f64> },
-}
-
-/// Interface flux formula.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FluxScheme {
-    /// Kurganov–Tadmor (2000) central flux, the paper's choice.
-    KurganovTadmor,
-    /// Kurganov–Noelle–Petrova (2001) central-upwind flux, less dissipative.
-    CentralUpwind,
+    Fields {
+        h: Vec<f64>,
+        u: Vec<f64>,
+        v: Vec<f64>,
+    },
 }
 
 /// Numerical parameters.
@@ -76,9 +71,11 @@ pub struct Numerics {
     pub desingularisation_m: f64,
     /// Cells thinner than this (m) carry no momentum.
     pub dry_thickness_m: f64,
-    pub flux: FluxScheme,
     /// Include the depth-averaged viscous term ∇·(ν h^{3/2} D) (2.2).
     pub viscosity: bool,
+    /// Include gravity along the slope and basal friction (the source S of (2.3)). Off only to
+    /// verify the convective core against exact shallow-water solutions.
+    pub sources: bool,
 }
 
 impl Default for Numerics {
@@ -90,8 +87,8 @@ impl Default for Numerics {
             limiter_theta: 1.0,
             desingularisation_m: 1e-5,
             dry_thickness_m: 1e-6,
-            flux: FluxScheme::KurganovTadmor,
             viscosity: true,
+            sources: true,
         }
     }
 }

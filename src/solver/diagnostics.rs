@@ -19,9 +19,17 @@ pub struct Rect {
 /// The first rectangle among the obstacles, if any.
 pub fn first_rectangle(obstacles: &[Obstacle]) -> Option<Rect> {
     obstacles.iter().find_map(|o| match *o {
-        Obstacle::Rectangle { front_x_m, center_y_m, length_m, width_m } => {
-            Some(Rect { front_x_m, center_y_m, length_m, width_m })
-        }
+        Obstacle::Rectangle {
+            front_x_m,
+            center_y_m,
+            length_m,
+            width_m,
+        } => Some(Rect {
+            front_x_m,
+            center_y_m,
+            length_m,
+            width_m,
+        }),
         _ => None,
     })
 }
@@ -36,6 +44,8 @@ pub struct Context {
     /// Inflow thickness h0 (m): the reference for "disturbed" flow.
     pub inflow_thickness_m: f64,
     pub precursor_thickness_m: f64,
+    /// Thickness behind the normal shock (7.14a) for supercritical inflow, else None.
+    pub shock_thickness_m: Option<f64>,
 }
 
 /// Diagnostics of the flowing state (`steady` group and the time series).

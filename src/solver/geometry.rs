@@ -10,8 +10,17 @@ use serde::{Deserialize, Serialize};
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum Obstacle {
     /// Axis-aligned block; `front_x_m` is its upstream face.
-    Rectangle { front_x_m: f64, center_y_m: f64, length_m: f64, width_m: f64 },
-    Circle { center_x_m: f64, center_y_m: f64, radius_m: f64 },
+    Rectangle {
+        front_x_m: f64,
+        center_y_m: f64,
+        length_m: f64,
+        width_m: f64,
+    },
+    Circle {
+        center_x_m: f64,
+        center_y_m: f64,
+        radius_m: f64,
+    },
     /// Simple polygon (wedges, V-shaped deflectors), vertices in order.
     Polygon { vertices_m: Vec<[f64; 2]> },
 }
@@ -20,14 +29,19 @@ impl Obstacle {
     /// Whether the point (x, y) lies inside the obstacle.
     pub fn contains(&self, x: f64, y: f64) -> bool {
         match self {
-            Obstacle::Rectangle { front_x_m, center_y_m, length_m, width_m } => {
-                x > *front_x_m
-                    && x < front_x_m + length_m
-                    && (y - center_y_m).abs() < 0.5 * width_m
+            Obstacle::Rectangle {
+                front_x_m,
+                center_y_m,
+                length_m,
+                width_m,
+            } => {
+                x > *front_x_m && x < front_x_m + length_m && (y - center_y_m).abs() < 0.5 * width_m
             }
-            Obstacle::Circle { center_x_m, center_y_m, radius_m } => {
-                (x - center_x_m).powi(2) + (y - center_y_m).powi(2) < radius_m * radius_m
-            }
+            Obstacle::Circle {
+                center_x_m,
+                center_y_m,
+                radius_m,
+            } => (x - center_x_m).powi(2) + (y - center_y_m).powi(2) < radius_m * radius_m,
             Obstacle::Polygon { vertices_m } => point_in_polygon(vertices_m, x, y),
         }
     }
@@ -35,20 +49,34 @@ impl Obstacle {
     /// Bounding box (x_min, x_max, y_min, y_max) in metres.
     pub fn bounds(&self) -> (f64, f64, f64, f64) {
         match self {
-            Obstacle::Rectangle { front_x_m, center_y_m, length_m, width_m } => (
+            Obstacle::Rectangle {
+                front_x_m,
+                center_y_m,
+                length_m,
+                width_m,
+            } => (
                 *front_x_m,
                 front_x_m + length_m,
                 center_y_m - 0.5 * width_m,
                 center_y_m + 0.5 * width_m,
             ),
-            Obstacle::Circle { center_x_m, center_y_m, radius_m } => (
+            Obstacle::Circle {
+                center_x_m,
+                center_y_m,
+                radius_m,
+            } => (
                 center_x_m - radius_m,
                 center_x_m + radius_m,
                 center_y_m - radius_m,
                 center_y_m + radius_m,
             ),
             Obstacle::Polygon { vertices_m } => vertices_m.iter().fold(
-                (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+                (
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                ),
                 |(a, b, c, d), p| (a.min(p[0]), b.max(p[0]), c.min(p[1]), d.max(p[1])),
             ),
         }
@@ -96,8 +124,7 @@ impl Grid {
     }
     /// Row whose centre is nearest to y (clamped to the grid).
     pub fn row_at(&self, y: f64) -> usize {
-        (((y + 0.5 * self.width_m) / self.dy - 0.5).round().max(0.0) as usize)
-            .min(self.cells_y - 1)
+        (((y + 0.5 * self.width_m) / self.dy - 0.5).round().max(0.0) as usize).min(self.cells_y - 1)
     }
 
     /// Solid mask, row-major [cells_y][cells_x]: true where a cell centre is inside any obstacle.
@@ -121,15 +148,28 @@ mod tests {
     #[test]
     fn paper_block_falls_on_cell_faces() {
         // 2 m × 0.6 m at 1200 × 360: the 3 × 8 cm block at x = 0.70 m covers 18 × 48 cells.
-        let grid = Grid { cells_x: 1200, cells_y: 360, dx: 2.0 / 1200.0, dy: 0.6 / 360.0, width_m: 0.6 };
-        let block = Obstacle::Rectangle { front_x_m: 0.7, center_y_m: 0.0, length_m: 0.03, width_m: 0.08 };
+        let grid = Grid {
+            cells_x: 1200,
+            cells_y: 360,
+            dx: 2.0 / 1200.0,
+            dy: 0.6 / 360.0,
+            width_m: 0.6,
+        };
+        let block = Obstacle::Rectangle {
+            front_x_m: 0.7,
+            center_y_m: 0.0,
+            length_m: 0.03,
+            width_m: 0.08,
+        };
         let n = grid.solid_mask(&[block]).iter().filter(|s| **s).count();
         assert_eq!(n, 18 * 48);
     }
 
     #[test]
     fn polygon_wedge_contains_its_interior() {
-        let wedge = Obstacle::Polygon { vertices_m: vec![[0.5, 0.0], [0.6, 0.05], [0.6, -0.05]] };
+        let wedge = Obstacle::Polygon {
+            vertices_m: vec![[0.5, 0.0], [0.6, 0.05], [0.6, -0.05]],
+        };
         assert!(wedge.contains(0.58, 0.0));
         assert!(!wedge.contains(0.52, 0.04));
         assert!(!wedge.contains(0.65, 0.0));

@@ -128,7 +128,8 @@ impl Material {
             self.mu_dynamic(h, froude)
         } else {
             let s = self.mu_static_max(h);
-            (froude / self.beta_star).powf(self.kappa) * (self.mu_dynamic(h, self.beta_star) - s) + s
+            (froude / self.beta_star).powf(self.kappa) * (self.mu_dynamic(h, self.beta_star) - s)
+                + s
         }
     }
 }

@@ -3,13 +3,18 @@
 //! the Kurganov–Tadmor (2000) central scheme, SSP-RK2 in time and a well-balanced friction
 //! projection inside every stage. Pure computation: no I/O, no async, no service types.
 
+mod boundary;
 pub mod config;
 pub mod diagnostics;
+mod engine;
 pub mod geometry;
+mod kernel;
 pub mod material;
+mod real;
+mod solver;
 
-use config::SolverConfig;
-use geometry::Grid;
+pub use real::Real;
+pub use solver::Solver;
 
 /// Errors a run can end with.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -63,37 +68,4 @@ pub struct SolverState {
     pub time_s: f64,
     pub steps: u64,
     pub budget: MassBudget,
-}
-
-/// The time-stepper. `R` is the storage/compute precision of the fields (f32 or f64);
-/// budgets and time are always f64.
-pub struct Solver<R> {
-    _r: std::marker::PhantomData<R>,
-}
-
-impl<R> Solver<R> {
-    /// Builds a solver on a dedicated pool of `threads` threads.
-    pub fn with_threads(config: &SolverConfig, threads: usize) -> Result<Self, SolverError> {
-        let _ = (config, threads);
-        todo!("solver owner")
-    }
-    /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
-    pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
-        let _ = t_target;
-        todo!("solver owner")
-    }
-    pub fn time_s(&self) -> f64 { todo!() }
-    pub fn steps(&self) -> u64 { todo!() }
-    pub fn cells(&self) -> usize { todo!() }
-    pub fn grid(&self) -> Grid { todo!() }
-    pub fn fields(&self) -> Fields { todo!() }
-    pub fn mass_budget(&self) -> MassBudget { todo!() }
-    pub fn all_static(&self) -> bool { todo!() }
-    pub fn diagnostics_context(&self) -> diagnostics::Context { todo!() }
-    /// State for a checkpoint: metadata and the fields as little-endian bytes.
-    pub fn save(&self) -> (SolverState, Vec<u8>) { todo!() }
-    pub fn restore(&mut self, state: &SolverState, fields: &[u8]) -> Result<(), SolverError> {
-        let _ = (state, fields);
-        todo!()
-    }
 }

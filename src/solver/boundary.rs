@@ -1,0 +1,123 @@
+//! Ghost cells (paper §4): uniform-flow inflow at x = 0 with exponential drainage, zero-gradient
+//! outflow at x = L, periodic sides; or periodic / reflective-wall ends and walls at the sides.
+//! Walls are solid ghost cells (mask 0), handled by the kernels' mirror states.
+
+use super::config::{Drainage, EndBoundary, SolverConfig};
+use super::engine::{GHOST, State};
+use super::real::Real;
+
+pub(crate) struct Boundaries {
+    pub ends: EndBoundary,
+    pub periodic_sides: bool,
+    /// Inflow thickness h0 (m) and flux h0·u0 (m²/s).
+    pub inflow_h: f64,
+    pub inflow_q: f64,
+    pub precursor_h: f64,
+    pub drainage: Option<Drainage>,
+}
+
+impl Boundaries {
+    pub fn new(cfg: &SolverConfig) -> Self {
+        Boundaries {
+            ends: cfg.ends,
+            periodic_sides: cfg.periodic_sides,
+            inflow_h: cfg.inflow_thickness_m,
+            inflow_q: cfg.inflow_thickness_m * cfg.inflow_velocity_m_s,
+            precursor_h: cfg.numerics.precursor_thickness_m,
+            drainage: cfg.drainage,
+        }
+    }
+
+    /// Inflow ghost state (h, hu) at time t: the steady inflow, draining towards the
+    /// precursor after the drainage start.
+    pub fn inflow_at(&self, t: f64) -> (f64, f64) {
+        let f = self.drainage.map_or(1.0, |d| d.factor(t));
+        (
+            self.precursor_h + (self.inflow_h - self.precursor_h) * f,
+            self.inflow_q * f,
+        )
+    }
+
+    /// Ghost columns (`cols`) and rows (`rows`) of a padded array.
+    fn copy_periodic<T: Copy>(
+        a: &mut [T],
+        nx: usize,
+        ny: usize,
+        stride: usize,
+        cols: bool,
+        rows: bool,
+    ) {
+        if cols {
+            for r in GHOST..ny + GHOST {
+                let b = r * stride;
+                for g in 0..GHOST {
+                    a[b + g] = a[b + nx + g];
+                    a[b + nx + GHOST + g] = a[b + GHOST + g];
+                }
+            }
+        }
+        if rows {
+            for g in 0..GHOST {
+                a.copy_within((ny + g) * stride..(ny + g + 1) * stride, g * stride);
+                a.copy_within(
+                    (GHOST + g) * stride..(GHOST + g + 1) * stride,
+                    (ny + GHOST + g) * stride,
+                );
+            }
+        }
+    }
+
+    /// The fluid mask of the ghost cells (1 fluid, 0 wall); interior already set.
+    pub fn fill_mask<R: Real>(&self, mask: &mut [R], nx: usize, ny: usize, stride: usize) {
+        let py = ny + 2 * GHOST;
+        if self.ends == EndBoundary::Wall {
+            for r in 0..py {
+                for g in 0..GHOST {
+                    mask[r * stride + g] = R::ZERO;
+                    mask[r * stride + nx + GHOST + g] = R::ZERO;
+                }
+            }
+        }
+        Self::copy_periodic(
+            mask,
+            nx,
+            ny,
+            stride,
+            self.ends == EndBoundary::Periodic,
+            self.periodic_sides,
+        );
+        if !self.periodic_sides {
+            for g in 0..GHOST {
+                mask[g * stride..(g + 1) * stride].fill(R::ZERO);
+                mask[(ny + GHOST + g) * stride..(ny + GHOST + g + 1) * stride].fill(R::ZERO);
+            }
+        }
+    }
+
+    /// Fills the ghost cells of a state for time t.
+    pub fn fill<R: Real>(&self, st: &mut State<R>, nx: usize, ny: usize, stride: usize, t: f64) {
+        match self.ends {
+            EndBoundary::Open => {
+                let (h_in, q_in) = self.inflow_at(t);
+                let (h_in, q_in) = (R::of(h_in), R::of(q_in));
+                for r in GHOST..ny + GHOST {
+                    let b = r * stride;
+                    let last = b + GHOST + nx - 1;
+                    for g in 0..GHOST {
+                        st.h[b + g] = h_in;
+                        st.m[b + g] = q_in;
+                        st.n[b + g] = R::ZERO;
+                        st.h[last + 1 + g] = st.h[last];
+                        st.m[last + 1 + g] = st.m[last];
+                        st.n[last + 1 + g] = st.n[last];
+                    }
+                }
+            }
+            EndBoundary::Periodic | EndBoundary::Wall => {}
+        }
+        let cols = self.ends == EndBoundary::Periodic;
+        for a in [&mut st.h, &mut st.m, &mut st.n] {
+            Self::copy_periodic(a, nx, ny, stride, cols, self.periodic_sides);
+        }
+    }
+}

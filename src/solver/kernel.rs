@@ -1,0 +1,353 @@
+//! Inner loops of one Euler stage, written branch-free over contiguous slices so that they
+//! auto-vectorise. Each function works on one grid row (or one row of faces) and allocates
+//! nothing; the caller owns all buffers.
+//!
+//! Notation: `h` thickness, `n` momentum normal to the face (hu on x-faces, hv on y-faces),
+//! `t` the tangential momentum, `s` the fluid mask (1 fluid, 0 solid). Cells next to a solid
+//! cell see the mirror state (h, −n, t) of themselves there (reflective, no-penetration
+//! walls: numerics notes §4), so the mass flux through a wall face is exactly zero.
+
+use super::real::Real;
+
+/// Per-stage constants of the scheme, precomputed once per stage.
+#[derive(Debug, Clone, Copy)]
+pub struct Coeffs<R> {
+    /// g cos ζ (m/s²).
+    pub g_normal: R,
+    /// g sin ζ (m/s²).
+    pub g_slope: R,
+    /// θ of the generalised minmod limiter.
+    pub theta: R,
+    /// h_ε⁴ of the desingularisation (m⁴).
+    pub eps4: R,
+    pub h_dry: R,
+    pub dt: R,
+    pub dt_over_dx: R,
+    pub dt_over_dy: R,
+    pub inv_dx: R,
+    pub inv_dy: R,
+    /// 1 with basal friction, 0 without (verification of the convective core only).
+    pub friction_scale: R,
+    /// ν (2.11), zero when viscosity is off.
+    pub nu: R,
+    pub friction: FrictionCoeffs<R>,
+}
+
+/// Friction-law constants (2.6)–(2.8) in the form the inner loop uses.
+#[derive(Debug, Clone, Copy)]
+pub struct FrictionCoeffs<R> {
+    pub mu1: R,
+    /// μ2 − μ1.
+    pub dmu: R,
+    pub mu3: R,
+    /// β / 𝓛 (1/m).
+    pub beta_over_l: R,
+    /// 1 / 𝓛 (1/m).
+    pub inv_l: R,
+    pub beta_star: R,
+    pub inv_beta_star: R,
+    pub gamma: R,
+    pub kappa: R,
+    pub kappa_is_one: bool,
+}
+
+impl<R: Real> FrictionCoeffs<R> {
+    /// μ_S,max(h) = μ3 + (μ2 − μ1)/(1 + h/𝓛).
+    #[inline(always)]
+    pub fn mu_static_max(&self, h: R) -> R {
+        self.mu3 + self.dmu / (R::ONE + h * self.inv_l)
+    }
+
+    /// μ(h, Fr) of moving material, (2.5)–(2.7), branch-free: with Fr_c = max(Fr, β*) and
+    /// w = min(Fr/β*, 1)^κ, μ = μ_S,max + w (μ_D(h, Fr_c) − μ_S,max). This is μ_D for Fr ≥ β*
+    /// and μ_I for Fr < β*.
+    #[inline(always)]
+    pub fn mu_moving(&self, h: R, froude: R) -> R {
+        let fr_c = froude.max(self.beta_star);
+        let mu_d = self.mu1 + self.dmu / (R::ONE + h * self.beta_over_l / (fr_c + self.gamma));
+        let s = self.mu_static_max(h);
+        let mut w = (froude * self.inv_beta_star).min(R::ONE);
+        if !self.kappa_is_one {
+            w = w.powf(self.kappa);
+        }
+        s + w * (mu_d - s)
+    }
+}
+
+/// minmod(a, b, c): the smallest-magnitude argument if all share a sign, else 0.
+#[inline(always)]
+fn minmod3<R: Real>(a: R, b: R, c: R) -> R {
+    a.min(b).min(c).max(R::ZERO) + a.max(b).max(c).min(R::ZERO)
+}
+
+/// Limited slope of `q1` between neighbours `q0` and `q2` (generalised minmod).
+#[inline(always)]
+fn slope<R: Real>(theta: R, q0: R, q1: R, q2: R) -> R {
+    minmod3(theta * (q1 - q0), R::HALF * (q2 - q0), theta * (q2 - q1))
+}
+
+/// √2 h / √(h⁴ + max(h⁴, h_ε⁴)): multiplies a momentum to give the desingularised velocity
+/// (Kurganov & Petrova 2007), 1/h for h ≫ h_ε and → 0 as h → 0.
+#[inline(always)]
+pub fn inv_thickness<R: Real>(h: R, eps4: R) -> R {
+    let h2 = h * h;
+    let h4 = h2 * h2;
+    R::of(std::f64::consts::SQRT_2) * h / (h4 + h4.max(eps4)).sqrt()
+}
+
+/// The 4-cell stencil around a row of faces: cell `k` of face `f` is `x[k][f]`, cells 1 and 2
+/// are left and right of the face.
+pub struct Stencil<'a, R> {
+    pub h: [&'a [R]; 4],
+    pub n: [&'a [R]; 4],
+    pub t: [&'a [R]; 4],
+    pub s: [&'a [R]; 4],
+}
+
+/// Kurganov–Tadmor (2000) central fluxes through a row of faces, with minmod reconstruction
+/// of (h, n, t), desingularised face velocities, and mirror states at solid neighbours.
+/// Writes mass, normal-momentum and tangential-momentum fluxes.
+pub fn face_fluxes<R: Real>(
+    c: &Coeffs<R>,
+    st: &Stencil<'_, R>,
+    out_h: &mut [R],
+    out_n: &mut [R],
+    out_t: &mut [R],
+) {
+    let len = out_h.len();
+    let out_n = &mut out_n[..len];
+    let out_t = &mut out_t[..len];
+    let [h0, h1, h2, h3] = st.h.map(|x| &x[..len]);
+    let [n0, n1, n2, n3] = st.n.map(|x| &x[..len]);
+    let [t0, t1, t2, t3] = st.t.map(|x| &x[..len]);
+    let [s0, s1, s2, s3] = st.s.map(|x| &x[..len]);
+    let (theta, g, eps4) = (c.theta, c.g_normal, c.eps4);
+    let half_g = R::HALF * g;
+    for f in 0..len {
+        // Solid neighbours of the left cell (1) and of the right cell (2) take mirror values.
+        let (m0, m1, m2, m3) = (
+            R::ONE - s0[f],
+            R::ONE - s1[f],
+            R::ONE - s2[f],
+            R::ONE - s3[f],
+        );
+        // Left face state, from cell 1.
+        let hl = h1[f] + R::HALF * slope(theta, h0[f] + m0 * h1[f], h1[f], h2[f] + m2 * h1[f]);
+        let nl = n1[f] + R::HALF * slope(theta, n0[f] - m0 * n1[f], n1[f], n2[f] - m2 * n1[f]);
+        let tl = t1[f] + R::HALF * slope(theta, t0[f] + m0 * t1[f], t1[f], t2[f] + m2 * t1[f]);
+        // Right face state, from cell 2.
+        let hr = h2[f] - R::HALF * slope(theta, h1[f] + m1 * h2[f], h2[f], h3[f] + m3 * h2[f]);
+        let nr = n2[f] - R::HALF * slope(theta, n1[f] - m1 * n2[f], n2[f], n3[f] - m3 * n2[f]);
+        let tr = t2[f] - R::HALF * slope(theta, t1[f] + m1 * t2[f], t2[f], t3[f] + m3 * t2[f]);
+        // A solid cell on one side of the face: that side is the mirror of the other.
+        let (sl, sr) = (s1[f], s2[f]);
+        let hl2 = (sl * hl + m1 * hr).max(R::ZERO);
+        let nl2 = sl * nl - m1 * nr;
+        let tl2 = sl * tl + m1 * tr;
+        let hr2 = (sr * hr + m2 * hl).max(R::ZERO);
+        let nr2 = sr * nr - m2 * nl;
+        let tr2 = sr * tr + m2 * tl;
+        // Desingularised velocities; momenta recomputed as h·u for consistency (KP2007).
+        let wl = inv_thickness(hl2, eps4);
+        let wr = inv_thickness(hr2, eps4);
+        let (ul, vl, ur, vr) = (nl2 * wl, tl2 * wl, nr2 * wr, tr2 * wr);
+        let (ql, qr) = (hl2 * ul, hr2 * ur);
+        let (pl, pr) = (hl2 * vl, hr2 * vr);
+        let a = (ul.abs() + (g * hl2).sqrt()).max(ur.abs() + (g * hr2).sqrt());
+        out_h[f] = R::HALF * (ql + qr - a * (hr2 - hl2));
+        out_n[f] =
+            R::HALF * (ql * ul + half_g * hl2 * hl2 + qr * ur + half_g * hr2 * hr2 - a * (qr - ql));
+        out_t[f] = R::HALF * (ql * vl + qr * vr - a * (pr - pl));
+    }
+}
+
+/// Viscous fluxes ν h^{3/2} D·e_x through the x-faces of one row (numerics notes §3.6).
+/// Slices are offset so that index `f` of `*_l`/`*_r` is the cell left/right of face `f`;
+/// `u_up_*`/`u_dn_*` are the rows above and below. Faces touching a solid cell carry no
+/// viscous stress (free-slip, stress-free walls).
+#[allow(clippy::too_many_arguments)]
+pub fn viscous_x<R: Real>(
+    c: &Coeffs<R>,
+    h: [&[R]; 2],
+    u: [&[R]; 2],
+    v: [&[R]; 2],
+    u_up: [&[R]; 2],
+    u_dn: [&[R]; 2],
+    s: [&[R]; 2],
+    out_m: &mut [R],
+    out_n: &mut [R],
+) {
+    let len = out_m.len();
+    let out_n = &mut out_n[..len];
+    let [hl, hr] = h.map(|x| &x[..len]);
+    let [ul, ur] = u.map(|x| &x[..len]);
+    let [vl, vr] = v.map(|x| &x[..len]);
+    let [uul, uur] = u_up.map(|x| &x[..len]);
+    let [udl, udr] = u_dn.map(|x| &x[..len]);
+    let [sl, sr] = s.map(|x| &x[..len]);
+    let quarter_inv_dy = R::of(0.25) * c.inv_dy;
+    for f in 0..len {
+        let hf = R::HALF * (hl[f] + hr[f]);
+        let k = c.nu * hf * hf.sqrt() * sl[f] * sr[f];
+        let u_x = (ur[f] - ul[f]) * c.inv_dx;
+        let v_x = (vr[f] - vl[f]) * c.inv_dx;
+        let u_y = (uul[f] + uur[f] - udl[f] - udr[f]) * quarter_inv_dy;
+        out_m[f] = k * u_x;
+        out_n[f] = k * R::HALF * (u_y + v_x);
+    }
+}
+
+/// Viscous fluxes ν h^{3/2} D·e_y through the y-faces between a row (`*_b`, below) and the
+/// next (`*_a`, above). `v_*_w`/`v_*_e` are the same rows shifted one cell west/east.
+#[allow(clippy::too_many_arguments)]
+pub fn viscous_y<R: Real>(
+    c: &Coeffs<R>,
+    h: [&[R]; 2],
+    u: [&[R]; 2],
+    v: [&[R]; 2],
+    v_w: [&[R]; 2],
+    v_e: [&[R]; 2],
+    s: [&[R]; 2],
+    out_m: &mut [R],
+    out_n: &mut [R],
+) {
+    let len = out_m.len();
+    let out_n = &mut out_n[..len];
+    let [hb, ha] = h.map(|x| &x[..len]);
+    let [ub, ua] = u.map(|x| &x[..len]);
+    let [vb, va] = v.map(|x| &x[..len]);
+    let [vwb, vwa] = v_w.map(|x| &x[..len]);
+    let [veb, vea] = v_e.map(|x| &x[..len]);
+    let [sb, sa] = s.map(|x| &x[..len]);
+    let quarter_inv_dx = R::of(0.25) * c.inv_dx;
+    for f in 0..len {
+        let hf = R::HALF * (hb[f] + ha[f]);
+        let k = c.nu * hf * hf.sqrt() * sb[f] * sa[f];
+        let u_y = (ua[f] - ub[f]) * c.inv_dy;
+        let v_y = (va[f] - vb[f]) * c.inv_dy;
+        let v_x = (veb[f] + vea[f] - vwb[f] - vwa[f]) * quarter_inv_dx;
+        out_m[f] = k * R::HALF * (u_y + v_x);
+        out_n[f] = k * v_y;
+    }
+}
+
+/// Inputs of the cell update of one row.
+pub struct RowUpdate<'a, R> {
+    /// Stage-start state of the row's interior cells.
+    pub h: &'a [R],
+    pub m: &'a [R],
+    pub n: &'a [R],
+    /// Desingularised stage-start velocities of the row's interior cells.
+    pub u: &'a [R],
+    pub v: &'a [R],
+    pub s: &'a [R],
+    /// x-face fluxes, `cells + 1` long: mass, x-momentum, y-momentum.
+    pub fx: [&'a [R]; 3],
+    /// y-face fluxes below and above the row: mass, y-momentum (normal), x-momentum.
+    pub gy_below: [&'a [R]; 3],
+    pub gy_above: [&'a [R]; 3],
+    /// Viscous fluxes: x-faces (m, n), y-faces below and above (m, n).
+    pub vx: [&'a [R]; 2],
+    pub vy_below: [&'a [R]; 2],
+    pub vy_above: [&'a [R]; 2],
+}
+
+/// Forward-Euler update of one row with the friction projection (numerics notes §2.3), and
+/// for the second SSP-RK2 stage (`COMBINE`) the average with the old state already in `out`.
+/// Returns the volume per unit cell area added by the positivity clamp.
+pub fn update_row<R: Real, const COMBINE: bool>(
+    c: &Coeffs<R>,
+    r: &RowUpdate<'_, R>,
+    out_h: &mut [R],
+    out_m: &mut [R],
+    out_n: &mut [R],
+) -> R {
+    let len = out_h.len();
+    let (out_m, out_n) = (&mut out_m[..len], &mut out_n[..len]);
+    let (h, m, n, u, v, s) = (
+        &r.h[..len],
+        &r.m[..len],
+        &r.n[..len],
+        &r.u[..len],
+        &r.v[..len],
+        &r.s[..len],
+    );
+    let [fh, fm, fn_] = r.fx.map(|x| &x[..len + 1]);
+    let [gbh, gbn, gbt] = r.gy_below.map(|x| &x[..len]);
+    let [gah, gan, gat] = r.gy_above.map(|x| &x[..len]);
+    let [vxm, vxn] = r.vx.map(|x| &x[..len + 1]);
+    let [vbm, vbn] = r.vy_below.map(|x| &x[..len]);
+    let [vam, van] = r.vy_above.map(|x| &x[..len]);
+    let fr = &c.friction;
+    let (dt, lx, ly) = (c.dt, c.dt_over_dx, c.dt_over_dy);
+    let g_dt = c.g_normal * dt * c.friction_scale;
+    let slope_dt = c.g_slope * dt;
+    let mut clamp = R::ZERO;
+    for i in 0..len {
+        let (hs, ms, ns) = (h[i], m[i], n[i]);
+        // Mass: conservative flux difference.
+        let h_raw = hs - lx * (fh[i + 1] - fh[i]) - ly * (gah[i] - gbh[i]);
+        let h_new = h_raw.max(R::ZERO);
+        clamp += h_new - h_raw;
+        // Momentum without friction: flux differences, gravity, viscous stresses.
+        let mx = ms - lx * (fm[i + 1] - fm[i]) - ly * (gat[i] - gbt[i])
+            + slope_dt * hs
+            + lx * (vxm[i + 1] - vxm[i])
+            + ly * (vam[i] - vbm[i]);
+        let my = ns - lx * (fn_[i + 1] - fn_[i]) - ly * (gan[i] - gbn[i])
+            + lx * (vxn[i + 1] - vxn[i])
+            + ly * (van[i] - vbn[i]);
+        // Friction threshold: μ_S,max for material static at the stage start, else μ(h, Fr).
+        let was_static = ms == R::ZERO && ns == R::ZERO;
+        let speed = (u[i] * u[i] + v[i] * v[i]).sqrt();
+        let froude = speed / (c.g_normal * hs).sqrt().max(R::of(1e-30));
+        let mu = R::select(
+            was_static,
+            fr.mu_static_max(h_new),
+            fr.mu_moving(hs, froude),
+        );
+        // Projection (soft threshold): stop exactly if the impulse cannot overcome friction.
+        let tau = g_dt * h_new * mu;
+        let norm = (mx * mx + my * my).sqrt();
+        let keep = (R::ONE - tau / norm.max(R::of(1e-30))).max(R::ZERO);
+        let keep = R::select(h_new >= c.h_dry, keep, R::ZERO) * s[i];
+        let (h_out, m_out, n_out) = (h_new * s[i], keep * mx, keep * my);
+        if COMBINE {
+            out_h[i] = R::HALF * (out_h[i] + h_out);
+            out_m[i] = R::HALF * (out_m[i] + m_out);
+            out_n[i] = R::HALF * (out_n[i] + n_out);
+        } else {
+            out_h[i] = h_out;
+            out_m[i] = m_out;
+            out_n[i] = n_out;
+        }
+    }
+    clamp
+}
+
+/// Desingularised velocities of a row and the row's wave-speed maxima
+/// (max |u| + c, max |v| + c, max h, and a NaN-propagating checksum).
+pub fn velocities<R: Real>(
+    c: &Coeffs<R>,
+    h: &[R],
+    m: &[R],
+    n: &[R],
+    u: &mut [R],
+    v: &mut [R],
+) -> [R; 4] {
+    let len = h.len();
+    let (m, n, u, v) = (&m[..len], &n[..len], &mut u[..len], &mut v[..len]);
+    let (mut ax, mut ay, mut hmax, mut sum) = (R::ZERO, R::ZERO, R::ZERO, R::ZERO);
+    for i in 0..len {
+        let w = inv_thickness(h[i], c.eps4);
+        let (ui, vi) = (m[i] * w, n[i] * w);
+        u[i] = ui;
+        v[i] = vi;
+        let cel = (c.g_normal * h[i]).sqrt();
+        ax = ax.max(ui.abs() + cel);
+        ay = ay.max(vi.abs() + cel);
+        hmax = hmax.max(h[i]);
+        sum += h[i] + ui + vi;
+    }
+    [ax, ay, hmax, sum]
+}

@@ -1,0 +1,272 @@
+//! The public face of the solver: set-up from a [`SolverConfig`], stepping, fields,
+//! budgets, diagnostics context and checkpoints.
+
+use super::config::{InitialState, SolverConfig};
+use super::diagnostics::{self, Context};
+use super::engine::Engine;
+use super::geometry::Grid;
+use super::real::Real;
+use super::{Fields, MassBudget, SolverError, SolverState};
+
+/// The time-stepper. `R` is the storage and compute precision of the fields (f32 or f64);
+/// time, budgets and diagnostics are f64.
+pub struct Solver<R> {
+    config: SolverConfig,
+    solid: Vec<bool>,
+    engine: Engine<R>,
+}
+
+impl<R: Real> Solver<R> {
+    /// A single-threaded solver.
+    pub fn new(config: &SolverConfig) -> Result<Self, SolverError> {
+        Self::with_threads(config, 1)
+    }
+
+    /// A solver whose steps run on its own pool of `threads` threads.
+    pub fn with_threads(config: &SolverConfig, threads: usize) -> Result<Self, SolverError> {
+        check(config)?;
+        let grid = Grid {
+            cells_x: config.cells_x,
+            cells_y: config.cells_y,
+            dx: config.dx(),
+            dy: config.dy(),
+            width_m: config.width_m,
+        };
+        let solid = grid.solid_mask(&config.obstacles);
+        let mut engine = Engine::new(config, &solid, threads)?;
+        let (nx, ny) = (config.cells_x, config.cells_y);
+        let hp = config.numerics.precursor_thickness_m;
+        for j in 0..ny {
+            for i in 0..nx {
+                let c = j * nx + i;
+                let (h, u, v) = match &config.initial {
+                    InitialState::Precursor => (hp, 0.0, 0.0),
+                    InitialState::UniformFlow => {
+                        (config.inflow_thickness_m, config.inflow_velocity_m_s, 0.0)
+                    }
+                    InitialState::Fields { h, u, v } => (h[c], u[c], v[c]),
+                };
+                let k = engine.idx(i, j);
+                let fluid = !solid[c];
+                engine.a.h[k] = R::of(if fluid { h } else { 0.0 });
+                engine.a.m[k] = R::of(if fluid { h * u } else { 0.0 });
+                engine.a.n[k] = R::of(if fluid { h * v } else { 0.0 });
+            }
+        }
+        engine.budget.initial_m3 = engine.volume();
+        Ok(Solver {
+            config: config.clone(),
+            solid,
+            engine,
+        })
+    }
+
+    pub fn config(&self) -> &SolverConfig {
+        &self.config
+    }
+
+    /// One SSP-RK2 step. Returns dt (s).
+    pub fn step(&mut self) -> Result<f64, SolverError> {
+        self.engine.step(f64::INFINITY)
+    }
+
+    /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
+    pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
+        self.engine.step(t_target)
+    }
+
+    /// `n` steps.
+    pub fn run_steps(&mut self, n: u64) -> Result<(), SolverError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// Simulated time (s).
+    pub fn time_s(&self) -> f64 {
+        self.engine.time_s
+    }
+    pub fn steps(&self) -> u64 {
+        self.engine.steps
+    }
+    /// The last time step (s).
+    pub fn last_dt(&self) -> f64 {
+        self.engine.last_dt
+    }
+    /// Grid cells (fluid and solid).
+    pub fn cells(&self) -> usize {
+        self.config.cells_x * self.config.cells_y
+    }
+    pub fn grid(&self) -> Grid {
+        self.engine.grid
+    }
+    pub fn solid(&self) -> &[bool] {
+        &self.solid
+    }
+
+    /// Volume budget with the current in-domain volume.
+    pub fn mass_budget(&self) -> MassBudget {
+        MassBudget {
+            in_domain_m3: self.engine.volume(),
+            ..self.engine.budget
+        }
+    }
+
+    /// Interior values (h, hu, hv) of cell (i, j), in f64.
+    pub fn cell(&self, i: usize, j: usize) -> (f64, f64, f64) {
+        let k = self.engine.idx(i, j);
+        let a = &self.engine.a;
+        (a.h[k].f64(), a.m[k].f64(), a.n[k].f64())
+    }
+
+    /// Momentum components of every interior cell, row-major (for tests of exact rest).
+    pub fn momenta(&self) -> (Vec<f64>, Vec<f64>) {
+        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
+        let mut hu = Vec::with_capacity(nx * ny);
+        let mut hv = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let (_, m, n) = self.cell(i, j);
+                hu.push(m);
+                hv.push(n);
+            }
+        }
+        (hu, hv)
+    }
+
+    /// True when every fluid cell has exactly zero momentum.
+    pub fn all_static(&self) -> bool {
+        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
+        let a = &self.engine.a;
+        (0..ny).all(|j| {
+            let k = self.engine.idx(0, j);
+            a.m[k..k + nx]
+                .iter()
+                .chain(&a.n[k..k + nx])
+                .all(|x| *x == R::ZERO)
+        })
+    }
+
+    /// Fields of the current state (f32, row-major [cells_y][cells_x]).
+    pub fn fields(&self) -> Fields {
+        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
+        let eps4 = self.config.numerics.desingularisation_m.powi(4);
+        let mut f = Fields {
+            cells_x: nx,
+            cells_y: ny,
+            h: Vec::with_capacity(nx * ny),
+            u: Vec::with_capacity(nx * ny),
+            v: Vec::with_capacity(nx * ny),
+            static_mask: Vec::with_capacity(nx * ny),
+            solid: self.solid.clone(),
+        };
+        for j in 0..ny {
+            for i in 0..nx {
+                let (h, m, n) = self.cell(i, j);
+                let w = super::kernel::inv_thickness(h, eps4);
+                f.h.push(h as f32);
+                f.u.push((m * w) as f32);
+                f.v.push((n * w) as f32);
+                let is_static = !self.solid[j * nx + i] && m == 0.0 && n == 0.0;
+                f.static_mask.push(if is_static { 1.0 } else { 0.0 });
+            }
+        }
+        f
+    }
+
+    /// What the diagnostics need to interpret the fields.
+    pub fn diagnostics_context(&self) -> Context {
+        let c = &self.config;
+        let zeta = c.zeta();
+        let froude = c.inflow_velocity_m_s
+            / (super::material::GRAVITY * c.inflow_thickness_m * zeta.cos()).sqrt();
+        let h0 = c.inflow_thickness_m;
+        Context {
+            grid: self.grid(),
+            obstacle: diagnostics::first_rectangle(&c.obstacles),
+            grain_diameter_m: c.material.grain_diameter_m,
+            inflow_thickness_m: h0,
+            precursor_thickness_m: c.numerics.precursor_thickness_m,
+            shock_thickness_m: (froude > 1.0)
+                .then(|| 0.5 * h0 * ((1.0 + 8.0 * froude * froude).sqrt() - 1.0)),
+        }
+    }
+
+    /// Checkpoint: metadata and the interior fields h, hu, hv as little-endian f64.
+    pub fn save(&self) -> (SolverState, Vec<u8>) {
+        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
+        let mut bytes = Vec::with_capacity(nx * ny * 24);
+        let a = &self.engine.a;
+        for arr in [&a.h, &a.m, &a.n] {
+            for j in 0..ny {
+                let k = self.engine.idx(0, j);
+                for x in &arr[k..k + nx] {
+                    bytes.extend_from_slice(&x.f64().to_le_bytes());
+                }
+            }
+        }
+        let state = SolverState {
+            time_s: self.engine.time_s,
+            steps: self.engine.steps,
+            budget: self.engine.budget,
+        };
+        (state, bytes)
+    }
+
+    /// Restores a checkpoint made by [`Solver::save`] on the same configuration.
+    pub fn restore(&mut self, state: &SolverState, bytes: &[u8]) -> Result<(), SolverError> {
+        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
+        if bytes.len() != nx * ny * 24 {
+            return Err(SolverError::Config(format!(
+                "checkpoint holds {} bytes, expected {} for {nx} x {ny} cells",
+                bytes.len(),
+                nx * ny * 24
+            )));
+        }
+        let mut values = bytes
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().unwrap()));
+        let stride_idx: Vec<usize> = (0..ny).map(|j| self.engine.idx(0, j)).collect();
+        let a = &mut self.engine.a;
+        for arr in [&mut a.h, &mut a.m, &mut a.n] {
+            for &k in &stride_idx {
+                for x in &mut arr[k..k + nx] {
+                    *x = R::of(values.next().unwrap_or(0.0));
+                }
+            }
+        }
+        self.engine.time_s = state.time_s;
+        self.engine.steps = state.steps;
+        self.engine.budget = state.budget;
+        Ok(())
+    }
+}
+
+/// Structural checks the scenario validation should already have made; the solver refuses
+/// to run without them.
+fn check(c: &SolverConfig) -> Result<(), SolverError> {
+    let bad = |why: String| Err(SolverError::Config(why));
+    if c.cells_x < 4 || c.cells_y < 4 {
+        return bad(format!(
+            "grid {} x {} is smaller than 4 x 4",
+            c.cells_x, c.cells_y
+        ));
+    }
+    if !(c.length_m > 0.0 && c.width_m > 0.0) {
+        return bad("domain length and width must be positive".into());
+    }
+    if !c.material.slope_in_range(c.zeta()) {
+        return bad(format!(
+            "slope {}° outside the material's (zeta1, zeta2)",
+            c.slope_deg
+        ));
+    }
+    if let InitialState::Fields { h, u, v } = &c.initial {
+        let n = c.cells_x * c.cells_y;
+        if h.len() != n || u.len() != n || v.len() != n {
+            return bad(format!("initial fields must have {n} values each"));
+        }
+    }
+    Ok(())
+}
