@@ -38,6 +38,7 @@ impl<R: Real> State<R> {
 
 /// Per-chunk scratch rows, allocated once.
 struct Scratch<R> {
+    clamp: Vec<R>,
     fx: [Vec<R>; 3],
     vx: [Vec<R>; 2],
     gy: [[Vec<R>; 3]; 2],
@@ -48,6 +49,7 @@ impl<R: Real> Scratch<R> {
     fn new(nx: usize) -> Self {
         let row = |k| vec![R::ZERO; k];
         Scratch {
+            clamp: row(nx),
             fx: [row(nx + 1), row(nx + 1), row(nx + 1)],
             vx: [row(nx + 1), row(nx + 1)],
             gy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
@@ -88,6 +90,8 @@ pub(crate) struct Engine<R> {
     b: State<R>,
     pub vel_u: Vec<R>,
     pub vel_v: Vec<R>,
+    /// Wave speeds |u| + c and |v| + c (scratch of the velocity pass).
+    speed: [Vec<R>; 2],
     /// Fluid mask with ghosts: 1 fluid, 0 solid.
     pub mask: Vec<R>,
     scratch: Vec<Scratch<R>>,
@@ -195,6 +199,7 @@ impl<R: Real> Engine<R> {
             b: State::zeros(len),
             vel_u: vec![R::ZERO; len],
             vel_v: vec![R::ZERO; len],
+            speed: [vec![R::ZERO; len], vec![R::ZERO; len]],
             mask,
             scratch: (0..chunks).map(|_| Scratch::new(nx)).collect(),
             chunk_rows,
@@ -234,26 +239,23 @@ impl<R: Real> Engine<R> {
         self.bounds.fill(st, nx, ny, stride, t);
         let st = if use_b { &self.b } else { &self.a };
         let c = self.base;
-        let rows = |vu: &mut [R], vv: &mut [R], r: usize| {
+        let rows = |vu: &mut [R], vv: &mut [R], sx: &mut [R], sy: &mut [R], r: usize| {
             let span = r * stride..(r + 1) * stride;
-            kernel::velocities(
-                &c,
-                &st.h[span.clone()],
-                &st.m[span.clone()],
-                &st.n[span],
-                vu,
-                vv,
-            )
+            let (h, m, n) = (&st.h[span.clone()], &st.m[span.clone()], &st.n[span]);
+            kernel::velocities(&c, h, m, n, vu, vv, sx, sy)
         };
         let (vel_u, vel_v) = (&mut self.vel_u, &mut self.vel_v);
+        let [speed_x, speed_y] = &mut self.speed;
         let maxima =
             |a: [R; 4], b: [R; 4]| [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2]), a[3] + b[3]];
         let mut work = || {
             vel_u
                 .par_chunks_mut(stride)
                 .zip(vel_v.par_chunks_mut(stride))
+                .zip(speed_x.par_chunks_mut(stride))
+                .zip(speed_y.par_chunks_mut(stride))
                 .enumerate()
-                .map(|(r, (vu, vv))| rows(vu, vv, r))
+                .map(|(r, (((vu, vv), sx), sy))| rows(vu, vv, sx, sy, r))
                 .reduce(|| [R::ZERO; 4], maxima)
         };
         let m = match &self.pool {
@@ -473,7 +475,13 @@ impl<R: Real> View<'_, R> {
     ) -> StageSums {
         let (nx, stride) = (self.nx, self.stride);
         let mut sums = StageSums::default();
-        let Scratch { fx, vx, gy, vy } = scr;
+        let Scratch {
+            clamp,
+            fx,
+            vx,
+            gy,
+            vy,
+        } = scr;
         let (below, above) = gy.split_at_mut(1);
         let (mut gb, mut ga) = (&mut below[0], &mut above[0]);
         let (vbelow, vabove) = vy.split_at_mut(1);
@@ -503,14 +511,13 @@ impl<R: Real> View<'_, R> {
                 vy_above: [&va[0], &va[1]],
             };
             let out = r * stride + GHOST..r * stride + GHOST + nx;
-            let clamp = kernel::update_row::<R, SECOND>(
-                c,
-                &upd,
-                &mut oh[out.clone()],
-                &mut om[out.clone()],
-                &mut on[out],
-            );
-            sums.clamp += clamp.f64();
+            let (oh, om, on) = (&mut oh[out.clone()], &mut om[out.clone()], &mut on[out]);
+            let clamped = if c.friction.kappa_is_one {
+                kernel::update_row::<R, SECOND, true>(c, &upd, oh, om, on, clamp)
+            } else {
+                kernel::update_row::<R, SECOND, false>(c, &upd, oh, om, on, clamp)
+            };
+            sums.clamp += clamped.f64();
             std::mem::swap(&mut gb, &mut ga);
             std::mem::swap(&mut vb, &mut va);
         }

@@ -48,6 +48,7 @@ pub struct FrictionCoeffs<R> {
     pub inv_beta_star: R,
     pub gamma: R,
     pub kappa: R,
+    /// κ = 1 (the paper): the inner loop then avoids `powf`, which does not vectorise.
     pub kappa_is_one: bool,
 }
 
@@ -62,12 +63,12 @@ impl<R: Real> FrictionCoeffs<R> {
     /// w = min(Fr/β*, 1)^κ, μ = μ_S,max + w (μ_D(h, Fr_c) − μ_S,max). This is μ_D for Fr ≥ β*
     /// and μ_I for Fr < β*.
     #[inline(always)]
-    pub fn mu_moving(&self, h: R, froude: R) -> R {
+    pub fn mu_moving<const KAPPA_ONE: bool>(&self, h: R, froude: R) -> R {
         let fr_c = froude.max(self.beta_star);
         let mu_d = self.mu1 + self.dmu / (R::ONE + h * self.beta_over_l / (fr_c + self.gamma));
         let s = self.mu_static_max(h);
         let mut w = (froude * self.inv_beta_star).min(R::ONE);
-        if !self.kappa_is_one {
+        if !KAPPA_ONE {
             w = w.powf(self.kappa);
         }
         s + w * (mu_d - s)
@@ -252,18 +253,46 @@ pub struct RowUpdate<'a, R> {
     pub vy_above: [&'a [R]; 2],
 }
 
+/// Reduction over `n` terms with 16 independent accumulators, so that it vectorises without
+/// reassociating floating-point sums behind the compiler's back.
+#[inline(always)]
+pub fn reduce_lanes<R: Real>(
+    n: usize,
+    init: R,
+    term: impl Fn(usize) -> R,
+    op: impl Fn(R, R) -> R,
+) -> R {
+    const LANES: usize = 16;
+    let mut acc = [init; LANES];
+    let blocks = n / LANES;
+    for b in 0..blocks {
+        for (l, a) in acc.iter_mut().enumerate() {
+            *a = op(*a, term(b * LANES + l));
+        }
+    }
+    let mut r = init;
+    for a in acc {
+        r = op(r, a);
+    }
+    for i in blocks * LANES..n {
+        r = op(r, term(i));
+    }
+    r
+}
+
 /// Forward-Euler update of one row with the friction projection (numerics notes §2.3), and
 /// for the second SSP-RK2 stage (`COMBINE`) the average with the old state already in `out`.
-/// Returns the volume per unit cell area added by the positivity clamp.
-pub fn update_row<R: Real, const COMBINE: bool>(
+/// Returns the volume per unit cell area added by the positivity clamp; `clamp` is scratch.
+pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
     c: &Coeffs<R>,
     r: &RowUpdate<'_, R>,
     out_h: &mut [R],
     out_m: &mut [R],
     out_n: &mut [R],
+    clamp: &mut [R],
 ) -> R {
     let len = out_h.len();
-    let (out_m, out_n) = (&mut out_m[..len], &mut out_n[..len]);
+    let (out_m, out_n, clamp) = (&mut out_m[..len], &mut out_n[..len], &mut clamp[..len]);
     let (h, m, n, u, v, s) = (
         &r.h[..len],
         &r.m[..len],
@@ -282,13 +311,12 @@ pub fn update_row<R: Real, const COMBINE: bool>(
     let (dt, lx, ly) = (c.dt, c.dt_over_dx, c.dt_over_dy);
     let g_dt = c.g_normal * dt * c.friction_scale;
     let slope_dt = c.g_slope * dt;
-    let mut clamp = R::ZERO;
     for i in 0..len {
         let (hs, ms, ns) = (h[i], m[i], n[i]);
         // Mass: conservative flux difference.
         let h_raw = hs - lx * (fh[i + 1] - fh[i]) - ly * (gah[i] - gbh[i]);
         let h_new = h_raw.max(R::ZERO);
-        clamp += h_new - h_raw;
+        clamp[i] = h_new - h_raw;
         // Momentum without friction: flux differences, gravity, viscous stresses.
         let mx = ms - lx * (fm[i + 1] - fm[i]) - ly * (gat[i] - gbt[i])
             + slope_dt * hs
@@ -304,7 +332,7 @@ pub fn update_row<R: Real, const COMBINE: bool>(
         let mu = R::select(
             was_static,
             fr.mu_static_max(h_new),
-            fr.mu_moving(hs, froude),
+            fr.mu_moving::<KAPPA_ONE>(hs, froude),
         );
         // Projection (soft threshold): stop exactly if the impulse cannot overcome friction.
         let tau = g_dt * h_new * mu;
@@ -322,11 +350,12 @@ pub fn update_row<R: Real, const COMBINE: bool>(
             out_n[i] = n_out;
         }
     }
-    clamp
+    reduce_lanes(len, R::ZERO, |i| clamp[i], |a, b| a + b)
 }
 
 /// Desingularised velocities of a row and the row's wave-speed maxima
-/// (max |u| + c, max |v| + c, max h, and a NaN-propagating checksum).
+/// (max |u| + c, max |v| + c, max h, and a NaN-propagating checksum); `sx`, `sy` are scratch.
+#[allow(clippy::too_many_arguments)]
 pub fn velocities<R: Real>(
     c: &Coeffs<R>,
     h: &[R],
@@ -334,20 +363,27 @@ pub fn velocities<R: Real>(
     n: &[R],
     u: &mut [R],
     v: &mut [R],
+    sx: &mut [R],
+    sy: &mut [R],
 ) -> [R; 4] {
     let len = h.len();
     let (m, n, u, v) = (&m[..len], &n[..len], &mut u[..len], &mut v[..len]);
-    let (mut ax, mut ay, mut hmax, mut sum) = (R::ZERO, R::ZERO, R::ZERO, R::ZERO);
+    let (sx, sy) = (&mut sx[..len], &mut sy[..len]);
     for i in 0..len {
         let w = inv_thickness(h[i], c.eps4);
         let (ui, vi) = (m[i] * w, n[i] * w);
         u[i] = ui;
         v[i] = vi;
         let cel = (c.g_normal * h[i]).sqrt();
-        ax = ax.max(ui.abs() + cel);
-        ay = ay.max(vi.abs() + cel);
-        hmax = hmax.max(h[i]);
-        sum += h[i] + ui + vi;
+        sx[i] = ui.abs() + cel;
+        sy[i] = vi.abs() + cel;
     }
-    [ax, ay, hmax, sum]
+    let (u, v, sx, sy) = (&u[..len], &v[..len], &sx[..len], &sy[..len]);
+    let max = |a: R, b: R| a.max(b);
+    [
+        reduce_lanes(len, R::ZERO, |i| sx[i], max),
+        reduce_lanes(len, R::ZERO, |i| sy[i], max),
+        reduce_lanes(len, R::ZERO, |i| h[i], max),
+        reduce_lanes(len, R::ZERO, |i| h[i] + u[i] + v[i], |a, b| a + b),
+    ]
 }
