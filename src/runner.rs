@@ -404,3 +404,32 @@ pub fn theory_input(scenario: &Scenario) -> TheoryInput {
         obstacle_width_m: diagnostics::first_rectangle(&scenario.obstacles).map(|r| r.width_m),
     }
 }
+
+/// The time series as CSV (header + one row per sample; empty cells where a diagnostic does
+/// not apply). Used by the offline command and the API's `text/csv` representation.
+pub fn series_csv(series: &[Sample]) -> String {
+    let mut out = String::from(
+        "time_s,step,dead_zone_length_m,vacuum_length_m,stagnation_thickness_m,corner_thickness_m,\
+         bow_shock_standoff_m,max_thickness_m,static_volume_m3,in_domain_m3,inflow_m3,outflow_m3\n",
+    );
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
+    for s in series {
+        let f = &s.flow;
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{},{:e},{:e},{:e},{:e},{:e}\n",
+            s.time_s,
+            s.step,
+            opt(f.dead_zone_length_m),
+            opt(f.vacuum_length_m),
+            opt(f.stagnation_thickness_m),
+            opt(f.corner_thickness_m),
+            opt(f.bow_shock_standoff_m),
+            f.max_thickness_m,
+            f.static_volume_m3,
+            s.in_domain_m3,
+            s.inflow_m3,
+            s.outflow_m3
+        ));
+    }
+    out
+}

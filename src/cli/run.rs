@@ -1,6 +1,17 @@
-//! `chuteflow run SCENARIO.json --out DIR`.
+//! `chuteflow run SCENARIO.json --out DIR`: one scenario to completion, with a progress line
+//! on stderr, writing `result.json`, `timeseries.csv`, every snapshot field and the final
+//! deposit as `.npy` (little-endian f32, C order, shape [cells_y, cells_x]) and PNG pictures.
 
-use std::path::PathBuf;
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::Context as _;
+
+use crate::fields::{self, encode_npy};
+use crate::runner::{Advance, Progress, Run, series_csv};
+use crate::scenario::parse_scenario;
+use crate::solver::Fields;
 
 /// `chuteflow run SCENARIO.json --out DIR [--threads N]`.
 #[derive(Debug, clap::Args)]
@@ -16,6 +27,99 @@ pub struct RunArgs {
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    let _ = args;
-    anyhow::bail!("not yet")
+    let text = std::fs::read_to_string(&args.scenario)
+        .with_context(|| format!("cannot read {}", args.scenario.display()))?;
+    let json: serde_json::Value = serde_json::from_str(&text).context("scenario is not valid JSON")?;
+    let scenario = parse_scenario(&json).map_err(|e| {
+        let lines: Vec<String> = e.0.iter().map(|f| format!("  {}: {}", f.pointer, f.reason)).collect();
+        anyhow::anyhow!("invalid scenario:\n{}", lines.join("\n"))
+    })?;
+    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let snapshots = args.out.join("snapshots");
+    std::fs::create_dir_all(&snapshots).with_context(|| format!("cannot create {}", snapshots.display()))?;
+
+    let mut run = Run::new(&scenario, threads)?;
+    let grain = scenario.material.material().grain_diameter_m;
+    let mut bar = ProgressLine::new();
+    loop {
+        match run.advance()? {
+            Advance::Running => bar.show(&run.progress()),
+            Advance::Snapshot(s) => {
+                write_fields(&snapshots, &format!("{:04}_", s.index), &s.fields, grain)?;
+                bar.show(&run.progress());
+            }
+            Advance::Finished => break,
+        }
+    }
+    bar.finish(&run.progress());
+    let result = run.finish();
+    write_fields(&args.out, "deposit_", &run.fields(), grain)?;
+    std::fs::write(args.out.join("result.json"), serde_json::to_string_pretty(&result)?)?;
+    std::fs::write(args.out.join("timeseries.csv"), series_csv(run.series()))?;
+    eprintln!(
+        "done: {} steps in {:.1} s ({:.3e} cell-steps/s); mass balance error {:.2e}; outputs in {}",
+        result.run.steps,
+        result.run.wall_time_s,
+        result.run.cell_steps_per_s,
+        result.mass_balance.relative_error,
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Writes `PREFIX{h,u,v,static}.npy` and `PREFIXh.png`.
+fn write_fields(dir: &Path, prefix: &str, f: &Fields, grain_diameter_m: f64) -> anyhow::Result<()> {
+    let (rows, cols) = (f.cells_y, f.cells_x);
+    for (name, data) in [("h", &f.h), ("u", &f.u), ("v", &f.v), ("static", &f.static_mask)] {
+        std::fs::write(dir.join(format!("{prefix}{name}.npy")), encode_npy(data, rows, cols))?;
+    }
+    let scale = fields::auto_scale("h", &f.h, grain_diameter_m);
+    std::fs::write(dir.join(format!("{prefix}h.png")), fields::encode_png(&f.h, rows, cols, &f.solid, scale))?;
+    Ok(())
+}
+
+/// Progress on stderr: a live line on a terminal, otherwise a line every 10 s.
+struct ProgressLine {
+    tty: bool,
+    last: Option<Instant>,
+}
+
+impl ProgressLine {
+    fn new() -> Self {
+        ProgressLine { tty: std::io::stderr().is_terminal(), last: None }
+    }
+
+    fn line(p: &Progress) -> String {
+        let eta = p.eta_s.map_or("--".into(), |s| format!("{}m{:02}s", (s / 60.0) as u64, (s % 60.0) as u64));
+        format!(
+            "t = {:8.3} / {:.1} s  {:5.1} %  ETA {eta}  {:.1} M cell-steps/s",
+            p.time_s,
+            p.end_time_s,
+            p.percent,
+            p.cell_steps_per_s / 1e6
+        )
+    }
+
+    fn show(&mut self, p: &Progress) {
+        let every = if self.tty { Duration::from_millis(250) } else { Duration::from_secs(10) };
+        if self.last.is_some_and(|t| t.elapsed() < every) {
+            return;
+        }
+        self.last = Some(Instant::now());
+        let mut err = std::io::stderr();
+        if self.tty {
+            let _ = write!(err, "\r{}", Self::line(p));
+        } else {
+            let _ = writeln!(err, "{}", Self::line(p));
+        }
+        let _ = err.flush();
+    }
+
+    fn finish(&mut self, p: &Progress) {
+        self.last = None;
+        self.show(p);
+        if self.tty {
+            eprintln!();
+        }
+    }
 }

@@ -73,6 +73,9 @@ pub struct Numerics {
     pub dry_thickness_m: f64,
     /// Include the depth-averaged viscous term ∇·(ν h^{3/2} D) (2.2).
     pub viscosity: bool,
+    /// Static-face switch (numerics notes §2.4b): faces between two cells at rest carry no
+    /// numerical diffusion, which stops the dt-independent creep of static piles.
+    pub static_face_switch: bool,
     /// Include gravity along the slope and basal friction (the source S of (2.3)). Off only to
     /// verify the convective core against exact shallow-water solutions.
     pub sources: bool,
@@ -89,6 +92,7 @@ impl Default for Numerics {
             dry_thickness_m: 1e-6,
             viscosity: true,
             sources: true,
+            static_face_switch: true,
         }
     }
 }

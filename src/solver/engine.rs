@@ -168,6 +168,7 @@ impl<R: Real> Engine<R> {
             } else {
                 0.0
             }),
+            static_face_switch: cfg.numerics.static_face_switch,
             friction_scale: R::of(if cfg.numerics.sources { 1.0 } else { 0.0 }),
             theta: R::of(cfg.numerics.limiter_theta),
             eps4: R::of(cfg.numerics.desingularisation_m.powi(4)),

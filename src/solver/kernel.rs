@@ -26,6 +26,8 @@ pub struct Coeffs<R> {
     pub dt_over_dy: R,
     pub inv_dx: R,
     pub inv_dy: R,
+    /// Switch off the KT numerical diffusion at faces between two static cells.
+    pub static_face_switch: bool,
     /// 1 with basal friction, 0 without (verification of the convective core only).
     pub friction_scale: R,
     /// ν (2.11), zero when viscosity is off.
@@ -87,6 +89,21 @@ fn slope<R: Real>(theta: R, q0: R, q1: R, q2: R) -> R {
     minmod3(theta * (q1 - q0), R::HALF * (q2 - q0), theta * (q2 - q1))
 }
 
+/// Limited slope of the thickness of cell `q1`. A solid neighbour takes the linear
+/// extrapolation from the other side (2 q1 − q_other), or q1 if both are solid, so that a
+/// pile leaning on a wall keeps its full surface gradient up to the face and the wall
+/// pressure balances it; the mirror value q1 would flatten the last cell and let it creep.
+#[inline(always)]
+fn slope_h<R: Real>(theta: R, q0: R, q1: R, q2: R, s0: R, s2: R) -> R {
+    let (m0, m2) = (R::ONE - s0, R::ONE - s2);
+    let two_q1 = q1 + q1;
+    let ghost0 = s2 * (two_q1 - q2) + m2 * q1;
+    let ghost2 = s0 * (two_q1 - q0) + m0 * q1;
+    // Keep both face values non-negative (the positivity argument of KP2007).
+    let limit = two_q1;
+    slope(theta, s0 * q0 + m0 * ghost0, q1, s2 * q2 + m2 * ghost2).min(limit).max(-limit)
+}
+
 /// √2 h / √(h⁴ + max(h⁴, h_ε⁴)): multiplies a momentum to give the desingularised velocity
 /// (Kurganov & Petrova 2007), 1/h for h ≫ h_ε and → 0 as h → 0.
 #[inline(always)]
@@ -133,11 +150,11 @@ pub fn face_fluxes<R: Real>(
             R::ONE - s3[f],
         );
         // Left face state, from cell 1.
-        let hl = h1[f] + R::HALF * slope(theta, h0[f] + m0 * h1[f], h1[f], h2[f] + m2 * h1[f]);
+        let hl = h1[f] + R::HALF * slope_h(theta, h0[f], h1[f], h2[f], s0[f], s2[f]);
         let nl = n1[f] + R::HALF * slope(theta, n0[f] - m0 * n1[f], n1[f], n2[f] - m2 * n1[f]);
         let tl = t1[f] + R::HALF * slope(theta, t0[f] + m0 * t1[f], t1[f], t2[f] + m2 * t1[f]);
         // Right face state, from cell 2.
-        let hr = h2[f] - R::HALF * slope(theta, h1[f] + m1 * h2[f], h2[f], h3[f] + m3 * h2[f]);
+        let hr = h2[f] - R::HALF * slope_h(theta, h1[f], h2[f], h3[f], s1[f], s3[f]);
         let nr = n2[f] - R::HALF * slope(theta, n1[f] - m1 * n2[f], n2[f], n3[f] - m3 * n2[f]);
         let tr = t2[f] - R::HALF * slope(theta, t1[f] + m1 * t2[f], t2[f], t3[f] + m3 * t2[f]);
         // A solid cell on one side of the face: that side is the mirror of the other.
@@ -155,6 +172,14 @@ pub fn face_fluxes<R: Real>(
         let (ql, qr) = (hl2 * ul, hr2 * ur);
         let (pl, pr) = (hl2 * vl, hr2 * vr);
         let a = (ul.abs() + (g * hl2).sqrt()).max(ur.abs() + (g * hr2).sqrt());
+        // Static-face switch (numerics notes §2.4b): no numerical diffusion between two cells
+        // that are both exactly at rest, so a static pile does not creep through it.
+        let rigid = c.static_face_switch
+            & (n1[f] == R::ZERO)
+            & (t1[f] == R::ZERO)
+            & (n2[f] == R::ZERO)
+            & (t2[f] == R::ZERO);
+        let a = R::select(rigid, R::ZERO, a);
         out_h[f] = R::HALF * (ql + qr - a * (hr2 - hl2));
         out_n[f] =
             R::HALF * (ql * ul + half_g * hl2 * hl2 + qr * ur + half_g * hr2 * hr2 - a * (qr - ql));
