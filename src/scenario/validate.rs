@@ -1,9 +1,20 @@
 //! Parsing and semantic validation of scenarios. Every problem names the JSON pointer of
 //! the offending field and the reason, so the API can answer 422 with a complete list.
+//!
+//! [`parse_scenario`] walks the JSON itself (see [`parse`]), so that type errors, unknown
+//! fields, unknown presets and obstacle types are all reported with their pointers, then
+//! runs the semantic checks of [`Scenario::validate`] on every part that parsed. Checks that
+//! depend on another section (the slope range on the material, the precursor on the inflow,
+//! obstacle placement on the domain) are skipped while that section is itself invalid, so
+//! one mistake is reported once.
+
+mod parse;
+mod polygon;
 
 use serde::Serialize;
 
-use super::Scenario;
+use super::{InflowSpec, MaterialSpec, Scenario};
+use crate::solver::geometry::{Grid, Obstacle};
 
 /// One invalid field: RFC 6901 JSON pointer (e.g. `/domain/cells_x`) and a reason.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -17,29 +28,452 @@ pub struct FieldError {
 #[error("invalid scenario: {} problem(s)", .0.len())]
 pub struct ValidationErrors(pub Vec<FieldError>);
 
-/// Parses a scenario from JSON (absent fields take their defaults) and validates it.
+/// Largest grid accepted here (the service enforces its own, smaller, limits).
+pub const MAX_CELLS: usize = 100_000_000;
+/// Longest scenario name (characters).
+pub const MAX_NAME_CHARS: usize = 200;
+/// Largest inflow Froude number.
+pub const MAX_FROUDE: f64 = 10.0;
+/// Longest simulated time (s) and most snapshots per run.
+pub const MAX_END_TIME_S: f64 = 1e4;
+pub const MAX_SNAPSHOTS: f64 = 10_000.0;
+/// Most vertices of one polygon obstacle (the simplicity check is quadratic).
+pub const MAX_POLYGON_VERTICES: usize = 10_000;
+
+/// Parses a scenario from JSON (absent fields take their defaults) and validates it,
+/// reporting every problem found.
 pub fn parse_scenario(json: &serde_json::Value) -> Result<Scenario, ValidationErrors> {
-    let scenario: Scenario = serde_json::from_value(json.clone()).map_err(|e| {
-        ValidationErrors(vec![FieldError { pointer: String::new(), reason: e.to_string() }])
-    })?;
-    scenario.validate()?;
-    Ok(scenario)
+    let parsed = parse::parse(json);
+    let mut checker = Checker {
+        errors: parsed.errors,
+        broken: parsed.broken,
+    };
+    checker.scenario(&parsed.scenario, &parsed.obstacles);
+    if checker.errors.is_empty() {
+        Ok(parsed.scenario)
+    } else {
+        Err(ValidationErrors(checker.errors))
+    }
 }
 
 impl Scenario {
     /// Checks every field; returns all problems at once.
     pub fn validate(&self) -> Result<(), ValidationErrors> {
-        let mut errors = Vec::new();
-        let m = self.material.material();
-        if !m.slope_in_range(self.zeta()) {
-            errors.push(FieldError {
-                pointer: "/slope_deg".into(),
-                reason: format!(
-                    "must lie strictly between zeta1 = {}° and zeta2 = {}° of the material (nu of eq. 2.11 is undefined outside)",
-                    m.zeta1_deg, m.zeta2_deg
-                ),
-            });
+        let mut checker = Checker {
+            errors: Vec::new(),
+            broken: Vec::new(),
+        };
+        let obstacles: Vec<(usize, Obstacle)> =
+            self.obstacles.iter().cloned().enumerate().collect();
+        checker.scenario(self, &obstacles);
+        if checker.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(ValidationErrors(checker.errors))
         }
-        if errors.is_empty() { Ok(()) } else { Err(ValidationErrors(errors)) }
     }
 }
+
+/// Escapes one JSON-pointer reference token (RFC 6901 §3).
+pub(crate) fn escape_token(token: &str) -> String {
+    token.replace('~', "~0").replace('/', "~1")
+}
+
+/// The top-level section a pointer lies in (`/domain/cells_x` → `domain`).
+fn section(pointer: &str) -> &str {
+    pointer
+        .trim_start_matches('/')
+        .split('/')
+        .next()
+        .unwrap_or("")
+}
+
+/// Collects errors; skips checks on sections that failed to parse (`broken`: their values
+/// are defaults, not the user's) and checks whose dependencies already have errors.
+struct Checker {
+    errors: Vec<FieldError>,
+    broken: Vec<String>,
+}
+
+impl Checker {
+    fn failed(&self, sec: &str) -> bool {
+        self.broken.iter().any(|b| b == sec)
+            || self.errors.iter().any(|e| section(&e.pointer) == sec)
+    }
+
+    /// Whether the checks of `pointer` that depend on `deps` should run.
+    fn applies(&self, pointer: &str, deps: &[&str]) -> bool {
+        let sec = section(pointer);
+        !self.broken.iter().any(|b| b == sec) && !deps.iter().any(|d| self.failed(d))
+    }
+
+    fn push(&mut self, pointer: impl Into<String>, reason: impl Into<String>) {
+        let pointer = pointer.into();
+        if !self.broken.iter().any(|b| b == section(&pointer)) {
+            self.errors.push(FieldError {
+                pointer,
+                reason: reason.into(),
+            });
+        }
+    }
+
+    /// Pushes unless `ok`; returns `ok`.
+    fn require(&mut self, ok: bool, pointer: &str, reason: impl FnOnce() -> String) -> bool {
+        if !ok {
+            self.push(pointer, reason());
+        }
+        ok
+    }
+
+    /// A finite number satisfying `ok` (described by `range`, e.g. "> 0").
+    fn number(&mut self, pointer: &str, x: f64, range: &str, ok: bool) -> bool {
+        if !x.is_finite() {
+            self.push(
+                pointer,
+                format!("must be a finite number {range} (got {x})"),
+            );
+            false
+        } else {
+            self.require(ok, pointer, || format!("must be {range} (got {x})"))
+        }
+    }
+
+    fn scenario(&mut self, s: &Scenario, obstacles: &[(usize, Obstacle)]) {
+        self.name(&s.name);
+        self.material(&s.material);
+        self.slope(s);
+        self.inflow(s);
+        self.domain(s);
+        for (i, o) in obstacles {
+            self.obstacle(s, *i, o);
+        }
+        self.schedule(s);
+        self.numerics(s);
+    }
+
+    fn name(&mut self, name: &str) {
+        self.require(!name.trim().is_empty(), "/name", || {
+            "must not be empty".into()
+        });
+        let n = name.chars().count();
+        self.require(n <= MAX_NAME_CHARS, "/name", || {
+            format!("must be at most {MAX_NAME_CHARS} characters (got {n})")
+        });
+    }
+
+    fn material(&mut self, spec: &MaterialSpec) {
+        let MaterialSpec::Custom(m) = spec else {
+            return;
+        };
+        let p = |f: &str| format!("/material/{f}");
+        let (z1, z2, z3) = (m.zeta1_deg, m.zeta2_deg, m.zeta3_deg);
+        let angle = |z: f64| z > 0.0 && z < 90.0;
+        let z1_ok = self.number(&p("zeta1_deg"), z1, "> 0° and < 90°", angle(z1));
+        let z2_ok = self.number(&p("zeta2_deg"), z2, "> 0° and < 90°", angle(z2));
+        let ordered = z1_ok
+            && z2_ok
+            && self.require(z2 > z1, &p("zeta2_deg"), || {
+                format!("must be greater than zeta1_deg = {z1}° (got {z2}°)")
+            });
+        if ordered {
+            let range = format!("strictly between zeta1_deg = {z1}° and zeta2_deg = {z2}°");
+            self.number(&p("zeta3_deg"), z3, &range, z3 > z1 && z3 < z2);
+        } else {
+            self.number(&p("zeta3_deg"), z3, "in degrees", true);
+        }
+        self.number(&p("beta"), m.beta, "> 0", m.beta > 0.0);
+        self.number(&p("beta_star"), m.beta_star, "> 0", m.beta_star > 0.0);
+        self.number(&p("gamma"), m.gamma, ">= 0", m.gamma >= 0.0);
+        self.number(
+            &p("friction_length_m"),
+            m.friction_length_m,
+            "> 0",
+            m.friction_length_m > 0.0,
+        );
+        self.number(&p("kappa"), m.kappa, "> 0", m.kappa > 0.0);
+        self.number(
+            &p("grain_diameter_m"),
+            m.grain_diameter_m,
+            "> 0",
+            m.grain_diameter_m > 0.0,
+        );
+    }
+
+    fn slope(&mut self, s: &Scenario) {
+        let ptr = "/slope_deg";
+        if !self.number(ptr, s.slope_deg, "in degrees", true) || !self.applies(ptr, &["material"]) {
+            return;
+        }
+        let m = s.material.material();
+        let in_range = self.require(m.slope_in_range(s.zeta()), ptr, || {
+            format!(
+                "must lie strictly between zeta1 = {}° and zeta2 = {}° of the material (nu of eq. 2.11 is undefined outside); got {}°",
+                m.zeta1_deg, m.zeta2_deg, s.slope_deg
+            )
+        });
+        let h_stop = m.h_stop(s.zeta());
+        if in_range {
+            self.require(h_stop.is_finite() && h_stop > 0.0, ptr, || {
+                format!("gives h_stop = {h_stop} m; it must be positive (eq. 2.10a)")
+            });
+        }
+    }
+
+    fn inflow(&mut self, s: &Scenario) {
+        match s.inflow {
+            InflowSpec::Froude { froude } => {
+                self.number(
+                    "/inflow/froude",
+                    froude,
+                    &format!("> 0 and <= {MAX_FROUDE}"),
+                    froude > 0.0 && froude <= MAX_FROUDE,
+                );
+            }
+            InflowSpec::Thickness { thickness_m } => {
+                let ptr = "/inflow/thickness_m";
+                if !self.number(ptr, thickness_m, "> 0 (m)", thickness_m > 0.0)
+                    || !self.applies(ptr, &["material", "slope_deg"])
+                {
+                    return;
+                }
+                let m = s.material.material();
+                let z = s.zeta();
+                let fr = m.flow_rule_froude(z, thickness_m);
+                let h_min = m.gamma * m.h_stop(z) / m.beta;
+                let h_max = (MAX_FROUDE + m.gamma) * m.h_stop(z) / m.beta;
+                self.require(fr > 0.0 && fr <= MAX_FROUDE, ptr, || {
+                    format!(
+                        "gives Froude number {fr:.4} by the flow rule (2.9); the Froude number must be > 0 and <= {MAX_FROUDE}, i.e. the thickness must exceed {h_min:.4e} m and be at most {h_max:.4e} m at this slope (got {thickness_m})"
+                    )
+                });
+            }
+        }
+    }
+
+    fn domain(&mut self, s: &Scenario) {
+        let d = &s.domain;
+        self.number("/domain/length_m", d.length_m, "> 0 (m)", d.length_m > 0.0);
+        self.number("/domain/width_m", d.width_m, "> 0 (m)", d.width_m > 0.0);
+        let x_ok = self.require(d.cells_x >= 4, "/domain/cells_x", || {
+            format!("must be >= 4 (got {})", d.cells_x)
+        });
+        let y_ok = self.require(d.cells_y >= 4, "/domain/cells_y", || {
+            format!("must be >= 4 (got {})", d.cells_y)
+        });
+        if x_ok && y_ok {
+            let n = d.cells_x.checked_mul(d.cells_y);
+            self.require(n.is_some_and(|n| n <= MAX_CELLS), "/domain", || {
+                format!(
+                    "cells_x × cells_y = {} × {} exceeds {MAX_CELLS} cells",
+                    d.cells_x, d.cells_y
+                )
+            });
+        }
+    }
+
+    fn obstacle(&mut self, s: &Scenario, i: usize, o: &Obstacle) {
+        let base = format!("/obstacles/{i}");
+        let p = |f: &str| format!("{base}/{f}");
+        let before = self.errors.len();
+        let domain_ok = self.applies(&base, &["domain"]);
+        let (l, w) = (s.domain.length_m, s.domain.width_m);
+        let in_x = |x: f64| (0.0..=l).contains(&x);
+        let in_y = |y: f64| (-0.5 * w..=0.5 * w).contains(&y);
+        match o {
+            Obstacle::Rectangle {
+                front_x_m,
+                center_y_m,
+                length_m,
+                width_m,
+            } => {
+                let fx = self.number(&p("front_x_m"), *front_x_m, "(m)", true);
+                let cy = self.number(&p("center_y_m"), *center_y_m, "(m)", true);
+                let ln = self.number(&p("length_m"), *length_m, "> 0 (m)", *length_m > 0.0);
+                let wd = self.number(&p("width_m"), *width_m, "> 0 (m)", *width_m > 0.0);
+                if domain_ok && fx && ln {
+                    self.require(in_x(*front_x_m) && in_x(front_x_m + length_m), &p("front_x_m"), || {
+                        format!("the block must lie inside the domain: 0 <= front_x_m and front_x_m + length_m <= {l} m (got {front_x_m} .. {})", front_x_m + length_m)
+                    });
+                }
+                if domain_ok && cy && wd {
+                    let (lo, hi) = (center_y_m - 0.5 * width_m, center_y_m + 0.5 * width_m);
+                    self.require(in_y(lo) && in_y(hi), &p("center_y_m"), || {
+                        format!("the block must lie inside the domain: y from {lo} to {hi} m must be within [{}, {}] m", -0.5 * w, 0.5 * w)
+                    });
+                }
+            }
+            Obstacle::Circle {
+                center_x_m,
+                center_y_m,
+                radius_m,
+            } => {
+                let cx = self.number(&p("center_x_m"), *center_x_m, "(m)", true);
+                let cy = self.number(&p("center_y_m"), *center_y_m, "(m)", true);
+                self.number(&p("radius_m"), *radius_m, "> 0 (m)", *radius_m > 0.0);
+                if domain_ok && cx {
+                    self.require(in_x(*center_x_m), &p("center_x_m"), || format!("the centre must lie inside the domain, in [0, {l}] m (got {center_x_m})"));
+                }
+                if domain_ok && cy {
+                    self.require(in_y(*center_y_m), &p("center_y_m"), || {
+                        format!("the centre must lie inside the domain, in [{}, {}] m (got {center_y_m})", -0.5 * w, 0.5 * w)
+                    });
+                }
+            }
+            Obstacle::Polygon { vertices_m } => {
+                self.polygon(&p("vertices_m"), vertices_m, domain_ok.then_some((l, w)))
+            }
+        }
+        if self.errors.len() == before && domain_ok {
+            self.covers_a_cell(s, &base, o);
+        }
+    }
+
+    fn polygon(&mut self, ptr: &str, v: &[[f64; 2]], domain: Option<(f64, f64)>) {
+        let n = v.len();
+        if !self.require(n >= 3, ptr, || {
+            format!("a polygon needs at least 3 vertices (got {n})")
+        }) || !self.require(n <= MAX_POLYGON_VERTICES, ptr, || {
+            format!("a polygon may have at most {MAX_POLYGON_VERTICES} vertices (got {n})")
+        }) {
+            return;
+        }
+        let before = self.errors.len();
+        for (k, q) in v.iter().enumerate() {
+            if !(q[0].is_finite() && q[1].is_finite()) {
+                self.push(
+                    format!("{ptr}/{k}"),
+                    format!(
+                        "vertex coordinates must be finite numbers (got [{}, {}])",
+                        q[0], q[1]
+                    ),
+                );
+            } else if let Some((l, w)) = domain
+                && !((0.0..=l).contains(&q[0]) && (-0.5 * w..=0.5 * w).contains(&q[1]))
+            {
+                self.push(
+                    format!("{ptr}/{k}"),
+                    format!(
+                        "vertex [{}, {}] lies outside the domain [0, {l}] × [{}, {}] m",
+                        q[0],
+                        q[1],
+                        -0.5 * w,
+                        0.5 * w
+                    ),
+                );
+            }
+        }
+        if self.errors.len() > before {
+            return;
+        }
+        if let Some(reason) = polygon::defect(v) {
+            self.push(ptr, reason);
+        }
+    }
+
+    /// Every obstacle must contain at least one cell centre, else the solver never sees it.
+    fn covers_a_cell(&mut self, s: &Scenario, ptr: &str, o: &Obstacle) {
+        let d = &s.domain;
+        let grid = Grid {
+            cells_x: d.cells_x,
+            cells_y: d.cells_y,
+            dx: d.length_m / d.cells_x as f64,
+            dy: d.width_m / d.cells_y as f64,
+            width_m: d.width_m,
+        };
+        let (x0, x1, y0, y1) = o.bounds();
+        let (i0, i1) = (grid.column_at(x0), grid.column_at(x1));
+        let (j0, j1) = (grid.row_at(y0), grid.row_at(y1));
+        // Bound the work on pathological inputs (huge many-sided polygons): skip the check
+        // rather than scan more than ~5e7 point tests.
+        let vertices = match o {
+            Obstacle::Polygon { vertices_m } => vertices_m.len().max(1),
+            _ => 1,
+        };
+        let cells = (i1 - i0 + 1).saturating_mul(j1 - j0 + 1);
+        if cells.saturating_mul(vertices) > 50_000_000 {
+            return;
+        }
+        let covered =
+            (j0..=j1).any(|j| (i0..=i1).any(|i| o.contains(grid.x_center(i), grid.y_center(j))));
+        self.require(covered, ptr, || {
+            format!(
+                "covers no cell centre at this resolution (dx = {:.4e} m, dy = {:.4e} m), so the solver would not see it: enlarge it or refine the grid",
+                grid.dx, grid.dy
+            )
+        });
+    }
+
+    fn schedule(&mut self, s: &Scenario) {
+        let c = &s.schedule;
+        let end_ok = self.number(
+            "/schedule/end_time_s",
+            c.end_time_s,
+            &format!("> 0 and <= {MAX_END_TIME_S} (s)"),
+            c.end_time_s > 0.0 && c.end_time_s <= MAX_END_TIME_S,
+        );
+        let dt = c.snapshot_interval_s;
+        if self.number("/schedule/snapshot_interval_s", dt, "> 0 (s)", dt > 0.0) && end_ok {
+            let n = c.end_time_s / dt;
+            self.require(n <= MAX_SNAPSHOTS, "/schedule/snapshot_interval_s", || {
+                format!("end_time_s / snapshot_interval_s = {n:.0} exceeds {MAX_SNAPSHOTS} snapshots; use an interval >= {} s", c.end_time_s / MAX_SNAPSHOTS)
+            });
+        }
+        if let Some(start) = c.drain_start_s {
+            let range = if end_ok {
+                format!(">= 0 and < end_time_s = {} (s), or null", c.end_time_s)
+            } else {
+                ">= 0 (s), or null".into()
+            };
+            self.number(
+                "/schedule/drain_start_s",
+                start,
+                &range,
+                start >= 0.0 && (!end_ok || start < c.end_time_s),
+            );
+        }
+        self.number(
+            "/schedule/drain_duration_s",
+            c.drain_duration_s,
+            "> 0 (s)",
+            c.drain_duration_s > 0.0,
+        );
+    }
+
+    fn numerics(&mut self, s: &Scenario) {
+        let n = &s.numerics;
+        self.number(
+            "/numerics/cfl",
+            n.cfl,
+            "> 0 and <= 0.5 (above 0.25 positivity is not guaranteed)",
+            n.cfl > 0.0 && n.cfl <= 0.5,
+        );
+        if let Some(dt) = n.max_time_step_s {
+            self.number(
+                "/numerics/max_time_step_s",
+                dt,
+                "> 0 (s), or null",
+                dt > 0.0,
+            );
+        }
+        let ptr = "/numerics/precursor_thickness_m";
+        let h = n.precursor_thickness_m;
+        if self.number(ptr, h, "> 0 (m)", h > 0.0)
+            && self.applies(ptr, &["material", "slope_deg", "inflow"])
+        {
+            let (h0, _, _) = s.inflow_state();
+            self.require(h < h0, ptr, || {
+                format!("must be thinner than the inflow, h0 = {h0:.4e} m (got {h})")
+            });
+        }
+        let t = n.limiter_theta;
+        self.number(
+            "/numerics/limiter_theta",
+            t,
+            "in [1, 2]",
+            (1.0..=2.0).contains(&t),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests;
