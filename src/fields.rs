@@ -154,7 +154,7 @@ pub fn encode_raw_le(data: &[f32]) -> Vec<u8> {
 
 /// Inverse of [`encode_raw_le`].
 pub fn decode_raw_le(bytes: &[u8]) -> Result<Vec<f32>, FieldsError> {
-    if bytes.len() % 4 != 0 {
+    if !bytes.len().is_multiple_of(4) {
         return Err(FieldsError::LengthMismatch {
             expected: bytes.len() / 4 * 4,
             actual: bytes.len(),

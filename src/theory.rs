@@ -117,7 +117,7 @@ pub fn dead_zone_extent(w_eff: f64, h_stag: f64, zeta: f64, mu_s: f64) -> Option
     let mu = zeta.tan();
     let big_h = h_stag / zeta.cos();
     let a = mu * mu - mu_s * mu_s;
-    if !(a > 0.0) {
+    if a <= 0.0 || a.is_nan() {
         return None;
     }
     let disc = 4.0 * mu_s * mu_s * big_h * big_h + a * mu_s * mu_s * w_eff * w_eff;

@@ -139,7 +139,7 @@ fn integrate(x0: f64, y0: State, x1: f64, rtol: f64, atol: f64) -> State {
         } else {
             h *= (0.9 * norm.powf(-0.25)).clamp(0.2, 1.0);
         }
-        if !(h > 1e-14 * x1.abs().max(1.0)) {
+        if h.is_nan() || h <= 1e-14 * x1.abs().max(1.0) {
             // Cannot happen for the η0 range the shooting explores; stop rather than loop.
             break;
         }
