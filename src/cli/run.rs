@@ -29,14 +29,21 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&args.scenario)
         .with_context(|| format!("cannot read {}", args.scenario.display()))?;
-    let json: serde_json::Value = serde_json::from_str(&text).context("scenario is not valid JSON")?;
+    let json: serde_json::Value =
+        serde_json::from_str(&text).context("scenario is not valid JSON")?;
     let scenario = parse_scenario(&json).map_err(|e| {
-        let lines: Vec<String> = e.0.iter().map(|f| format!("  {}: {}", f.pointer, f.reason)).collect();
+        let lines: Vec<String> =
+            e.0.iter()
+                .map(|f| format!("  {}: {}", f.pointer, f.reason))
+                .collect();
         anyhow::anyhow!("invalid scenario:\n{}", lines.join("\n"))
     })?;
-    let threads = args.threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let snapshots = args.out.join("snapshots");
-    std::fs::create_dir_all(&snapshots).with_context(|| format!("cannot create {}", snapshots.display()))?;
+    std::fs::create_dir_all(&snapshots)
+        .with_context(|| format!("cannot create {}", snapshots.display()))?;
 
     let mut run = Run::new(&scenario, threads)?;
     let grain = scenario.material.material().grain_diameter_m;
@@ -54,7 +61,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     bar.finish(&run.progress());
     let result = run.finish();
     write_fields(&args.out, "deposit_", &run.fields(), grain)?;
-    std::fs::write(args.out.join("result.json"), serde_json::to_string_pretty(&result)?)?;
+    std::fs::write(
+        args.out.join("result.json"),
+        serde_json::to_string_pretty(&result)?,
+    )?;
     std::fs::write(args.out.join("timeseries.csv"), series_csv(run.series()))?;
     eprintln!(
         "done: {} steps in {:.1} s ({:.3e} cell-steps/s); mass balance error {:.2e}; outputs in {}",
@@ -70,11 +80,22 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
 /// Writes `PREFIX{h,u,v,static}.npy` and `PREFIXh.png`.
 fn write_fields(dir: &Path, prefix: &str, f: &Fields, grain_diameter_m: f64) -> anyhow::Result<()> {
     let (rows, cols) = (f.cells_y, f.cells_x);
-    for (name, data) in [("h", &f.h), ("u", &f.u), ("v", &f.v), ("static", &f.static_mask)] {
-        std::fs::write(dir.join(format!("{prefix}{name}.npy")), encode_npy(data, rows, cols))?;
+    for (name, data) in [
+        ("h", &f.h),
+        ("u", &f.u),
+        ("v", &f.v),
+        ("static", &f.static_mask),
+    ] {
+        std::fs::write(
+            dir.join(format!("{prefix}{name}.npy")),
+            encode_npy(data, rows, cols),
+        )?;
     }
     let scale = fields::auto_scale("h", &f.h, grain_diameter_m);
-    std::fs::write(dir.join(format!("{prefix}h.png")), fields::encode_png(&f.h, rows, cols, &f.solid, scale))?;
+    std::fs::write(
+        dir.join(format!("{prefix}h.png")),
+        fields::encode_png(&f.h, rows, cols, &f.solid, scale),
+    )?;
     Ok(())
 }
 
@@ -86,11 +107,16 @@ struct ProgressLine {
 
 impl ProgressLine {
     fn new() -> Self {
-        ProgressLine { tty: std::io::stderr().is_terminal(), last: None }
+        ProgressLine {
+            tty: std::io::stderr().is_terminal(),
+            last: None,
+        }
     }
 
     fn line(p: &Progress) -> String {
-        let eta = p.eta_s.map_or("--".into(), |s| format!("{}m{:02}s", (s / 60.0) as u64, (s % 60.0) as u64));
+        let eta = p.eta_s.map_or("--".into(), |s| {
+            format!("{}m{:02}s", (s / 60.0) as u64, (s % 60.0) as u64)
+        });
         format!(
             "t = {:8.3} / {:.1} s  {:5.1} %  ETA {eta}  {:.1} M cell-steps/s",
             p.time_s,
@@ -101,7 +127,11 @@ impl ProgressLine {
     }
 
     fn show(&mut self, p: &Progress) {
-        let every = if self.tty { Duration::from_millis(250) } else { Duration::from_secs(10) };
+        let every = if self.tty {
+            Duration::from_millis(250)
+        } else {
+            Duration::from_secs(10)
+        };
         if self.last.is_some_and(|t| t.elapsed() < every) {
             return;
         }

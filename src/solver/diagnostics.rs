@@ -99,7 +99,12 @@ fn layout(ctx: &Context, fields: &Fields) -> Option<Layout> {
     let col = front_col;
     let below = (0..row).rev().find(|&j| !fields.solid[j * nx + col]);
     let above = (row + 1..fields.cells_y).find(|&j| !fields.solid[j * nx + col]);
-    Some(Layout { row, front_col, rear_col, side_rows: (below, above) })
+    Some(Layout {
+        row,
+        front_col,
+        rear_col,
+        side_rows: (below, above),
+    })
 }
 
 fn speed(fields: &Fields, k: usize) -> f64 {
@@ -123,7 +128,9 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
             * g.dy,
         ..FlowDiagnostics::default()
     };
-    let Some(l) = layout(ctx, fields) else { return d };
+    let Some(l) = layout(ctx, fields) else {
+        return d;
+    };
     let nx = fields.cells_x;
     let at = |i: usize| l.row * nx + i;
     // Dead zone: static, grain-covered cells walking upstream from the front face.
@@ -153,11 +160,17 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
     if let (Some(h1), Some(_)) = (ctx.shock_thickness_m, d.dead_zone_length_m) {
         let threshold = 0.5 * (ctx.inflow_thickness_m + h1);
         let from = dead.unwrap_or(l.front_col);
-        let upstream = (0..from).rev().find(|&i| (fields.h[at(i)] as f64) < threshold);
+        let upstream = (0..from)
+            .rev()
+            .find(|&i| (fields.h[at(i)] as f64) < threshold);
         if let Some(i) = upstream {
             // Linear interpolation between cells i and i + 1 (centres).
             let (ha, hb) = (fields.h[at(i)] as f64, fields.h[at(i + 1)] as f64);
-            let frac = if hb > ha { (threshold - ha) / (hb - ha) } else { 0.0 };
+            let frac = if hb > ha {
+                (threshold - ha) / (hb - ha)
+            } else {
+                0.0
+            };
             let x = (i as f64 + 0.5 + frac) * g.dx;
             d.bow_shock_standoff_m = Some(front_x - x);
         }
@@ -173,7 +186,9 @@ fn vacuum_length(fields: &Fields, ctx: &Context, l: &Layout) -> Option<f64> {
         return None;
     }
     let row = &fields.h[l.row * nx..(l.row + 1) * nx];
-    let end = (l.rear_col..nx).find(|&i| row[i] as f64 >= ctx.grain_diameter_m).unwrap_or(nx);
+    let end = (l.rear_col..nx)
+        .find(|&i| row[i] as f64 >= ctx.grain_diameter_m)
+        .unwrap_or(nx);
     Some((end - l.rear_col) as f64 * ctx.grid.dx)
 }
 
@@ -220,7 +235,10 @@ pub fn deposit(fields: &Fields, ctx: &Context, time_s: f64) -> DepositDiagnostic
         // The pile: thicker than the far-field deposit by more than a grain diameter.
         let threshold = far.unwrap_or(0.0) + ctx.grain_diameter_m;
         let row = &fields.h[l.row * nx..(l.row + 1) * nx];
-        let tip = (0..l.front_col).rev().take_while(|&i| row[i] as f64 > threshold).last();
+        let tip = (0..l.front_col)
+            .rev()
+            .take_while(|&i| row[i] as f64 > threshold)
+            .last();
         d.pile_length_m = Some(tip.map_or(0.0, |t| (l.front_col - t) as f64 * g.dx));
         d.vacuum_length_m = vacuum_length(fields, ctx, &l);
     }

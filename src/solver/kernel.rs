@@ -101,7 +101,9 @@ fn slope_h<R: Real>(theta: R, q0: R, q1: R, q2: R, s0: R, s2: R) -> R {
     let ghost2 = s0 * (two_q1 - q0) + m0 * q1;
     // Keep both face values non-negative (the positivity argument of KP2007).
     let limit = two_q1;
-    slope(theta, s0 * q0 + m0 * ghost0, q1, s2 * q2 + m2 * ghost2).min(limit).max(-limit)
+    slope(theta, s0 * q0 + m0 * ghost0, q1, s2 * q2 + m2 * ghost2)
+        .min(limit)
+        .max(-limit)
 }
 
 /// √2 h / √(h⁴ + max(h⁴, h_ε⁴)): multiplies a momentum to give the desingularised velocity
