@@ -65,7 +65,9 @@ pub struct Numerics {
     pub max_time_step_s: Option<f64>,
     /// Precursor thickness (m), paper: 0.1 mm.
     pub precursor_thickness_m: f64,
-    /// θ of the generalised minmod limiter, in [1, 2] (1 = classic minmod).
+    /// θ of the generalised minmod limiter, in [1, 2] (1 = classic minmod, 2 = MC). Default
+    /// 1.5 (numerics notes §3.2): sharper shocks and dead zones than 1, and unlike 2 it
+    /// converges cleanly at wet/dry fronts (Ritter test).
     pub limiter_theta: f64,
     /// h_ε (m) of the velocity desingularisation u = √2 h m / √(h⁴ + max(h⁴, h_ε⁴)).
     pub desingularisation_m: f64,
@@ -87,7 +89,7 @@ impl Default for Numerics {
             cfl: 0.25,
             max_time_step_s: Some(1e-4),
             precursor_thickness_m: 1e-4,
-            limiter_theta: 1.0,
+            limiter_theta: 1.5,
             desingularisation_m: 1e-5,
             dry_thickness_m: 1e-6,
             viscosity: true,

@@ -1,0 +1,174 @@
+//! The convective core against exact shallow-water solutions: the Ritter dam break (issue
+//! test 4) and a normal shock reflected from a wall (issue test 5, jump conditions 7.13/7.14).
+//! Gravity along the slope, friction and viscosity are switched off (`numerics.sources`,
+//! `numerics.viscosity`), leaving ∂t U + ∇·F(U) = 0 with g' = g cos ζ.
+
+mod solver_common;
+
+use chuteflow::solver::Solver;
+use chuteflow::solver::config::{EndBoundary, InitialState, SolverConfig};
+use chuteflow::solver::geometry::Obstacle;
+use solver_common::periodic_box;
+
+const ZETA_DEG: f64 = 35.0;
+
+fn g_normal() -> f64 {
+    9.81 * ZETA_DEG.to_radians().cos()
+}
+
+/// A frictionless, inviscid 1-D channel (4 periodic rows) of `nx` cells over `length_m`.
+fn channel(nx: usize, length_m: f64, ends: EndBoundary) -> SolverConfig {
+    let mut cfg = periodic_box(ZETA_DEG, nx, 4, 0.0, 0.0);
+    cfg.length_m = length_m;
+    cfg.width_m = 4.0 * length_m / nx as f64;
+    cfg.ends = ends;
+    cfg.numerics.sources = false;
+    cfg.numerics.viscosity = false;
+    cfg.numerics.max_time_step_s = None;
+    cfg
+}
+
+/// Ritter's solution for a dam at x0 holding depth h_l over a dry bed, at time t.
+fn ritter(x: f64, t: f64, x0: f64, h_l: f64) -> f64 {
+    let c0 = (g_normal() * h_l).sqrt();
+    let xi = (x - x0) / t;
+    if xi <= -c0 {
+        h_l
+    } else if xi < 2.0 * c0 {
+        (2.0 * c0 - xi).powi(2) / (9.0 * g_normal())
+    } else {
+        0.0
+    }
+}
+
+/// L1 error of h (relative to h_l) at t = 1 s on `nx` cells.
+fn dam_break_error(nx: usize) -> f64 {
+    let (length, x0, h_l, t_end) = (2.0, 1.0, 0.01, 1.0);
+    let mut cfg = channel(nx, length, EndBoundary::Wall);
+    let dx = length / nx as f64;
+    let row: Vec<f64> = (0..nx)
+        .map(|i| if (i as f64 + 0.5) * dx < x0 { h_l } else { 0.0 })
+        .collect();
+    let h: Vec<f64> = (0..4).flat_map(|_| row.clone()).collect();
+    cfg.initial = InitialState::Fields {
+        u: vec![0.0; h.len()],
+        v: vec![0.0; h.len()],
+        h,
+    };
+    cfg.numerics.precursor_thickness_m = 0.0;
+    let mut s = Solver::<f64>::new(&cfg).unwrap();
+    while s.time_s() < t_end - 1e-12 {
+        s.step_until(t_end).unwrap();
+    }
+    let f = s.fields();
+    let err: f64 = (0..nx)
+        .map(|i| (f.h[nx + i] as f64 - ritter((i as f64 + 0.5) * dx, t_end, x0, h_l)).abs())
+        .sum();
+    assert!(
+        s.mass_budget().clamp_m3 == 0.0,
+        "positivity clamp must not act at CFL 0.25"
+    );
+    err * dx / (h_l * length)
+}
+
+/// Issue test 4: the L1 error falls under refinement (by ≥ 1.5× per doubling: the scheme is
+/// second order in smooth parts, first order at the kinks and the wet/dry front), and is below
+/// 0.5 % of the dam depth on the finest grid.
+#[test]
+fn dam_break_converges_to_ritter() {
+    let errors: Vec<f64> = [100, 200, 400, 800]
+        .iter()
+        .map(|&n| dam_break_error(n))
+        .collect();
+    eprintln!("Ritter L1 errors (100, 200, 400, 800 cells): {errors:?}");
+    for w in errors.windows(2) {
+        assert!(
+            w[0] / w[1] > 1.5,
+            "errors {errors:?} must fall by 1.5x per refinement"
+        );
+    }
+    assert!(errors[3] < 5e-3, "finest-grid L1 error {:e}", errors[3]);
+}
+
+/// Shock speed S (upstream, wall frame) and depth h1 of the shock reflected from a wall by a
+/// stream (h0, u0): in the shock frame the upstream velocity is u0 + S, the downstream one S,
+/// so (7.14) with Fr = (u0 + S)/√(g' h0) and mass h0 (u0 + S) = h1 S fix S (bisection).
+fn reflected_shock(h0: f64, u0: f64) -> (f64, f64) {
+    let g = g_normal();
+    let residual = |s: f64| {
+        let fr = (u0 + s) / (g * h0).sqrt();
+        let h1 = 0.5 * h0 * ((1.0 + 8.0 * fr * fr).sqrt() - 1.0);
+        h0 * (u0 + s) - h1 * s
+    };
+    let (mut lo, mut hi) = (1e-6, 10.0);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if residual(lo) * residual(mid) <= 0.0 {
+            hi = mid
+        } else {
+            lo = mid
+        }
+    }
+    let s = 0.5 * (lo + hi);
+    (s, h0 * (u0 + s) / s)
+}
+
+/// Issue test 5: a supercritical stream (Fr 2.35) into a wall — an obstacle across the whole
+/// width — makes a shock whose depth and speed match the jump conditions within 1 % and 2 %.
+#[test]
+fn normal_shock_against_a_wall_matches_jump_conditions() {
+    let (h0, fr0) = (2.6e-3, 2.35);
+    let u0 = fr0 * (g_normal() * h0).sqrt();
+    let (nx, length, wall_x) = (400, 1.0, 0.9);
+    let mut cfg = channel(nx, length, EndBoundary::Open);
+    cfg.inflow_thickness_m = h0;
+    cfg.inflow_velocity_m_s = u0;
+    cfg.initial = InitialState::UniformFlow;
+    cfg.obstacles = vec![Obstacle::Rectangle {
+        front_x_m: wall_x,
+        center_y_m: 0.0,
+        length_m: 0.05,
+        width_m: 1.0,
+    }];
+    let mut s = Solver::<f64>::new(&cfg).unwrap();
+    let t_end = 1.5;
+    while s.time_s() < t_end - 1e-12 {
+        s.step_until(t_end).unwrap();
+    }
+    let (speed, h1) = reflected_shock(h0, u0);
+    let f = s.fields();
+    let dx = length / nx as f64;
+    let row = &f.h[nx..2 * nx];
+    // Depth: mean over the plateau between the wall and halfway to the shock.
+    let x_shock_exact = wall_x - speed * t_end;
+    let plateau: Vec<f64> = (0..nx)
+        .filter(|&i| {
+            let x = (i as f64 + 0.5) * dx;
+            x > 0.5 * (x_shock_exact + wall_x) && x < wall_x
+        })
+        .map(|i| row[i] as f64)
+        .collect();
+    let h1_sim = plateau.iter().sum::<f64>() / plateau.len() as f64;
+    eprintln!("reflected shock: h1 {h1_sim:e} (exact {h1:e})");
+    assert!(
+        (h1_sim - h1).abs() / h1 < 0.01,
+        "h1 simulated {h1_sim:e} vs exact {h1:e}"
+    );
+    // Position: where h crosses the mid-jump depth, walking upstream from the wall.
+    let mid = 0.5 * (h0 + h1);
+    let i = (0..(wall_x / dx) as usize)
+        .rev()
+        .find(|&i| (row[i] as f64) < mid)
+        .unwrap();
+    let frac = (mid - row[i] as f64) / (row[i + 1] - row[i]) as f64;
+    let x_sim = (i as f64 + 0.5 + frac) * dx;
+    let speed_sim = (wall_x - x_sim) / t_end;
+    eprintln!("reflected shock: speed {speed_sim} m/s (exact {speed})");
+    assert!(
+        (speed_sim - speed).abs() / speed < 0.02,
+        "shock speed {speed_sim} vs exact {speed}"
+    );
+    // Behind the shock the material is at rest against the wall.
+    let near_wall = (wall_x / dx) as usize - 2;
+    assert!((f.u[nx + near_wall] as f64).abs() < 0.02 * u0);
+}
