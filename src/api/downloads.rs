@@ -21,7 +21,7 @@ use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
 use crate::scenario::Scenario;
 use crate::storage::blobs::{self, BlobKind, FIELD_NAMES, FieldBlob};
-use crate::storage::fields_shim as fields; // SHIM: crate::fields after merging main
+use crate::fields;
 use crate::storage::jobs;
 
 /// Download bodies are sent in chunks of this size.

@@ -15,7 +15,7 @@ use super::{Shared, WorkerSettings};
 use crate::scenario::Scenario;
 use crate::storage::Db;
 use crate::storage::blobs::{self, PackedFields};
-use crate::storage::fields_shim as fields; // SHIM: crate::fields after merging main
+use crate::fields;
 use crate::storage::jobs::{self, Claimed, Completion};
 
 /// Messages in flight between a solver thread and its writer (each snapshot holds a copy

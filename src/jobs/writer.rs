@@ -12,7 +12,7 @@ use tokio::sync::mpsc;
 
 use crate::runner::{Progress, Sample, Snapshot};
 use crate::storage::blobs::{self, BlobKind, PackedFields};
-use crate::storage::fields_shim as fields; // SHIM: crate::fields after merging main
+use crate::fields;
 use crate::storage::{Db, jobs};
 
 /// What the solver thread hands over.

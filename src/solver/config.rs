@@ -49,16 +49,11 @@ pub enum InitialState {
     /// The whole fluid domain filled with the inflow state (h0, u0, 0).
     UniformFlow,
     /// Given fields (row-major [cells_y][cells_x]): thickness (m) and velocities (m/s).
-    Fields { h: Vec<f64>, u: Vec<f64>, v: Vec<f64> },
-}
-
-/// Interface flux formula.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FluxScheme {
-    /// Kurganov–Tadmor (2000) central flux, the paper's choice.
-    KurganovTadmor,
-    /// Kurganov–Noelle–Petrova (2001) central-upwind flux, less dissipative.
-    CentralUpwind,
+    Fields {
+        h: Vec<f64>,
+        u: Vec<f64>,
+        v: Vec<f64>,
+    },
 }
 
 /// Numerical parameters.
@@ -70,15 +65,22 @@ pub struct Numerics {
     pub max_time_step_s: Option<f64>,
     /// Precursor thickness (m), paper: 0.1 mm.
     pub precursor_thickness_m: f64,
-    /// θ of the generalised minmod limiter, in [1, 2] (1 = classic minmod).
+    /// θ of the generalised minmod limiter, in [1, 2] (1 = classic minmod, 2 = MC). Default
+    /// 1.5 (numerics notes §3.2): sharper shocks and dead zones than 1, and unlike 2 it
+    /// converges cleanly at wet/dry fronts (Ritter test).
     pub limiter_theta: f64,
     /// h_ε (m) of the velocity desingularisation u = √2 h m / √(h⁴ + max(h⁴, h_ε⁴)).
     pub desingularisation_m: f64,
     /// Cells thinner than this (m) carry no momentum.
     pub dry_thickness_m: f64,
-    pub flux: FluxScheme,
     /// Include the depth-averaged viscous term ∇·(ν h^{3/2} D) (2.2).
     pub viscosity: bool,
+    /// Static-face switch (numerics notes §2.4b): faces between two cells at rest carry no
+    /// numerical diffusion, which stops the dt-independent creep of static piles.
+    pub static_face_switch: bool,
+    /// Include gravity along the slope and basal friction (the source S of (2.3)). Off only to
+    /// verify the convective core against exact shallow-water solutions.
+    pub sources: bool,
 }
 
 impl Default for Numerics {
@@ -87,11 +89,12 @@ impl Default for Numerics {
             cfl: 0.25,
             max_time_step_s: Some(1e-4),
             precursor_thickness_m: 1e-4,
-            limiter_theta: 1.0,
+            limiter_theta: 1.5,
             desingularisation_m: 1e-5,
             dry_thickness_m: 1e-6,
-            flux: FluxScheme::KurganovTadmor,
             viscosity: true,
+            sources: true,
+            static_face_switch: true,
         }
     }
 }

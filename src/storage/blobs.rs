@@ -7,7 +7,7 @@
 use sqlx::{SqliteConnection, SqlitePool};
 
 use crate::solver::Fields;
-use crate::storage::fields_shim as fields; // SHIM: crate::fields after merging main
+use crate::fields;
 
 /// Blobs larger than this (bytes) are compressed at rest.
 pub const COMPRESS_ABOVE: usize = 16 * 1024;

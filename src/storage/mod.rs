@@ -7,8 +7,6 @@
 
 pub mod blobs;
 pub mod jobs;
-// SHIM: remove after merging main (crate::fields from branch pure).
-pub(crate) mod fields_shim;
 
 use std::path::Path;
 use std::str::FromStr;
