@@ -758,7 +758,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: 0.0001, precursor_thickness_m: 0.0001, limiter_theta: 1.0 }
+      default: { cfl: 0.25, max_time_step_s: 0.0001, precursor_thickness_m: 0.0001, limiter_theta: 1.5 }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -769,7 +769,7 @@ components:
           default: 0.0001
           description: Time-step cap (s); null = CFL-limited only.
         precursor_thickness_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.0001, description: "Precursor layer thickness (m), thinner than the inflow." }
-        limiter_theta: { type: number, minimum: 1, maximum: 2, default: 1.0, description: "θ of the generalised minmod limiter." }
+        limiter_theta: { type: number, minimum: 1, maximum: 2, default: 1.5, description: "θ of the generalised minmod limiter." }
     InflowState:
       type: object
       required: [thickness_m, velocity_m_s, froude]

@@ -155,8 +155,23 @@ async fn small_job_runs_to_successful_and_matches_the_solver() {
     .await;
     assert_eq!(r.headers()["x-array-shape"], "16,48");
     assert_eq!(r.headers()["x-array-dtype"], "<f4");
-    assert_eq!(r.headers()["x-grid-spacing"], "0.0125,0.0125");
-    assert_eq!(r.headers()["x-grid-origin"], "0.00625,-0.09375");
+    let pair = |name: &str| -> Vec<f64> {
+        r.headers()[name]
+            .to_str()
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let (spacing, origin) = (pair("x-grid-spacing"), pair("x-grid-origin"));
+    assert!(
+        (spacing[0] - 0.0125).abs() < 1e-12 && (spacing[1] - 0.0125).abs() < 1e-12,
+        "{spacing:?}"
+    );
+    assert!(
+        (origin[0] - 0.00625).abs() < 1e-12 && (origin[1] + 0.09375).abs() < 1e-12,
+        "{origin:?}"
+    );
     assert_close(
         &f32_le(&r.bytes().await.unwrap()),
         &expected.v,

@@ -13,13 +13,16 @@ use std::time::Duration;
 use common::{assert_close, config, read_npy, run_directly, spawn, temp_db};
 use serde_json::{Value, json};
 
-/// A run long enough (a few seconds on one thread) to be interrupted mid-way.
+/// Simulated end time of [`restart_scenario`] (s).
+const END_TIME_S: f64 = 4.0;
+
+/// A run long enough (about 5 s on one thread here) to be interrupted mid-way.
 fn restart_scenario() -> Value {
     json!({
         "name": "restart",
         "domain": { "length_m": 0.6, "width_m": 0.2, "cells_x": 96, "cells_y": 32 },
         "obstacles": [{ "type": "rectangle", "front_x_m": 0.2, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08 }],
-        "schedule": { "end_time_s": 1.0, "drain_start_s": null, "snapshot_interval_s": 0.25 },
+        "schedule": { "end_time_s": END_TIME_S, "drain_start_s": null, "snapshot_interval_s": 1.0 },
         "numerics": { "max_time_step_s": 0.0001 }
     })
 }
@@ -46,10 +49,10 @@ async fn check_finished_like_the_solver(app: &common::Api, id: &str, scenario: &
     let resumed = done["resumed_from_s"]
         .as_f64()
         .expect("the job was resumed from a checkpoint");
-    assert!(resumed > 0.0 && resumed < 1.0, "{done}");
+    assert!(resumed > 0.0 && resumed < END_TIME_S, "{done}");
     let (_, result) = app.get_json(&format!("/jobs/{id}/results")).await;
     assert!(
-        (result["run"]["simulated_time_s"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+        (result["run"]["simulated_time_s"].as_f64().unwrap() - END_TIME_S).abs() < 1e-9,
         "{result}"
     );
     let (_, snaps) = app.get_json(&format!("/jobs/{id}/snapshots")).await;

@@ -19,9 +19,9 @@ use super::extract::Query;
 use super::jobs::find;
 use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
+use crate::fields;
 use crate::scenario::Scenario;
 use crate::storage::blobs::{self, BlobKind, FIELD_NAMES, FieldBlob};
-use crate::fields;
 use crate::storage::jobs;
 
 /// Download bodies are sent in chunks of this size.

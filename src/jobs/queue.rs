@@ -12,10 +12,10 @@ use tokio_util::sync::CancellationToken;
 use super::worker::{self, Finished, JobRun, Outcome};
 use super::writer::{StoreStats, Writer};
 use super::{Shared, WorkerSettings};
+use crate::fields;
 use crate::scenario::Scenario;
 use crate::storage::Db;
 use crate::storage::blobs::{self, PackedFields};
-use crate::fields;
 use crate::storage::jobs::{self, Claimed, Completion};
 
 /// Messages in flight between a solver thread and its writer (each snapshot holds a copy

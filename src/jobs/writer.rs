@@ -10,9 +10,9 @@ use std::time::Instant;
 use serde::Serialize;
 use tokio::sync::mpsc;
 
+use crate::fields;
 use crate::runner::{Progress, Sample, Snapshot};
 use crate::storage::blobs::{self, BlobKind, PackedFields};
-use crate::fields;
 use crate::storage::{Db, jobs};
 
 /// What the solver thread hands over.

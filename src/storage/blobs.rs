@@ -6,8 +6,8 @@
 
 use sqlx::{SqliteConnection, SqlitePool};
 
-use crate::solver::Fields;
 use crate::fields;
+use crate::solver::Fields;
 
 /// Blobs larger than this (bytes) are compressed at rest.
 pub const COMPRESS_ABOVE: usize = 16 * 1024;
