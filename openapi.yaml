@@ -56,7 +56,7 @@ paths:
           description: The OpenAPI document.
           content:
             application/yaml:
-              schema: { type: string }
+              schema: { type: object, required: [openapi, paths] }
         default: { $ref: "#/components/responses/Problem" }
   /health:
     get:
@@ -382,7 +382,7 @@ components:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
     NoSuchJob:
-      description: No such job (type `.../no-such-job`), or no such snapshot or field.
+      description: No such job, or it was dismissed (type `.../no-such-job`), or no such snapshot or field.
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }

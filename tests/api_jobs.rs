@@ -235,8 +235,24 @@ async fn small_job_runs_to_successful_and_matches_the_solver() {
         (status, problem["type"].as_str().unwrap()),
         (404, NO_SUCH_JOB)
     );
-    let (_, snaps) = app.get_json(&format!("/jobs/{id}/snapshots")).await;
-    assert_eq!(snaps["snapshots"], json!([]));
+    for path in [
+        "snapshots",
+        "timeseries",
+        "snapshots/0/h",
+        "results/deposit",
+    ] {
+        let (status, problem) = app.get_json(&format!("/jobs/{id}/{path}")).await;
+        assert_eq!(
+            (status, problem["type"].as_str().unwrap()),
+            (404, NO_SUCH_JOB),
+            "{path}"
+        );
+    }
+    let (status, tombstone) = app.get_json(&format!("/jobs/{id}")).await;
+    assert_eq!(
+        (status, tombstone["status"].as_str().unwrap()),
+        (200, "dismissed")
+    );
     app.stop().await;
 }
 

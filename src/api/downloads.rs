@@ -16,7 +16,7 @@ use serde_json::{Value, json};
 use super::AppState;
 use super::error::ApiError;
 use super::extract::Query;
-use super::jobs::find;
+use super::jobs::{find, find_live};
 use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
 use crate::fields;
@@ -47,7 +47,7 @@ pub async fn snapshots(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find_live(&state, &id).await?;
     let stored = blobs::list_snapshots(state.db().pool(), row.seq).await?;
     let list: Vec<Value> = stored
         .iter()
@@ -65,7 +65,7 @@ pub async fn snapshot_field(
     Path((id, index, field)): Path<(String, String, String)>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find_live(&state, &id).await?;
     let missing = || {
         ApiError::NotFound(format!(
             "job {} has no snapshot {index:?} with a field {field:?}",

@@ -57,6 +57,15 @@ pub async fn find(state: &AppState, raw_id: &str) -> Result<JobRow, ApiError> {
         .ok_or(ApiError::NoSuchJob(id))
 }
 
+/// Looks up a job whose outputs may be read: dismissed jobs have none (404 no-such-job).
+pub async fn find_live(state: &AppState, raw_id: &str) -> Result<JobRow, ApiError> {
+    let row = find(state, raw_id).await?;
+    if row.status() == JobStatus::Dismissed {
+        return Err(ApiError::Dismissed { id: row.id });
+    }
+    Ok(row)
+}
+
 pub async fn status(
     State(state): State<AppState>,
     Path(id): Path<String>,
@@ -94,10 +103,12 @@ pub async fn list(
     State(state): State<AppState>,
     Query(q): Query<ListQuery>,
 ) -> Result<Json<Value>, ApiError> {
+    // `status=` (an empty list) is no filter.
     let statuses = match q.status.as_deref() {
         None => Vec::new(),
         Some(list) => list
             .split(',')
+            .filter(|s| !s.trim().is_empty())
             .map(|s| {
                 JobStatus::parse(s.trim())
                     .ok_or_else(|| ApiError::BadRequest(format!("unknown status {s:?}")))

@@ -9,7 +9,7 @@ use serde_json::{Map, Value, json};
 
 use super::AppState;
 use super::error::ApiError;
-use super::jobs::find;
+use super::jobs::{find, find_live};
 use super::negotiate::{self, CSV, JSON};
 use crate::storage::blobs::{self, FIELD_NAMES};
 use crate::storage::jobs::{self, JobRow, JobStatus};
@@ -75,7 +75,7 @@ pub async fn timeseries(
     Path(id): Path<String>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find_live(&state, &id).await?;
     let format = negotiate::choose(&headers, &[JSON, CSV])?;
     let samples = blobs::samples(state.db().pool(), row.seq).await?;
     let samples: Vec<Value> = samples

@@ -123,7 +123,7 @@ impl Writer {
         };
         stats.encode_s += t.elapsed().as_secs_f64();
         let t = Instant::now();
-        let mut tx = self.db.pool().begin().await?;
+        let mut tx = crate::storage::write_tx(self.db.pool()).await?;
         if let Some(packed) = &packed {
             blobs::put_snapshot(&mut tx, self.seq, index, time_s).await?;
             packed

@@ -240,7 +240,7 @@ pub async fn requeue(pool: &SqlitePool, seq: i64, message: &str) -> sqlx::Result
 
 /// Marks a running job failed with a message (its checkpoint is dropped).
 pub async fn mark_failed(pool: &SqlitePool, seq: i64, message: &str) -> sqlx::Result<()> {
-    let mut tx = pool.begin().await?;
+    let mut tx = super::write_tx(pool).await?;
     let t = now();
     sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL WHERE seq = ? AND status = 'running'")
         .bind(message)
@@ -264,7 +264,7 @@ pub struct Completion {
 /// Commits the result, the time series and the deposit together with the status change.
 /// Returns `false` (and changes nothing) when the job is no longer running.
 pub async fn complete(pool: &SqlitePool, seq: i64, c: &Completion) -> sqlx::Result<bool> {
-    let mut tx = pool.begin().await?;
+    let mut tx = super::write_tx(pool).await?;
     let t = now();
     let p = &c.end_progress;
     let done = sqlx::query(
@@ -314,7 +314,7 @@ pub async fn scenario(pool: &SqlitePool, seq: i64) -> sqlx::Result<Option<String
 /// finished one is marked dismissed and its result, blobs and samples are removed.
 /// Returns the updated row, or `None` for an unknown job.
 pub async fn dismiss(pool: &SqlitePool, id: &str) -> sqlx::Result<Option<JobRow>> {
-    let mut tx = pool.begin().await?;
+    let mut tx = super::write_tx(pool).await?;
     let row: Option<(i64, String)> = sqlx::query_as("SELECT seq, status FROM jobs WHERE id = ?")
         .bind(id)
         .fetch_optional(&mut *tx)

@@ -51,6 +51,13 @@ impl Db {
     }
 }
 
+/// Begins a write transaction. `BEGIN IMMEDIATE` takes the write lock up front, so a
+/// transaction that reads before it writes waits (busy timeout) for other writers instead of
+/// failing with SQLITE_BUSY when it upgrades its lock.
+pub async fn write_tx(pool: &SqlitePool) -> sqlx::Result<sqlx::Transaction<'static, sqlx::Sqlite>> {
+    pool.begin_with("BEGIN IMMEDIATE").await
+}
+
 /// Now as stored: RFC 3339 UTC with microseconds, so that text order is time order.
 pub fn now() -> String {
     chrono::Utc::now()
