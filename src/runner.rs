@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::scenario::Scenario;
 use crate::solver::diagnostics::{self, DepositDiagnostics, FlowDiagnostics};
-use crate::solver::{Fields, MassBudget, Solver, SolverError, SolverState};
+use crate::solver::{Fields, MassBudget, Real, Solver, SolverError, SolverState};
 use crate::theory::{self, Predictions, TheoryInput};
 
 /// `inflow` group of a result.
@@ -128,10 +128,13 @@ struct RunnerState {
     stopped_when_static: bool,
 }
 
-/// A run in progress.
-pub struct Run {
+/// A run in progress, with f32 fields (the product's precision).
+pub type Run = RunOf<f32>;
+
+/// A run in progress with fields of precision `R` (f64 runs serve as the reference for f32).
+pub struct RunOf<R> {
     scenario: Scenario,
-    solver: Solver<f32>,
+    solver: Solver<R>,
     state: RunnerState,
     started: Instant,
     steps_at_start: u64,
@@ -144,10 +147,10 @@ const MAX_STEPS_PER_ADVANCE: u64 = 200;
 /// Wall-time budget of one [`Run::advance`] call.
 const MAX_ADVANCE_WALL: Duration = Duration::from_millis(250);
 
-impl Run {
+impl<R: Real> RunOf<R> {
     /// Sets up a run of a validated scenario on `threads` solver threads.
-    pub fn new(scenario: &Scenario, threads: usize) -> Result<Run, SolverError> {
-        let solver = Solver::<f32>::with_threads(&scenario.solver_config(), threads)?;
+    pub fn new(scenario: &Scenario, threads: usize) -> Result<Self, SolverError> {
+        let solver = Solver::<R>::with_threads(&scenario.solver_config(), threads)?;
         let state = RunnerState {
             next_snapshot_index: 0,
             next_snapshot_time_s: 0.0,
@@ -158,7 +161,7 @@ impl Run {
             finished: false,
             stopped_when_static: false,
         };
-        Ok(Run {
+        Ok(RunOf {
             scenario: scenario.clone(),
             solver,
             state,
@@ -174,7 +177,7 @@ impl Run {
         scenario: &Scenario,
         threads: usize,
         checkpoint: &[u8],
-    ) -> Result<Run, SolverError> {
+    ) -> Result<Self, SolverError> {
         let bad = |why: &str| SolverError::Config(format!("unreadable checkpoint: {why}"));
         if checkpoint.len() < 8 {
             return Err(bad("too short"));
@@ -185,7 +188,7 @@ impl Run {
             .ok_or_else(|| bad("truncated"))?;
         let (runner, solver_state): (RunnerState, SolverState) =
             serde_json::from_slice(meta).map_err(|e| bad(&e.to_string()))?;
-        let mut run = Run::new(scenario, threads)?;
+        let mut run = Self::new(scenario, threads)?;
         run.solver
             .restore(&solver_state, &checkpoint[8 + meta_len..])?;
         run.steps_at_start = run.solver.steps();
@@ -213,7 +216,7 @@ impl Run {
         &self.scenario
     }
 
-    pub fn solver(&self) -> &Solver<f32> {
+    pub fn solver(&self) -> &Solver<R> {
         &self.solver
     }
 

@@ -39,13 +39,20 @@ fn check(slope_deg: f64, froude: f64, end_time_s: f64) {
         100.0 * (h_stag / theory.stagnation_thickness_m - 1.0),
         100.0 * (h_corner / theory.stagnation_thickness_m - 1.0),
     );
-    assert!((length - length_theory).abs() / length_theory < 0.30, "dead-zone length {length} vs {length_theory}");
+    assert!(
+        (length - length_theory).abs() / length_theory < 0.30,
+        "dead-zone length {length} vs {length_theory}"
+    );
     // (7.16) drops the source g cos ζ (tan ζ − μ) of (7.15). On the decelerating centre line
     // of these thick, slow flows μ_D < tan ζ, so the source only adds head: (7.16) is a lower
     // bound of the simulated stagnation thickness. It is not reached within 15 %: see the
     // validation report.
     assert!(h_stag > theory.stagnation_thickness_m && h_stag < 2.0 * theory.stagnation_thickness_m);
-    assert!(r.mass_balance.relative_error < 1e-4, "mass balance {:e}", r.mass_balance.relative_error);
+    assert!(
+        r.mass_balance.relative_error < 1e-4,
+        "mass balance {:e}",
+        r.mass_balance.relative_error
+    );
 }
 
 #[test]

@@ -140,7 +140,17 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
         .last();
     let front_x = l.front_col as f64 * g.dx;
     if let Some(tip) = dead {
-        d.dead_zone_length_m = Some(front_x - tip as f64 * g.dx);
+        // Sub-cell tip: where the centre-line speed crosses the static threshold, linearly
+        // between the moving cell upstream and the first static cell.
+        let x_tip = match tip.checked_sub(1) {
+            Some(up) => {
+                let (s_up, s_tip) = (speed(fields, at(up)), speed(fields, at(tip)));
+                let frac = ((s_up - STATIC_SPEED_M_S) / (s_up - s_tip).max(1e-300)).clamp(0.0, 1.0);
+                g.x_center(up) + frac * g.dx
+            }
+            None => 0.0,
+        };
+        d.dead_zone_length_m = Some(front_x - x_tip);
         d.stagnation_thickness_m = Some(fields.h[at(tip)] as f64);
     } else if l.front_col > 0 && fields.h[at(l.front_col - 1)] as f64 > ctx.grain_diameter_m {
         // Flow reaches the face: the stagnation point is on the face itself.

@@ -1,0 +1,80 @@
+//! Issue 4: f32 storage keeps the answers. The coarse supercritical case run with f32 and with
+//! f64 fields agrees within 0.5 % on the stagnation thickness, the deposit volume and the
+//! far-field deposit; the dead-zone and vacuum lengths agree to within one cell (the static /
+//! moving switch at the dead-zone tip and the grain-free threshold amplify round-off by one
+//! cell), the maximum thickness within 2 %; both close the mass balance.
+
+use chuteflow::runner::{Advance, RunOf, RunResult};
+use chuteflow::scenario::parse_scenario;
+use chuteflow::solver::Real;
+
+fn run<R: Real>() -> RunResult {
+    let json = serde_json::json!({
+        "slope_deg": 35.0,
+        "inflow": {"froude": 2.35},
+        "domain": {"length_m": 1.0, "width_m": 0.3, "cells_x": 240, "cells_y": 72},
+        "obstacles": [{"type": "rectangle", "front_x_m": 0.4, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08}],
+        "schedule": {"end_time_s": 9.0, "drain_start_s": 6.0, "drain_duration_s": 0.5, "snapshot_interval_s": 9.0},
+        "numerics": {"max_time_step_s": null}
+    });
+    let scenario = parse_scenario(&json).unwrap();
+    let mut run = RunOf::<R>::new(&scenario, 2).unwrap();
+    while !matches!(run.advance().unwrap(), Advance::Finished) {}
+    run.finish()
+}
+
+#[test]
+fn f32_fields_agree_with_f64_reference() {
+    let (a, b) = (run::<f32>(), run::<f64>());
+    let (sa, sb) = (a.steady.unwrap(), b.steady.unwrap());
+    eprintln!(
+        "f32 steady {sa:?}\nf64 steady {sb:?}\nf32 deposit {:?}\nf64 deposit {:?}",
+        a.deposit, b.deposit
+    );
+    eprintln!(
+        "mass balance f32 {:e}, f64 {:e}",
+        a.mass_balance.relative_error, b.mass_balance.relative_error
+    );
+    let close = |x: f64, y: f64, what: &str| {
+        assert!(
+            (x - y).abs() <= 5e-3 * y.abs(),
+            "{what}: f32 {x} vs f64 {y}"
+        )
+    };
+    let dx = 1.0 / 240.0;
+    let within_cell = |x: Option<f64>, y: Option<f64>, what: &str| {
+        let (x, y) = (x.unwrap(), y.unwrap());
+        assert!((x - y).abs() <= dx + 1e-12, "{what}: f32 {x} vs f64 {y}");
+    };
+    within_cell(
+        sa.dead_zone_length_m,
+        sb.dead_zone_length_m,
+        "dead-zone length",
+    );
+    within_cell(sa.vacuum_length_m, sb.vacuum_length_m, "vacuum length");
+    within_cell(
+        a.deposit.vacuum_length_m,
+        b.deposit.vacuum_length_m,
+        "deposit vacuum length",
+    );
+    within_cell(
+        a.deposit.pile_length_m,
+        b.deposit.pile_length_m,
+        "pile length",
+    );
+    close(
+        sa.stagnation_thickness_m.unwrap(),
+        sb.stagnation_thickness_m.unwrap(),
+        "stagnation thickness",
+    );
+    close(a.deposit.volume_m3, b.deposit.volume_m3, "deposit volume");
+    close(
+        a.deposit.far_field_thickness_m.unwrap(),
+        b.deposit.far_field_thickness_m.unwrap(),
+        "far-field deposit",
+    );
+    let max_rel =
+        (a.deposit.max_thickness_m - b.deposit.max_thickness_m).abs() / b.deposit.max_thickness_m;
+    assert!(max_rel < 0.02, "max thickness differs by {max_rel:e}");
+    assert!(a.mass_balance.relative_error < 1e-4 && b.mass_balance.relative_error < 1e-10);
+}
