@@ -94,6 +94,8 @@ pub(crate) struct Engine<R> {
     speed: [Vec<R>; 2],
     /// Fluid mask with ghosts: 1 fluid, 0 solid.
     pub mask: Vec<R>,
+    /// Per padded row: does it hold a solid cell? Rows without take the unmasked fast path.
+    solid_rows: Vec<bool>,
     scratch: Vec<Scratch<R>>,
     chunk_rows: usize,
     pool: Option<rayon::ThreadPool>,
@@ -191,7 +193,12 @@ impl<R: Real> Engine<R> {
             }
         }
         bounds.fill_mask(&mut mask, nx, ny, stride);
+        let solid_rows = mask
+            .chunks(stride)
+            .map(|row| row.iter().any(|s| *s == R::ZERO))
+            .collect();
         Ok(Engine {
+            solid_rows,
             nx,
             ny,
             stride,
@@ -335,6 +342,7 @@ impl<R: Real> Engine<R> {
             (&self.a, &mut self.b)
         };
         let view = View {
+            solid_rows: &self.solid_rows,
             st: input,
             u: &self.vel_u,
             v: &self.vel_v,
@@ -372,6 +380,8 @@ impl<R: Real> Engine<R> {
 /// Read-only view of a stage's input.
 struct View<'a, R> {
     st: &'a State<R>,
+    /// Per padded row: does it contain a solid cell (obstacle or wall ghost)?
+    solid_rows: &'a [bool],
     u: &'a [R],
     v: &'a [R],
     s: &'a [R],
@@ -399,7 +409,12 @@ impl<R: Real> View<'_, R> {
             s: rows.map(|r| &self.s[r]),
         };
         let [oh, on, ot] = out;
-        kernel::face_fluxes(c, &st, oh, on, ot);
+        // Padded rows j .. j+3 contain a solid cell?
+        if self.solid_rows[j..j + 4].iter().any(|s| *s) {
+            kernel::face_fluxes::<R, true>(c, &st, oh, on, ot);
+        } else {
+            kernel::face_fluxes::<R, false>(c, &st, oh, on, ot);
+        }
     }
 
     /// Viscous y-fluxes through the face below interior row j.
@@ -443,7 +458,11 @@ impl<R: Real> View<'_, R> {
             s: [0, 1, 2, 3].map(|k| &self.s[win(k)]),
         };
         let [fh, fm, fn_] = fx;
-        kernel::face_fluxes(c, &st, fh, fm, fn_);
+        if self.solid_rows[j + GHOST] {
+            kernel::face_fluxes::<R, true>(c, &st, fh, fm, fn_);
+        } else {
+            kernel::face_fluxes::<R, false>(c, &st, fh, fm, fn_);
+        }
         let up = self.row(j + GHOST + 1);
         let dn = self.row(j + GHOST - 1);
         let [vm, vn] = vx;

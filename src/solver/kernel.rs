@@ -127,7 +127,8 @@ pub struct Stencil<'a, R> {
 /// Kurganov–Tadmor (2000) central fluxes through a row of faces, with minmod reconstruction
 /// of (h, n, t), desingularised face velocities, and mirror states at solid neighbours.
 /// Writes mass, normal-momentum and tangential-momentum fluxes.
-pub fn face_fluxes<R: Real>(
+/// `MASKED = false` is the fast path for stencils without solid cells.
+pub fn face_fluxes<R: Real, const MASKED: bool>(
     c: &Coeffs<R>,
     st: &Stencil<'_, R>,
     out_h: &mut [R],
@@ -144,29 +145,43 @@ pub fn face_fluxes<R: Real>(
     let (theta, g, eps4) = (c.theta, c.g_normal, c.eps4);
     let half_g = R::HALF * g;
     for f in 0..len {
-        // Solid neighbours of the left cell (1) and of the right cell (2) take mirror values.
-        let (m0, m1, m2, m3) = (
-            R::ONE - s0[f],
-            R::ONE - s1[f],
-            R::ONE - s2[f],
-            R::ONE - s3[f],
-        );
-        // Left face state, from cell 1.
-        let hl = h1[f] + R::HALF * slope_h(theta, h0[f], h1[f], h2[f], s0[f], s2[f]);
-        let nl = n1[f] + R::HALF * slope(theta, n0[f] - m0 * n1[f], n1[f], n2[f] - m2 * n1[f]);
-        let tl = t1[f] + R::HALF * slope(theta, t0[f] + m0 * t1[f], t1[f], t2[f] + m2 * t1[f]);
-        // Right face state, from cell 2.
-        let hr = h2[f] - R::HALF * slope_h(theta, h1[f], h2[f], h3[f], s1[f], s3[f]);
-        let nr = n2[f] - R::HALF * slope(theta, n1[f] - m1 * n2[f], n2[f], n3[f] - m3 * n2[f]);
-        let tr = t2[f] - R::HALF * slope(theta, t1[f] + m1 * t2[f], t2[f], t3[f] + m3 * t2[f]);
-        // A solid cell on one side of the face: that side is the mirror of the other.
-        let (sl, sr) = (s1[f], s2[f]);
-        let hl2 = (sl * hl + m1 * hr).max(R::ZERO);
-        let nl2 = sl * nl - m1 * nr;
-        let tl2 = sl * tl + m1 * tr;
-        let hr2 = (sr * hr + m2 * hl).max(R::ZERO);
-        let nr2 = sr * nr - m2 * nl;
-        let tr2 = sr * tr + m2 * tl;
+        let (hl2, nl2, tl2, hr2, nr2, tr2) = if MASKED {
+            // Solid neighbours of the left cell (1) and of the right cell (2) take mirror values.
+            let (m0, m1, m2, m3) = (
+                R::ONE - s0[f],
+                R::ONE - s1[f],
+                R::ONE - s2[f],
+                R::ONE - s3[f],
+            );
+            // Left face state, from cell 1.
+            let hl = h1[f] + R::HALF * slope_h(theta, h0[f], h1[f], h2[f], s0[f], s2[f]);
+            let nl = n1[f] + R::HALF * slope(theta, n0[f] - m0 * n1[f], n1[f], n2[f] - m2 * n1[f]);
+            let tl = t1[f] + R::HALF * slope(theta, t0[f] + m0 * t1[f], t1[f], t2[f] + m2 * t1[f]);
+            // Right face state, from cell 2.
+            let hr = h2[f] - R::HALF * slope_h(theta, h1[f], h2[f], h3[f], s1[f], s3[f]);
+            let nr = n2[f] - R::HALF * slope(theta, n1[f] - m1 * n2[f], n2[f], n3[f] - m3 * n2[f]);
+            let tr = t2[f] - R::HALF * slope(theta, t1[f] + m1 * t2[f], t2[f], t3[f] + m3 * t2[f]);
+            // A solid cell on one side of the face: that side is the mirror of the other.
+            let (sl, sr) = (s1[f], s2[f]);
+            (
+                (sl * hl + m1 * hr).max(R::ZERO),
+                sl * nl - m1 * nr,
+                sl * tl + m1 * tr,
+                (sr * hr + m2 * hl).max(R::ZERO),
+                sr * nr - m2 * nl,
+                sr * tr + m2 * tl,
+            )
+        } else {
+            // All four cells are fluid: plain minmod reconstruction.
+            (
+                h1[f] + R::HALF * slope(theta, h0[f], h1[f], h2[f]),
+                n1[f] + R::HALF * slope(theta, n0[f], n1[f], n2[f]),
+                t1[f] + R::HALF * slope(theta, t0[f], t1[f], t2[f]),
+                h2[f] - R::HALF * slope(theta, h1[f], h2[f], h3[f]),
+                n2[f] - R::HALF * slope(theta, n1[f], n2[f], n3[f]),
+                t2[f] - R::HALF * slope(theta, t1[f], t2[f], t3[f]),
+            )
+        };
         // Desingularised velocities; momenta recomputed as h·u for consistency (KP2007).
         let wl = inv_thickness(hl2, eps4);
         let wr = inv_thickness(hr2, eps4);
