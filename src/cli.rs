@@ -4,5 +4,5 @@
 mod bench;
 mod run;
 
-pub use bench::{BenchArgs, bench};
+pub use bench::{BenchArgs, BenchResult, bench, bench_scenario, measure};
 pub use run::{RunArgs, run};

@@ -250,7 +250,11 @@ impl<R: Real> Engine<R> {
         let rows = |vu: &mut [R], vv: &mut [R], sx: &mut [R], sy: &mut [R], r: usize| {
             let span = r * stride..(r + 1) * stride;
             let (h, m, n) = (&st.h[span.clone()], &st.m[span.clone()], &st.n[span]);
-            kernel::velocities(&c, h, m, n, vu, vv, sx, sy)
+            if use_b {
+                kernel::velocities::<R, false>(&c, h, m, n, vu, vv, sx, sy)
+            } else {
+                kernel::velocities::<R, true>(&c, h, m, n, vu, vv, sx, sy)
+            }
         };
         let (vel_u, vel_v) = (&mut self.vel_u, &mut self.vel_v);
         let [speed_x, speed_y] = &mut self.speed;

@@ -369,8 +369,7 @@ pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
             + ly * (van[i] - vbn[i]);
         // Friction threshold: μ_S,max for material static at the stage start, else μ(h, Fr).
         let was_static = ms == R::ZERO && ns == R::ZERO;
-        let speed = (u[i] * u[i] + v[i] * v[i]).sqrt();
-        let froude = speed / (c.g_normal * hs).sqrt().max(R::of(1e-30));
+        let froude = ((u[i] * u[i] + v[i] * v[i]) / (c.g_normal * hs).max(R::of(1e-30))).sqrt();
         let mu = R::select(
             was_static,
             fr.mu_static_max(h_new),
@@ -397,8 +396,9 @@ pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
 
 /// Desingularised velocities of a row and the row's wave-speed maxima
 /// (max |u| + c, max |v| + c, max h, and a NaN-propagating checksum); `sx`, `sy` are scratch.
+/// Without `MAXIMA` (the second stage needs no time step) only the checksum is returned.
 #[allow(clippy::too_many_arguments)]
-pub fn velocities<R: Real>(
+pub fn velocities<R: Real, const MAXIMA: bool>(
     c: &Coeffs<R>,
     h: &[R],
     m: &[R],
@@ -416,16 +416,22 @@ pub fn velocities<R: Real>(
         let (ui, vi) = (m[i] * w, n[i] * w);
         u[i] = ui;
         v[i] = vi;
-        let cel = (c.g_normal * h[i]).sqrt();
-        sx[i] = ui.abs() + cel;
-        sy[i] = vi.abs() + cel;
+        if MAXIMA {
+            let cel = (c.g_normal * h[i]).sqrt();
+            sx[i] = ui.abs() + cel;
+            sy[i] = vi.abs() + cel;
+        }
     }
     let (u, v, sx, sy) = (&u[..len], &v[..len], &sx[..len], &sy[..len]);
     let max = |a: R, b: R| a.max(b);
+    let checksum = reduce_lanes(len, R::ZERO, |i| h[i] + u[i] + v[i], |a, b| a + b);
+    if !MAXIMA {
+        return [R::ZERO, R::ZERO, R::ZERO, checksum];
+    }
     [
         reduce_lanes(len, R::ZERO, |i| sx[i], max),
         reduce_lanes(len, R::ZERO, |i| sy[i], max),
         reduce_lanes(len, R::ZERO, |i| h[i], max),
-        reduce_lanes(len, R::ZERO, |i| h[i] + u[i] + v[i], |a, b| a + b),
+        checksum,
     ]
 }
