@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use super::boundary::Boundaries;
 use super::config::{EndBoundary, SolverConfig};
 use super::geometry::Grid;
-use super::kernel::{self, Coeffs, FrictionCoeffs, RowUpdate, Stencil};
+use super::kernel::{self, Coeffs, Faces, FrictionCoeffs, Line, RowUpdate};
 use super::material::GRAVITY;
 use super::real::Real;
 use super::{MassBudget, SolverError};
@@ -39,6 +39,9 @@ impl<R: Real> State<R> {
 /// Per-chunk scratch rows, allocated once.
 struct Scratch<R> {
     clamp: Vec<R>,
+    /// x-slopes of one row's cells −1 ..= nx, and y-slopes of two rows (rolling).
+    sx: [Vec<R>; 3],
+    sy: [[Vec<R>; 3]; 2],
     fx: [Vec<R>; 3],
     vx: [Vec<R>; 2],
     gy: [[Vec<R>; 3]; 2],
@@ -50,6 +53,8 @@ impl<R: Real> Scratch<R> {
         let row = |k| vec![R::ZERO; k];
         Scratch {
             clamp: row(nx),
+            sx: [row(nx + 2), row(nx + 2), row(nx + 2)],
+            sy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
             fx: [row(nx + 1), row(nx + 1), row(nx + 1)],
             vx: [row(nx + 1), row(nx + 1)],
             gy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
@@ -400,24 +405,54 @@ impl<R: Real> View<'_, R> {
         r * self.stride
     }
 
-    /// Convective y-fluxes through the face below interior row j (between rows j−1 and j).
-    fn y_faces(&self, c: &Coeffs<R>, j: usize, out: &mut [Vec<R>; 3]) {
+    /// y-slopes of the cells of padded row `pr` (1 ..= ny + 2).
+    fn y_slopes(&self, c: &Coeffs<R>, pr: usize, out: &mut [Vec<R>; 3]) {
         let nx = self.nx;
         let at = |r: usize| self.row(r) + GHOST..self.row(r) + GHOST + nx;
-        // Padded rows j−2 .. j+1 are j .. j+3.
-        let rows = [at(j), at(j + 1), at(j + 2), at(j + 3)];
-        let st = Stencil {
+        let rows = [at(pr - 1), at(pr), at(pr + 1)];
+        let line = Line {
             h: rows.clone().map(|r| &self.st.h[r]),
             n: rows.clone().map(|r| &self.st.n[r]),
             t: rows.clone().map(|r| &self.st.m[r]),
             s: rows.map(|r| &self.s[r]),
         };
-        let [oh, on, ot] = out;
-        // Padded rows j .. j+3 contain a solid cell?
-        if self.solid_rows[j..j + 4].iter().any(|s| *s) {
-            kernel::face_fluxes::<R, true>(c, &st, oh, on, ot);
+        let [a, b, d] = out;
+        let out = [&mut a[..], &mut b[..], &mut d[..]];
+        if self.solid_rows[pr - 1..=pr + 1].iter().any(|s| *s) {
+            kernel::slopes::<R, true>(c.theta, &line, out);
         } else {
-            kernel::face_fluxes::<R, false>(c, &st, oh, on, ot);
+            kernel::slopes::<R, false>(c.theta, &line, out);
+        }
+    }
+
+    /// Convective y-fluxes through the face between padded rows `pr − 1` and `pr`, given
+    /// their y-slopes.
+    fn y_faces(
+        &self,
+        c: &Coeffs<R>,
+        pr: usize,
+        below: &[Vec<R>; 3],
+        above: &[Vec<R>; 3],
+        out: &mut [Vec<R>; 3],
+    ) {
+        let nx = self.nx;
+        let at = |r: usize| self.row(r) + GHOST..self.row(r) + GHOST + nx;
+        let rows = [at(pr - 1), at(pr)];
+        let faces = Faces {
+            h: rows.clone().map(|r| &self.st.h[r]),
+            n: rows.clone().map(|r| &self.st.n[r]),
+            t: rows.clone().map(|r| &self.st.m[r]),
+            s: rows.map(|r| &self.s[r]),
+            slope: [
+                below.each_ref().map(|x| &x[..]),
+                above.each_ref().map(|x| &x[..]),
+            ],
+        };
+        let [oh, on, ot] = out;
+        if self.solid_rows[pr - 1] || self.solid_rows[pr] {
+            kernel::face_fluxes::<R, true>(c, &faces, oh, on, ot);
+        } else {
+            kernel::face_fluxes::<R, false>(c, &faces, oh, on, ot);
         }
     }
 
@@ -448,24 +483,46 @@ impl<R: Real> View<'_, R> {
         &self,
         c: &Coeffs<R>,
         j: usize,
+        sx: &mut [Vec<R>; 3],
         fx: &mut [Vec<R>; 3],
         vx: &mut [Vec<R>; 2],
     ) -> (f64, f64) {
         let nx = self.nx;
         let base = self.row(j + GHOST);
-        // Face f lies between cells f−1 and f; its stencil starts at padded column f.
+        // Face f lies between cells f−1 and f (padded columns f + 1 and f + 2).
         let win = |k: usize| base + k..base + k + nx + 1;
-        let st = Stencil {
-            h: [0, 1, 2, 3].map(|k| &self.st.h[win(k)]),
-            n: [0, 1, 2, 3].map(|k| &self.st.m[win(k)]),
-            t: [0, 1, 2, 3].map(|k| &self.st.n[win(k)]),
-            s: [0, 1, 2, 3].map(|k| &self.s[win(k)]),
+        let cells = |k: usize| base + k..base + k + nx + 2;
+        let line = Line {
+            h: [0, 1, 2].map(|k| &self.st.h[cells(k)]),
+            n: [0, 1, 2].map(|k| &self.st.m[cells(k)]),
+            t: [0, 1, 2].map(|k| &self.st.n[cells(k)]),
+            s: [0, 1, 2].map(|k| &self.s[cells(k)]),
+        };
+        let masked = self.solid_rows[j + GHOST];
+        {
+            let [a, b, d] = &mut *sx;
+            let out = [&mut a[..], &mut b[..], &mut d[..]];
+            if masked {
+                kernel::slopes::<R, true>(c.theta, &line, out);
+            } else {
+                kernel::slopes::<R, false>(c.theta, &line, out);
+            }
+        }
+        let faces = Faces {
+            h: [1, 2].map(|k| &self.st.h[win(k)]),
+            n: [1, 2].map(|k| &self.st.m[win(k)]),
+            t: [1, 2].map(|k| &self.st.n[win(k)]),
+            s: [1, 2].map(|k| &self.s[win(k)]),
+            slope: [
+                sx.each_ref().map(|x| &x[..nx + 1]),
+                sx.each_ref().map(|x| &x[1..nx + 2]),
+            ],
         };
         let [fh, fm, fn_] = fx;
-        if self.solid_rows[j + GHOST] {
-            kernel::face_fluxes::<R, true>(c, &st, fh, fm, fn_);
+        if masked {
+            kernel::face_fluxes::<R, true>(c, &faces, fh, fm, fn_);
         } else {
-            kernel::face_fluxes::<R, false>(c, &st, fh, fm, fn_);
+            kernel::face_fluxes::<R, false>(c, &faces, fh, fm, fn_);
         }
         let up = self.row(j + GHOST + 1);
         let dn = self.row(j + GHOST - 1);
@@ -501,6 +558,8 @@ impl<R: Real> View<'_, R> {
         let mut sums = StageSums::default();
         let Scratch {
             clamp,
+            sx,
+            sy,
             fx,
             vx,
             gy,
@@ -510,13 +569,21 @@ impl<R: Real> View<'_, R> {
         let (mut gb, mut ga) = (&mut below[0], &mut above[0]);
         let (vbelow, vabove) = vy.split_at_mut(1);
         let (mut vb, mut va) = (&mut vbelow[0], &mut vabove[0]);
-        self.y_faces(c, j0, gb);
+        let (slo, shi) = sy.split_at_mut(1);
+        let (mut ys_lo, mut ys_hi) = (&mut slo[0], &mut shi[0]);
+        // Interior row j is padded row j + 2; the face below it lies between padded rows
+        // j + 1 and j + 2, and each row's y-slopes serve the faces below and above it.
+        self.y_slopes(c, j0 + 1, ys_lo);
+        self.y_slopes(c, j0 + 2, ys_hi);
+        self.y_faces(c, j0 + 2, ys_lo, ys_hi, gb);
         self.y_viscous(c, j0, vb);
         for r in 0..rows {
             let j = j0 + r;
-            self.y_faces(c, j + 1, ga);
+            std::mem::swap(&mut ys_lo, &mut ys_hi);
+            self.y_slopes(c, j + 3, ys_hi);
+            self.y_faces(c, j + 3, ys_lo, ys_hi, ga);
             self.y_viscous(c, j + 1, va);
-            let (fin, fout) = self.x_faces(c, j, fx, vx);
+            let (fin, fout) = self.x_faces(c, j, sx, fx, vx);
             sums.inflow += fin;
             sums.outflow += fout;
             let cells = self.row(j + GHOST) + GHOST..self.row(j + GHOST) + GHOST + nx;

@@ -115,22 +115,56 @@ pub fn inv_thickness<R: Real>(h: R, eps4: R) -> R {
     R::of(std::f64::consts::SQRT_2) * h / (h4 + h4.max(eps4)).sqrt()
 }
 
-/// The 4-cell stencil around a row of faces: cell `k` of face `f` is `x[k][f]`, cells 1 and 2
-/// are left and right of the face.
-pub struct Stencil<'a, R> {
-    pub h: [&'a [R]; 4],
-    pub n: [&'a [R]; 4],
-    pub t: [&'a [R]; 4],
-    pub s: [&'a [R]; 4],
+/// A row of cells (index 1) with their neighbours before (0) and after (1) along the
+/// reconstruction direction.
+pub struct Line<'a, R> {
+    pub h: [&'a [R]; 3],
+    pub n: [&'a [R]; 3],
+    pub t: [&'a [R]; 3],
+    pub s: [&'a [R]; 3],
 }
 
-/// Kurganov–Tadmor (2000) central fluxes through a row of faces, with minmod reconstruction
-/// of (h, n, t), desingularised face velocities, and mirror states at solid neighbours.
-/// Writes mass, normal-momentum and tangential-momentum fluxes.
-/// `MASKED = false` is the fast path for stencils without solid cells.
+/// Limited slopes (h, n, t) of a row of cells, computed once per cell and direction.
+/// `MASKED = false` is the fast path when no cell of the line is solid.
+pub fn slopes<R: Real, const MASKED: bool>(theta: R, l: &Line<'_, R>, out: [&mut [R]; 3]) {
+    let [oh, on, ot] = out;
+    let len = oh.len();
+    let (on, ot) = (&mut on[..len], &mut ot[..len]);
+    let [h0, h1, h2] = l.h.map(|x| &x[..len]);
+    let [n0, n1, n2] = l.n.map(|x| &x[..len]);
+    let [t0, t1, t2] = l.t.map(|x| &x[..len]);
+    let [s0, _, s2] = l.s.map(|x| &x[..len]);
+    for i in 0..len {
+        if MASKED {
+            // Solid neighbours take mirror momenta and an extrapolated thickness.
+            let (m0, m2) = (R::ONE - s0[i], R::ONE - s2[i]);
+            oh[i] = slope_h(theta, h0[i], h1[i], h2[i], s0[i], s2[i]);
+            on[i] = slope(theta, n0[i] - m0 * n1[i], n1[i], n2[i] - m2 * n1[i]);
+            ot[i] = slope(theta, t0[i] + m0 * t1[i], t1[i], t2[i] + m2 * t1[i]);
+        } else {
+            oh[i] = slope(theta, h0[i], h1[i], h2[i]);
+            on[i] = slope(theta, n0[i], n1[i], n2[i]);
+            ot[i] = slope(theta, t0[i], t1[i], t2[i]);
+        }
+    }
+}
+
+/// The cells left (0) and right (1) of a row of faces, with their slopes `slope[side][var]`.
+pub struct Faces<'a, R> {
+    pub h: [&'a [R]; 2],
+    pub n: [&'a [R]; 2],
+    pub t: [&'a [R]; 2],
+    pub s: [&'a [R]; 2],
+    pub slope: [[&'a [R]; 3]; 2],
+}
+
+/// Kurganov–Tadmor (2000) central fluxes through a row of faces, from the limited linear
+/// reconstruction of (h, n, t), desingularised face velocities, and mirror states at solid
+/// neighbours. Writes mass, normal-momentum and tangential-momentum fluxes.
+/// `MASKED = false` is the fast path when neither side is solid.
 pub fn face_fluxes<R: Real, const MASKED: bool>(
     c: &Coeffs<R>,
-    st: &Stencil<'_, R>,
+    fc: &Faces<'_, R>,
     out_h: &mut [R],
     out_n: &mut [R],
     out_t: &mut [R],
@@ -138,31 +172,28 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     let len = out_h.len();
     let out_n = &mut out_n[..len];
     let out_t = &mut out_t[..len];
-    let [h0, h1, h2, h3] = st.h.map(|x| &x[..len]);
-    let [n0, n1, n2, n3] = st.n.map(|x| &x[..len]);
-    let [t0, t1, t2, t3] = st.t.map(|x| &x[..len]);
-    let [s0, s1, s2, s3] = st.s.map(|x| &x[..len]);
-    let (theta, g, eps4) = (c.theta, c.g_normal, c.eps4);
+    let [h1, h2] = fc.h.map(|x| &x[..len]);
+    let [n1, n2] = fc.n.map(|x| &x[..len]);
+    let [t1, t2] = fc.t.map(|x| &x[..len]);
+    let [s1, s2] = fc.s.map(|x| &x[..len]);
+    let [[dh1, dn1, dt1], [dh2, dn2, dt2]] = fc.slope.map(|side| side.map(|x| &x[..len]));
+    let (g, eps4) = (c.g_normal, c.eps4);
     let half_g = R::HALF * g;
     for f in 0..len {
+        let (hl, nl, tl) = (
+            h1[f] + R::HALF * dh1[f],
+            n1[f] + R::HALF * dn1[f],
+            t1[f] + R::HALF * dt1[f],
+        );
+        let (hr, nr, tr) = (
+            h2[f] - R::HALF * dh2[f],
+            n2[f] - R::HALF * dn2[f],
+            t2[f] - R::HALF * dt2[f],
+        );
         let (hl2, nl2, tl2, hr2, nr2, tr2) = if MASKED {
-            // Solid neighbours of the left cell (1) and of the right cell (2) take mirror values.
-            let (m0, m1, m2, m3) = (
-                R::ONE - s0[f],
-                R::ONE - s1[f],
-                R::ONE - s2[f],
-                R::ONE - s3[f],
-            );
-            // Left face state, from cell 1.
-            let hl = h1[f] + R::HALF * slope_h(theta, h0[f], h1[f], h2[f], s0[f], s2[f]);
-            let nl = n1[f] + R::HALF * slope(theta, n0[f] - m0 * n1[f], n1[f], n2[f] - m2 * n1[f]);
-            let tl = t1[f] + R::HALF * slope(theta, t0[f] + m0 * t1[f], t1[f], t2[f] + m2 * t1[f]);
-            // Right face state, from cell 2.
-            let hr = h2[f] - R::HALF * slope_h(theta, h1[f], h2[f], h3[f], s1[f], s3[f]);
-            let nr = n2[f] - R::HALF * slope(theta, n1[f] - m1 * n2[f], n2[f], n3[f] - m3 * n2[f]);
-            let tr = t2[f] - R::HALF * slope(theta, t1[f] + m1 * t2[f], t2[f], t3[f] + m3 * t2[f]);
             // A solid cell on one side of the face: that side is the mirror of the other.
             let (sl, sr) = (s1[f], s2[f]);
+            let (m1, m2) = (R::ONE - sl, R::ONE - sr);
             (
                 (sl * hl + m1 * hr).max(R::ZERO),
                 sl * nl - m1 * nr,
@@ -172,15 +203,7 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
                 sr * tr + m2 * tl,
             )
         } else {
-            // All four cells are fluid: plain minmod reconstruction.
-            (
-                h1[f] + R::HALF * slope(theta, h0[f], h1[f], h2[f]),
-                n1[f] + R::HALF * slope(theta, n0[f], n1[f], n2[f]),
-                t1[f] + R::HALF * slope(theta, t0[f], t1[f], t2[f]),
-                h2[f] - R::HALF * slope(theta, h1[f], h2[f], h3[f]),
-                n2[f] - R::HALF * slope(theta, n1[f], n2[f], n3[f]),
-                t2[f] - R::HALF * slope(theta, t1[f], t2[f], t3[f]),
-            )
+            (hl, nl, tl, hr, nr, tr)
         };
         // Desingularised velocities; momenta recomputed as h·u for consistency (KP2007).
         let wl = inv_thickness(hl2, eps4);
