@@ -44,6 +44,8 @@ pub struct Context {
     /// Inflow thickness h0 (m): the reference for "disturbed" flow.
     pub inflow_thickness_m: f64,
     pub precursor_thickness_m: f64,
+    /// h_stop(ζ) (m): material thinner than 2 h_stop is a deposit layer, not a dead zone.
+    pub h_stop_m: f64,
     /// Thickness behind the normal shock (7.14a) for supercritical inflow, else None.
     pub shock_thickness_m: Option<f64>,
 }
@@ -133,10 +135,12 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
     };
     let nx = fields.cells_x;
     let at = |i: usize| l.row * nx + i;
-    // Dead zone: static, grain-covered cells walking upstream from the front face.
+    // Dead zone: static cells walking upstream from the front face, thicker than a grain and
+    // than twice h_stop (so that, after drainage, the h_stop deposit layer does not count).
+    let dead_zone_min = ctx.grain_diameter_m.max(2.0 * ctx.h_stop_m);
     let dead = (0..l.front_col)
         .rev()
-        .take_while(|&i| is_static(fields, at(i)) && fields.h[at(i)] as f64 > ctx.grain_diameter_m)
+        .take_while(|&i| is_static(fields, at(i)) && fields.h[at(i)] as f64 > dead_zone_min)
         .last();
     let front_x = l.front_col as f64 * g.dx;
     if let Some(tip) = dead {

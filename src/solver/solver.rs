@@ -188,6 +188,7 @@ impl<R: Real> Solver<R> {
             grain_diameter_m: c.material.grain_diameter_m,
             inflow_thickness_m: h0,
             precursor_thickness_m: c.numerics.precursor_thickness_m,
+            h_stop_m: c.material.h_stop(zeta),
             shock_thickness_m: (froude > 1.0)
                 .then(|| 0.5 * h0 * ((1.0 + 8.0 * froude * froude).sqrt() - 1.0)),
         }
