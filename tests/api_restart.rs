@@ -126,16 +126,18 @@ fn start_binary(db: &Path) -> Server {
     }
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn killed_server_resumes_the_running_job() {
+/// Runs the restart scenario on the binary, stops it mid-run with `stop` (which waits for the
+/// process to end), starts it again on the same database and checks the job finishes.
+async fn interrupt_and_resume(stop: fn(Child)) {
     let (_dir, db) = temp_db();
     let scenario = restart_scenario();
-    let mut server = start_binary(&db);
+    let server = start_binary(&db);
     let client = common::Api::new(&server.base);
     let id = client.submit_ok(&scenario).await;
     wait_mid_run(&client, &id).await;
-    server.child.kill().expect("SIGKILL");
-    server.child.wait().unwrap();
+    tokio::task::spawn_blocking(move || stop(server.child))
+        .await
+        .unwrap();
 
     let mut server = start_binary(&db);
     let client = common::Api::new(&server.base);
@@ -145,27 +147,24 @@ async fn killed_server_resumes_the_running_job() {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn sigterm_checkpoints_and_requeues() {
-    let (_dir, db) = temp_db();
-    let scenario = restart_scenario();
-    let mut server = start_binary(&db);
-    let client = common::Api::new(&server.base);
-    let id = client.submit_ok(&scenario).await;
-    wait_mid_run(&client, &id).await;
-    let status = Command::new("kill")
-        .args(["-TERM", &server.child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let exit = tokio::task::spawn_blocking(move || server.child.wait())
-        .await
-        .unwrap()
-        .unwrap();
-    assert!(exit.success(), "graceful exit: {exit:?}");
+async fn killed_server_resumes_the_running_job() {
+    interrupt_and_resume(|mut child| {
+        child.kill().expect("SIGKILL");
+        child.wait().unwrap();
+    })
+    .await;
+}
 
-    let mut server = start_binary(&db);
-    let client = common::Api::new(&server.base);
-    check_finished_like_the_solver(&client, &id, &scenario).await;
-    server.child.kill().unwrap();
-    server.child.wait().unwrap();
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn sigterm_checkpoints_and_requeues() {
+    interrupt_and_resume(|mut child| {
+        let status = Command::new("kill")
+            .args(["-TERM", &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(status.success());
+        let exit = child.wait().unwrap();
+        assert!(exit.success(), "graceful exit on SIGTERM: {exit:?}");
+    })
+    .await;
 }
