@@ -172,6 +172,7 @@ paths:
           explode: false
           schema:
             type: array
+            minItems: 1
             items: { $ref: "#/components/schemas/JobStatus" }
         - name: limit
           in: query

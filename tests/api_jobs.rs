@@ -360,6 +360,10 @@ async fn full_queue_answers_503_and_the_list_pages() {
     assert_eq!(accepted["jobs"].as_array().unwrap().len(), 3);
     let (_, both) = app.get_json("/jobs?status=running,accepted&limit=10").await;
     assert_eq!(both["jobs"].as_array().unwrap().len(), 4);
+    for bad in ["sleeping", "", "accepted,"] {
+        let (status, _) = app.get_json(&format!("/jobs?status={bad}")).await;
+        assert_eq!(status, 400, "status={bad}");
+    }
     let (status, _) = app.get_json("/jobs?status=sleeping").await;
     assert_eq!(status, 400);
     let (status, _) = app.get_json("/jobs?limit=0").await;

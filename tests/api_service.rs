@@ -246,6 +246,10 @@ async fn invalid_scenarios_name_their_fields() {
             ),
             "/inputs/schedule/snapshot_interval_s",
         ),
+        (
+            with(json!({ "numerics": { "max_time_step_s": 1e-12 } })),
+            "/inputs/numerics/max_time_step_s",
+        ),
     ];
     for (body, pointer) in cases {
         let found = pointers(&app, body.clone()).await;

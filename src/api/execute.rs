@@ -22,6 +22,8 @@ use crate::theory;
 /// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
 /// benchmark's 1.0e8 cell-steps/s on 2 threads of this machine, shared evenly.
 pub const THROUGHPUT_PER_THREAD: f64 = 5.0e7;
+/// Most time steps a job may need at its time-step cap (the paper's case needs 6e5).
+pub const MAX_STEPS: f64 = 1e9;
 /// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
 pub const WAVE_SPEED_SAFETY: f64 = 1.5;
 
@@ -142,6 +144,17 @@ fn limit_problems(config: &ServeArgs, s: &Scenario) -> Vec<FieldError> {
             });
         }
     }
+    if let Some(cap) = s.numerics.max_time_step_s {
+        let steps = end / cap;
+        if steps > MAX_STEPS {
+            problems.push(FieldError {
+                pointer: "/inputs/numerics/max_time_step_s".into(),
+                reason: format!(
+                    "end_time_s / max_time_step_s = {steps:.3e} steps exceeds {MAX_STEPS:e}; use a larger cap or null (CFL-limited)"
+                ),
+            });
+        }
+    }
     problems
 }
 
@@ -162,7 +175,8 @@ pub fn estimate(s: &Scenario, threads: usize) -> Value {
         .numerics
         .max_time_step_s
         .map_or(cfl_dt, |cap| cap.min(cfl_dt));
-    let steps = (s.schedule.end_time_s / dt).ceil();
+    // Finite even for degenerate inputs (JSON has no infinity).
+    let steps = (s.schedule.end_time_s / dt).ceil().min(f64::MAX);
     let throughput = THROUGHPUT_PER_THREAD * threads as f64;
     let cells = s.cells();
     json!({
@@ -171,7 +185,7 @@ pub fn estimate(s: &Scenario, threads: usize) -> Value {
         "estimated_steps": steps,
         "solver_threads": threads,
         "throughput_cell_steps_per_s": throughput,
-        "estimated_seconds": cells as f64 * steps / throughput,
+        "estimated_seconds": (cells as f64 * steps / throughput).min(f64::MAX),
     })
 }
 

@@ -103,12 +103,10 @@ pub async fn list(
     State(state): State<AppState>,
     Query(q): Query<ListQuery>,
 ) -> Result<Json<Value>, ApiError> {
-    // `status=` (an empty list) is no filter.
     let statuses = match q.status.as_deref() {
         None => Vec::new(),
         Some(list) => list
             .split(',')
-            .filter(|s| !s.trim().is_empty())
             .map(|s| {
                 JobStatus::parse(s.trim())
                     .ok_or_else(|| ApiError::BadRequest(format!("unknown status {s:?}")))
