@@ -44,10 +44,10 @@ pub fn preferred(accept: &str, offered: &[&'static str]) -> Option<&'static str>
             .filter_map(|(range, q)| specificity(range, candidate).map(|s| (s, *q)))
             .max_by_key(|(s, _)| *s)
             .map(|(_, q)| q);
-        if let Some(q) = q.filter(|q| *q > 0.0) {
-            if best.is_none_or(|(_, bq)| q > bq) {
-                best = Some((candidate, q));
-            }
+        if let Some(q) = q.filter(|q| *q > 0.0)
+            && best.is_none_or(|(_, bq)| q > bq)
+        {
+            best = Some((candidate, q));
         }
     }
     best.map(|(t, _)| t)
@@ -62,10 +62,10 @@ fn parse_range(element: &str) -> Option<(String, f32)> {
     }
     let mut q = 1.0;
     for p in parts {
-        if let Some((k, v)) = p.split_once('=') {
-            if k.trim().eq_ignore_ascii_case("q") {
-                q = v.trim().parse().unwrap_or(0.0);
-            }
+        if let Some((k, v)) = p.split_once('=')
+            && k.trim().eq_ignore_ascii_case("q")
+        {
+            q = v.trim().parse().unwrap_or(0.0);
         }
     }
     Some((range, q))
