@@ -90,6 +90,14 @@ struct Server {
     base: String,
 }
 
+/// A failing test must not leave the server running.
+impl Drop for Server {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 fn start_binary(db: &Path) -> Server {
     let mut child = Command::new(env!("CARGO_BIN_EXE_chuteflow"))
         .arg("serve")
@@ -128,27 +136,29 @@ fn start_binary(db: &Path) -> Server {
 
 /// Runs the restart scenario on the binary, stops it mid-run with `stop` (which waits for the
 /// process to end), starts it again on the same database and checks the job finishes.
-async fn interrupt_and_resume(stop: fn(Child)) {
+async fn interrupt_and_resume(stop: fn(&mut Child)) {
     let (_dir, db) = temp_db();
     let scenario = restart_scenario();
     let server = start_binary(&db);
     let client = common::Api::new(&server.base);
     let id = client.submit_ok(&scenario).await;
     wait_mid_run(&client, &id).await;
-    tokio::task::spawn_blocking(move || stop(server.child))
-        .await
-        .unwrap();
+    tokio::task::spawn_blocking(move || {
+        let mut server = server;
+        stop(&mut server.child);
+    })
+    .await
+    .unwrap();
 
-    let mut server = start_binary(&db);
+    let server = start_binary(&db);
     let client = common::Api::new(&server.base);
     check_finished_like_the_solver(&client, &id, &scenario).await;
-    server.child.kill().unwrap();
-    server.child.wait().unwrap();
+    drop(server);
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn killed_server_resumes_the_running_job() {
-    interrupt_and_resume(|mut child| {
+    interrupt_and_resume(|child| {
         child.kill().expect("SIGKILL");
         child.wait().unwrap();
     })
@@ -157,7 +167,7 @@ async fn killed_server_resumes_the_running_job() {
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn sigterm_checkpoints_and_requeues() {
-    interrupt_and_resume(|mut child| {
+    interrupt_and_resume(|child| {
         let status = Command::new("kill")
             .args(["-TERM", &child.id().to_string()])
             .status()
