@@ -240,10 +240,11 @@ impl<R: Real> RunOf<R> {
             if t + 1e-12 >= self.state.next_snapshot_time_s {
                 return Ok(Advance::Snapshot(Box::new(self.take_snapshot())));
             }
-            if let Some(start) = self.scenario.schedule.drain_start_s {
-                if self.state.steady.is_none() && t + 1e-12 >= start {
-                    self.state.steady = Some(self.flow_diagnostics());
-                }
+            if let Some(start) = self.scenario.schedule.drain_start_s
+                && self.state.steady.is_none()
+                && t + 1e-12 >= start
+            {
+                self.state.steady = Some(self.flow_diagnostics());
             }
             if t + 1e-12 >= self.end_time_s() || self.stop_now_static() {
                 return Ok(self.complete());
@@ -270,7 +271,7 @@ impl<R: Real> RunOf<R> {
         // Checking is O(cells); do it every 50 steps.
         if schedule.stop_when_static
             && drained
-            && self.solver.steps() % 50 == 0
+            && self.solver.steps().is_multiple_of(50)
             && self.solver.all_static()
         {
             self.state.stopped_when_static = true;

@@ -161,12 +161,10 @@ fn open_domain_budget_closes() {
     cfg.ends = EndBoundary::Open;
     cfg.obstacles = obstacles();
     cfg.initial = InitialState::Precursor;
-    for s in [&mut cfg] {
-        s.drainage = Some(chuteflow::solver::config::Drainage {
-            start_s: 1.0,
-            duration_s: 0.2,
-        });
-    }
+    cfg.drainage = Some(chuteflow::solver::config::Drainage {
+        start_s: 1.0,
+        duration_s: 0.2,
+    });
     let mut s = Solver::<f64>::new(&cfg).unwrap();
     s.run_steps(15_000).unwrap();
     let b = s.mass_budget();

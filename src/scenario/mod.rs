@@ -90,9 +90,10 @@ pub struct ScheduleSpec {
     pub stop_when_static: bool,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InitialSpec {
+    #[default]
     Precursor,
     UniformFlow,
 }
@@ -151,12 +152,6 @@ impl Default for ScheduleSpec {
             snapshot_interval_s: 5.0,
             stop_when_static: false,
         }
-    }
-}
-
-impl Default for InitialSpec {
-    fn default() -> Self {
-        InitialSpec::Precursor
     }
 }
 

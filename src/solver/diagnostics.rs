@@ -213,10 +213,10 @@ fn far_field_thickness(fields: &Fields, ctx: &Context) -> Option<f64> {
     let (nx, ny) = (fields.cells_x, fields.cells_y);
     let mut values: Vec<f64> = Vec::new();
     for j in 0..ny {
-        if let Some(r) = ctx.obstacle {
-            if (g.y_center(j) - r.center_y_m).abs() < 0.25 * g.width_m {
-                continue;
-            }
+        if let Some(r) = ctx.obstacle
+            && (g.y_center(j) - r.center_y_m).abs() < 0.25 * g.width_m
+        {
+            continue;
         }
         for i in nx / 4..(nx * 9) / 10 {
             let k = j * nx + i;

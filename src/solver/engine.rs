@@ -200,7 +200,7 @@ impl<R: Real> Engine<R> {
         bounds.fill_mask(&mut mask, nx, ny, stride);
         let solid_rows = mask
             .chunks(stride)
-            .map(|row| row.iter().any(|s| *s == R::ZERO))
+            .map(|row| row.contains(&R::ZERO))
             .collect();
         Ok(Engine {
             solid_rows,
@@ -315,7 +315,7 @@ impl<R: Real> Engine<R> {
         if t_target > t {
             dt = dt.min(t_target - t);
         }
-        if !(dt > 1e-12) || !dt.is_finite() {
+        if !dt.is_finite() || dt <= 1e-12 {
             return Err(SolverError::TimeStepCollapsed {
                 step: self.steps,
                 time_s: t,

@@ -11,10 +11,10 @@ pub mod geometry;
 mod kernel;
 pub mod material;
 mod real;
-mod solver;
+mod time_stepper;
 
 pub use real::Real;
-pub use solver::Solver;
+pub use time_stepper::Solver;
 
 /// Errors a run can end with.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
