@@ -128,19 +128,15 @@ impl<R: Real> Engine<R> {
             width_m: cfg.width_m,
         };
         let threads = threads.max(1);
-        let pool = if threads > 1 {
-            Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(threads)
-                    .thread_name(|i| format!("chuteflow-solver-{i}"))
-                    .build()
-                    .map_err(|e| {
-                        SolverError::Config(format!("cannot start solver threads: {e}"))
-                    })?,
-            )
-        } else {
-            None
-        };
+        // Every parallel pass runs on the solver's own pool, so a job uses exactly `threads`
+        // threads (a 1-thread pool too: otherwise rayon's global pool would take the passes).
+        let pool = Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .thread_name(|i| format!("chuteflow-solver-{i}"))
+                .build()
+                .map_err(|e| SolverError::Config(format!("cannot start solver threads: {e}")))?,
+        );
         // Several chunks per thread balance the load; each costs one extra face row.
         let chunks = if threads > 1 {
             (threads * 4).min(ny)
