@@ -103,7 +103,7 @@ pub(crate) struct Engine<R> {
     solid_rows: Vec<bool>,
     scratch: Vec<Scratch<R>>,
     chunk_rows: usize,
-    pool: Option<rayon::ThreadPool>,
+    pool: rayon::ThreadPool,
     pub bounds: Boundaries,
     base: Coeffs<R>,
     cfl: f64,
@@ -130,13 +130,11 @@ impl<R: Real> Engine<R> {
         let threads = threads.max(1);
         // Every parallel pass runs on the solver's own pool, so a job uses exactly `threads`
         // threads (a 1-thread pool too: otherwise rayon's global pool would take the passes).
-        let pool = Some(
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .thread_name(|i| format!("chuteflow-solver-{i}"))
-                .build()
-                .map_err(|e| SolverError::Config(format!("cannot start solver threads: {e}")))?,
-        );
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .thread_name(|i| format!("chuteflow-solver-{i}"))
+            .build()
+            .map_err(|e| SolverError::Config(format!("cannot start solver threads: {e}")))?;
         // Several chunks per thread balance the load; each costs one extra face row.
         let chunks = if threads > 1 {
             (threads * 4).min(ny)
@@ -261,7 +259,7 @@ impl<R: Real> Engine<R> {
         let [speed_x, speed_y] = &mut self.speed;
         let maxima =
             |a: [R; 4], b: [R; 4]| [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2]), a[3] + b[3]];
-        let mut work = || {
+        let work = || {
             vel_u
                 .par_chunks_mut(stride)
                 .zip(vel_v.par_chunks_mut(stride))
@@ -271,10 +269,7 @@ impl<R: Real> Engine<R> {
                 .map(|(r, (((vu, vv), sx), sy))| rows(vu, vv, sx, sy, r))
                 .reduce(|| [R::ZERO; 4], maxima)
         };
-        let m = match &self.pool {
-            Some(p) => p.install(work),
-            None => work(),
-        };
+        let m = self.pool.install(work);
         if !m[3].is_finite() {
             return Err(SolverError::NonFinite {
                 step: self.steps,
@@ -361,7 +356,7 @@ impl<R: Real> Engine<R> {
         let out_m = &mut output.m[interior.clone()];
         let out_n = &mut output.n[interior];
         let scratch = &mut self.scratch;
-        let mut work = || {
+        let work = || {
             out_h
                 .par_chunks_mut(span)
                 .zip(out_m.par_chunks_mut(span))
@@ -375,10 +370,7 @@ impl<R: Real> Engine<R> {
                 })
                 .reduce(StageSums::default, |a, b| a + b)
         };
-        match &self.pool {
-            Some(p) => p.install(work),
-            None => work(),
-        }
+        self.pool.install(work)
     }
 }
 
