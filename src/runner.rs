@@ -287,7 +287,7 @@ impl<R: Real> RunOf<R> {
         // Make sure the final state is in the series.
         let t = self.solver.time_s();
         if self.state.series.last().is_none_or(|s| s.time_s < t) {
-            let sample = self.sample();
+            let sample = self.sample(&self.solver.fields());
             self.state.series.push(sample);
         }
         self.state.finished = true;
@@ -298,12 +298,13 @@ impl<R: Real> RunOf<R> {
         diagnostics::flow(&self.solver.fields(), &self.solver.diagnostics_context())
     }
 
-    fn sample(&self) -> Sample {
+    /// A time-series sample of the current state, whose `fields` the caller already has.
+    fn sample(&self, fields: &Fields) -> Sample {
         let b = self.solver.mass_budget();
         Sample {
             time_s: self.solver.time_s(),
             step: self.solver.steps(),
-            flow: self.flow_diagnostics(),
+            flow: diagnostics::flow(fields, &self.solver.diagnostics_context()),
             in_domain_m3: b.in_domain_m3,
             inflow_m3: b.inflow_m3,
             outflow_m3: b.outflow_m3,
@@ -312,7 +313,7 @@ impl<R: Real> RunOf<R> {
 
     fn take_snapshot(&mut self) -> Snapshot {
         let fields = self.solver.fields();
-        let sample = self.sample();
+        let sample = self.sample(&fields);
         self.state.series.push(sample);
         let snap = Snapshot {
             index: self.state.next_snapshot_index,
