@@ -69,7 +69,7 @@ pub struct Numerics {
     /// 1.5 (numerics notes §3.2): sharper shocks and dead zones than 1, and unlike 2 it
     /// converges cleanly at wet/dry fronts (Ritter test).
     pub limiter_theta: f64,
-    /// h_ε (m) of the velocity desingularisation u = √2 h m / √(h⁴ + max(h⁴, h_ε⁴)).
+    /// h_ε (m) of the velocity desingularisation u = 2 h m / (h² + max(h², h_ε²)).
     pub desingularisation_m: f64,
     /// Cells thinner than this (m) carry no momentum.
     pub dry_thickness_m: f64,

@@ -18,8 +18,8 @@ pub struct Coeffs<R> {
     pub g_slope: R,
     /// θ of the generalised minmod limiter.
     pub theta: R,
-    /// h_ε⁴ of the desingularisation (m⁴).
-    pub eps4: R,
+    /// h_ε² of the desingularisation (m²).
+    pub eps2: R,
     pub h_dry: R,
     pub dt: R,
     pub dt_over_dx: R,
@@ -55,25 +55,27 @@ pub struct FrictionCoeffs<R> {
 }
 
 impl<R: Real> FrictionCoeffs<R> {
-    /// μ_S,max(h) = μ3 + (μ2 − μ1)/(1 + h/𝓛).
+    /// (μ_S,max(h_static), μ(h, Fr)) of the cell update, (2.5)–(2.8), from one division
+    /// instead of four. For moving material, branch-free: with Fr_c = max(Fr, β*) and
+    /// w = min(Fr/β*, 1)^κ, μ = μ_S,max(h) + w (μ_D(h, Fr_c) − μ_S,max(h)), which is μ_D for
+    /// Fr ≥ β* and μ_I for Fr < β*;
+    /// μ_D = μ1 + (μ2 − μ1) (Fr_c + Γ)/(Fr_c + Γ + h β/𝓛) (2.6) and both μ_S,max denominators
+    /// 1 + h/𝓛 share the reciprocal of their product (≤ ~10⁸ for h ≤ 100 m, 𝓛 ≥ 1 µm).
     #[inline(always)]
-    pub fn mu_static_max(&self, h: R) -> R {
-        self.mu3 + self.dmu / (R::ONE + h * self.inv_l)
-    }
-
-    /// μ(h, Fr) of moving material, (2.5)–(2.7), branch-free: with Fr_c = max(Fr, β*) and
-    /// w = min(Fr/β*, 1)^κ, μ = μ_S,max + w (μ_D(h, Fr_c) − μ_S,max). This is μ_D for Fr ≥ β*
-    /// and μ_I for Fr < β*.
-    #[inline(always)]
-    pub fn mu_moving<const KAPPA_ONE: bool>(&self, h: R, froude: R) -> R {
-        let fr_c = froude.max(self.beta_star);
-        let mu_d = self.mu1 + self.dmu / (R::ONE + h * self.beta_over_l / (fr_c + self.gamma));
-        let s = self.mu_static_max(h);
+    pub fn thresholds<const KAPPA_ONE: bool>(&self, h: R, froude: R, h_static: R) -> (R, R) {
+        let fr_c = froude.max(self.beta_star) + self.gamma;
+        let d_dyn = fr_c + h * self.beta_over_l;
+        let d_moving = R::ONE + h * self.inv_l;
+        let d_static = R::ONE + h_static * self.inv_l;
+        let inv = R::ONE / (d_dyn * d_moving * d_static);
+        let mu_d = self.mu1 + self.dmu * fr_c * (d_moving * d_static * inv);
+        let s = self.mu3 + self.dmu * (d_dyn * d_static * inv);
+        let mu_static = self.mu3 + self.dmu * (d_dyn * d_moving * inv);
         let mut w = (froude * self.inv_beta_star).min(R::ONE);
         if !KAPPA_ONE {
             w = w.powf(self.kappa);
         }
-        s + w * (mu_d - s)
+        (mu_static, s + w * (mu_d - s))
     }
 }
 
@@ -106,13 +108,14 @@ fn slope_h<R: Real>(theta: R, q0: R, q1: R, q2: R, s0: R, s2: R) -> R {
         .max(-limit)
 }
 
-/// √2 h / √(h⁴ + max(h⁴, h_ε⁴)): multiplies a momentum to give the desingularised velocity
-/// (Kurganov & Petrova 2007), 1/h for h ≫ h_ε and → 0 as h → 0.
+/// 2h / (h² + max(h², h_ε²)): multiplies a momentum to give the desingularised velocity,
+/// exactly 1/h for h ≥ h_ε and → 0 as h → 0. This is the square-root-free form of the
+/// Kurganov–Petrova (2007) desingularisation √2 h / √(h⁴ + max(h⁴, h_ε⁴)) (the same for
+/// h ≥ h_ε, and alike below); a square root per call was a large share of the flux cost.
 #[inline(always)]
-pub fn inv_thickness<R: Real>(h: R, eps4: R) -> R {
+pub fn inv_thickness<R: Real>(h: R, eps2: R) -> R {
     let h2 = h * h;
-    let h4 = h2 * h2;
-    R::of(std::f64::consts::SQRT_2) * h / (h4 + h4.max(eps4)).sqrt()
+    (h + h) / (h2 + h2.max(eps2))
 }
 
 /// A row of cells (index 1) with their neighbours before (0) and after (1) along the
@@ -177,7 +180,7 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     let [t1, t2] = fc.t.map(|x| &x[..len]);
     let [s1, s2] = fc.s.map(|x| &x[..len]);
     let [[dh1, dn1, dt1], [dh2, dn2, dt2]] = fc.slope.map(|side| side.map(|x| &x[..len]));
-    let (g, eps4) = (c.g_normal, c.eps4);
+    let (g, eps2) = (c.g_normal, c.eps2);
     let half_g = R::HALF * g;
     for f in 0..len {
         let (hl, nl, tl) = (
@@ -205,9 +208,14 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
         } else {
             (hl, nl, tl, hr, nr, tr)
         };
-        // Desingularised velocities; momenta recomputed as h·u for consistency (KP2007).
-        let wl = inv_thickness(hl2, eps4);
-        let wr = inv_thickness(hr2, eps4);
+        // Desingularised velocities (`inv_thickness`, both sides from one division: the
+        // denominators are ≥ h_ε² each, so their product stays a normal float); momenta
+        // recomputed as h·u for consistency (KP2007).
+        let (hl_sq, hr_sq) = (hl2 * hl2, hr2 * hr2);
+        let (bl, br) = (hl_sq + hl_sq.max(eps2), hr_sq + hr_sq.max(eps2));
+        let two_over = R::TWO / (bl * br);
+        let wl = hl2 * br * two_over;
+        let wr = hr2 * bl * two_over;
         let (ul, vl, ur, vr) = (nl2 * wl, tl2 * wl, nr2 * wr, tr2 * wr);
         let (ql, qr) = (hl2 * ul, hr2 * ur);
         let (pl, pr) = (hl2 * vl, hr2 * vr);
@@ -318,46 +326,98 @@ pub struct RowUpdate<'a, R> {
     pub vy_above: [&'a [R]; 2],
 }
 
-/// Reduction over `n` terms with 16 independent accumulators, so that it vectorises without
-/// reassociating floating-point sums behind the compiler's back.
+/// Reduction of a slice with 16 independent accumulators over exact 16-element chunks, so
+/// that it vectorises (one vector op per chunk, no bounds checks) without reassociating
+/// floating-point sums behind the compiler's back.
 #[inline(always)]
-pub fn reduce_lanes<R: Real>(
-    n: usize,
-    init: R,
-    term: impl Fn(usize) -> R,
-    op: impl Fn(R, R) -> R,
-) -> R {
+pub fn reduce_lanes<R: Real>(xs: &[R], init: R, op: impl Fn(R, R) -> R) -> R {
     const LANES: usize = 16;
     let mut acc = [init; LANES];
-    let blocks = n / LANES;
-    for b in 0..blocks {
-        for (l, a) in acc.iter_mut().enumerate() {
-            *a = op(*a, term(b * LANES + l));
+    let chunks = xs.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (a, x) in acc.iter_mut().zip(chunk) {
+            *a = op(*a, *x);
         }
     }
     let mut r = init;
     for a in acc {
         r = op(r, a);
     }
-    for i in blocks * LANES..n {
-        r = op(r, term(i));
+    for x in rest {
+        r = op(r, *x);
     }
     r
 }
 
+/// Where the cell update of one row writes: the new state, its desingularised velocities
+/// (the next stage's input), and scratch rows.
+pub struct RowOutput<'a, R> {
+    pub h: &'a mut [R],
+    pub m: &'a mut [R],
+    pub n: &'a mut [R],
+    pub u: &'a mut [R],
+    pub v: &'a mut [R],
+    /// Scratch: clamp volumes, then |u| + c and |v| + c of the new state.
+    pub clamp: &'a mut [R],
+    pub speed: [&'a mut [R]; 2],
+}
+
+/// Sums and maxima of a row's update.
+#[derive(Debug, Clone, Copy)]
+pub struct RowSums<R> {
+    /// Volume per unit cell area added by the positivity clamp.
+    pub clamp: R,
+    /// Σ (hu + hv) of the new state: not finite iff some momentum is not (NaN-propagating;
+    /// a non-finite thickness shows in `clamp`).
+    pub checksum: R,
+    /// max |u| + c, max |v| + c and max h of the new state (only with `COMBINE`, whose
+    /// result sets the next step's dt; zero otherwise).
+    pub maxima: [R; 3],
+}
+
 /// Forward-Euler update of one row with the friction projection (numerics notes §2.3), and
 /// for the second SSP-RK2 stage (`COMBINE`) the average with the old state already in `out`.
-/// Returns the volume per unit cell area added by the positivity clamp; `clamp` is scratch.
+/// Also writes the new state's velocities, so that no separate pass over the grid is needed.
 pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
+    c: &Coeffs<R>,
+    r: &RowUpdate<'_, R>,
+    out: RowOutput<'_, R>,
+) -> RowSums<R> {
+    let RowOutput {
+        h,
+        m,
+        n,
+        u,
+        v,
+        clamp,
+        speed: [sx, sy],
+    } = out;
+    update_row_slices::<R, COMBINE, KAPPA_ONE>(c, r, h, m, n, u, v, clamp, sx, sy)
+}
+
+/// `update_row` on separate `&mut` arguments: only function arguments tell LLVM that the
+/// output rows do not alias (slices inside a struct do not), and without that it does not
+/// vectorise the loop (3× slower).
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
     c: &Coeffs<R>,
     r: &RowUpdate<'_, R>,
     out_h: &mut [R],
     out_m: &mut [R],
     out_n: &mut [R],
+    out_u: &mut [R],
+    out_v: &mut [R],
     clamp: &mut [R],
-) -> R {
+    speed_x: &mut [R],
+    speed_y: &mut [R],
+) -> RowSums<R> {
     let len = out_h.len();
-    let (out_m, out_n, clamp) = (&mut out_m[..len], &mut out_n[..len], &mut clamp[..len]);
+    let (out_m, out_n) = (&mut out_m[..len], &mut out_n[..len]);
+    let (out_u, out_v) = (&mut out_u[..len], &mut out_v[..len]);
+    let clamp = &mut clamp[..len];
+    let (speed_x, speed_y) = (&mut speed_x[..len], &mut speed_y[..len]);
     let (h, m, n, u, v, s) = (
         &r.h[..len],
         &r.m[..len],
@@ -393,33 +453,60 @@ pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         // Friction threshold: μ_S,max for material static at the stage start, else μ(h, Fr).
         let was_static = ms == R::ZERO && ns == R::ZERO;
         let froude = ((u[i] * u[i] + v[i] * v[i]) / (c.g_normal * hs).max(R::of(1e-30))).sqrt();
-        let mu = R::select(
-            was_static,
-            fr.mu_static_max(h_new),
-            fr.mu_moving::<KAPPA_ONE>(hs, froude),
-        );
+        let (mu_static, mu_moving) = fr.thresholds::<KAPPA_ONE>(hs, froude, h_new);
+        let mu = R::select(was_static, mu_static, mu_moving);
         // Projection (soft threshold): stop exactly if the impulse cannot overcome friction.
         let tau = g_dt * h_new * mu;
         let norm = (mx * mx + my * my).sqrt();
         let keep = (R::ONE - tau / norm.max(R::of(1e-30))).max(R::ZERO);
         let keep = R::select(h_new >= c.h_dry, keep, R::ZERO) * s[i];
         let (h_out, m_out, n_out) = (h_new * s[i], keep * mx, keep * my);
-        if COMBINE {
-            out_h[i] = R::HALF * (out_h[i] + h_out);
-            out_m[i] = R::HALF * (out_m[i] + m_out);
-            out_n[i] = R::HALF * (out_n[i] + n_out);
+        let (h_out, m_out, n_out) = if COMBINE {
+            (
+                R::HALF * (out_h[i] + h_out),
+                R::HALF * (out_m[i] + m_out),
+                R::HALF * (out_n[i] + n_out),
+            )
         } else {
-            out_h[i] = h_out;
-            out_m[i] = m_out;
-            out_n[i] = n_out;
+            (h_out, m_out, n_out)
+        };
+        out_h[i] = h_out;
+        out_m[i] = m_out;
+        out_n[i] = n_out;
+        // Velocities of the stored (rounded) state: bitwise those a separate pass would give.
+        let w = inv_thickness(h_out, c.eps2);
+        let (u_out, v_out) = (m_out * w, n_out * w);
+        out_u[i] = u_out;
+        out_v[i] = v_out;
+        if COMBINE {
+            let cel = (c.g_normal * h_out).sqrt();
+            speed_x[i] = u_out.abs() + cel;
+            speed_y[i] = v_out.abs() + cel;
         }
     }
-    reduce_lanes(len, R::ZERO, |i| clamp[i], |a, b| a + b)
+    let (out_h, out_m, out_n) = (&out_h[..len], &out_m[..len], &out_n[..len]);
+    let add = |a: R, b: R| a + b;
+    let max = |a: R, b: R| a.max(b);
+    let maxima = if COMBINE {
+        [
+            reduce_lanes(speed_x, R::ZERO, max),
+            reduce_lanes(speed_y, R::ZERO, max),
+            reduce_lanes(out_h, R::ZERO, max),
+        ]
+    } else {
+        [R::ZERO; 3]
+    };
+    RowSums {
+        clamp: reduce_lanes(clamp, R::ZERO, add),
+        checksum: reduce_lanes(out_m, R::ZERO, add) + reduce_lanes(out_n, R::ZERO, add),
+        maxima,
+    }
 }
 
-/// Desingularised velocities of a row and the row's wave-speed maxima
+/// Desingularised velocities of a row of cells and their wave-speed maxima
 /// (max |u| + c, max |v| + c, max h, and a NaN-propagating checksum); `sx`, `sy` are scratch.
-/// Without `MAXIMA` (the second stage needs no time step) only the checksum is returned.
+/// Used for ghost cells, and for the whole grid when the state was set from outside (the
+/// stage sweep writes the interior's). Without `MAXIMA` only the checksum is returned.
 #[allow(clippy::too_many_arguments)]
 pub fn velocities<R: Real, const MAXIMA: bool>(
     c: &Coeffs<R>,
@@ -435,7 +522,7 @@ pub fn velocities<R: Real, const MAXIMA: bool>(
     let (m, n, u, v) = (&m[..len], &n[..len], &mut u[..len], &mut v[..len]);
     let (sx, sy) = (&mut sx[..len], &mut sy[..len]);
     for i in 0..len {
-        let w = inv_thickness(h[i], c.eps4);
+        let w = inv_thickness(h[i], c.eps2);
         let (ui, vi) = (m[i] * w, n[i] * w);
         u[i] = ui;
         v[i] = vi;
@@ -447,14 +534,20 @@ pub fn velocities<R: Real, const MAXIMA: bool>(
     }
     let (u, v, sx, sy) = (&u[..len], &v[..len], &sx[..len], &sy[..len]);
     let max = |a: R, b: R| a.max(b);
-    let checksum = reduce_lanes(len, R::ZERO, |i| h[i] + u[i] + v[i], |a, b| a + b);
+    let add = |a: R, b: R| a + b;
+    let checksum = reduce_lanes(h, R::ZERO, add)
+        + reduce_lanes(u, R::ZERO, add)
+        + reduce_lanes(v, R::ZERO, add);
     if !MAXIMA {
         return [R::ZERO, R::ZERO, R::ZERO, checksum];
     }
     [
-        reduce_lanes(len, R::ZERO, |i| sx[i], max),
-        reduce_lanes(len, R::ZERO, |i| sy[i], max),
-        reduce_lanes(len, R::ZERO, |i| h[i], max),
+        reduce_lanes(sx, R::ZERO, max),
+        reduce_lanes(sy, R::ZERO, max),
+        reduce_lanes(h, R::ZERO, max),
         checksum,
     ]
 }
+
+#[cfg(test)]
+mod tests;

@@ -11,6 +11,7 @@ pub mod geometry;
 mod kernel;
 pub mod material;
 mod real;
+mod sweep;
 mod time_stepper;
 
 pub use real::Real;

@@ -24,6 +24,7 @@ pub trait Real:
     const ZERO: Self;
     const ONE: Self;
     const HALF: Self;
+    const TWO: Self;
     /// Bytes per value in checkpoints and downloads.
     const NAME: &'static str;
     fn of(x: f64) -> Self;
@@ -53,6 +54,7 @@ macro_rules! impl_real {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
             const HALF: Self = 0.5;
+            const TWO: Self = 2.0;
             const NAME: &'static str = $name;
             #[inline(always)]
             fn of(x: f64) -> Self {

@@ -48,9 +48,10 @@ impl<R: Real> Solver<R> {
                 };
                 let k = engine.idx(i, j);
                 let fluid = !solid[c];
-                engine.a.h[k] = R::of(if fluid { h } else { 0.0 });
-                engine.a.m[k] = R::of(if fluid { h * u } else { 0.0 });
-                engine.a.n[k] = R::of(if fluid { h * v } else { 0.0 });
+                let a = engine.state_mut();
+                a.h[k] = R::of(if fluid { h } else { 0.0 });
+                a.m[k] = R::of(if fluid { h * u } else { 0.0 });
+                a.n[k] = R::of(if fluid { h * v } else { 0.0 });
             }
         }
         engine.budget.initial_m3 = engine.volume();
@@ -116,7 +117,7 @@ impl<R: Real> Solver<R> {
     /// Interior values (h, hu, hv) of cell (i, j), in f64.
     pub fn cell(&self, i: usize, j: usize) -> (f64, f64, f64) {
         let k = self.engine.idx(i, j);
-        let a = &self.engine.a;
+        let a = self.engine.state();
         (a.h[k].f64(), a.m[k].f64(), a.n[k].f64())
     }
 
@@ -138,7 +139,7 @@ impl<R: Real> Solver<R> {
     /// True when every fluid cell has exactly zero momentum.
     pub fn all_static(&self) -> bool {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
-        let a = &self.engine.a;
+        let a = self.engine.state();
         (0..ny).all(|j| {
             let k = self.engine.idx(0, j);
             a.m[k..k + nx]
@@ -151,7 +152,7 @@ impl<R: Real> Solver<R> {
     /// Fields of the current state (f32, row-major [cells_y][cells_x]).
     pub fn fields(&self) -> Fields {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
-        let eps4 = self.config.numerics.desingularisation_m.powi(4);
+        let eps2 = self.config.numerics.desingularisation_m.powi(2);
         let mut f = Fields {
             cells_x: nx,
             cells_y: ny,
@@ -164,7 +165,7 @@ impl<R: Real> Solver<R> {
         for j in 0..ny {
             for i in 0..nx {
                 let (h, m, n) = self.cell(i, j);
-                let w = super::kernel::inv_thickness(h, eps4);
+                let w = super::kernel::inv_thickness(h, eps2);
                 f.h.push(h as f32);
                 f.u.push((m * w) as f32);
                 f.v.push((n * w) as f32);
@@ -198,7 +199,7 @@ impl<R: Real> Solver<R> {
     pub fn save(&self) -> (SolverState, Vec<u8>) {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
         let mut bytes = Vec::with_capacity(nx * ny * 24);
-        let a = &self.engine.a;
+        let a = self.engine.state();
         for arr in [&a.h, &a.m, &a.n] {
             for j in 0..ny {
                 let k = self.engine.idx(0, j);
@@ -229,7 +230,7 @@ impl<R: Real> Solver<R> {
             .chunks_exact(8)
             .map(|b| f64::from_le_bytes(b.try_into().unwrap()));
         let stride_idx: Vec<usize> = (0..ny).map(|j| self.engine.idx(0, j)).collect();
-        let a = &mut self.engine.a;
+        let a = self.engine.state_mut();
         for arr in [&mut a.h, &mut a.m, &mut a.n] {
             for &k in &stride_idx {
                 for x in &mut arr[k..k + nx] {

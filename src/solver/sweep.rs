@@ -1,0 +1,315 @@
+//! One Euler stage as a sweep over a chunk of rows: each chunk walks its rows in order,
+//! keeping the y-slopes and y-face fluxes of the row below in rolling buffers, so that every
+//! slope and face flux is computed once (plus one face row per chunk), and writes the new
+//! state with its velocities (the next stage's input) in the same pass.
+
+use super::engine::{GHOST, State};
+use super::kernel::{self, Coeffs, Faces, Line, RowOutput, RowUpdate};
+use super::real::Real;
+
+/// Per-chunk scratch rows, allocated once.
+pub(crate) struct Scratch<R> {
+    clamp: Vec<R>,
+    /// |u| + c and |v| + c of the new state of one row.
+    speed: [Vec<R>; 2],
+    /// x-slopes of one row's cells −1 ..= nx, and y-slopes of two rows (rolling).
+    sx: [Vec<R>; 3],
+    sy: [[Vec<R>; 3]; 2],
+    fx: [Vec<R>; 3],
+    vx: [Vec<R>; 2],
+    gy: [[Vec<R>; 3]; 2],
+    vy: [[Vec<R>; 2]; 2],
+}
+
+impl<R: Real> Scratch<R> {
+    pub fn new(nx: usize) -> Self {
+        let row = |k| vec![R::ZERO; k];
+        Scratch {
+            clamp: row(nx),
+            speed: [row(nx), row(nx)],
+            sx: [row(nx + 2), row(nx + 2), row(nx + 2)],
+            sy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
+            fx: [row(nx + 1), row(nx + 1), row(nx + 1)],
+            vx: [row(nx + 1), row(nx + 1)],
+            gy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
+            vy: [[row(nx), row(nx)], [row(nx), row(nx)]],
+        }
+    }
+}
+
+/// Sums a stage returns: boundary mass fluxes (per unit dy, already × dt), clamp volume
+/// (per unit cell area), a NaN-propagating checksum of the new momenta, and the new state's
+/// wave-speed maxima [max |u| + c, max |v| + c, max h] (second stage only).
+#[derive(Default, Clone, Copy)]
+pub(crate) struct StageSums {
+    pub inflow: f64,
+    pub outflow: f64,
+    pub clamp: f64,
+    pub checksum: f64,
+    pub maxima: [f64; 3],
+}
+
+impl std::ops::Add for StageSums {
+    type Output = Self;
+    fn add(self, o: Self) -> Self {
+        StageSums {
+            inflow: self.inflow + o.inflow,
+            outflow: self.outflow + o.outflow,
+            clamp: self.clamp + o.clamp,
+            checksum: self.checksum + o.checksum,
+            maxima: [0, 1, 2].map(|k| self.maxima[k].max(o.maxima[k])),
+        }
+    }
+}
+
+/// Read-only view of a stage's input.
+pub(crate) struct View<'a, R> {
+    pub st: &'a State<R>,
+    /// Per padded row: does it contain a solid cell (obstacle or wall ghost)?
+    pub solid_rows: &'a [bool],
+    /// Velocities of `st` (all padded cells).
+    pub u: &'a [R],
+    pub v: &'a [R],
+    /// Fluid mask (1 fluid, 0 solid).
+    pub s: &'a [R],
+    pub nx: usize,
+    pub stride: usize,
+}
+
+/// A chunk's output rows (interior cells of whole padded rows): state and velocities.
+pub(crate) struct ChunkOutput<'a, R> {
+    pub h: &'a mut [R],
+    pub m: &'a mut [R],
+    pub n: &'a mut [R],
+    pub u: &'a mut [R],
+    pub v: &'a mut [R],
+}
+
+impl<R: Real> View<'_, R> {
+    /// Start of padded row `r` (r = j + GHOST for interior row j).
+    #[inline]
+    fn row(&self, r: usize) -> usize {
+        r * self.stride
+    }
+
+    /// y-slopes of the cells of padded row `pr` (1 ..= ny + 2).
+    fn y_slopes(&self, c: &Coeffs<R>, pr: usize, out: &mut [Vec<R>; 3]) {
+        let nx = self.nx;
+        let at = |r: usize| self.row(r) + GHOST..self.row(r) + GHOST + nx;
+        let rows = [at(pr - 1), at(pr), at(pr + 1)];
+        let line = Line {
+            h: rows.clone().map(|r| &self.st.h[r]),
+            n: rows.clone().map(|r| &self.st.n[r]),
+            t: rows.clone().map(|r| &self.st.m[r]),
+            s: rows.map(|r| &self.s[r]),
+        };
+        let [a, b, d] = out;
+        let out = [&mut a[..], &mut b[..], &mut d[..]];
+        if self.solid_rows[pr - 1..=pr + 1].iter().any(|s| *s) {
+            kernel::slopes::<R, true>(c.theta, &line, out);
+        } else {
+            kernel::slopes::<R, false>(c.theta, &line, out);
+        }
+    }
+
+    /// Convective y-fluxes through the face between padded rows `pr − 1` and `pr`, given
+    /// their y-slopes.
+    fn y_faces(
+        &self,
+        c: &Coeffs<R>,
+        pr: usize,
+        below: &[Vec<R>; 3],
+        above: &[Vec<R>; 3],
+        out: &mut [Vec<R>; 3],
+    ) {
+        let nx = self.nx;
+        let at = |r: usize| self.row(r) + GHOST..self.row(r) + GHOST + nx;
+        let rows = [at(pr - 1), at(pr)];
+        let faces = Faces {
+            h: rows.clone().map(|r| &self.st.h[r]),
+            n: rows.clone().map(|r| &self.st.n[r]),
+            t: rows.clone().map(|r| &self.st.m[r]),
+            s: rows.map(|r| &self.s[r]),
+            slope: [
+                below.each_ref().map(|x| &x[..]),
+                above.each_ref().map(|x| &x[..]),
+            ],
+        };
+        let [oh, on, ot] = out;
+        if self.solid_rows[pr - 1] || self.solid_rows[pr] {
+            kernel::face_fluxes::<R, true>(c, &faces, oh, on, ot);
+        } else {
+            kernel::face_fluxes::<R, false>(c, &faces, oh, on, ot);
+        }
+    }
+
+    /// Viscous y-fluxes through the face below interior row j.
+    fn y_viscous(&self, c: &Coeffs<R>, j: usize, out: &mut [Vec<R>; 2]) {
+        let nx = self.nx;
+        let at = |r: usize, shift: isize| {
+            let start = (self.row(r) + GHOST) as isize + shift;
+            start as usize..start as usize + nx
+        };
+        let (b, a) = (j + 1, j + 2);
+        let [om, on] = out;
+        kernel::viscous_y(
+            c,
+            [&self.st.h[at(b, 0)], &self.st.h[at(a, 0)]],
+            [&self.u[at(b, 0)], &self.u[at(a, 0)]],
+            [&self.v[at(b, 0)], &self.v[at(a, 0)]],
+            [&self.v[at(b, -1)], &self.v[at(a, -1)]],
+            [&self.v[at(b, 1)], &self.v[at(a, 1)]],
+            [&self.s[at(b, 0)], &self.s[at(a, 0)]],
+            om,
+            on,
+        );
+    }
+
+    /// Convective and viscous x-fluxes of interior row j; returns the boundary mass fluxes.
+    fn x_faces(
+        &self,
+        c: &Coeffs<R>,
+        j: usize,
+        sx: &mut [Vec<R>; 3],
+        fx: &mut [Vec<R>; 3],
+        vx: &mut [Vec<R>; 2],
+    ) -> (f64, f64) {
+        let nx = self.nx;
+        let base = self.row(j + GHOST);
+        // Face f lies between cells f−1 and f (padded columns f + 1 and f + 2).
+        let win = |k: usize| base + k..base + k + nx + 1;
+        let cells = |k: usize| base + k..base + k + nx + 2;
+        let line = Line {
+            h: [0, 1, 2].map(|k| &self.st.h[cells(k)]),
+            n: [0, 1, 2].map(|k| &self.st.m[cells(k)]),
+            t: [0, 1, 2].map(|k| &self.st.n[cells(k)]),
+            s: [0, 1, 2].map(|k| &self.s[cells(k)]),
+        };
+        let masked = self.solid_rows[j + GHOST];
+        {
+            let [a, b, d] = &mut *sx;
+            let out = [&mut a[..], &mut b[..], &mut d[..]];
+            if masked {
+                kernel::slopes::<R, true>(c.theta, &line, out);
+            } else {
+                kernel::slopes::<R, false>(c.theta, &line, out);
+            }
+        }
+        let faces = Faces {
+            h: [1, 2].map(|k| &self.st.h[win(k)]),
+            n: [1, 2].map(|k| &self.st.m[win(k)]),
+            t: [1, 2].map(|k| &self.st.n[win(k)]),
+            s: [1, 2].map(|k| &self.s[win(k)]),
+            slope: [
+                sx.each_ref().map(|x| &x[..nx + 1]),
+                sx.each_ref().map(|x| &x[1..nx + 2]),
+            ],
+        };
+        let [fh, fm, fn_] = fx;
+        if masked {
+            kernel::face_fluxes::<R, true>(c, &faces, fh, fm, fn_);
+        } else {
+            kernel::face_fluxes::<R, false>(c, &faces, fh, fm, fn_);
+        }
+        let up = self.row(j + GHOST + 1);
+        let dn = self.row(j + GHOST - 1);
+        let [vm, vn] = vx;
+        let off = |r: usize, k: usize| r + k..r + k + nx + 1;
+        kernel::viscous_x(
+            c,
+            [&self.st.h[win(1)], &self.st.h[win(2)]],
+            [&self.u[win(1)], &self.u[win(2)]],
+            [&self.v[win(1)], &self.v[win(2)]],
+            [&self.u[off(up, 1)], &self.u[off(up, 2)]],
+            [&self.u[off(dn, 1)], &self.u[off(dn, 2)]],
+            [&self.s[win(1)], &self.s[win(2)]],
+            vm,
+            vn,
+        );
+        (fh[0].f64(), fh[nx].f64())
+    }
+
+    /// Processes `rows` interior rows from `j0`, writing into the chunk's output rows.
+    pub fn chunk<const SECOND: bool>(
+        &self,
+        c: &Coeffs<R>,
+        scr: &mut Scratch<R>,
+        j0: usize,
+        rows: usize,
+        out: ChunkOutput<'_, R>,
+    ) -> StageSums {
+        let (nx, stride) = (self.nx, self.stride);
+        let mut sums = StageSums::default();
+        let Scratch {
+            clamp,
+            speed,
+            sx,
+            sy,
+            fx,
+            vx,
+            gy,
+            vy,
+        } = scr;
+        let (below, above) = gy.split_at_mut(1);
+        let (mut gb, mut ga) = (&mut below[0], &mut above[0]);
+        let (vbelow, vabove) = vy.split_at_mut(1);
+        let (mut vb, mut va) = (&mut vbelow[0], &mut vabove[0]);
+        let (slo, shi) = sy.split_at_mut(1);
+        let (mut ys_lo, mut ys_hi) = (&mut slo[0], &mut shi[0]);
+        // Interior row j is padded row j + 2; the face below it lies between padded rows
+        // j + 1 and j + 2, and each row's y-slopes serve the faces below and above it.
+        self.y_slopes(c, j0 + 1, ys_lo);
+        self.y_slopes(c, j0 + 2, ys_hi);
+        self.y_faces(c, j0 + 2, ys_lo, ys_hi, gb);
+        self.y_viscous(c, j0, vb);
+        for r in 0..rows {
+            let j = j0 + r;
+            std::mem::swap(&mut ys_lo, &mut ys_hi);
+            self.y_slopes(c, j + 3, ys_hi);
+            self.y_faces(c, j + 3, ys_lo, ys_hi, ga);
+            self.y_viscous(c, j + 1, va);
+            let (fin, fout) = self.x_faces(c, j, sx, fx, vx);
+            sums.inflow += fin;
+            sums.outflow += fout;
+            let cells = self.row(j + GHOST) + GHOST..self.row(j + GHOST) + GHOST + nx;
+            let upd = RowUpdate {
+                h: &self.st.h[cells.clone()],
+                m: &self.st.m[cells.clone()],
+                n: &self.st.n[cells.clone()],
+                u: &self.u[cells.clone()],
+                v: &self.v[cells.clone()],
+                s: &self.s[cells],
+                fx: [&fx[0], &fx[1], &fx[2]],
+                gy_below: [&gb[0], &gb[1], &gb[2]],
+                gy_above: [&ga[0], &ga[1], &ga[2]],
+                vx: [&vx[0], &vx[1]],
+                vy_below: [&vb[0], &vb[1]],
+                vy_above: [&va[0], &va[1]],
+            };
+            let at = r * stride + GHOST..r * stride + GHOST + nx;
+            let [speed_x, speed_y] = speed;
+            let row_out = RowOutput {
+                h: &mut out.h[at.clone()],
+                m: &mut out.m[at.clone()],
+                n: &mut out.n[at.clone()],
+                u: &mut out.u[at.clone()],
+                v: &mut out.v[at],
+                clamp,
+                speed: [speed_x, speed_y],
+            };
+            let row = if c.friction.kappa_is_one {
+                kernel::update_row::<R, SECOND, true>(c, &upd, row_out)
+            } else {
+                kernel::update_row::<R, SECOND, false>(c, &upd, row_out)
+            };
+            sums.clamp += row.clamp.f64();
+            sums.checksum += row.checksum.f64();
+            for (m, x) in sums.maxima.iter_mut().zip(row.maxima) {
+                *m = m.max(x.f64());
+            }
+            std::mem::swap(&mut gb, &mut ga);
+            std::mem::swap(&mut vb, &mut va);
+        }
+        sums
+    }
+}
