@@ -644,17 +644,21 @@ components:
       type: object
       additionalProperties: false
       required: [zeta1_deg, zeta2_deg, zeta3_deg, beta, beta_star, gamma, friction_length_m, kappa, grain_diameter_m]
-      description: Friction-law parameters (2.5)–(2.11); ζ1 < ζ3 < ζ2.
+      description: >-
+        Friction-law parameters (2.5)–(2.11); ζ1 < ζ3 < ζ2 and ζ2 − ζ1 ≥ 0.5°. Each field is
+        bounded to the range of real granular materials, with margin, so that the solver's
+        coefficients stay finite; at the scenario's slope h_stop, h_start and ν must also come
+        out finite and positive.
       properties:
-        zeta1_deg: { type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 90, description: "ζ1 (degrees): thick/fast-flow friction angle." }
-        zeta2_deg: { type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 90, description: "ζ2 (degrees): thin-flow friction angle, > ζ1." }
-        zeta3_deg: { type: number, exclusiveMinimum: true, minimum: 0, exclusiveMaximum: true, maximum: 90, description: "ζ3 (degrees): static friction angle, between ζ1 and ζ2." }
-        beta: { type: number, exclusiveMinimum: true, minimum: 0, description: "β of the flow rule (2.9)." }
-        beta_star: { type: number, exclusiveMinimum: true, minimum: 0, description: "β*: Froude number of the dynamic/intermediate transition." }
-        gamma: { type: number, minimum: 0, description: "Γ: intercept of the flow rule (2.9)." }
-        friction_length_m: { type: number, exclusiveMinimum: true, minimum: 0, description: "𝓛: frictional length scale (m)." }
-        kappa: { type: number, exclusiveMinimum: true, minimum: 0, description: "κ: exponent of the intermediate regime (2.7)." }
-        grain_diameter_m: { type: number, exclusiveMinimum: true, minimum: 0, description: "Grain diameter (m); the grain-free threshold." }
+        zeta1_deg: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 80, description: "ζ1 (degrees): thick/fast-flow friction angle; at most 80° (towards 90° tan ζ and h_stop diverge)." }
+        zeta2_deg: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 80, description: "ζ2 (degrees): thin-flow friction angle, at least 0.5° above ζ1." }
+        zeta3_deg: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 80, description: "ζ3 (degrees): static friction angle, strictly between ζ1 and ζ2." }
+        beta: { type: number, minimum: 0.001, maximum: 10, description: "β of the flow rule (2.9); measured 0.14–1.07." }
+        beta_star: { type: number, minimum: 0.001, maximum: 10, description: "β*: Froude number of the dynamic/intermediate transition; measured 0.06–0.19." }
+        gamma: { type: number, minimum: 0, maximum: 10, description: "Γ: intercept of the flow rule (2.9); measured 0–2.01." }
+        friction_length_m: { type: number, minimum: 0.000001, maximum: 0.01, description: "𝓛: frictional length scale (m), of the order of the grain size." }
+        kappa: { type: number, minimum: 0.1, maximum: 10, description: "κ: exponent of the intermediate regime (2.7); 1 in the paper." }
+        grain_diameter_m: { type: number, minimum: 0.000001, maximum: 0.01, description: "Grain diameter (m), powder to gravel; the grain-free threshold." }
     Inflow:
       description: Steady uniform inflow at x = 0, by its Froude number or its thickness.
       default: { froude: 2.35 }

@@ -141,11 +141,7 @@ pub fn predict(input: &TheoryInput) -> Predictions {
     let (h1, u1) = shock.unwrap_or((h0, u0));
     let h_stag = stagnation_thickness(h1, u1, zeta);
     let mu_s = m.mu3();
-    let h_start = if zeta.tan() > mu_s {
-        m.h_start(zeta)
-    } else {
-        f64::INFINITY
-    };
+    let h_start = m.restart_thickness(zeta).unwrap_or(f64::INFINITY);
 
     let w = input.obstacle_width_m.filter(|w| *w > 0.0);
     let w_eff = w.and_then(|w| effective_width(w, h_stag, zeta, mu_s));

@@ -188,6 +188,15 @@ async fn pointers(app: &common::TestApp, body: Value) -> Vec<String> {
         .collect()
 }
 
+/// Masonry sand with β = 5e-324, 𝓛 = 1e-300 m and κ = 1e300: signs right, values absurd.
+fn extreme_material() -> Value {
+    let mut m = serde_json::to_value(chuteflow::solver::material::Material::MASONRY_SAND).unwrap();
+    m["beta"] = json!(5e-324);
+    m["friction_length_m"] = json!(1e-300);
+    m["kappa"] = json!(1e300);
+    m
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn invalid_scenarios_name_their_fields() {
     let (_dir, db) = temp_db();
@@ -258,6 +267,16 @@ async fn invalid_scenarios_name_their_fields() {
             "{body}: expected {pointer}, got {found:?}"
         );
     }
+    // Right signs, but beyond the material bounds (the solver would fail at step 0): each
+    // field is named, and nothing else.
+    assert_eq!(
+        pointers(&app, with(json!({ "material": extreme_material() }))).await,
+        [
+            "/inputs/material/beta",
+            "/inputs/material/friction_length_m",
+            "/inputs/material/kappa"
+        ]
+    );
     // The dry run answers the same 422.
     let r = app
         .client

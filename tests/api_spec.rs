@@ -1,12 +1,14 @@
 //! The router and `openapi.yaml` must not drift apart: same paths and methods, declared
 //! path parameters, problem+json error responses, and a Scenario schema that lists exactly
-//! the scenario's fields with the same defaults.
+//! the scenario's fields with the same defaults, and custom-material bounds that are the
+//! validation's.
 
 use std::collections::BTreeSet;
 
 use chuteflow::api::meta::OPENAPI_YAML;
 use chuteflow::api::route_table;
 use chuteflow::scenario::Scenario;
+use chuteflow::scenario::validate::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG};
 use chuteflow::solver::material::Material;
 use serde_json::Value;
 
@@ -142,5 +144,45 @@ fn scenario_schema_lists_the_scenario_fields_and_defaults() {
         "CustomMaterial",
         &serde_json::to_value(Material::MASONRY_SAND).unwrap(),
         false,
+    );
+}
+
+/// `minimum`/`maximum` with OpenAPI 3.0 `exclusiveMinimum`/`exclusiveMaximum: true` of every
+/// CustomMaterial field are the bounds the validation enforces.
+#[test]
+fn custom_material_bounds_match_the_validation() {
+    let doc = spec();
+    let props = doc["components"]["schemas"]["CustomMaterial"]["properties"]
+        .as_object()
+        .unwrap();
+    assert_eq!(props.len(), MATERIAL_BOUNDS.len());
+    for b in &MATERIAL_BOUNDS {
+        let p = &props[b.field];
+        let num = |k: &str| {
+            p[k].as_f64()
+                .unwrap_or_else(|| panic!("CustomMaterial.{}: no {k}", b.field))
+        };
+        let flag = |k: &str| p.get(k).map(|v| v.as_bool().expect("a boolean"));
+        assert_eq!(num("minimum"), b.min, "CustomMaterial.{}.minimum", b.field);
+        assert_eq!(num("maximum"), b.max, "CustomMaterial.{}.maximum", b.field);
+        assert_eq!(
+            flag("exclusiveMinimum").unwrap_or(false),
+            b.exclusive_min,
+            "CustomMaterial.{}.exclusiveMinimum",
+            b.field
+        );
+        assert_eq!(
+            flag("exclusiveMaximum").unwrap_or(false),
+            b.exclusive_max,
+            "CustomMaterial.{}.exclusiveMaximum",
+            b.field
+        );
+    }
+    let description = doc["components"]["schemas"]["CustomMaterial"]["description"]
+        .as_str()
+        .unwrap();
+    assert!(
+        description.contains(&format!("ζ2 − ζ1 ≥ {MIN_ZETA_GAP_DEG}°")),
+        "{description}"
     );
 }

@@ -8,13 +8,16 @@
 //! obstacle placement on the domain) are skipped while that section is itself invalid, so
 //! one mistake is reported once.
 
+mod material;
 mod parse;
 mod polygon;
 
 use serde::Serialize;
 
-use super::{InflowSpec, MaterialSpec, Scenario};
+use super::Scenario;
 use crate::solver::geometry::{Grid, Obstacle};
+
+pub use material::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG, MaterialBound};
 
 /// One invalid field: RFC 6901 JSON pointer (e.g. `/domain/cells_x`) and a reason.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -79,6 +82,16 @@ pub(crate) fn escape_token(token: &str) -> String {
     token.replace('~', "~0").replace('/', "~1")
 }
 
+/// A number as messages show it: plain from 0.1 to 1e4, else in exponent form (5e-324, not
+/// 324 digits).
+fn show(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(0.1..1e4).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// The top-level section a pointer lies in (`/domain/cells_x` → `domain`).
 fn section(pointer: &str) -> &str {
     pointer
@@ -134,7 +147,7 @@ impl Checker {
             );
             false
         } else {
-            self.require(ok, pointer, || format!("must be {range} (got {x})"))
+            self.require(ok, pointer, || format!("must be {range} (got {})", show(x)))
         }
     }
 
@@ -159,95 +172,6 @@ impl Checker {
         self.require(n <= MAX_NAME_CHARS, "/name", || {
             format!("must be at most {MAX_NAME_CHARS} characters (got {n})")
         });
-    }
-
-    fn material(&mut self, spec: &MaterialSpec) {
-        let MaterialSpec::Custom(m) = spec else {
-            return;
-        };
-        let p = |f: &str| format!("/material/{f}");
-        let (z1, z2, z3) = (m.zeta1_deg, m.zeta2_deg, m.zeta3_deg);
-        let angle = |z: f64| z > 0.0 && z < 90.0;
-        let z1_ok = self.number(&p("zeta1_deg"), z1, "> 0° and < 90°", angle(z1));
-        let z2_ok = self.number(&p("zeta2_deg"), z2, "> 0° and < 90°", angle(z2));
-        let ordered = z1_ok
-            && z2_ok
-            && self.require(z2 > z1, &p("zeta2_deg"), || {
-                format!("must be greater than zeta1_deg = {z1}° (got {z2}°)")
-            });
-        if ordered {
-            let range = format!("strictly between zeta1_deg = {z1}° and zeta2_deg = {z2}°");
-            self.number(&p("zeta3_deg"), z3, &range, z3 > z1 && z3 < z2);
-        } else {
-            self.number(&p("zeta3_deg"), z3, "in degrees", true);
-        }
-        self.number(&p("beta"), m.beta, "> 0", m.beta > 0.0);
-        self.number(&p("beta_star"), m.beta_star, "> 0", m.beta_star > 0.0);
-        self.number(&p("gamma"), m.gamma, ">= 0", m.gamma >= 0.0);
-        self.number(
-            &p("friction_length_m"),
-            m.friction_length_m,
-            "> 0",
-            m.friction_length_m > 0.0,
-        );
-        self.number(&p("kappa"), m.kappa, "> 0", m.kappa > 0.0);
-        self.number(
-            &p("grain_diameter_m"),
-            m.grain_diameter_m,
-            "> 0",
-            m.grain_diameter_m > 0.0,
-        );
-    }
-
-    fn slope(&mut self, s: &Scenario) {
-        let ptr = "/slope_deg";
-        if !self.number(ptr, s.slope_deg, "in degrees", true) || !self.applies(ptr, &["material"]) {
-            return;
-        }
-        let m = s.material.material();
-        let in_range = self.require(m.slope_in_range(s.zeta()), ptr, || {
-            format!(
-                "must lie strictly between zeta1 = {}° and zeta2 = {}° of the material (nu of eq. 2.11 is undefined outside); got {}°",
-                m.zeta1_deg, m.zeta2_deg, s.slope_deg
-            )
-        });
-        let h_stop = m.h_stop(s.zeta());
-        if in_range {
-            self.require(h_stop.is_finite() && h_stop > 0.0, ptr, || {
-                format!("gives h_stop = {h_stop} m; it must be positive (eq. 2.10a)")
-            });
-        }
-    }
-
-    fn inflow(&mut self, s: &Scenario) {
-        match s.inflow {
-            InflowSpec::Froude { froude } => {
-                self.number(
-                    "/inflow/froude",
-                    froude,
-                    &format!("> 0 and <= {MAX_FROUDE}"),
-                    froude > 0.0 && froude <= MAX_FROUDE,
-                );
-            }
-            InflowSpec::Thickness { thickness_m } => {
-                let ptr = "/inflow/thickness_m";
-                if !self.number(ptr, thickness_m, "> 0 (m)", thickness_m > 0.0)
-                    || !self.applies(ptr, &["material", "slope_deg"])
-                {
-                    return;
-                }
-                let m = s.material.material();
-                let z = s.zeta();
-                let fr = m.flow_rule_froude(z, thickness_m);
-                let h_min = m.gamma * m.h_stop(z) / m.beta;
-                let h_max = (MAX_FROUDE + m.gamma) * m.h_stop(z) / m.beta;
-                self.require(fr > 0.0 && fr <= MAX_FROUDE, ptr, || {
-                    format!(
-                        "gives Froude number {fr:.4} by the flow rule (2.9); the Froude number must be > 0 and <= {MAX_FROUDE}, i.e. the thickness must exceed {h_min:.4e} m and be at most {h_max:.4e} m at this slope (got {thickness_m})"
-                    )
-                });
-            }
-        }
     }
 
     fn domain(&mut self, s: &Scenario) {

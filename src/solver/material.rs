@@ -83,6 +83,12 @@ impl Material {
         self.friction_length_m * ((mu2 - mu1) / (t - mu3) - 1.0)
     }
 
+    /// h_start(ζ) (m) where a static layer can start to flow at all (ζ > ζ3), else `None`:
+    /// at or below ζ3 a static layer of any thickness stays at rest.
+    pub fn restart_thickness(&self, zeta: f64) -> Option<f64> {
+        (zeta.tan() > self.mu3()).then(|| self.h_start(zeta))
+    }
+
     /// Thickness (m) of the steady uniform flow of Froude number `froude` at slope ζ,
     /// from the flow rule (2.9): h = (Fr + Γ) h_stop / β.
     pub fn flow_rule_thickness(&self, zeta: f64, froude: f64) -> f64 {
