@@ -3,7 +3,7 @@
 grid resolutions, simulated values beside the theory of sections 7-8 and the paper's numbers,
 grid convergence of the dead-zone length, and pictures of the steady thickness and the deposit.
 
-Usage: python3 scripts/validation.py [--resolutions 300x90,600x180,1200x360] [--threads 2]
+Usage: python3 scripts/validation.py [--resolutions 300x90,600x180,1200x360] [--threads 2] [--reuse]
 Only the Python standard library is needed; the pictures are the solver's own PNG output
 (obstacle grey, grain-free purple, as in figures 10 and 15 of the paper).
 """
@@ -14,6 +14,8 @@ import subprocess
 import sys
 import time
 from pathlib import Path
+
+from head_budget import budget
 
 ROOT = Path(__file__).resolve().parent.parent
 RUNS = ROOT / "runs" / "validation"
@@ -52,8 +54,12 @@ def scenario(case, nx, ny):
     return s
 
 
-def run(binary, case, nx, ny, threads):
+def run(binary, case, nx, ny, threads, reuse=False):
     out = RUNS / f"{case}_{nx}x{ny}"
+    if reuse and (out / "result.json").exists():
+        result = json.loads((out / "result.json").read_text())
+        result["_out"] = out
+        return result
     out.mkdir(parents=True, exist_ok=True)
     path = out / "scenario.json"
     path.write_text(json.dumps(scenario(case, nx, ny), indent=2))
@@ -83,11 +89,14 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--resolutions", default="300x90,600x180,1200x360")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--reuse", action="store_true",
+                    help="rebuild the report from existing runs/validation results instead of rerunning")
     args = ap.parse_args()
     res = [tuple(int(v) for v in r.split("x")) for r in args.resolutions.split(",")]
-    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    if not args.reuse:
+        subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
     binary = ROOT / "target" / "release" / "chuteflow"
-    results = {case: [run(binary, case, nx, ny, args.threads) for nx, ny in res] for case in CASES}
+    results = {case: [run(binary, case, nx, ny, args.threads, args.reuse) for nx, ny in res] for case in CASES}
 
     (DOCS / "img").mkdir(parents=True, exist_ok=True)
     lines = ["# Validation report", "",
@@ -125,6 +134,19 @@ def main():
             lines.append(f"| {nx_} × {ny_} | {2000 / nx_:.2f} | {cm(s.get('dead_zone_length_m'))} | {cm(s.get('vacuum_length_m'))} | "
                          f"{mm(s.get('stagnation_thickness_m'))} | {mm(r['deposit'].get('far_field_thickness_m'))} | {r['mass_balance']['relative_error']:.1e} |")
         steady_index = int(DRAIN_START_S / SNAPSHOT_S)
+        slope = CASES[case]["slope_deg"]
+        lines += ["", "Centre-line head budget (7.15) of the steady state (`scripts/head_budget.py`): "
+                  "head h + u²/(2g cos ζ) where the deceleration starts (behind the bow shock, or 30 cm "
+                  "ahead of the face), plus ∫(tan ζ − μ(h, Fr)) dx from there to the dead-zone tip with "
+                  "the friction law on the simulated h and Fr, against the simulated tip thickness. "
+                  "(7.16) keeps only the first term.", "",
+                  "| cells | head at start (mm) | + source (mm) | (7.15) at tip (mm) | simulated tip (mm) | (7.15) vs sim | (7.16) vs sim |",
+                  "|---|---|---|---|---|---|---|"]
+        for (nx_, ny_), r in zip(res, rs):
+            b = budget(r["_out"], slope, steady_index)
+            lines.append(f"| {nx_} × {ny_} | {mm(b['head_start_m'])} | {mm(b['source_m'])} | {mm(b['with_source_m'])} | "
+                         f"{mm(b['tip_thickness_m'])} | {pct(b['with_source_m'], b['tip_thickness_m'])} | "
+                         f"{pct(b['theory_m'], b['tip_thickness_m'])} |")
         for name, src in [("steady", fine["_out"] / "snapshots" / f"{steady_index:04}_h.png"),
                           ("deposit", fine["_out"] / "deposit_h.png")]:
             if src.exists():
@@ -135,7 +157,12 @@ def main():
     lines += ["## Reading the pictures", "",
               "One pixel per cell, x downslope to the right, y up; viridis thickness from 0 to the maximum; "
               "the obstacle grey; grain-free cells (h below one grain diameter, 0.35 mm) purple.", ""]
-    (DOCS / "validation.md").write_text("\n".join(lines) + "\n")
+    # The findings are written by hand from the numbers above; keep them across regenerations.
+    report = DOCS / "validation.md"
+    old = report.read_text() if report.exists() else ""
+    if "## Findings" in old:
+        lines += [old[old.index("## Findings"):].rstrip()]
+    report.write_text("\n".join(lines) + "\n")
     print("wrote", DOCS / "validation.md")
 
 

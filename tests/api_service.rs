@@ -259,6 +259,12 @@ async fn invalid_scenarios_name_their_fields() {
             with(json!({ "numerics": { "max_time_step_s": 1e-12 } })),
             "/inputs/numerics/max_time_step_s",
         ),
+        // Masonry sand 1e-6° above zeta1 = 28.95°: ν (2.11) is huge and the viscous limit
+        // would need ~1e13 steps; refused instead of queued.
+        (
+            with(json!({ "slope_deg": 28.950001, "numerics": { "max_time_step_s": null } })),
+            "/inputs/slope_deg",
+        ),
     ];
     for (body, pointer) in cases {
         let found = pointers(&app, body.clone()).await;

@@ -22,10 +22,43 @@ use crate::theory;
 /// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
 /// benchmark's 1.0e8 cell-steps/s on 2 threads of this machine, shared evenly.
 pub const THROUGHPUT_PER_THREAD: f64 = 5.0e7;
-/// Most time steps a job may need at its time-step cap (the paper's case needs 6e5).
+/// Most time steps a job may need (the paper's case needs 6e5).
 pub const MAX_STEPS: f64 = 1e9;
 /// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
 pub const WAVE_SPEED_SAFETY: f64 = 1.5;
+/// Thickness near the obstacle relative to the inflow's, for the viscous time-step limit
+/// (the paper's cases reach 3–4 h0 against the block).
+pub const THICKENING: f64 = 4.0;
+
+/// Time steps a scenario needs (s): the CFL limit of the inflow wave speed with a safety
+/// factor, the explicit viscous limit min(dx, dy)²/(4 ν √h) of the solver at a thickened
+/// inflow, and the cap.
+struct TimeSteps {
+    cfl_s: f64,
+    viscous_s: f64,
+    /// The smallest of the three: what the solver will take.
+    dt_s: f64,
+}
+
+fn time_steps(s: &Scenario) -> TimeSteps {
+    let (h0, u0, _) = s.inflow_state();
+    let wave_speed = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
+    let dx = s.domain.length_m / s.domain.cells_x as f64;
+    let dy = s.domain.width_m / s.domain.cells_y as f64;
+    let cfl_s = s.numerics.cfl * dx.min(dy) / wave_speed;
+    let nu = s.material.material().nu(s.zeta());
+    let viscous_s = dx.min(dy).powi(2) / (4.0 * nu * (THICKENING * h0).sqrt());
+    let limit = cfl_s.min(viscous_s);
+    let dt_s = s
+        .numerics
+        .max_time_step_s
+        .map_or(limit, |cap| cap.min(limit));
+    TimeSteps {
+        cfl_s,
+        viscous_s,
+        dt_s,
+    }
+}
 
 pub async fn execute(
     State(state): State<AppState>,
@@ -153,7 +186,37 @@ fn limit_problems(config: &ServeArgs, s: &Scenario) -> Vec<FieldError> {
                     "end_time_s / max_time_step_s = {steps:.3e} steps exceeds {MAX_STEPS:e}; use a larger cap or null (CFL-limited)"
                 ),
             });
+            return problems;
         }
+    }
+    // Near ζ1, ν (2.11) grows without bound and the explicit viscous limit shrinks the step:
+    // a job that would need more than MAX_STEPS steps is refused rather than left running.
+    let dt = time_steps(s);
+    let steps = end / dt.dt_s;
+    if steps.is_nan() || steps > MAX_STEPS {
+        let (pointer, cause) = if dt.viscous_s <= dt.cfl_s {
+            (
+                "/inputs/slope_deg",
+                format!(
+                    "the viscous time-step limit is {:.3e} s at this slope (ν of (2.11) grows without bound towards zeta1); choose a slope further from zeta1 or coarser cells",
+                    dt.viscous_s
+                ),
+            )
+        } else {
+            (
+                "/inputs/domain",
+                format!(
+                    "the CFL time step is {:.3e} s; use coarser cells or a shorter end_time_s",
+                    dt.cfl_s
+                ),
+            )
+        };
+        problems.push(FieldError {
+            pointer: pointer.into(),
+            reason: format!(
+                "the run would need about {steps:.3e} time steps to end_time_s, more than {MAX_STEPS:e}: {cause}"
+            ),
+        });
     }
     problems
 }
@@ -162,19 +225,11 @@ fn escape_pointer(key: &str) -> String {
     key.replace('~', "~0").replace('/', "~1")
 }
 
-/// Cost estimate of a scenario: steps from the CFL limit of the inflow wave speed (with a
-/// safety factor for thickening at the obstacle) or the time-step cap, whichever is
-/// smaller; seconds from the benchmark throughput.
+/// Cost estimate of a scenario: steps from the smallest of the CFL limit of the inflow wave
+/// speed (with a safety factor for thickening at the obstacle), the viscous limit and the
+/// time-step cap; seconds from the benchmark throughput.
 pub fn estimate(s: &Scenario, threads: usize) -> Value {
-    let (h0, u0, _) = s.inflow_state();
-    let wave_speed = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
-    let dx = s.domain.length_m / s.domain.cells_x as f64;
-    let dy = s.domain.width_m / s.domain.cells_y as f64;
-    let cfl_dt = s.numerics.cfl * dx.min(dy) / wave_speed;
-    let dt = s
-        .numerics
-        .max_time_step_s
-        .map_or(cfl_dt, |cap| cap.min(cfl_dt));
+    let dt = time_steps(s).dt_s;
     // Finite even for degenerate inputs (JSON has no infinity).
     let steps = (s.schedule.end_time_s / dt).ceil().min(f64::MAX);
     let throughput = THROUGHPUT_PER_THREAD * threads as f64;

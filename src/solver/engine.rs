@@ -376,6 +376,19 @@ impl<R: Real> Engine<R> {
         let out_u = &mut out_u[interior.clone()];
         let out_v = &mut out_v[interior];
         let scratch = &mut self.scratch;
+        if let [scr] = &mut scratch[..] {
+            // One chunk (one thread): run it on this thread. A hand-off to the pool and back
+            // costs tens of µs per stage, 10–25 % of a step on a 300 × 90 grid.
+            let out = ChunkOutput {
+                h: out_h,
+                m: out_m,
+                n: out_n,
+                u: out_u,
+                v: out_v,
+            };
+            let sums = view.chunk::<SECOND>(c, scr, 0, ny, out);
+            return self.checked(sums);
+        }
         let work = || {
             out_h
                 .par_chunks_mut(span)
@@ -393,9 +406,15 @@ impl<R: Real> Engine<R> {
                 .reduce(StageSums::default, |a, b| a + b)
         };
         let sums = self.pool.install(work);
-        if !(sums.clamp + sums.checksum).is_finite() {
-            return Err(self.non_finite());
+        self.checked(sums)
+    }
+
+    /// The stage's sums, or the error if the new state is not finite.
+    fn checked(&self, sums: StageSums) -> Result<StageSums, SolverError> {
+        if (sums.clamp + sums.checksum).is_finite() {
+            Ok(sums)
+        } else {
+            Err(self.non_finite())
         }
-        Ok(sums)
     }
 }
