@@ -18,6 +18,8 @@ use super::sweep::{ChunkOutput, Scratch, StageSums, View};
 use super::{MassBudget, SolverError};
 
 pub(crate) const GHOST: usize = 2;
+/// Below this many cells a multi-thread solver uses one row chunk per thread.
+const SMALL_GRID_CELLS: usize = 200_000;
 
 /// Padded conserved fields h, hu, hv.
 #[derive(Clone)]
@@ -92,11 +94,14 @@ impl<R: Real> Engine<R> {
             .thread_name(|i| format!("chuteflow-solver-{i}"))
             .build()
             .map_err(|e| SolverError::Config(format!("cannot start solver threads: {e}")))?;
-        // Several chunks per thread balance the load; each costs one extra face row.
-        let chunks = if threads > 1 {
-            (threads * 4).min(ny)
-        } else {
+        // Several chunks per thread balance the load on big grids; each costs one extra face
+        // row and a task, so small grids take one chunk per thread.
+        let chunks = if threads == 1 {
             1
+        } else if nx * ny < SMALL_GRID_CELLS {
+            threads.min(ny)
+        } else {
+            (threads * 4).min(ny)
         };
         let chunk_rows = ny.div_ceil(chunks);
         let chunks = ny.div_ceil(chunk_rows);
