@@ -15,6 +15,7 @@ use super::{AppState, PROCESS_ID};
 use crate::config::ServeArgs;
 use crate::runner::theory_input;
 use crate::scenario::{FieldError, Scenario, parse_scenario};
+use crate::solver::config::viscous_step_limit_s;
 use crate::solver::material::GRAVITY;
 use crate::storage::jobs;
 use crate::theory;
@@ -47,7 +48,7 @@ fn time_steps(s: &Scenario) -> TimeSteps {
     let dy = s.domain.width_m / s.domain.cells_y as f64;
     let cfl_s = s.numerics.cfl * dx.min(dy) / wave_speed;
     let nu = s.material.material().nu(s.zeta());
-    let viscous_s = dx.min(dy).powi(2) / (4.0 * nu * (THICKENING * h0).sqrt());
+    let viscous_s = viscous_step_limit_s(dx.min(dy), nu, THICKENING * h0);
     let limit = cfl_s.min(viscous_s);
     let dt_s = s
         .numerics

@@ -56,6 +56,13 @@ pub enum InitialState {
     },
 }
 
+/// Explicit stability limit of the viscous term ∇·(ν h^{3/2} D) (numerics notes §5): the
+/// largest stable step (s) for the finest cell spacing (m), ν of (2.11) and the thickest
+/// layer (m).
+pub fn viscous_step_limit_s(min_spacing_m: f64, nu: f64, h_max_m: f64) -> f64 {
+    min_spacing_m.powi(2) / (4.0 * nu * h_max_m.sqrt())
+}
+
 /// Numerical parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Numerics {

@@ -9,7 +9,7 @@
 use rayon::prelude::*;
 
 use super::boundary::Boundaries;
-use super::config::{EndBoundary, SolverConfig};
+use super::config::{EndBoundary, SolverConfig, viscous_step_limit_s};
 use super::geometry::Grid;
 use super::kernel::{self, Coeffs, FrictionCoeffs};
 use super::material::GRAVITY;
@@ -106,19 +106,7 @@ impl<R: Real> Engine<R> {
         let chunk_rows = ny.div_ceil(chunks);
         let chunks = ny.div_ceil(chunk_rows);
         let zeta = cfg.zeta();
-        let m = &cfg.material;
-        let friction = FrictionCoeffs {
-            mu1: R::of(m.mu1()),
-            dmu: R::of(m.mu2() - m.mu1()),
-            mu3: R::of(m.mu3()),
-            beta_over_l: R::of(m.beta / m.friction_length_m),
-            inv_l: R::of(1.0 / m.friction_length_m),
-            beta_star: R::of(m.beta_star),
-            inv_beta_star: R::of(1.0 / m.beta_star),
-            gamma: R::of(m.gamma),
-            kappa: R::of(m.kappa),
-            kappa_is_one: m.kappa == 1.0,
-        };
+        let friction = FrictionCoeffs::of(&cfg.material);
         let nu = if cfg.numerics.viscosity {
             cfg.nu()
         } else {
@@ -300,7 +288,7 @@ impl<R: Real> Engine<R> {
             f64::INFINITY
         };
         if self.nu > 0.0 && hmax > 0.0 {
-            dt = dt.min(g.dx.min(g.dy).powi(2) / (4.0 * self.nu * hmax.sqrt()));
+            dt = dt.min(viscous_step_limit_s(g.dx.min(g.dy), self.nu, hmax));
         }
         if let Some(cap) = self.max_dt {
             dt = dt.min(cap);

@@ -7,6 +7,7 @@
 //! cell see the mirror state (h, −n, t) of themselves there (reflective, no-penetration
 //! walls: numerics notes §4), so the mass flux through a wall face is exactly zero.
 
+use super::material::Material;
 use super::real::Real;
 
 /// Per-stage constants of the scheme, precomputed once per stage.
@@ -55,12 +56,28 @@ pub struct FrictionCoeffs<R> {
 }
 
 impl<R: Real> FrictionCoeffs<R> {
+    /// The constants of a material's friction law, in the field precision.
+    pub fn of(m: &Material) -> Self {
+        FrictionCoeffs {
+            mu1: R::of(m.mu1()),
+            dmu: R::of(m.mu2() - m.mu1()),
+            mu3: R::of(m.mu3()),
+            beta_over_l: R::of(m.beta / m.friction_length_m),
+            inv_l: R::of(1.0 / m.friction_length_m),
+            beta_star: R::of(m.beta_star),
+            inv_beta_star: R::of(1.0 / m.beta_star),
+            gamma: R::of(m.gamma),
+            kappa: R::of(m.kappa),
+            kappa_is_one: m.kappa == 1.0,
+        }
+    }
+
     /// (μ_S,max(h_static), μ(h, Fr)) of the cell update, (2.5)–(2.8), from one division
-    /// instead of four. For moving material, branch-free: with Fr_c = max(Fr, β*) and
+    /// instead of four. Moving material, branch-free: with Fr_c = max(Fr, β*) and
     /// w = min(Fr/β*, 1)^κ, μ = μ_S,max(h) + w (μ_D(h, Fr_c) − μ_S,max(h)), which is μ_D for
-    /// Fr ≥ β* and μ_I for Fr < β*;
-    /// μ_D = μ1 + (μ2 − μ1) (Fr_c + Γ)/(Fr_c + Γ + h β/𝓛) (2.6) and both μ_S,max denominators
-    /// 1 + h/𝓛 share the reciprocal of their product (≤ ~10⁸ for h ≤ 100 m, 𝓛 ≥ 1 µm).
+    /// Fr ≥ β* and μ_I for Fr < β*. Written as μ_D = μ1 + (μ2 − μ1) (Fr_c + Γ)/(Fr_c + Γ +
+    /// h β/𝓛) (2.6); its denominator and both μ_S,max denominators 1 + h/𝓛 share the
+    /// reciprocal of their product (≤ ~10⁸ for h ≤ 100 m, 𝓛 ≥ 1 µm).
     #[inline(always)]
     pub fn thresholds<const KAPPA_ONE: bool>(&self, h: R, froude: R, h_static: R) -> (R, R) {
         let fr_c = froude.max(self.beta_star) + self.gamma;

@@ -287,7 +287,6 @@ impl<R: Real> View<'_, R> {
                 vy_above: [&va[0], &va[1]],
             };
             let at = r * stride + GHOST..r * stride + GHOST + nx;
-            let [speed_x, speed_y] = speed;
             let row_out = RowOutput {
                 h: &mut out.h[at.clone()],
                 m: &mut out.m[at.clone()],
@@ -295,7 +294,7 @@ impl<R: Real> View<'_, R> {
                 u: &mut out.u[at.clone()],
                 v: &mut out.v[at],
                 clamp,
-                speed: [speed_x, speed_y],
+                speed: speed.each_mut().map(|x| &mut x[..]),
             };
             let row = if c.friction.kappa_is_one {
                 kernel::update_row::<R, SECOND, true>(c, &upd, row_out)

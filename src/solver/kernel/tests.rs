@@ -3,26 +3,11 @@
 use super::*;
 use crate::solver::material::Material;
 
-fn coeffs(m: &Material) -> FrictionCoeffs<f64> {
-    FrictionCoeffs {
-        mu1: m.mu1(),
-        dmu: m.mu2() - m.mu1(),
-        mu3: m.mu3(),
-        beta_over_l: m.beta / m.friction_length_m,
-        inv_l: 1.0 / m.friction_length_m,
-        beta_star: m.beta_star,
-        inv_beta_star: 1.0 / m.beta_star,
-        gamma: m.gamma,
-        kappa: m.kappa,
-        kappa_is_one: m.kappa == 1.0,
-    }
-}
-
 /// The one-division thresholds equal the textbook formulas of `Material` (the oracle).
 #[test]
 fn thresholds_match_the_friction_law() {
     for m in [Material::MASONRY_SAND, Material::GLASS_BEADS] {
-        let c = coeffs(&m);
+        let c = FrictionCoeffs::<f64>::of(&m);
         for h in [1e-5, 1e-4, 1.5e-3, 4e-3, 3e-2, 1.0] {
             for fr in [0.0, 0.01, 0.5 * m.beta_star, m.beta_star, 0.77, 2.35, 8.0] {
                 let hs = 0.7 * h;
