@@ -869,6 +869,9 @@ components:
             cell_steps_per_s: { type: number }
             simulated_time_s: { type: number }
             stopped_when_static: { type: boolean }
+            skipped_cell_fraction:
+              type: number
+              description: Share of the cell-steps skipped because their tile was exactly at rest (the skipping changes no result).
             threads: { type: integer }
         storage:
           type: object

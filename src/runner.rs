@@ -52,8 +52,12 @@ pub struct RunStats {
     pub steps: u64,
     pub cells: usize,
     pub wall_time_s: f64,
-    /// Solver throughput: active-or-not grid cells × steps per wall-clock second.
+    /// Solver throughput: grid cells × steps per wall-clock second (all cells, the skipped
+    /// static tiles included).
     pub cell_steps_per_s: f64,
+    /// Share of the cell-steps skipped as exactly static (static-tile skipping).
+    #[serde(default)]
+    pub skipped_cell_fraction: f64,
     pub simulated_time_s: f64,
     /// True when `stop_when_static` ended the run before `end_time_s`.
     pub stopped_when_static: bool,
@@ -391,6 +395,13 @@ impl<R: Real> RunOf<R> {
                 },
                 simulated_time_s: self.solver.time_s(),
                 stopped_when_static: self.state.stopped_when_static,
+                // Of this attempt's steps (a resumed run's solver counts from the resume).
+                skipped_cell_fraction: if steps > self.steps_at_start {
+                    self.solver.skipped_cell_steps() as f64
+                        / ((steps - self.steps_at_start) as f64 * cells as f64)
+                } else {
+                    0.0
+                },
                 threads: self.threads,
             },
         }

@@ -60,6 +60,8 @@ pub fn measure(
 ) -> anyhow::Result<BenchResult> {
     let cfg = bench_scenario(cells_x, cells_y).solver_config();
     let mut solver = Solver::<f32>::with_threads(&cfg, threads)?;
+    // The kernel's throughput: no static tile is skipped (there would be few here anyway).
+    solver.set_static_tile_skipping(false);
     solver.run_steps(20)?;
     let start = Instant::now();
     solver.run_steps(steps)?;

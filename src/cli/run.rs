@@ -67,10 +67,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     )?;
     std::fs::write(args.out.join("timeseries.csv"), series_csv(run.series()))?;
     eprintln!(
-        "done: {} steps in {:.1} s ({:.3e} cell-steps/s); mass balance error {:.2e}; outputs in {}",
+        "done: {} steps in {:.1} s ({:.3e} cell-steps/s, {:.1} % skipped as static); mass balance \
+         error {:.2e}; outputs in {}",
         result.run.steps,
         result.run.wall_time_s,
         result.run.cell_steps_per_s,
+        100.0 * result.run.skipped_cell_fraction,
         result.mass_balance.relative_error,
         args.out.display()
     );

@@ -6,6 +6,8 @@
 //! writes the new state and its velocities; only the ghost cells' velocities are computed
 //! separately, after the boundaries are filled.
 
+use std::sync::Mutex;
+
 use rayon::prelude::*;
 
 use super::boundary::Boundaries;
@@ -14,7 +16,8 @@ use super::geometry::Grid;
 use super::kernel::{self, Coeffs, FrictionCoeffs};
 use super::material::GRAVITY;
 use super::real::Real;
-use super::sweep::{ChunkOutput, Scratch, StageSums, View};
+use super::sweep::{Scratch, SharedOutput, StageSums, View};
+use super::tiles::StaticTiles;
 use super::{MassBudget, SolverError};
 
 pub(crate) const GHOST: usize = 2;
@@ -60,8 +63,11 @@ pub(crate) struct Engine<R> {
     pub mask: Vec<R>,
     /// Per padded row: does it hold a solid cell? Rows without take the unmasked fast path.
     solid_rows: Vec<bool>,
-    scratch: Vec<Scratch<R>>,
-    chunk_rows: usize,
+    /// One scratch per solver thread (index: rayon's thread index; 0 on the calling thread).
+    scratch: Vec<Mutex<Scratch<R>>>,
+    /// Static-tile skipping and this step's chunks.
+    tiles: StaticTiles,
+    threads: usize,
     pool: rayon::ThreadPool,
     pub bounds: Boundaries,
     base: Coeffs<R>,
@@ -104,7 +110,6 @@ impl<R: Real> Engine<R> {
             (threads * 4).min(ny)
         };
         let chunk_rows = ny.div_ceil(chunks);
-        let chunks = ny.div_ceil(chunk_rows);
         let zeta = cfg.zeta();
         let friction = FrictionCoeffs::of(&cfg.material);
         let nu = if cfg.numerics.viscosity {
@@ -158,8 +163,9 @@ impl<R: Real> Engine<R> {
             speed: [vec![R::ZERO; len], vec![R::ZERO; len]],
             interior_maxima: None,
             mask,
-            scratch: (0..chunks).map(|_| Scratch::new(nx)).collect(),
-            chunk_rows,
+            scratch: (0..threads).map(|_| Mutex::new(Scratch::new(nx))).collect(),
+            tiles: StaticTiles::new(nx, ny, chunk_rows, cfg.numerics.static_face_switch),
+            threads,
             pool,
             bounds,
             base,
@@ -197,7 +203,19 @@ impl<R: Real> Engine<R> {
     /// The current state, to be overwritten (initial conditions, checkpoint restore).
     pub fn state_mut(&mut self) -> &mut State<R> {
         self.interior_maxima = None;
+        self.tiles.invalidate();
         &mut self.a
+    }
+
+    /// Turns static-tile skipping on or off (on by default with the static-face switch,
+    /// which its exactness needs; see `tiles.rs`).
+    pub fn set_static_tile_skipping(&mut self, on: bool) {
+        self.tiles.set_enabled(on && self.base.static_face_switch);
+    }
+
+    /// Cell-steps skipped as exactly static so far.
+    pub fn skipped_cell_steps(&self) -> u64 {
+        self.tiles.skipped_cell_steps
     }
 
     /// Velocities of state `b` (or `a`) and, with `MAXIMA`, the wave-speed maxima
@@ -311,6 +329,8 @@ impl<R: Real> Engine<R> {
                 dt_s: dt,
             });
         }
+        self.tiles
+            .plan(&self.a.h, self.stride, GHOST, self.base.g_normal);
         let mut c = self.base;
         c.dt = R::of(dt);
         c.dt_over_dx = R::of(dt / self.grid.dx);
@@ -322,7 +342,8 @@ impl<R: Real> Engine<R> {
         // From here on `a` is overwritten: its velocities and maxima come from stage 2.
         self.interior_maxima = None;
         let s2 = self.stage::<true>(&c)?;
-        self.interior_maxima = Some(s2.maxima);
+        let skipped = self.tiles.skipped_maxima();
+        self.interior_maxima = Some([0, 1, 2].map(|k| s2.maxima[k].max(skipped[k])));
         // SSP-RK2: boundary fluxes and clamps of the two stages count half each.
         let area = self.grid.dx * self.grid.dy;
         if self.bounds.ends == EndBoundary::Open {
@@ -337,9 +358,9 @@ impl<R: Real> Engine<R> {
     }
 
     /// One Euler stage: from `a` into `b` (stage 1) or from `b` into `a`, averaged (stage 2),
-    /// with the new state's velocities.
+    /// with the new state's velocities, over this step's chunks.
     fn stage<const SECOND: bool>(&mut self, c: &Coeffs<R>) -> Result<StageSums, SolverError> {
-        let (nx, ny, stride, chunk_rows) = (self.nx, self.ny, self.stride, self.chunk_rows);
+        let (nx, stride) = (self.nx, self.stride);
         let (input, output) = if SECOND {
             (&self.b, &mut self.a)
         } else {
@@ -351,54 +372,48 @@ impl<R: Real> Engine<R> {
         } else {
             (&*vel_a, vel_b)
         };
-        let view = View {
+        let whole = View {
             solid_rows: &self.solid_rows,
             st: input,
             u: &vel_in[0],
             v: &vel_in[1],
             s: &self.mask,
+            x0: 0,
             nx,
+            grid_nx: nx,
             stride,
         };
-        let interior = GHOST * stride..(ny + GHOST) * stride;
-        let span = chunk_rows * stride;
-        let out_h = &mut output.h[interior.clone()];
-        let out_m = &mut output.m[interior.clone()];
-        let out_n = &mut output.n[interior.clone()];
         let [out_u, out_v] = vel_out;
-        let out_u = &mut out_u[interior.clone()];
-        let out_v = &mut out_v[interior];
-        let scratch = &mut self.scratch;
-        if let [scr] = &mut scratch[..] {
-            // One chunk (one thread): run it on this thread. A hand-off to the pool and back
-            // costs tens of µs per stage, 10–25 % of a step on a 300 × 90 grid.
-            let out = ChunkOutput {
-                h: out_h,
-                m: out_m,
-                n: out_n,
-                u: out_u,
-                v: out_v,
+        let out = SharedOutput::new(&mut output.h, &mut output.m, &mut output.n, out_u, out_v);
+        let (tiles, scratch) = (&self.tiles, &self.scratch);
+        let run = |k: &super::tiles::Chunk| {
+            let view = View {
+                x0: k.i0,
+                nx: k.i1 - k.i0,
+                ..whole
             };
-            let sums = view.chunk::<SECOND>(c, scr, 0, ny, out);
-            return self.checked(sums);
-        }
-        let work = || {
-            out_h
-                .par_chunks_mut(span)
-                .zip(out_m.par_chunks_mut(span))
-                .zip(out_n.par_chunks_mut(span))
-                .zip(out_u.par_chunks_mut(span))
-                .zip(out_v.par_chunks_mut(span))
-                .zip(scratch.par_iter_mut())
-                .enumerate()
-                .map(|(k, (((((h, m), n), u), v), scr))| {
-                    let rows = h.len() / stride;
-                    let out = ChunkOutput { h, m, n, u, v };
-                    view.chunk::<SECOND>(c, scr, k * chunk_rows, rows, out)
-                })
-                .reduce(StageSums::default, |a, b| a + b)
+            let slot = rayon::current_thread_index().unwrap_or(0) % scratch.len();
+            let mut scr = scratch[slot].lock().unwrap_or_else(|e| e.into_inner());
+            // SAFETY: the chunks of a plan are disjoint rectangles of cells, each swept once.
+            unsafe { view.chunk::<SECOND>(c, &mut scr, k.j0, k.rows, &out, tiles) }
         };
-        let sums = self.pool.install(work);
+        let chunks = &tiles.chunks;
+        let sums = if self.threads == 1 || chunks.len() == 1 {
+            // On this thread: a hand-off to the pool and back costs tens of µs per stage,
+            // 10–25 % of a step on a 300 × 90 grid.
+            chunks
+                .iter()
+                .map(run)
+                .fold(StageSums::default(), |a, b| a + b)
+        } else {
+            let work = || {
+                chunks
+                    .par_iter()
+                    .map(run)
+                    .reduce(StageSums::default, |a, b| a + b)
+            };
+            self.pool.install(work)
+        };
         self.checked(sums)
     }
 

@@ -378,6 +378,9 @@ pub struct RowOutput<'a, R> {
     /// Scratch: clamp volumes, then |u| + c and |v| + c of the new state.
     pub clamp: &'a mut [R],
     pub speed: [&'a mut [R]; 2],
+    /// Per cell: zero iff the cell is exactly static through the stage (input and output
+    /// momenta zero, thickness unchanged); the sweep's static-tile bookkeeping reads it.
+    pub activity: &'a mut [R],
 }
 
 /// Sums and maxima of a row's update.
@@ -409,8 +412,9 @@ pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         v,
         clamp,
         speed: [sx, sy],
+        activity,
     } = out;
-    update_row_slices::<R, COMBINE, KAPPA_ONE>(c, r, h, m, n, u, v, clamp, sx, sy)
+    update_row_slices::<R, COMBINE, KAPPA_ONE>(c, r, h, m, n, u, v, clamp, sx, sy, activity)
 }
 
 /// `update_row` on separate `&mut` arguments: only function arguments tell LLVM that the
@@ -429,8 +433,10 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
     clamp: &mut [R],
     speed_x: &mut [R],
     speed_y: &mut [R],
+    activity: &mut [R],
 ) -> RowSums<R> {
     let len = out_h.len();
+    let activity = &mut activity[..len];
     let (out_m, out_n) = (&mut out_m[..len], &mut out_n[..len]);
     let (out_u, out_v) = (&mut out_u[..len], &mut out_v[..len]);
     let clamp = &mut clamp[..len];
@@ -478,6 +484,7 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         let keep = (R::ONE - tau / norm.max(R::of(1e-30))).max(R::ZERO);
         let keep = R::select(h_new >= c.h_dry, keep, R::ZERO) * s[i];
         let (h_out, m_out, n_out) = (h_new * s[i], keep * mx, keep * my);
+        activity[i] = (h_out - hs).abs() + ms.abs() + ns.abs() + m_out.abs() + n_out.abs();
         let (h_out, m_out, n_out) = if COMBINE {
             (
                 R::HALF * (out_h[i] + h_out),

@@ -12,6 +12,7 @@ mod kernel;
 pub mod material;
 mod real;
 mod sweep;
+mod tiles;
 mod time_stepper;
 
 pub use real::Real;

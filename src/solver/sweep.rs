@@ -3,13 +3,17 @@
 //! slope and face flux is computed once (plus one face row per chunk), and writes the new
 //! state with its velocities (the next stage's input) in the same pass.
 
+use std::marker::PhantomData;
+
 use super::engine::{GHOST, State};
 use super::kernel::{self, Coeffs, Faces, Line, RowOutput, RowUpdate};
 use super::real::Real;
+use super::tiles::{StaticTiles, TILE_H, TILE_W};
 
 /// Per-chunk scratch rows, allocated once.
 pub(crate) struct Scratch<R> {
     clamp: Vec<R>,
+    activity: Vec<R>,
     /// |u| + c and |v| + c of the new state of one row.
     speed: [Vec<R>; 2],
     /// x-slopes of one row's cells −1 ..= nx, and y-slopes of two rows (rolling).
@@ -26,6 +30,7 @@ impl<R: Real> Scratch<R> {
         let row = |k| vec![R::ZERO; k];
         Scratch {
             clamp: row(nx),
+            activity: row(nx),
             speed: [row(nx), row(nx)],
             sx: [row(nx + 2), row(nx + 2), row(nx + 2)],
             sy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
@@ -62,7 +67,8 @@ impl std::ops::Add for StageSums {
     }
 }
 
-/// Read-only view of a stage's input.
+/// Read-only view of a stage's input, over the columns `x0 .. x0 + nx` of a chunk.
+#[derive(Clone, Copy)]
 pub(crate) struct View<'a, R> {
     pub st: &'a State<R>,
     /// Per padded row: does it contain a solid cell (obstacle or wall ghost)?
@@ -72,24 +78,75 @@ pub(crate) struct View<'a, R> {
     pub v: &'a [R],
     /// Fluid mask (1 fluid, 0 solid).
     pub s: &'a [R],
+    /// First interior column and number of columns swept.
+    pub x0: usize,
     pub nx: usize,
+    /// Interior columns of the grid.
+    pub grid_nx: usize,
     pub stride: usize,
 }
 
-/// A chunk's output rows (interior cells of whole padded rows): state and velocities.
-pub(crate) struct ChunkOutput<'a, R> {
-    pub h: &'a mut [R],
-    pub m: &'a mut [R],
-    pub n: &'a mut [R],
-    pub u: &'a mut [R],
-    pub v: &'a mut [R],
+/// The stage's output arrays (padded, all of the same length), shared by the chunks of a
+/// parallel sweep: each chunk writes only its own rectangle of cells.
+pub(crate) struct SharedOutput<'a, R> {
+    h: *mut R,
+    m: *mut R,
+    n: *mut R,
+    u: *mut R,
+    v: *mut R,
+    len: usize,
+    borrow: PhantomData<&'a mut [R]>,
+}
+
+// SAFETY: the pointers come from `&mut` borrows held for the value's lifetime `'a`, and the chunks of a plan cover disjoint rectangles of cells
+// (`tiles::StaticTiles::build_chunks`), so no two threads hold overlapping slices.
+unsafe impl<R: Send> Send for SharedOutput<'_, R> {}
+unsafe impl<R: Send> Sync for SharedOutput<'_, R> {}
+
+impl<'a, R> SharedOutput<'a, R> {
+    /// Shares the arrays for one sweep (borrowed for as long as the value lives).
+    pub fn new(
+        h: &'a mut [R],
+        m: &'a mut [R],
+        n: &'a mut [R],
+        u: &'a mut [R],
+        v: &'a mut [R],
+    ) -> Self {
+        let len = h.len();
+        assert!(
+            [m.len(), n.len(), u.len(), v.len()]
+                .iter()
+                .all(|&l| l == len)
+        );
+        SharedOutput {
+            h: h.as_mut_ptr(),
+            m: m.as_mut_ptr(),
+            n: n.as_mut_ptr(),
+            u: u.as_mut_ptr(),
+            v: v.as_mut_ptr(),
+            len,
+            borrow: PhantomData,
+        }
+    }
+
+    /// The five output slices of cells `start .. start + len`.
+    ///
+    /// # Safety
+    /// No other live slice may overlap these cells.
+    #[allow(clippy::mut_from_ref)]
+    unsafe fn cells(&self, start: usize, len: usize) -> [&mut [R]; 5] {
+        assert!(start + len <= self.len);
+        // SAFETY: in bounds (checked above); exclusive by the caller's contract.
+        [self.h, self.m, self.n, self.u, self.v]
+            .map(|p| unsafe { std::slice::from_raw_parts_mut(p.add(start), len) })
+    }
 }
 
 impl<R: Real> View<'_, R> {
     /// Start of padded row `r` (r = j + GHOST for interior row j).
     #[inline]
     fn row(&self, r: usize) -> usize {
-        r * self.stride
+        r * self.stride + self.x0
     }
 
     /// y-slopes of the cells of padded row `pr` (1 ..= ny + 2).
@@ -104,7 +161,7 @@ impl<R: Real> View<'_, R> {
             s: rows.map(|r| &self.s[r]),
         };
         let [a, b, d] = out;
-        let out = [&mut a[..], &mut b[..], &mut d[..]];
+        let out = [&mut a[..nx], &mut b[..nx], &mut d[..nx]];
         if self.solid_rows[pr - 1..=pr + 1].iter().any(|s| *s) {
             kernel::slopes::<R, true>(c.theta, &line, out);
         } else {
@@ -135,7 +192,7 @@ impl<R: Real> View<'_, R> {
                 above.each_ref().map(|x| &x[..]),
             ],
         };
-        let [oh, on, ot] = out;
+        let [oh, on, ot] = out.each_mut().map(|x| &mut x[..nx]);
         if self.solid_rows[pr - 1] || self.solid_rows[pr] {
             kernel::face_fluxes::<R, true>(c, &faces, oh, on, ot);
         } else {
@@ -151,7 +208,7 @@ impl<R: Real> View<'_, R> {
             start as usize..start as usize + nx
         };
         let (b, a) = (j + 1, j + 2);
-        let [om, on] = out;
+        let [om, on] = out.each_mut().map(|x| &mut x[..nx]);
         kernel::viscous_y(
             c,
             [&self.st.h[at(b, 0)], &self.st.h[at(a, 0)]],
@@ -188,7 +245,7 @@ impl<R: Real> View<'_, R> {
         let masked = self.solid_rows[j + GHOST];
         {
             let [a, b, d] = &mut *sx;
-            let out = [&mut a[..], &mut b[..], &mut d[..]];
+            let out = [&mut a[..nx + 2], &mut b[..nx + 2], &mut d[..nx + 2]];
             if masked {
                 kernel::slopes::<R, true>(c.theta, &line, out);
             } else {
@@ -205,7 +262,7 @@ impl<R: Real> View<'_, R> {
                 sx.each_ref().map(|x| &x[1..nx + 2]),
             ],
         };
-        let [fh, fm, fn_] = fx;
+        let [fh, fm, fn_] = fx.each_mut().map(|x| &mut x[..nx + 1]);
         if masked {
             kernel::face_fluxes::<R, true>(c, &faces, fh, fm, fn_);
         } else {
@@ -213,7 +270,7 @@ impl<R: Real> View<'_, R> {
         }
         let up = self.row(j + GHOST + 1);
         let dn = self.row(j + GHOST - 1);
-        let [vm, vn] = vx;
+        let [vm, vn] = vx.each_mut().map(|x| &mut x[..nx + 1]);
         let off = |r: usize, k: usize| r + k..r + k + nx + 1;
         kernel::viscous_x(
             c,
@@ -226,22 +283,34 @@ impl<R: Real> View<'_, R> {
             vm,
             vn,
         );
-        (fh[0].f64(), fh[nx].f64())
+        let inflow = if self.x0 == 0 { fh[0].f64() } else { 0.0 };
+        let outflow = if self.x0 + nx == self.grid_nx {
+            fh[nx].f64()
+        } else {
+            0.0
+        };
+        (inflow, outflow)
     }
 
-    /// Processes `rows` interior rows from `j0`, writing into the chunk's output rows.
-    pub fn chunk<const SECOND: bool>(
+    /// Processes `rows` interior rows from `j0` (columns `x0 .. x0 + nx`), writing into
+    /// `out`, and marks the tiles whose cells are not exactly static.
+    ///
+    /// # Safety
+    /// No other thread may be writing or reading these cells of `out` meanwhile.
+    pub unsafe fn chunk<const SECOND: bool>(
         &self,
         c: &Coeffs<R>,
         scr: &mut Scratch<R>,
         j0: usize,
         rows: usize,
-        out: ChunkOutput<'_, R>,
+        out: &SharedOutput<'_, R>,
+        tiles: &StaticTiles,
     ) -> StageSums {
-        let (nx, stride) = (self.nx, self.stride);
+        let nx = self.nx;
         let mut sums = StageSums::default();
         let Scratch {
             clamp,
+            activity,
             speed,
             sx,
             sy,
@@ -286,21 +355,24 @@ impl<R: Real> View<'_, R> {
                 vy_below: [&vb[0], &vb[1]],
                 vy_above: [&va[0], &va[1]],
             };
-            let at = r * stride + GHOST..r * stride + GHOST + nx;
+            // SAFETY: this chunk's cells of row j (the caller's contract).
+            let [h, m, n, u, v] = unsafe { out.cells(self.row(j + GHOST) + GHOST, nx) };
             let row_out = RowOutput {
-                h: &mut out.h[at.clone()],
-                m: &mut out.m[at.clone()],
-                n: &mut out.n[at.clone()],
-                u: &mut out.u[at.clone()],
-                v: &mut out.v[at],
+                h,
+                m,
+                n,
+                u,
+                v,
                 clamp,
                 speed: speed.each_mut().map(|x| &mut x[..]),
+                activity,
             };
             let row = if c.friction.kappa_is_one {
                 kernel::update_row::<R, SECOND, true>(c, &upd, row_out)
             } else {
                 kernel::update_row::<R, SECOND, false>(c, &upd, row_out)
             };
+            self.mark_active_tiles(tiles, j, &activity[..nx]);
             sums.clamp += row.clamp.f64();
             sums.checksum += row.checksum.f64();
             for (m, x) in sums.maxima.iter_mut().zip(row.maxima) {
@@ -310,5 +382,18 @@ impl<R: Real> View<'_, R> {
             std::mem::swap(&mut vb, &mut va);
         }
         sums
+    }
+
+    /// Marks the tiles of row j whose cells were not all exactly static in this stage
+    /// (`activity` of the chunk's columns; the chunk starts on a tile boundary).
+    fn mark_active_tiles(&self, tiles: &StaticTiles, j: usize, activity: &[R]) {
+        let first = self.x0 / TILE_W;
+        for (k, cells) in activity.chunks(TILE_W).enumerate() {
+            let total = kernel::reduce_lanes(cells, R::ZERO, |a, b| a + b);
+            // Not `> 0`: a NaN counts as activity.
+            if total != R::ZERO {
+                tiles.mark_active(first + k, j / TILE_H);
+            }
+        }
     }
 }

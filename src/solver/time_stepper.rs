@@ -76,6 +76,18 @@ impl<R: Real> Solver<R> {
         self.engine.step(t_target)
     }
 
+    /// Turns static-tile skipping on or off. It is on by default (with the static-face
+    /// switch, which it needs) and changes no result: tiles are skipped only where a full
+    /// sweep would leave every cell exactly as it is.
+    pub fn set_static_tile_skipping(&mut self, on: bool) {
+        self.engine.set_static_tile_skipping(on);
+    }
+
+    /// Cell-steps skipped so far as exactly static (the work the skipping saved).
+    pub fn skipped_cell_steps(&self) -> u64 {
+        self.engine.skipped_cell_steps()
+    }
+
     /// `n` steps.
     pub fn run_steps(&mut self, n: u64) -> Result<(), SolverError> {
         for _ in 0..n {

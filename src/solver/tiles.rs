@@ -1,0 +1,341 @@
+//! Static-tile skipping: exact work avoidance where the material is at rest.
+//!
+//! The grid is cut into tiles of `TILE_W × TILE_H` cells. A tile is *quiet* in a step when
+//! every one of its cells was exactly static through both stages: momenta zero at the start
+//! and end of each stage and the thickness unchanged. Between exactly static cells the
+//! mass fluxes are exactly zero (zero momenta and the static-face switch, numerics notes
+//! §2.4b) and so are the viscous stresses, and whether a cell stays static is the friction
+//! projection's comparison of impulse and yield, both proportional to dt. One SSP-RK2 step
+//! reads its input within `STEP_REACH` cells (two per stage), so a tile whose neighbourhood
+//! within that reach was quiet in the last step receives exactly the inputs it received
+//! then, and gives exactly the same (unchanged) output: skipping it changes nothing. The
+//! only dt-dependence left is a cell whose impulse equals its yield threshold to the last
+//! rounding bit; there the rounding of dt·(impulse) and dt·(yield) could order them either
+//! way.
+//!
+//! Tiles whose reach touches the domain edge are never skipped, so boundary conditions
+//! (inflow, outflow, periodic sides, walls) never need tracking. The skipped cells of the
+//! state and stage buffers already hold the values a full sweep would write (they were
+//! written when the tile was last computed and the tile has been at rest since), and their
+//! wave speeds are cached so that the CFL time step is exactly the full sweep's.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use super::real::Real;
+
+/// Tile width (cells): a multiple of the 16-lane reductions.
+pub(crate) const TILE_W: usize = 16;
+/// Tile height (rows).
+pub(crate) const TILE_H: usize = 4;
+/// How far (cells) one SSP-RK2 step reads: two cells per Euler stage (limited slopes of the
+/// neighbours of a face's cells).
+const STEP_REACH: usize = 4;
+
+/// A rectangle of interior cells one task sweeps: rows `j0 .. j0 + rows`, columns `i0 .. i1`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Chunk {
+    pub j0: usize,
+    pub rows: usize,
+    pub i0: usize,
+    pub i1: usize,
+}
+
+/// Which tiles to skip this step and the chunks that cover the rest.
+pub(crate) struct StaticTiles {
+    nx: usize,
+    ny: usize,
+    tiles_x: usize,
+    tiles_y: usize,
+    /// False: every step sweeps the whole grid (static-face switch off, or turned off).
+    enabled: bool,
+    /// Set by the sweep when a tile has a cell that is not exactly static in this step.
+    active: Vec<AtomicBool>,
+    /// The tile was quiet in the last step.
+    quiet: Vec<bool>,
+    /// The tile is skipped in this step, and was in the last.
+    skip: Vec<bool>,
+    was_skipped: Vec<bool>,
+    /// [max |u| + c, max |v| + c, max h] of a skipped tile (material at rest: c = √(g h)).
+    cached_maxima: Vec<[f64; 3]>,
+    /// Chunks of this step.
+    pub chunks: Vec<Chunk>,
+    /// Chunks reaching the tile row being planned, and the next (reused buffers).
+    open: Vec<usize>,
+    next_open: Vec<usize>,
+    /// Cells per chunk the work is cut into (load balance across threads).
+    chunk_cells: usize,
+    /// Cells skipped in this step, and over the run.
+    pub skipped_cells: usize,
+    pub skipped_cell_steps: u64,
+}
+
+impl StaticTiles {
+    /// `chunk_rows`: rows per chunk of a whole-grid sweep.
+    pub fn new(nx: usize, ny: usize, chunk_rows: usize, enabled: bool) -> Self {
+        let (tiles_x, tiles_y) = (nx.div_ceil(TILE_W), ny.div_ceil(TILE_H));
+        let count = tiles_x * tiles_y;
+        let mut tiles = StaticTiles {
+            nx,
+            ny,
+            tiles_x,
+            tiles_y,
+            enabled,
+            active: (0..count).map(|_| AtomicBool::new(true)).collect(),
+            quiet: vec![false; count],
+            skip: vec![false; count],
+            was_skipped: vec![false; count],
+            cached_maxima: vec![[0.0; 3]; count],
+            chunks: Vec::new(),
+            open: Vec::new(),
+            next_open: Vec::new(),
+            chunk_cells: chunk_rows.max(1) * nx,
+            skipped_cells: 0,
+            skipped_cell_steps: 0,
+        };
+        tiles.invalidate();
+        tiles
+    }
+
+    /// Turns skipping on or off.
+    pub fn set_enabled(&mut self, enabled: bool) {
+        self.enabled = enabled;
+        self.invalidate();
+    }
+
+    /// The state was set from outside: nothing is known to be at rest; sweep everything.
+    pub fn invalidate(&mut self) {
+        for a in &self.active {
+            a.store(true, Ordering::Relaxed);
+        }
+        self.skip.fill(false);
+        self.skipped_cells = 0;
+        self.build_chunks();
+    }
+
+    /// Marks tile (tx, ty) as not at rest in this step (called by the sweep, any thread).
+    #[inline]
+    pub fn mark_active(&self, tx: usize, ty: usize) {
+        let flag = &self.active[ty * self.tiles_x + tx];
+        if !flag.load(Ordering::Relaxed) {
+            flag.store(true, Ordering::Relaxed);
+        }
+    }
+
+    /// Cell range of tile `t` along an axis of `n` cells with tiles of `size`.
+    fn extent(t: usize, size: usize, n: usize) -> (usize, usize) {
+        (t * size, ((t + 1) * size).min(n))
+    }
+
+    /// Can tile (tx, ty) be skipped, given the last step's quiet tiles?
+    fn skippable(&self, tx: usize, ty: usize) -> bool {
+        let (x0, x1) = Self::extent(tx, TILE_W, self.nx);
+        let (y0, y1) = Self::extent(ty, TILE_H, self.ny);
+        let r = STEP_REACH;
+        if x0 < r || y0 < r || x1 + r > self.nx || y1 + r > self.ny {
+            return false;
+        }
+        let (ta, tb) = ((x0 - r) / TILE_W, (x1 - 1 + r) / TILE_W);
+        let (sa, sb) = ((y0 - r) / TILE_H, (y1 - 1 + r) / TILE_H);
+        (sa..=sb).all(|sy| (ta..=tb).all(|sx| self.quiet[sy * self.tiles_x + sx]))
+    }
+
+    /// Decides this step's skipped tiles from the last step's activity and builds the
+    /// chunks over the rest; `h` is the current thickness (padded rows of `stride` with
+    /// `ghost` layers), for the cached wave speeds of newly skipped tiles. Resets the
+    /// activity flags for this step.
+    pub fn plan<R: Real>(&mut self, h: &[R], stride: usize, ghost: usize, g_normal: R) {
+        if !self.enabled {
+            return;
+        }
+        for (q, a) in self.quiet.iter_mut().zip(&self.active) {
+            *q = !a.swap(false, Ordering::Relaxed);
+        }
+        std::mem::swap(&mut self.skip, &mut self.was_skipped);
+        self.skipped_cells = 0;
+        for ty in 0..self.tiles_y {
+            for tx in 0..self.tiles_x {
+                let t = ty * self.tiles_x + tx;
+                let skip = self.skippable(tx, ty);
+                self.skip[t] = skip;
+                if !skip {
+                    continue;
+                }
+                let (x0, x1) = Self::extent(tx, TILE_W, self.nx);
+                let (y0, y1) = Self::extent(ty, TILE_H, self.ny);
+                self.skipped_cells += (x1 - x0) * (y1 - y0);
+                if !self.was_skipped[t] {
+                    let mut h_max = R::ZERO;
+                    for j in y0..y1 {
+                        let row = (j + ghost) * stride + ghost;
+                        h_max = h[row + x0..row + x1].iter().fold(h_max, |m, x| m.max(*x));
+                    }
+                    // Exactly the sweep's max of |u| + c over the tile: u = 0, and √(g h)
+                    // rounds monotonically in h.
+                    let c = (g_normal * h_max).sqrt().f64();
+                    self.cached_maxima[t] = [c, c, h_max.f64()];
+                }
+            }
+        }
+        self.skipped_cell_steps += self.skipped_cells as u64;
+        self.build_chunks();
+    }
+
+    /// [max |u| + c, max |v| + c, max h] over this step's skipped tiles.
+    pub fn skipped_maxima(&self) -> [f64; 3] {
+        let mut m = [0.0f64; 3];
+        for (_, c) in self
+            .skip
+            .iter()
+            .zip(&self.cached_maxima)
+            .filter(|(s, _)| **s)
+        {
+            for k in 0..3 {
+                m[k] = m[k].max(c[k]);
+            }
+        }
+        m
+    }
+
+    /// Chunks over the tiles not skipped: runs of tiles along x, merged down the rows while
+    /// the run keeps its columns, each cut into pieces of about `chunk_cells` cells. With
+    /// nothing skipped this is the whole-grid cut into chunks of `chunk_rows` rows.
+    fn build_chunks(&mut self) {
+        self.chunks.clear();
+        self.open.clear();
+        for ty in 0..self.tiles_y {
+            let (y0, y1) = Self::extent(ty, TILE_H, self.ny);
+            self.next_open.clear();
+            let mut tx = 0;
+            while tx < self.tiles_x {
+                if self.skip[ty * self.tiles_x + tx] {
+                    tx += 1;
+                    continue;
+                }
+                let start = tx;
+                while tx < self.tiles_x && !self.skip[ty * self.tiles_x + tx] {
+                    tx += 1;
+                }
+                let i0 = Self::extent(start, TILE_W, self.nx).0;
+                let i1 = Self::extent(tx - 1, TILE_W, self.nx).1;
+                let chunks = &mut self.chunks;
+                let same = self
+                    .open
+                    .iter()
+                    .copied()
+                    .find(|&k| chunks[k].i0 == i0 && chunks[k].i1 == i1);
+                let k = match same {
+                    Some(k) => {
+                        chunks[k].rows += y1 - y0;
+                        k
+                    }
+                    None => {
+                        chunks.push(Chunk {
+                            j0: y0,
+                            rows: y1 - y0,
+                            i0,
+                            i1,
+                        });
+                        chunks.len() - 1
+                    }
+                };
+                self.next_open.push(k);
+            }
+            std::mem::swap(&mut self.open, &mut self.next_open);
+        }
+        // Cut the merged runs into pieces of about `chunk_cells` cells.
+        let runs = self.chunks.len();
+        for k in 0..runs {
+            let run = self.chunks[k];
+            let pieces = (run.rows * (run.i1 - run.i0))
+                .div_ceil(self.chunk_cells)
+                .max(1);
+            let rows = run.rows.div_ceil(pieces);
+            self.chunks[k].rows = rows.min(run.rows);
+            let mut j = run.j0 + rows;
+            while j < run.j0 + run.rows {
+                let take = rows.min(run.j0 + run.rows - j);
+                self.chunks.push(Chunk {
+                    j0: j,
+                    rows: take,
+                    ..run
+                });
+                j += take;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// How many chunks cover each cell.
+    fn coverage(t: &StaticTiles) -> Vec<u32> {
+        let mut count = vec![0u32; t.nx * t.ny];
+        for k in &t.chunks {
+            assert!(k.rows > 0 && k.i1 > k.i0 && k.i1 <= t.nx && k.j0 + k.rows <= t.ny);
+            assert_eq!(k.i0 % TILE_W, 0, "chunks start on a tile column");
+            for j in k.j0..k.j0 + k.rows {
+                for i in k.i0..k.i1 {
+                    count[j * t.nx + i] += 1;
+                }
+            }
+        }
+        count
+    }
+
+    /// The chunks are disjoint and cover exactly the cells of the tiles not skipped (what
+    /// the sweep's shared output relies on), for random skip patterns.
+    #[test]
+    fn chunks_cover_the_unskipped_tiles_once() {
+        let mut seed = 12345u64;
+        for (nx, ny) in [(200, 60), (1200, 360), (37, 13), (16, 4)] {
+            let mut t = StaticTiles::new(nx, ny, ny.div_ceil(8), true);
+            for density in [0.0, 0.3, 0.7, 1.0] {
+                for s in &mut t.skip {
+                    seed = seed
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    *s = ((seed >> 33) as f64 / (1u64 << 31) as f64) < density;
+                }
+                t.build_chunks();
+                let count = coverage(&t);
+                for j in 0..ny {
+                    for i in 0..nx {
+                        let skipped = t.skip[(j / TILE_H) * t.tiles_x + i / TILE_W];
+                        assert_eq!(count[j * nx + i], u32::from(!skipped), "cell ({i}, {j})");
+                    }
+                }
+            }
+        }
+    }
+
+    /// With nothing skipped the chunks are the whole-grid cut into `chunk_rows` rows.
+    #[test]
+    fn nothing_skipped_gives_whole_rows() {
+        let t = StaticTiles::new(1200, 360, 45, true);
+        assert_eq!(t.chunks.len(), 8);
+        assert!(
+            t.chunks
+                .iter()
+                .all(|k| k.rows == 45 && k.i0 == 0 && k.i1 == 1200)
+        );
+    }
+
+    /// A tile is skipped only when everything within one step's reach was quiet, and never
+    /// near the domain edge.
+    #[test]
+    fn skipping_needs_a_quiet_neighbourhood_away_from_the_edges() {
+        let (nx, ny) = (8 * TILE_W, 8 * TILE_H);
+        let mut t = StaticTiles::new(nx, ny, ny, true);
+        t.quiet.fill(true);
+        assert!(t.skippable(3, 3));
+        assert!(!t.skippable(0, 3) && !t.skippable(3, 0) && !t.skippable(7, 3));
+        // One active tile blocks itself and its eight neighbours.
+        t.quiet[4 * t.tiles_x + 4] = false;
+        for (tx, ty) in [(3, 3), (4, 4), (5, 5), (3, 5), (5, 4)] {
+            assert!(!t.skippable(tx, ty), "({tx}, {ty})");
+        }
+        assert!(t.skippable(2, 4) && t.skippable(6, 4) && t.skippable(4, 2));
+    }
+}
