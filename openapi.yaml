@@ -763,7 +763,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: 0.0001, precursor_thickness_m: 0.0001, limiter_theta: 1.5 }
+      default: { cfl: 0.25, max_time_step_s: 0.0001, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5 }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -773,6 +773,13 @@ components:
           nullable: true
           default: 0.0001
           description: Time-step cap (s); null = CFL-limited only.
+        deposit_max_time_step_s:
+          type: number
+          exclusiveMinimum: true
+          minimum: 0
+          nullable: true
+          default: 0.0003
+          description: Time-step cap (s) from the start of drainage on, while the deposit forms (its thickness converges at first order in dt; 3e-4 s keeps it within 1 % of the dt -> 0 limit on the paper's case); null = none.
         precursor_thickness_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.0001, description: "Precursor layer thickness (m), thinner than the inflow." }
         limiter_theta: { type: number, minimum: 1, maximum: 2, default: 1.5, description: "θ of the generalised minmod limiter." }
     InflowState:

@@ -9,7 +9,18 @@ use chuteflow::solver::config::{Drainage, EndBoundary, InitialState};
 use chuteflow::solver::material::Material;
 use solver_common::{periodic_box, uniform_flow};
 
+/// Median far-field deposit after drainage (m) and h_stop (m), with CFL-limited steps and
+/// the given deposit-phase cap and overall cap (s).
 fn deposit_thickness(slope_deg: f64, froude: f64) -> (f64, f64) {
+    deposit_with_caps(slope_deg, froude, Some(3e-4), None)
+}
+
+fn deposit_with_caps(
+    slope_deg: f64,
+    froude: f64,
+    deposit_cap: Option<f64>,
+    cap: Option<f64>,
+) -> (f64, f64) {
     let (h0, u0) = uniform_flow(slope_deg, froude);
     let nx = 200;
     let mut cfg = periodic_box(slope_deg, nx, 4, h0, u0);
@@ -19,7 +30,8 @@ fn deposit_thickness(slope_deg: f64, froude: f64) -> (f64, f64) {
         start_s: 0.2,
         duration_s: 0.5,
     });
-    cfg.numerics.max_time_step_s = None;
+    cfg.numerics.max_time_step_s = cap;
+    cfg.numerics.deposit_max_time_step_s = deposit_cap;
     let mut s = Solver::<f32>::new(&cfg).unwrap();
     let mut t_check = 1.0;
     while s.time_s() < 60.0 {
@@ -47,7 +59,8 @@ fn deposit_thickness(slope_deg: f64, froude: f64) -> (f64, f64) {
 /// The median deposit lies between h_stop and h* = (β* + Γ) h_stop / β: with this friction
 /// law no steady flow exists below h* (it stops) and a stopping layer keeps thinning only
 /// while it still moves (so it ends near, not below, h_stop). At the paper's supercritical
-/// slope (35°) it is within 15 % of h_stop, about one precursor thickness.
+/// slope (35°) it is within 30 % of h_stop: +23 % measured with dt converged (the deposit
+/// cap; +11 % at the bare CFL step was the first-order dt error, see below).
 #[test]
 fn drained_deposit_is_close_to_h_stop() {
     let m = Material::MASONRY_SAND;
@@ -64,9 +77,31 @@ fn drained_deposit_is_close_to_h_stop() {
         );
         if deg == 35.0 {
             assert!(
-                (h - h_stop).abs() / h_stop < 0.15,
+                (h - h_stop).abs() / h_stop < 0.30,
                 "{deg}°: deposit {h:e} vs h_stop {h_stop:e}"
             );
         }
     }
+}
+
+/// Issue 4, target 4 on the far-field deposit: CFL-limited steps with the default deposit
+/// cap (3e-4 s from the drainage start) give the deposit of the paper's 1e-4 s cap within
+/// 2 % (measured −0.8 %; at the bare CFL step, ~7.5 ms here, it is −15 %: the deposit
+/// converges at first order in dt, 3.2 % per ms).
+#[test]
+fn deposit_cap_gives_the_capped_runs_deposit() {
+    let (capped, _) = deposit_with_caps(35.0, 2.35, None, Some(1e-4));
+    let (cfl, _) = deposit_with_caps(35.0, 2.35, Some(3e-4), None);
+    let (bare, _) = deposit_with_caps(35.0, 2.35, None, None);
+    let rel = |h: f64| 100.0 * (h / capped - 1.0);
+    eprintln!(
+        "deposit: 1e-4 s cap {capped:e} m; CFL + deposit cap {:+.2} %; bare CFL {:+.2} %",
+        rel(cfl),
+        rel(bare)
+    );
+    assert!(
+        rel(cfl).abs() < 2.0,
+        "CFL + deposit cap: {:+.2} %",
+        rel(cfl)
+    );
 }

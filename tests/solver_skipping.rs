@@ -52,7 +52,10 @@ fn skipping_static_tiles_changes_nothing() {
         ("f32, 2 threads", same_with_and_without::<f32>(2)),
         ("f64, 1 thread", same_with_and_without::<f64>(1)),
     ] {
-        eprintln!("{precision}: {:.1} % of cell-steps skipped", 100.0 * fraction);
+        eprintln!(
+            "{precision}: {:.1} % of cell-steps skipped",
+            100.0 * fraction
+        );
         assert!(fraction > 0.1, "{precision}: skipped only {fraction}");
     }
 }

@@ -104,6 +104,8 @@ pub struct NumericsSpec {
     pub cfl: f64,
     /// Time-step cap (s); `null` = CFL-limited only.
     pub max_time_step_s: Option<f64>,
+    /// Time-step cap (s) from the start of drainage on (the deposit forms); `null` = none.
+    pub deposit_max_time_step_s: Option<f64>,
     pub precursor_thickness_m: f64,
     pub limiter_theta: f64,
 }
@@ -161,6 +163,7 @@ impl Default for NumericsSpec {
         NumericsSpec {
             cfl: n.cfl,
             max_time_step_s: n.max_time_step_s,
+            deposit_max_time_step_s: n.deposit_max_time_step_s,
             precursor_thickness_m: n.precursor_thickness_m,
             limiter_theta: n.limiter_theta,
         }
@@ -219,6 +222,7 @@ impl Scenario {
             numerics: Numerics {
                 cfl: self.numerics.cfl,
                 max_time_step_s: self.numerics.max_time_step_s,
+                deposit_max_time_step_s: self.numerics.deposit_max_time_step_s,
                 precursor_thickness_m: self.numerics.precursor_thickness_m,
                 limiter_theta: self.numerics.limiter_theta,
                 ..Numerics::default()

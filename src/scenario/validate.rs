@@ -371,13 +371,16 @@ impl Checker {
             "> 0 and <= 0.5 (above 0.25 positivity is not guaranteed)",
             n.cfl > 0.0 && n.cfl <= 0.5,
         );
-        if let Some(dt) = n.max_time_step_s {
-            self.number(
-                "/numerics/max_time_step_s",
-                dt,
-                "> 0 (s), or null",
-                dt > 0.0,
-            );
+        for (pointer, cap) in [
+            ("/numerics/max_time_step_s", n.max_time_step_s),
+            (
+                "/numerics/deposit_max_time_step_s",
+                n.deposit_max_time_step_s,
+            ),
+        ] {
+            if let Some(dt) = cap {
+                self.number(pointer, dt, "> 0 (s), or null", dt > 0.0);
+            }
         }
         let ptr = "/numerics/precursor_thickness_m";
         let h = n.precursor_thickness_m;

@@ -70,6 +70,12 @@ pub struct Numerics {
     pub cfl: f64,
     /// Upper bound on the time step (s); `None` = CFL-limited only. Paper: 1e-4 s.
     pub max_time_step_s: Option<f64>,
+    /// Upper bound on the time step (s) from the start of drainage on, while the deposit
+    /// forms; `None` = none. The deposit thickness converges at first order in dt (its
+    /// stopping flow is under-resolved at the CFL step of thin slow layers): on the paper's
+    /// supercritical case it is 3.2 % thinner per ms of dt at every grid measured, so
+    /// 3e-4 s keeps it within 1 % of the dt → 0 limit (`docs/performance.md`).
+    pub deposit_max_time_step_s: Option<f64>,
     /// Precursor thickness (m), paper: 0.1 mm.
     pub precursor_thickness_m: f64,
     /// θ of the generalised minmod limiter, in [1, 2] (1 = classic minmod, 2 = MC). Default
@@ -95,6 +101,7 @@ impl Default for Numerics {
         Numerics {
             cfl: 0.25,
             max_time_step_s: Some(1e-4),
+            deposit_max_time_step_s: Some(3e-4),
             precursor_thickness_m: 1e-4,
             limiter_theta: 1.5,
             desingularisation_m: 1e-5,

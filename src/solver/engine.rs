@@ -73,6 +73,8 @@ pub(crate) struct Engine<R> {
     base: Coeffs<R>,
     cfl: f64,
     max_dt: Option<f64>,
+    /// The deposit-phase cap and when it starts (the drainage start).
+    deposit_dt: Option<(f64, f64)>,
     nu: f64,
     pub time_s: f64,
     pub steps: u64,
@@ -171,6 +173,10 @@ impl<R: Real> Engine<R> {
             base,
             cfl: cfg.numerics.cfl,
             max_dt: cfg.numerics.max_time_step_s,
+            deposit_dt: cfg
+                .drainage
+                .zip(cfg.numerics.deposit_max_time_step_s)
+                .map(|(d, cap)| (d.start_s, cap)),
             nu,
             time_s: 0.0,
             steps: 0,
@@ -295,8 +301,9 @@ impl<R: Real> Engine<R> {
         })
     }
 
-    /// dt from the CFL condition, the cap and the explicit viscous limit (numerics notes §5).
-    fn time_step(&self, maxima: [f64; 3]) -> f64 {
+    /// dt at time t from the CFL condition, the caps and the explicit viscous limit
+    /// (numerics notes §5).
+    fn time_step(&self, t: f64, maxima: [f64; 3]) -> f64 {
         let [ax, ay, hmax] = maxima;
         let g = &self.grid;
         let wave = (ax / g.dx).max(ay / g.dy);
@@ -311,6 +318,11 @@ impl<R: Real> Engine<R> {
         if let Some(cap) = self.max_dt {
             dt = dt.min(cap);
         }
+        if let Some((from_s, cap)) = self.deposit_dt
+            && t >= from_s
+        {
+            dt = dt.min(cap);
+        }
         dt
     }
 
@@ -318,7 +330,7 @@ impl<R: Real> Engine<R> {
     pub fn step(&mut self, t_target: f64) -> Result<f64, SolverError> {
         let t = self.time_s;
         let maxima = self.prepare(t)?;
-        let mut dt = self.time_step(maxima);
+        let mut dt = self.time_step(t, maxima);
         if t_target > t {
             dt = dt.min(t_target - t);
         }

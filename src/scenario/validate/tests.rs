@@ -256,7 +256,7 @@ fn obstacle_errors() {
 fn schedule_and_numerics_errors() {
     let e = errors(json!({
         "schedule": {"end_time_s": 10, "snapshot_interval_s": 0.0001, "drain_start_s": 10, "drain_duration_s": 0},
-        "numerics": {"cfl": 0.6, "max_time_step_s": -1, "precursor_thickness_m": 0.01, "limiter_theta": 3}
+        "numerics": {"cfl": 0.6, "max_time_step_s": -1, "deposit_max_time_step_s": 0, "precursor_thickness_m": 0.01, "limiter_theta": 3}
     }));
     let ptrs: Vec<&str> = e.iter().map(|e| e.pointer.as_str()).collect();
     assert_eq!(
@@ -267,12 +267,13 @@ fn schedule_and_numerics_errors() {
             "/schedule/drain_duration_s",
             "/numerics/cfl",
             "/numerics/max_time_step_s",
+            "/numerics/deposit_max_time_step_s",
             "/numerics/precursor_thickness_m",
             "/numerics/limiter_theta",
         ]
     );
     assert!(e[3].reason.contains("0.5"));
-    assert!(e[5].reason.contains("inflow"));
+    assert!(e[6].reason.contains("inflow"));
     assert_eq!(
         pointers(json!({"schedule": {"end_time_s": 2e4}})),
         ["/schedule/end_time_s"]
