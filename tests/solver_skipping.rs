@@ -15,6 +15,8 @@ fn run<R: Real>(skipping: bool, threads: usize) -> (Vec<Vec<f32>>, f64) {
     scenario.domain.cells_y = 60;
     let mut cfg = scenario.solver_config();
     cfg.numerics.max_time_step_s = None;
+    // Bare CFL steps (large ones after drainage): a quick test; the dt rule does not matter.
+    cfg.numerics.deposit_max_time_step_s = None;
     cfg.drainage = Some(Drainage {
         start_s: 2.5,
         duration_s: 0.5,

@@ -386,13 +386,18 @@ impl<R: Real> View<'_, R> {
 
     /// Marks the tiles of row j whose cells were not all exactly static in this stage
     /// (`activity` of the chunk's columns; the chunk starts on a tile boundary).
+    /// Cheap where the flow moves: a tile already marked is not looked at again, and a
+    /// moving tile usually shows it in its first cell.
     fn mark_active_tiles(&self, tiles: &StaticTiles, j: usize, activity: &[R]) {
-        let first = self.x0 / TILE_W;
+        let (first, ty) = (self.x0 / TILE_W, j / TILE_H);
         for (k, cells) in activity.chunks(TILE_W).enumerate() {
-            let total = kernel::reduce_lanes(cells, R::ZERO, |a, b| a + b);
+            if tiles.is_active(first + k, ty) {
+                continue;
+            }
             // Not `> 0`: a NaN counts as activity.
-            if total != R::ZERO {
-                tiles.mark_active(first + k, j / TILE_H);
+            if cells[0] != R::ZERO || kernel::reduce_lanes(cells, R::ZERO, |a, b| a + b) != R::ZERO
+            {
+                tiles.mark_active(first + k, ty);
             }
         }
     }

@@ -115,10 +115,13 @@ impl StaticTiles {
     /// Marks tile (tx, ty) as not at rest in this step (called by the sweep, any thread).
     #[inline]
     pub fn mark_active(&self, tx: usize, ty: usize) {
-        let flag = &self.active[ty * self.tiles_x + tx];
-        if !flag.load(Ordering::Relaxed) {
-            flag.store(true, Ordering::Relaxed);
-        }
+        self.active[ty * self.tiles_x + tx].store(true, Ordering::Relaxed);
+    }
+
+    /// Is tile (tx, ty) marked as not at rest in this step already?
+    #[inline]
+    pub fn is_active(&self, tx: usize, ty: usize) -> bool {
+        self.active[ty * self.tiles_x + tx].load(Ordering::Relaxed)
     }
 
     /// Cell range of tile `t` along an axis of `n` cells with tiles of `size`.
