@@ -259,6 +259,13 @@ async fn invalid_scenarios_name_their_fields() {
             with(json!({ "numerics": { "max_time_step_s": 1e-12 } })),
             "/inputs/numerics/max_time_step_s",
         ),
+        (
+            with(json!({
+                "schedule": { "end_time_s": 0.5, "drain_start_s": 0.25, "drain_duration_s": 0.1, "snapshot_interval_s": 0.25 },
+                "numerics": { "max_time_step_s": null, "deposit_max_time_step_s": 1e-12 }
+            })),
+            "/inputs/numerics/deposit_max_time_step_s",
+        ),
         // Masonry sand 1e-6° above zeta1 = 28.95°: ν (2.11) is huge and the viscous limit
         // would need ~1e13 steps; refused instead of queued.
         (

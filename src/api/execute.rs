@@ -178,13 +178,30 @@ fn limit_problems(config: &ServeArgs, s: &Scenario) -> Vec<FieldError> {
             });
         }
     }
-    if let Some(cap) = s.numerics.max_time_step_s {
-        let steps = end / cap;
+    let deposit_phase_s = s
+        .schedule
+        .drain_start_s
+        .map_or(0.0, |start| (end - start).max(0.0));
+    for (field, cap, span, span_name) in [
+        (
+            "max_time_step_s",
+            s.numerics.max_time_step_s,
+            end,
+            "end_time_s",
+        ),
+        (
+            "deposit_max_time_step_s",
+            s.numerics.deposit_max_time_step_s,
+            deposit_phase_s,
+            "(end_time_s - drain_start_s)",
+        ),
+    ] {
+        let steps = cap.map_or(0.0, |cap| span / cap);
         if steps > MAX_STEPS {
             problems.push(FieldError {
-                pointer: "/inputs/numerics/max_time_step_s".into(),
+                pointer: format!("/inputs/numerics/{field}"),
                 reason: format!(
-                    "end_time_s / max_time_step_s = {steps:.3e} steps exceeds {MAX_STEPS:e}; use a larger cap or null (CFL-limited)"
+                    "{span_name} / {field} = {steps:.3e} steps exceeds {MAX_STEPS:e}; use a larger cap or null"
                 ),
             });
             return problems;

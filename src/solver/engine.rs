@@ -67,6 +67,8 @@ pub(crate) struct Engine<R> {
     scratch: Vec<Mutex<Scratch<R>>>,
     /// Static-tile skipping and this step's chunks.
     tiles: StaticTiles,
+    /// Start time of the last step (s), −∞ when the state was set from outside.
+    last_step_start_s: f64,
     threads: usize,
     pool: rayon::ThreadPool,
     pub bounds: Boundaries,
@@ -166,7 +168,15 @@ impl<R: Real> Engine<R> {
             interior_maxima: None,
             mask,
             scratch: (0..threads).map(|_| Mutex::new(Scratch::new(nx))).collect(),
-            tiles: StaticTiles::new(nx, ny, chunk_rows, cfg.numerics.static_face_switch),
+            tiles: StaticTiles::new(
+                nx,
+                ny,
+                chunk_rows,
+                cfg.numerics.static_face_switch,
+                [cfg.ends == EndBoundary::Periodic, cfg.periodic_sides],
+                cfg.ends == EndBoundary::Open,
+            ),
+            last_step_start_s: f64::NEG_INFINITY,
             threads,
             pool,
             bounds,
@@ -210,6 +220,7 @@ impl<R: Real> Engine<R> {
     pub fn state_mut(&mut self) -> &mut State<R> {
         self.interior_maxima = None;
         self.tiles.invalidate();
+        self.last_step_start_s = f64::NEG_INFINITY;
         &mut self.a
     }
 
@@ -341,8 +352,19 @@ impl<R: Real> Engine<R> {
                 dt_s: dt,
             });
         }
-        self.tiles
-            .plan(&self.a.h, self.stride, GHOST, self.base.g_normal);
+        // The inflow ghosts are constant without drainage and once it has ended.
+        let inflow_steady = self
+            .bounds
+            .drainage
+            .is_none_or(|d| self.last_step_start_s >= d.start_s + d.duration_s);
+        self.last_step_start_s = t;
+        self.tiles.plan(
+            &self.a.h,
+            self.stride,
+            GHOST,
+            self.base.g_normal,
+            inflow_steady,
+        );
         let mut c = self.base;
         c.dt = R::of(dt);
         c.dt_over_dx = R::of(dt / self.grid.dx);

@@ -13,8 +13,11 @@
 //! rounding bit; there the rounding of dt·(impulse) and dt·(yield) could order them either
 //! way.
 //!
-//! Tiles whose reach touches the domain edge are never skipped, so boundary conditions
-//! (inflow, outflow, periodic sides, walls) never need tracking. The skipped cells of the
+//! Near the domain edge the reach takes in ghost cells, which are functions of interior
+//! cells (zero-gradient outflow and walls: the same edge; periodic: the opposite edge, so
+//! the reach wraps around) or of time (the inflow, constant except while it drains). So the
+//! reach is clipped at non-periodic edges and wrapped at periodic ones, and a tile whose
+//! reach touches the inflow is skipped only while the inflow is steady. The skipped cells of the
 //! state and stage buffers already hold the values a full sweep would write (they were
 //! written when the tile was last computed and the tile has been at rest since), and their
 //! wave speeds are cached so that the CFL time step is exactly the full sweep's.
@@ -48,6 +51,12 @@ pub(crate) struct StaticTiles {
     tiles_y: usize,
     /// False: every step sweeps the whole grid (static-face switch off, or turned off).
     enabled: bool,
+    /// Which edges wrap around (periodic ends in x, periodic sides in y), and whether x = 0
+    /// is an inflow (ghosts set by time, not by the interior).
+    periodic: [bool; 2],
+    inflow: bool,
+    /// The inflow ghosts were the same in the last step as they are in this one.
+    inflow_steady: bool,
     /// Set by the sweep when a tile has a cell that is not exactly static in this step.
     active: Vec<AtomicBool>,
     /// The tile was quiet in the last step.
@@ -64,6 +73,8 @@ pub(crate) struct StaticTiles {
     next_open: Vec<usize>,
     /// Cells per chunk the work is cut into (load balance across threads).
     chunk_cells: usize,
+    /// The chunks are the whole-grid ones (nothing skipped).
+    whole_grid: bool,
     /// Cells skipped in this step, and over the run.
     pub skipped_cells: usize,
     pub skipped_cell_steps: u64,
@@ -71,7 +82,14 @@ pub(crate) struct StaticTiles {
 
 impl StaticTiles {
     /// `chunk_rows`: rows per chunk of a whole-grid sweep.
-    pub fn new(nx: usize, ny: usize, chunk_rows: usize, enabled: bool) -> Self {
+    pub fn new(
+        nx: usize,
+        ny: usize,
+        chunk_rows: usize,
+        enabled: bool,
+        periodic: [bool; 2],
+        inflow: bool,
+    ) -> Self {
         let (tiles_x, tiles_y) = (nx.div_ceil(TILE_W), ny.div_ceil(TILE_H));
         let count = tiles_x * tiles_y;
         let mut tiles = StaticTiles {
@@ -80,6 +98,9 @@ impl StaticTiles {
             tiles_x,
             tiles_y,
             enabled,
+            periodic,
+            inflow,
+            inflow_steady: false,
             active: (0..count).map(|_| AtomicBool::new(true)).collect(),
             quiet: vec![false; count],
             skip: vec![false; count],
@@ -89,6 +110,7 @@ impl StaticTiles {
             open: Vec::new(),
             next_open: Vec::new(),
             chunk_cells: chunk_rows.max(1) * nx,
+            whole_grid: false,
             skipped_cells: 0,
             skipped_cell_steps: 0,
         };
@@ -110,6 +132,7 @@ impl StaticTiles {
         self.skip.fill(false);
         self.skipped_cells = 0;
         self.build_chunks();
+        self.whole_grid = true;
     }
 
     /// Marks tile (tx, ty) as not at rest in this step (called by the sweep, any thread).
@@ -129,32 +152,91 @@ impl StaticTiles {
         (t * size, ((t + 1) * size).min(n))
     }
 
+    /// Tiles (inclusive ranges, at most two) holding the cells `lo .. hi` of an axis of `n`
+    /// cells in tiles of `size`: clipped to the axis, or wrapped around it when periodic.
+    fn tile_ranges(
+        lo: isize,
+        hi: isize,
+        n: usize,
+        size: usize,
+        periodic: bool,
+    ) -> [(usize, usize); 2] {
+        let n_i = n as isize;
+        let tile = |c: isize| c as usize / size;
+        let none = (1, 0);
+        if !periodic || (lo >= 0 && hi <= n_i) {
+            return [(tile(lo.max(0)), tile(hi.min(n_i) - 1)), none];
+        }
+        if lo < 0 {
+            [(tile(lo + n_i), tile(n_i - 1)), (0, tile(hi - 1))]
+        } else {
+            [(tile(lo), tile(n_i - 1)), (0, tile(hi - n_i - 1))]
+        }
+    }
+
     /// Can tile (tx, ty) be skipped, given the last step's quiet tiles?
     fn skippable(&self, tx: usize, ty: usize) -> bool {
-        let (x0, x1) = Self::extent(tx, TILE_W, self.nx);
-        let (y0, y1) = Self::extent(ty, TILE_H, self.ny);
-        let r = STEP_REACH;
-        if x0 < r || y0 < r || x1 + r > self.nx || y1 + r > self.ny {
+        if !self.quiet[ty * self.tiles_x + tx] {
             return false;
         }
-        let (ta, tb) = ((x0 - r) / TILE_W, (x1 - 1 + r) / TILE_W);
-        let (sa, sb) = ((y0 - r) / TILE_H, (y1 - 1 + r) / TILE_H);
-        (sa..=sb).all(|sy| (ta..=tb).all(|sx| self.quiet[sy * self.tiles_x + sx]))
+        let (x0, x1) = Self::extent(tx, TILE_W, self.nx);
+        let (y0, y1) = Self::extent(ty, TILE_H, self.ny);
+        let r = STEP_REACH as isize;
+        let (x0, x1, y0, y1) = (x0 as isize, x1 as isize, y0 as isize, y1 as isize);
+        if self.inflow && x0 - r < 0 && !self.inflow_steady {
+            return false;
+        }
+        // A periodic axis shorter than the reach would wrap onto itself twice.
+        let short = |n: usize, size: usize| n < 2 * STEP_REACH + size;
+        if (self.periodic[0] && short(self.nx, TILE_W))
+            || (self.periodic[1] && short(self.ny, TILE_H))
+        {
+            return false;
+        }
+        let xs = Self::tile_ranges(x0 - r, x1 + r, self.nx, TILE_W, self.periodic[0]);
+        let ys = Self::tile_ranges(y0 - r, y1 + r, self.ny, TILE_H, self.periodic[1]);
+        ys.iter().all(|&(sa, sb)| {
+            (sa..=sb).all(|sy| {
+                xs.iter()
+                    .all(|&(ta, tb)| (ta..=tb).all(|sx| self.quiet[sy * self.tiles_x + sx]))
+            })
+        })
     }
 
     /// Decides this step's skipped tiles from the last step's activity and builds the
     /// chunks over the rest; `h` is the current thickness (padded rows of `stride` with
     /// `ghost` layers), for the cached wave speeds of newly skipped tiles. Resets the
-    /// activity flags for this step.
-    pub fn plan<R: Real>(&mut self, h: &[R], stride: usize, ghost: usize, g_normal: R) {
+    /// activity flags for this step. Serial work between the sweeps, so it keeps to plain
+    /// loads and stores and returns early while nothing is at rest.
+    /// `inflow_steady`: the inflow ghosts are the same in this step as in the last.
+    pub fn plan<R: Real>(
+        &mut self,
+        h: &[R],
+        stride: usize,
+        ghost: usize,
+        g_normal: R,
+        inflow_steady: bool,
+    ) {
         if !self.enabled {
             return;
         }
-        for (q, a) in self.quiet.iter_mut().zip(&self.active) {
-            *q = !a.swap(false, Ordering::Relaxed);
+        self.inflow_steady = inflow_steady;
+        let mut any_quiet = false;
+        for (q, a) in self.quiet.iter_mut().zip(&mut self.active) {
+            let active = std::mem::replace(a.get_mut(), false);
+            *q = !active;
+            any_quiet |= !active;
         }
         std::mem::swap(&mut self.skip, &mut self.was_skipped);
         self.skipped_cells = 0;
+        if !any_quiet {
+            self.skip.fill(false);
+            if !self.whole_grid {
+                self.build_chunks();
+                self.whole_grid = true;
+            }
+            return;
+        }
         for ty in 0..self.tiles_y {
             for tx in 0..self.tiles_x {
                 let t = ty * self.tiles_x + tx;
@@ -181,11 +263,15 @@ impl StaticTiles {
         }
         self.skipped_cell_steps += self.skipped_cells as u64;
         self.build_chunks();
+        self.whole_grid = self.skipped_cells == 0;
     }
 
     /// [max |u| + c, max |v| + c, max h] over this step's skipped tiles.
     pub fn skipped_maxima(&self) -> [f64; 3] {
         let mut m = [0.0f64; 3];
+        if self.skipped_cells == 0 {
+            return m;
+        }
         for (_, c) in self
             .skip
             .iter()
@@ -293,7 +379,7 @@ mod tests {
     fn chunks_cover_the_unskipped_tiles_once() {
         let mut seed = 12345u64;
         for (nx, ny) in [(200, 60), (1200, 360), (37, 13), (16, 4)] {
-            let mut t = StaticTiles::new(nx, ny, ny.div_ceil(8), true);
+            let mut t = StaticTiles::new(nx, ny, ny.div_ceil(8), true, [false, true], true);
             for density in [0.0, 0.3, 0.7, 1.0] {
                 for s in &mut t.skip {
                     seed = seed
@@ -316,7 +402,7 @@ mod tests {
     /// With nothing skipped the chunks are the whole-grid cut into `chunk_rows` rows.
     #[test]
     fn nothing_skipped_gives_whole_rows() {
-        let t = StaticTiles::new(1200, 360, 45, true);
+        let t = StaticTiles::new(1200, 360, 45, true, [false, true], true);
         assert_eq!(t.chunks.len(), 8);
         assert!(
             t.chunks
@@ -325,20 +411,35 @@ mod tests {
         );
     }
 
-    /// A tile is skipped only when everything within one step's reach was quiet, and never
-    /// near the domain edge.
+    /// A tile is skipped only when everything within one step's reach was quiet: clipped at
+    /// walls and the outflow, wrapped at periodic edges, and at the inflow only while it is
+    /// steady.
     #[test]
-    fn skipping_needs_a_quiet_neighbourhood_away_from_the_edges() {
+    fn skipping_needs_a_quiet_neighbourhood_within_reach() {
         let (nx, ny) = (8 * TILE_W, 8 * TILE_H);
-        let mut t = StaticTiles::new(nx, ny, ny, true);
+        // Inflow at x = 0, outflow at x = L, periodic sides.
+        let mut t = StaticTiles::new(nx, ny, ny, true, [false, true], true);
         t.quiet.fill(true);
-        assert!(t.skippable(3, 3));
-        assert!(!t.skippable(0, 3) && !t.skippable(3, 0) && !t.skippable(7, 3));
+        t.inflow_steady = true;
+        assert!(t.skippable(3, 3) && t.skippable(0, 3) && t.skippable(7, 0) && t.skippable(7, 7));
+        t.inflow_steady = false;
+        assert!(
+            !t.skippable(0, 3) && t.skippable(1, 3),
+            "the inflow reaches one tile in"
+        );
+        t.inflow_steady = true;
         // One active tile blocks itself and its eight neighbours.
         t.quiet[4 * t.tiles_x + 4] = false;
         for (tx, ty) in [(3, 3), (4, 4), (5, 5), (3, 5), (5, 4)] {
             assert!(!t.skippable(tx, ty), "({tx}, {ty})");
         }
         assert!(t.skippable(2, 4) && t.skippable(6, 4) && t.skippable(4, 2));
+        // Across the periodic sides: row 0 and row 7 are neighbours; not across x.
+        t.quiet.fill(true);
+        t.quiet[2] = false;
+        assert!(!t.skippable(2, 7) && !t.skippable(3, 7) && t.skippable(2, 6));
+        t.quiet.fill(true);
+        t.quiet[3 * t.tiles_x] = false;
+        assert!(!t.skippable(1, 3) && t.skippable(7, 3), "no wrap in x");
     }
 }
