@@ -210,12 +210,11 @@ fn limit_problems(config: &ServeArgs, s: &Scenario) -> Vec<FieldError> {
     // Near ζ1, ν (2.11) grows without bound and the explicit viscous limit shrinks the step:
     // a job that would need more than MAX_STEPS steps is refused rather than left running.
     let dt = time_steps(s);
-    let steps = match (s.schedule.drain_start_s, s.numerics.deposit_max_time_step_s) {
-        (Some(start), Some(cap)) if start < end => {
-            start / dt.dt_s + (end - start) / dt.dt_s.min(cap)
-        }
-        _ => end / dt.dt_s,
-    };
+    let deposit_dt_s = s
+        .numerics
+        .deposit_max_time_step_s
+        .map_or(dt.dt_s, |cap| cap.min(dt.dt_s));
+    let steps = (end - deposit_phase_s) / dt.dt_s + deposit_phase_s / deposit_dt_s;
     if steps.is_nan() || steps > MAX_STEPS {
         let (pointer, cause) = if dt.viscous_s <= dt.cfl_s {
             (

@@ -38,6 +38,12 @@ impl Boundaries {
         )
     }
 
+    /// Are the inflow ghosts the same at every time from `t` on? Without drainage always;
+    /// with it, once it has ended (the precursor, at rest).
+    pub fn inflow_constant_from(&self, t: f64) -> bool {
+        self.drainage.is_none_or(|d| t >= d.start_s + d.duration_s)
+    }
+
     /// Ghost columns (`cols`) and rows (`rows`) of a padded array.
     fn copy_periodic<T: Copy>(
         a: &mut [T],

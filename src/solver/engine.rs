@@ -69,14 +69,13 @@ pub(crate) struct Engine<R> {
     tiles: StaticTiles,
     /// Start time of the last step (s), −∞ when the state was set from outside.
     last_step_start_s: f64,
-    threads: usize,
     pool: rayon::ThreadPool,
     pub bounds: Boundaries,
     base: Coeffs<R>,
     cfl: f64,
     max_dt: Option<f64>,
-    /// The deposit-phase cap and when it starts (the drainage start).
-    deposit_dt: Option<(f64, f64)>,
+    /// Cap from the drainage start on (`Numerics::deposit_max_time_step_s`).
+    deposit_max_dt: Option<f64>,
     nu: f64,
     pub time_s: f64,
     pub steps: u64,
@@ -177,16 +176,12 @@ impl<R: Real> Engine<R> {
                 cfg.ends == EndBoundary::Open,
             ),
             last_step_start_s: f64::NEG_INFINITY,
-            threads,
             pool,
             bounds,
             base,
             cfl: cfg.numerics.cfl,
             max_dt: cfg.numerics.max_time_step_s,
-            deposit_dt: cfg
-                .drainage
-                .zip(cfg.numerics.deposit_max_time_step_s)
-                .map(|(d, cap)| (d.start_s, cap)),
+            deposit_max_dt: cfg.numerics.deposit_max_time_step_s,
             nu,
             time_s: 0.0,
             steps: 0,
@@ -224,10 +219,10 @@ impl<R: Real> Engine<R> {
         &mut self.a
     }
 
-    /// Turns static-tile skipping on or off (on by default with the static-face switch,
-    /// which its exactness needs; see `tiles.rs`).
+    /// Turns static-tile skipping on or off (on by default where it is exact; see
+    /// `tiles.rs`).
     pub fn set_static_tile_skipping(&mut self, on: bool) {
-        self.tiles.set_enabled(on && self.base.static_face_switch);
+        self.tiles.set_enabled(on);
     }
 
     /// Cell-steps skipped as exactly static so far.
@@ -329,8 +324,8 @@ impl<R: Real> Engine<R> {
         if let Some(cap) = self.max_dt {
             dt = dt.min(cap);
         }
-        if let Some((from_s, cap)) = self.deposit_dt
-            && t >= from_s
+        if let Some(cap) = self.deposit_max_dt
+            && self.bounds.drainage.is_some_and(|d| t >= d.start_s)
         {
             dt = dt.min(cap);
         }
@@ -352,11 +347,7 @@ impl<R: Real> Engine<R> {
                 dt_s: dt,
             });
         }
-        // The inflow ghosts are constant without drainage and once it has ended.
-        let inflow_steady = self
-            .bounds
-            .drainage
-            .is_none_or(|d| self.last_step_start_s >= d.start_s + d.duration_s);
+        let inflow_steady = self.bounds.inflow_constant_from(self.last_step_start_s);
         self.last_step_start_s = t;
         self.tiles.plan(
             &self.a.h,
@@ -432,7 +423,7 @@ impl<R: Real> Engine<R> {
             unsafe { view.chunk::<SECOND>(c, &mut scr, k.j0, k.rows, &out, tiles) }
         };
         let chunks = &tiles.chunks;
-        let sums = if self.threads == 1 || chunks.len() == 1 {
+        let sums = if self.pool.current_num_threads() == 1 || chunks.len() == 1 {
             // On this thread: a hand-off to the pool and back costs tens of µs per stage,
             // 10–25 % of a step on a 300 × 90 grid.
             chunks

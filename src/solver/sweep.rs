@@ -98,8 +98,9 @@ pub(crate) struct SharedOutput<'a, R> {
     borrow: PhantomData<&'a mut [R]>,
 }
 
-// SAFETY: the pointers come from `&mut` borrows held for the value's lifetime `'a`, and the chunks of a plan cover disjoint rectangles of cells
-// (`tiles::StaticTiles::build_chunks`), so no two threads hold overlapping slices.
+// SAFETY: the pointers come from `&mut` borrows held for the value's lifetime `'a`, and the
+// chunks of a plan cover disjoint rectangles of cells (`tiles::StaticTiles::build_chunks`),
+// so no two threads hold overlapping slices.
 unsafe impl<R: Send> Send for SharedOutput<'_, R> {}
 unsafe impl<R: Send> Sync for SharedOutput<'_, R> {}
 

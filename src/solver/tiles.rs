@@ -49,7 +49,10 @@ pub(crate) struct StaticTiles {
     ny: usize,
     tiles_x: usize,
     tiles_y: usize,
-    /// False: every step sweeps the whole grid (static-face switch off, or turned off).
+    /// Skipping is exact here: the static-face switch is on and no periodic axis is so short
+    /// that the reach would wrap onto itself twice.
+    exact: bool,
+    /// False: every step sweeps the whole grid (not exact, or turned off).
     enabled: bool,
     /// Which edges wrap around (periodic ends in x, periodic sides in y), and whether x = 0
     /// is an inflow (ghosts set by time, not by the interior).
@@ -81,23 +84,29 @@ pub(crate) struct StaticTiles {
 }
 
 impl StaticTiles {
-    /// `chunk_rows`: rows per chunk of a whole-grid sweep.
+    /// `chunk_rows`: rows per chunk of a whole-grid sweep; `static_face_switch`: the
+    /// scheme's (skipping needs it, see the module notes).
     pub fn new(
         nx: usize,
         ny: usize,
         chunk_rows: usize,
-        enabled: bool,
+        static_face_switch: bool,
         periodic: [bool; 2],
         inflow: bool,
     ) -> Self {
         let (tiles_x, tiles_y) = (nx.div_ceil(TILE_W), ny.div_ceil(TILE_H));
         let count = tiles_x * tiles_y;
+        let short = |n: usize, size: usize| n < 2 * STEP_REACH + size;
+        let exact = static_face_switch
+            && !(periodic[0] && short(nx, TILE_W))
+            && !(periodic[1] && short(ny, TILE_H));
         let mut tiles = StaticTiles {
             nx,
             ny,
             tiles_x,
             tiles_y,
-            enabled,
+            exact,
+            enabled: exact,
             periodic,
             inflow,
             inflow_steady: false,
@@ -118,9 +127,9 @@ impl StaticTiles {
         tiles
     }
 
-    /// Turns skipping on or off.
-    pub fn set_enabled(&mut self, enabled: bool) {
-        self.enabled = enabled;
+    /// Turns skipping on or off (it stays off where it would not be exact).
+    pub fn set_enabled(&mut self, on: bool) {
+        self.enabled = on && self.exact;
         self.invalidate();
     }
 
@@ -184,13 +193,6 @@ impl StaticTiles {
         let r = STEP_REACH as isize;
         let (x0, x1, y0, y1) = (x0 as isize, x1 as isize, y0 as isize, y1 as isize);
         if self.inflow && x0 - r < 0 && !self.inflow_steady {
-            return false;
-        }
-        // A periodic axis shorter than the reach would wrap onto itself twice.
-        let short = |n: usize, size: usize| n < 2 * STEP_REACH + size;
-        if (self.periodic[0] && short(self.nx, TILE_W))
-            || (self.periodic[1] && short(self.ny, TILE_H))
-        {
             return false;
         }
         let xs = Self::tile_ranges(x0 - r, x1 + r, self.nx, TILE_W, self.periodic[0]);
