@@ -1,4 +1,4 @@
-//! The solver side of a job: runs on its own OS thread (the solver's rayon pool has the
+//! The solver side of a job: runs on its own OS thread (the solver team's helpers make up the
 //! job's threads), drives [`Run::advance`], and hands everything to store to the async
 //! writer through a bounded channel. A panic anywhere in the solver is caught and becomes
 //! a failed job.

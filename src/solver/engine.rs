@@ -8,8 +8,6 @@
 
 use std::sync::Mutex;
 
-use rayon::prelude::*;
-
 use super::boundary::Boundaries;
 use super::config::{EndBoundary, SolverConfig, viscous_step_limit_s};
 use super::geometry::Grid;
@@ -17,6 +15,7 @@ use super::kernel::{self, Coeffs, FrictionCoeffs};
 use super::material::GRAVITY;
 use super::real::Real;
 use super::sweep::{Scratch, SharedOutput, StageSums, View};
+use super::team::Team;
 use super::tiles::StaticTiles;
 use super::{MassBudget, SolverError};
 
@@ -63,13 +62,13 @@ pub(crate) struct Engine<R> {
     pub mask: Vec<R>,
     /// Per padded row: does it hold a solid cell? Rows without take the unmasked fast path.
     solid_rows: Vec<bool>,
-    /// One scratch per solver thread (index: rayon's thread index; 0 on the calling thread).
+    /// One scratch per team member (0: the calling thread).
     scratch: Vec<Mutex<Scratch<R>>>,
     /// Static-tile skipping and this step's chunks.
     tiles: StaticTiles,
     /// Start time of the last step (s), −∞ when the state was set from outside.
     last_step_start_s: f64,
-    pool: rayon::ThreadPool,
+    team: Team,
     pub bounds: Boundaries,
     base: Coeffs<R>,
     cfl: f64,
@@ -96,12 +95,8 @@ impl<R: Real> Engine<R> {
             width_m: cfg.width_m,
         };
         let threads = threads.max(1);
-        // Every parallel pass runs on the solver's own pool, so a job uses exactly `threads`
-        // threads (a 1-thread pool too: otherwise rayon's global pool would take the passes).
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .thread_name(|i| format!("chuteflow-solver-{i}"))
-            .build()
+        // The calling thread and `threads − 1` helpers: a job uses exactly `threads` threads.
+        let team = Team::new(threads)
             .map_err(|e| SolverError::Config(format!("cannot start solver threads: {e}")))?;
         // Several chunks per thread balance the load on big grids; each costs one extra face
         // row and a task, so small grids take one chunk per thread.
@@ -176,7 +171,7 @@ impl<R: Real> Engine<R> {
                 cfg.ends == EndBoundary::Open,
             ),
             last_step_start_s: f64::NEG_INFINITY,
-            pool,
+            team,
             bounds,
             base,
             cfl: cfg.numerics.cfl,
@@ -232,7 +227,8 @@ impl<R: Real> Engine<R> {
 
     /// Velocities of state `b` (or `a`) and, with `MAXIMA`, the wave-speed maxima
     /// [max |u| + c, max |v| + c, max h, checksum], over every padded cell (`ghosts_only =
-    /// false`, in parallel) or only the ghost cells (the interior came from the stage sweep).
+    /// false`: only when the state was set from outside) or only the ghost cells (the
+    /// interior came from the stage sweep).
     fn velocities<const MAXIMA: bool>(&mut self, use_b: bool, ghosts_only: bool) -> [R; 4] {
         let (nx, ny, stride) = (self.nx, self.ny, self.stride);
         let st = if use_b { &self.b } else { &self.a };
@@ -241,46 +237,31 @@ impl<R: Real> Engine<R> {
         let [speed_x, speed_y] = &mut self.speed;
         let combine =
             |a: [R; 4], b: [R; 4]| [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2]), a[3] + b[3]];
-        if ghosts_only {
-            let last = ny + 2 * GHOST;
-            let rows = (0..GHOST)
-                .chain(ny + GHOST..last)
-                .map(|r| r * stride..(r + 1) * stride);
-            let sides = (GHOST..ny + GHOST).flat_map(|r| {
-                let b = r * stride;
-                [b..b + GHOST, b + GHOST + nx..b + stride]
-            });
-            rows.chain(sides).fold([R::ZERO; 4], |acc, r| {
-                let out = kernel::velocities::<R, MAXIMA>(
-                    &c,
-                    &st.h[r.clone()],
-                    &st.m[r.clone()],
-                    &st.n[r.clone()],
-                    &mut vel_u[r.clone()],
-                    &mut vel_v[r.clone()],
-                    &mut speed_x[r.clone()],
-                    &mut speed_y[r],
-                );
-                combine(acc, out)
-            })
-        } else {
-            let row = |vu: &mut [R], vv: &mut [R], sx: &mut [R], sy: &mut [R], r: usize| {
-                let span = r * stride..(r + 1) * stride;
-                let (h, m, n) = (&st.h[span.clone()], &st.m[span.clone()], &st.n[span]);
-                kernel::velocities::<R, MAXIMA>(&c, h, m, n, vu, vv, sx, sy)
-            };
-            let work = || {
-                vel_u
-                    .par_chunks_mut(stride)
-                    .zip(vel_v.par_chunks_mut(stride))
-                    .zip(speed_x.par_chunks_mut(stride))
-                    .zip(speed_y.par_chunks_mut(stride))
-                    .enumerate()
-                    .map(|(r, (((vu, vv), sx), sy))| row(vu, vv, sx, sy, r))
-                    .reduce(|| [R::ZERO; 4], combine)
-            };
-            self.pool.install(work)
+        let mut span = |r: std::ops::Range<usize>| {
+            kernel::velocities::<R, MAXIMA>(
+                &c,
+                &st.h[r.clone()],
+                &st.m[r.clone()],
+                &st.n[r.clone()],
+                &mut vel_u[r.clone()],
+                &mut vel_v[r.clone()],
+                &mut speed_x[r.clone()],
+                &mut speed_y[r],
+            )
+        };
+        if !ghosts_only {
+            return span(0..st.h.len());
         }
+        let last = ny + 2 * GHOST;
+        let rows = (0..GHOST)
+            .chain(ny + GHOST..last)
+            .map(|r| r * stride..(r + 1) * stride);
+        let sides = (GHOST..ny + GHOST).flat_map(|r| {
+            let b = r * stride;
+            [b..b + GHOST, b + GHOST + nx..b + stride]
+        });
+        rows.chain(sides)
+            .fold([R::ZERO; 4], |acc, r| combine(acc, span(r)))
     }
 
     fn non_finite(&self) -> SolverError {
@@ -411,34 +392,21 @@ impl<R: Real> Engine<R> {
         let [out_u, out_v] = vel_out;
         let out = SharedOutput::new(&mut output.h, &mut output.m, &mut output.n, out_u, out_v);
         let (tiles, scratch) = (&self.tiles, &self.scratch);
-        let run = |k: &super::tiles::Chunk| {
+        let chunks = &tiles.chunks;
+        let run = |member: usize, k: usize| {
+            let chunk = &chunks[k];
             let view = View {
-                x0: k.i0,
-                nx: k.i1 - k.i0,
+                x0: chunk.i0,
+                nx: chunk.i1 - chunk.i0,
                 ..whole
             };
-            let slot = rayon::current_thread_index().unwrap_or(0) % scratch.len();
-            let mut scr = scratch[slot].lock().unwrap_or_else(|e| e.into_inner());
+            let mut scr = scratch[member].lock().unwrap_or_else(|e| e.into_inner());
             // SAFETY: the chunks of a plan are disjoint rectangles of cells, each swept once.
-            unsafe { view.chunk::<SECOND>(c, &mut scr, k.j0, k.rows, &out, tiles) }
+            unsafe { view.chunk::<SECOND>(c, &mut scr, chunk.j0, chunk.rows, &out, tiles) }
         };
-        let chunks = &tiles.chunks;
-        let sums = if self.pool.current_num_threads() == 1 || chunks.len() == 1 {
-            // On this thread: a hand-off to the pool and back costs tens of µs per stage,
-            // 10–25 % of a step on a 300 × 90 grid.
-            chunks
-                .iter()
-                .map(run)
-                .fold(StageSums::default(), |a, b| a + b)
-        } else {
-            let work = || {
-                chunks
-                    .par_iter()
-                    .map(run)
-                    .reduce(StageSums::default, |a, b| a + b)
-            };
-            self.pool.install(work)
-        };
+        let sums = self
+            .team
+            .fold(chunks.len(), StageSums::default(), run, |a, b| a + b);
         self.checked(sums)
     }
 

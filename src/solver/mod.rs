@@ -12,6 +12,7 @@ mod kernel;
 pub mod material;
 mod real;
 mod sweep;
+mod team;
 mod tiles;
 mod time_stepper;
 
