@@ -36,6 +36,9 @@ impl<R: Real> Solver<R> {
         let mut engine = Engine::new(config, &solid, threads)?;
         let (nx, ny) = (config.cells_x, config.cells_y);
         let hp = config.numerics.precursor_thickness_m;
+        // One `state_mut` for the whole fill: each call resets the static-tile plan.
+        let (origin, stride) = (engine.idx(0, 0), engine.stride);
+        let a = engine.state_mut();
         for j in 0..ny {
             for i in 0..nx {
                 let c = j * nx + i;
@@ -46,9 +49,8 @@ impl<R: Real> Solver<R> {
                     }
                     InitialState::Fields { h, u, v } => (h[c], u[c], v[c]),
                 };
-                let k = engine.idx(i, j);
+                let k = origin + j * stride + i;
                 let fluid = !solid[c];
-                let a = engine.state_mut();
                 a.h[k] = R::of(if fluid { h } else { 0.0 });
                 a.m[k] = R::of(if fluid { h * u } else { 0.0 });
                 a.n[k] = R::of(if fluid { h * v } else { 0.0 });
