@@ -190,7 +190,9 @@ impl Team {
 
     /// Runs `work(member, item)` for every item of `0..items`, each once, on whichever
     /// member is free next (items are claimed in order), and folds the results with
-    /// `combine`, starting from `identity`, in no fixed order.
+    /// `combine`, starting from `identity`, in no fixed order. A single item runs on the
+    /// calling thread: the helpers would have nothing to claim, and waking a sleeping one
+    /// only to wait for it costs more than the item's whole share.
     pub fn fold<T: Copy + Send + Sync>(
         &mut self,
         items: usize,
@@ -198,6 +200,9 @@ impl Team {
         work: impl Fn(usize, usize) -> T + Sync,
         combine: impl Fn(T, T) -> T + Sync,
     ) -> T {
+        if items <= 1 {
+            return (0..items).fold(identity, |acc, item| combine(acc, work(0, item)));
+        }
         let next = AtomicUsize::new(0);
         let total = Mutex::new(identity);
         self.run(&|member| {
