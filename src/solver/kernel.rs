@@ -176,11 +176,30 @@ pub struct Faces<'a, R> {
     pub t: [&'a [R]; 2],
     pub s: [&'a [R]; 2],
     pub slope: [[&'a [R]; 3]; 2],
+    /// Cell velocities for the viscous stresses through the faces.
+    pub viscous: FaceVelocities<'a, R>,
+}
+
+/// Desingularised cell velocities around a row of faces, for the viscous stress
+/// ν h^{3/2} D·e through them (numerics notes §3.6), in face coordinates: the normal and
+/// tangential components of the cells on each side (0, 1), and the normal component of the
+/// cells one step further (`ahead`) and back (`behind`) along the faces on each side, whose
+/// four-cell average difference is the normal velocity's derivative along the faces.
+pub struct FaceVelocities<'a, R> {
+    pub normal: [&'a [R]; 2],
+    pub tangential: [&'a [R]; 2],
+    pub ahead: [&'a [R]; 2],
+    pub behind: [&'a [R]; 2],
+    /// 1/Δ normal to the faces and 1/(4Δ) along them (1/m).
+    pub inv_spacing: R,
+    pub quarter_inv_spacing_along: R,
 }
 
 /// Kurganov–Tadmor (2000) central fluxes through a row of faces, from the limited linear
 /// reconstruction of (h, n, t), desingularised face velocities, and mirror states at solid
-/// neighbours. Writes mass, normal-momentum and tangential-momentum fluxes.
+/// neighbours, less the viscous stresses. Writes the mass flux and the total (convective −
+/// viscous) normal- and tangential-momentum fluxes: the update takes their differences, so
+/// the viscous fluxes need no rows of their own.
 /// `MASKED = false` is the fast path when neither side is solid.
 pub fn face_fluxes<R: Real, const MASKED: bool>(
     c: &Coeffs<R>,
@@ -197,6 +216,12 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     let [t1, t2] = fc.t.map(|x| &x[..len]);
     let [s1, s2] = fc.s.map(|x| &x[..len]);
     let [[dh1, dn1, dt1], [dh2, dn2, dt2]] = fc.slope.map(|side| side.map(|x| &x[..len]));
+    let vel = &fc.viscous;
+    let [a1, a2] = vel.normal.map(|x| &x[..len]);
+    let [b1, b2] = vel.tangential.map(|x| &x[..len]);
+    let [ahead1, ahead2] = vel.ahead.map(|x| &x[..len]);
+    let [behind1, behind2] = vel.behind.map(|x| &x[..len]);
+    let (inv_dn, quarter_inv_da) = (vel.inv_spacing, vel.quarter_inv_spacing_along);
     let (g, eps2) = (c.g_normal, c.eps2);
     let half_g = R::HALF * g;
     for f in 0..len {
@@ -245,80 +270,21 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
             & (n2[f] == R::ZERO)
             & (t2[f] == R::ZERO);
         let a = R::select(rigid, R::ZERO, a);
+        // Viscous stress ν h_f^{3/2} (D_nn, D_nt) from the cell velocities; none through a
+        // face touching a solid cell (free-slip, stress-free walls).
+        let hf = R::HALF * (h1[f] + h2[f]);
+        let mut k = c.nu * hf * hf.sqrt();
+        if MASKED {
+            k = k * s1[f] * s2[f];
+        }
+        let d_nn = (a2[f] - a1[f]) * inv_dn;
+        let d_tn = (b2[f] - b1[f]) * inv_dn;
+        let d_na = (ahead1[f] + ahead2[f] - behind1[f] - behind2[f]) * quarter_inv_da;
         out_h[f] = R::HALF * (ql + qr - a * (hr2 - hl2));
-        out_n[f] =
-            R::HALF * (ql * ul + half_g * hl2 * hl2 + qr * ur + half_g * hr2 * hr2 - a * (qr - ql));
-        out_t[f] = R::HALF * (ql * vl + qr * vr - a * (pr - pl));
-    }
-}
-
-/// Viscous fluxes ν h^{3/2} D·e_x through the x-faces of one row (numerics notes §3.6).
-/// Slices are offset so that index `f` of `*_l`/`*_r` is the cell left/right of face `f`;
-/// `u_up_*`/`u_dn_*` are the rows above and below. Faces touching a solid cell carry no
-/// viscous stress (free-slip, stress-free walls).
-#[allow(clippy::too_many_arguments)]
-pub fn viscous_x<R: Real>(
-    c: &Coeffs<R>,
-    h: [&[R]; 2],
-    u: [&[R]; 2],
-    v: [&[R]; 2],
-    u_up: [&[R]; 2],
-    u_dn: [&[R]; 2],
-    s: [&[R]; 2],
-    out_m: &mut [R],
-    out_n: &mut [R],
-) {
-    let len = out_m.len();
-    let out_n = &mut out_n[..len];
-    let [hl, hr] = h.map(|x| &x[..len]);
-    let [ul, ur] = u.map(|x| &x[..len]);
-    let [vl, vr] = v.map(|x| &x[..len]);
-    let [uul, uur] = u_up.map(|x| &x[..len]);
-    let [udl, udr] = u_dn.map(|x| &x[..len]);
-    let [sl, sr] = s.map(|x| &x[..len]);
-    let quarter_inv_dy = R::of(0.25) * c.inv_dy;
-    for f in 0..len {
-        let hf = R::HALF * (hl[f] + hr[f]);
-        let k = c.nu * hf * hf.sqrt() * sl[f] * sr[f];
-        let u_x = (ur[f] - ul[f]) * c.inv_dx;
-        let v_x = (vr[f] - vl[f]) * c.inv_dx;
-        let u_y = (uul[f] + uur[f] - udl[f] - udr[f]) * quarter_inv_dy;
-        out_m[f] = k * u_x;
-        out_n[f] = k * R::HALF * (u_y + v_x);
-    }
-}
-
-/// Viscous fluxes ν h^{3/2} D·e_y through the y-faces between a row (`*_b`, below) and the
-/// next (`*_a`, above). `v_*_w`/`v_*_e` are the same rows shifted one cell west/east.
-#[allow(clippy::too_many_arguments)]
-pub fn viscous_y<R: Real>(
-    c: &Coeffs<R>,
-    h: [&[R]; 2],
-    u: [&[R]; 2],
-    v: [&[R]; 2],
-    v_w: [&[R]; 2],
-    v_e: [&[R]; 2],
-    s: [&[R]; 2],
-    out_m: &mut [R],
-    out_n: &mut [R],
-) {
-    let len = out_m.len();
-    let out_n = &mut out_n[..len];
-    let [hb, ha] = h.map(|x| &x[..len]);
-    let [ub, ua] = u.map(|x| &x[..len]);
-    let [vb, va] = v.map(|x| &x[..len]);
-    let [vwb, vwa] = v_w.map(|x| &x[..len]);
-    let [veb, vea] = v_e.map(|x| &x[..len]);
-    let [sb, sa] = s.map(|x| &x[..len]);
-    let quarter_inv_dx = R::of(0.25) * c.inv_dx;
-    for f in 0..len {
-        let hf = R::HALF * (hb[f] + ha[f]);
-        let k = c.nu * hf * hf.sqrt() * sb[f] * sa[f];
-        let u_y = (ua[f] - ub[f]) * c.inv_dy;
-        let v_y = (va[f] - vb[f]) * c.inv_dy;
-        let v_x = (veb[f] + vea[f] - vwb[f] - vwa[f]) * quarter_inv_dx;
-        out_m[f] = k * R::HALF * (u_y + v_x);
-        out_n[f] = k * v_y;
+        out_n[f] = R::HALF
+            * (ql * ul + half_g * hl2 * hl2 + qr * ur + half_g * hr2 * hr2 - a * (qr - ql))
+            - k * d_nn;
+        out_t[f] = R::HALF * (ql * vl + qr * vr - a * (pr - pl)) - k * R::HALF * (d_na + d_tn);
     }
 }
 
@@ -332,15 +298,12 @@ pub struct RowUpdate<'a, R> {
     pub u: &'a [R],
     pub v: &'a [R],
     pub s: &'a [R],
-    /// x-face fluxes, `cells + 1` long: mass, x-momentum, y-momentum.
+    /// x-face fluxes (convective − viscous), `cells + 1` long: mass, x-momentum, y-momentum.
     pub fx: [&'a [R]; 3],
-    /// y-face fluxes below and above the row: mass, y-momentum (normal), x-momentum.
+    /// y-face fluxes (convective − viscous) below and above the row: mass, y-momentum
+    /// (normal), x-momentum.
     pub gy_below: [&'a [R]; 3],
     pub gy_above: [&'a [R]; 3],
-    /// Viscous fluxes: x-faces (m, n), y-faces below and above (m, n).
-    pub vx: [&'a [R]; 2],
-    pub vy_below: [&'a [R]; 2],
-    pub vy_above: [&'a [R]; 2],
 }
 
 /// Reduction of a slice with 16 independent accumulators over exact 16-element chunks, so
@@ -452,9 +415,6 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
     let [fh, fm, fn_] = r.fx.map(|x| &x[..len + 1]);
     let [gbh, gbn, gbt] = r.gy_below.map(|x| &x[..len]);
     let [gah, gan, gat] = r.gy_above.map(|x| &x[..len]);
-    let [vxm, vxn] = r.vx.map(|x| &x[..len + 1]);
-    let [vbm, vbn] = r.vy_below.map(|x| &x[..len]);
-    let [vam, van] = r.vy_above.map(|x| &x[..len]);
     let fr = &c.friction;
     let (dt, lx, ly) = (c.dt, c.dt_over_dx, c.dt_over_dy);
     let g_dt = c.g_normal * dt * c.friction_scale;
@@ -465,14 +425,9 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         let h_raw = hs - lx * (fh[i + 1] - fh[i]) - ly * (gah[i] - gbh[i]);
         let h_new = h_raw.max(R::ZERO);
         clamp[i] = h_new - h_raw;
-        // Momentum without friction: flux differences, gravity, viscous stresses.
-        let mx = ms - lx * (fm[i + 1] - fm[i]) - ly * (gat[i] - gbt[i])
-            + slope_dt * hs
-            + lx * (vxm[i + 1] - vxm[i])
-            + ly * (vam[i] - vbm[i]);
-        let my = ns - lx * (fn_[i + 1] - fn_[i]) - ly * (gan[i] - gbn[i])
-            + lx * (vxn[i + 1] - vxn[i])
-            + ly * (van[i] - vbn[i]);
+        // Momentum without friction: flux differences (viscous stresses included) and gravity.
+        let mx = ms - lx * (fm[i + 1] - fm[i]) - ly * (gat[i] - gbt[i]) + slope_dt * hs;
+        let my = ns - lx * (fn_[i + 1] - fn_[i]) - ly * (gan[i] - gbn[i]);
         // Friction threshold: μ_S,max for material static at the stage start, else μ(h, Fr).
         let was_static = ms == R::ZERO && ns == R::ZERO;
         let froude = ((u[i] * u[i] + v[i] * v[i]) / (c.g_normal * hs).max(R::of(1e-30))).sqrt();

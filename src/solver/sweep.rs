@@ -6,7 +6,7 @@
 use std::marker::PhantomData;
 
 use super::engine::{GHOST, State};
-use super::kernel::{self, Coeffs, Faces, Line, RowOutput, RowUpdate};
+use super::kernel::{self, Coeffs, FaceVelocities, Faces, Line, RowOutput, RowUpdate};
 use super::real::Real;
 use super::tiles::{StaticTiles, TILE_H, TILE_W};
 
@@ -20,9 +20,7 @@ pub(crate) struct Scratch<R> {
     sx: [Vec<R>; 3],
     sy: [[Vec<R>; 3]; 2],
     fx: [Vec<R>; 3],
-    vx: [Vec<R>; 2],
     gy: [[Vec<R>; 3]; 2],
-    vy: [[Vec<R>; 2]; 2],
 }
 
 impl<R: Real> Scratch<R> {
@@ -35,9 +33,7 @@ impl<R: Real> Scratch<R> {
             sx: [row(nx + 2), row(nx + 2), row(nx + 2)],
             sy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
             fx: [row(nx + 1), row(nx + 1), row(nx + 1)],
-            vx: [row(nx + 1), row(nx + 1)],
             gy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
-            vy: [[row(nx), row(nx)], [row(nx), row(nx)]],
         }
     }
 }
@@ -170,8 +166,8 @@ impl<R: Real> View<'_, R> {
         }
     }
 
-    /// Convective y-fluxes through the face between padded rows `pr − 1` and `pr`, given
-    /// their y-slopes.
+    /// y-fluxes (convective − viscous) through the face between padded rows `pr − 1` and
+    /// `pr`, given their y-slopes.
     fn y_faces(
         &self,
         c: &Coeffs<R>,
@@ -181,17 +177,29 @@ impl<R: Real> View<'_, R> {
         out: &mut [Vec<R>; 3],
     ) {
         let nx = self.nx;
-        let at = |r: usize| self.row(r) + GHOST..self.row(r) + GHOST + nx;
+        let shifted = |r: usize, shift: isize| {
+            let start = (self.row(r) + GHOST) as isize + shift;
+            start as usize..start as usize + nx
+        };
+        let at = |r: usize| shifted(r, 0);
         let rows = [at(pr - 1), at(pr)];
         let faces = Faces {
             h: rows.clone().map(|r| &self.st.h[r]),
             n: rows.clone().map(|r| &self.st.n[r]),
             t: rows.clone().map(|r| &self.st.m[r]),
-            s: rows.map(|r| &self.s[r]),
+            s: rows.clone().map(|r| &self.s[r]),
             slope: [
                 below.each_ref().map(|x| &x[..]),
                 above.each_ref().map(|x| &x[..]),
             ],
+            viscous: FaceVelocities {
+                normal: rows.clone().map(|r| &self.v[r]),
+                tangential: rows.map(|r| &self.u[r]),
+                ahead: [pr - 1, pr].map(|r| &self.v[shifted(r, 1)]),
+                behind: [pr - 1, pr].map(|r| &self.v[shifted(r, -1)]),
+                inv_spacing: c.inv_dy,
+                quarter_inv_spacing_along: R::of(0.25) * c.inv_dx,
+            },
         };
         let [oh, on, ot] = out.each_mut().map(|x| &mut x[..nx]);
         if self.solid_rows[pr - 1] || self.solid_rows[pr] {
@@ -201,36 +209,13 @@ impl<R: Real> View<'_, R> {
         }
     }
 
-    /// Viscous y-fluxes through the face below interior row j.
-    fn y_viscous(&self, c: &Coeffs<R>, j: usize, out: &mut [Vec<R>; 2]) {
-        let nx = self.nx;
-        let at = |r: usize, shift: isize| {
-            let start = (self.row(r) + GHOST) as isize + shift;
-            start as usize..start as usize + nx
-        };
-        let (b, a) = (j + 1, j + 2);
-        let [om, on] = out.each_mut().map(|x| &mut x[..nx]);
-        kernel::viscous_y(
-            c,
-            [&self.st.h[at(b, 0)], &self.st.h[at(a, 0)]],
-            [&self.u[at(b, 0)], &self.u[at(a, 0)]],
-            [&self.v[at(b, 0)], &self.v[at(a, 0)]],
-            [&self.v[at(b, -1)], &self.v[at(a, -1)]],
-            [&self.v[at(b, 1)], &self.v[at(a, 1)]],
-            [&self.s[at(b, 0)], &self.s[at(a, 0)]],
-            om,
-            on,
-        );
-    }
-
-    /// Convective and viscous x-fluxes of interior row j; returns the boundary mass fluxes.
+    /// x-fluxes (convective − viscous) of interior row j; returns the boundary mass fluxes.
     fn x_faces(
         &self,
         c: &Coeffs<R>,
         j: usize,
         sx: &mut [Vec<R>; 3],
         fx: &mut [Vec<R>; 3],
-        vx: &mut [Vec<R>; 2],
     ) -> (f64, f64) {
         let nx = self.nx;
         let base = self.row(j + GHOST);
@@ -253,6 +238,8 @@ impl<R: Real> View<'_, R> {
                 kernel::slopes::<R, false>(c.theta, &line, out);
             }
         }
+        let (up, dn) = (self.row(j + GHOST + 1), self.row(j + GHOST - 1));
+        let off = |r: usize, k: usize| r + k..r + k + nx + 1;
         let faces = Faces {
             h: [1, 2].map(|k| &self.st.h[win(k)]),
             n: [1, 2].map(|k| &self.st.m[win(k)]),
@@ -262,6 +249,14 @@ impl<R: Real> View<'_, R> {
                 sx.each_ref().map(|x| &x[..nx + 1]),
                 sx.each_ref().map(|x| &x[1..nx + 2]),
             ],
+            viscous: FaceVelocities {
+                normal: [1, 2].map(|k| &self.u[win(k)]),
+                tangential: [1, 2].map(|k| &self.v[win(k)]),
+                ahead: [1, 2].map(|k| &self.u[off(up, k)]),
+                behind: [1, 2].map(|k| &self.u[off(dn, k)]),
+                inv_spacing: c.inv_dx,
+                quarter_inv_spacing_along: R::of(0.25) * c.inv_dy,
+            },
         };
         let [fh, fm, fn_] = fx.each_mut().map(|x| &mut x[..nx + 1]);
         if masked {
@@ -269,21 +264,6 @@ impl<R: Real> View<'_, R> {
         } else {
             kernel::face_fluxes::<R, false>(c, &faces, fh, fm, fn_);
         }
-        let up = self.row(j + GHOST + 1);
-        let dn = self.row(j + GHOST - 1);
-        let [vm, vn] = vx.each_mut().map(|x| &mut x[..nx + 1]);
-        let off = |r: usize, k: usize| r + k..r + k + nx + 1;
-        kernel::viscous_x(
-            c,
-            [&self.st.h[win(1)], &self.st.h[win(2)]],
-            [&self.u[win(1)], &self.u[win(2)]],
-            [&self.v[win(1)], &self.v[win(2)]],
-            [&self.u[off(up, 1)], &self.u[off(up, 2)]],
-            [&self.u[off(dn, 1)], &self.u[off(dn, 2)]],
-            [&self.s[win(1)], &self.s[win(2)]],
-            vm,
-            vn,
-        );
         let inflow = if self.x0 == 0 { fh[0].f64() } else { 0.0 };
         let outflow = if self.x0 + nx == self.grid_nx {
             fh[nx].f64()
@@ -316,14 +296,10 @@ impl<R: Real> View<'_, R> {
             sx,
             sy,
             fx,
-            vx,
             gy,
-            vy,
         } = scr;
         let (below, above) = gy.split_at_mut(1);
         let (mut gb, mut ga) = (&mut below[0], &mut above[0]);
-        let (vbelow, vabove) = vy.split_at_mut(1);
-        let (mut vb, mut va) = (&mut vbelow[0], &mut vabove[0]);
         let (slo, shi) = sy.split_at_mut(1);
         let (mut ys_lo, mut ys_hi) = (&mut slo[0], &mut shi[0]);
         // Interior row j is padded row j + 2; the face below it lies between padded rows
@@ -331,14 +307,12 @@ impl<R: Real> View<'_, R> {
         self.y_slopes(c, j0 + 1, ys_lo);
         self.y_slopes(c, j0 + 2, ys_hi);
         self.y_faces(c, j0 + 2, ys_lo, ys_hi, gb);
-        self.y_viscous(c, j0, vb);
         for r in 0..rows {
             let j = j0 + r;
             std::mem::swap(&mut ys_lo, &mut ys_hi);
             self.y_slopes(c, j + 3, ys_hi);
             self.y_faces(c, j + 3, ys_lo, ys_hi, ga);
-            self.y_viscous(c, j + 1, va);
-            let (fin, fout) = self.x_faces(c, j, sx, fx, vx);
+            let (fin, fout) = self.x_faces(c, j, sx, fx);
             sums.inflow += fin;
             sums.outflow += fout;
             let cells = self.row(j + GHOST) + GHOST..self.row(j + GHOST) + GHOST + nx;
@@ -352,9 +326,6 @@ impl<R: Real> View<'_, R> {
                 fx: [&fx[0], &fx[1], &fx[2]],
                 gy_below: [&gb[0], &gb[1], &gb[2]],
                 gy_above: [&ga[0], &ga[1], &ga[2]],
-                vx: [&vx[0], &vx[1]],
-                vy_below: [&vb[0], &vb[1]],
-                vy_above: [&va[0], &va[1]],
             };
             // SAFETY: this chunk's cells of row j (the caller's contract).
             let [h, m, n, u, v] = unsafe { out.cells(self.row(j + GHOST) + GHOST, nx) };
@@ -380,7 +351,6 @@ impl<R: Real> View<'_, R> {
                 *m = m.max(x.f64());
             }
             std::mem::swap(&mut gb, &mut ga);
-            std::mem::swap(&mut vb, &mut va);
         }
         sums
     }
