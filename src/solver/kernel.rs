@@ -135,7 +135,35 @@ pub fn inv_thickness<R: Real>(h: R, eps2: R) -> R {
     (h + h) / (h2 + h2.max(eps2))
 }
 
-/// A row of cells (index 1) with their neighbours before (0) and after (1) along the
+/// Limited slopes (h, n, t) of a cell from its neighbours before (0) and after (2) along
+/// the reconstruction direction. `MASKED = false` is the fast path when no neighbour is
+/// solid; otherwise solid neighbours take mirror momenta and an extrapolated thickness.
+#[inline(always)]
+fn cell_slopes<R: Real, const MASKED: bool>(
+    theta: R,
+    h: [R; 3],
+    n: [R; 3],
+    t: [R; 3],
+    s0: R,
+    s2: R,
+) -> [R; 3] {
+    if MASKED {
+        let (m0, m2) = (R::ONE - s0, R::ONE - s2);
+        [
+            slope_h(theta, h[0], h[1], h[2], s0, s2),
+            slope(theta, n[0] - m0 * n[1], n[1], n[2] - m2 * n[1]),
+            slope(theta, t[0] + m0 * t[1], t[1], t[2] + m2 * t[1]),
+        ]
+    } else {
+        [
+            slope(theta, h[0], h[1], h[2]),
+            slope(theta, n[0], n[1], n[2]),
+            slope(theta, t[0], t[1], t[2]),
+        ]
+    }
+}
+
+/// A row of cells (index 1) with their neighbours before (0) and after (2) along the
 /// reconstruction direction.
 pub struct Line<'a, R> {
     pub h: [&'a [R]; 3],
@@ -144,8 +172,7 @@ pub struct Line<'a, R> {
     pub s: [&'a [R]; 3],
 }
 
-/// Limited slopes (h, n, t) of a row of cells, computed once per cell and direction.
-/// `MASKED = false` is the fast path when no cell of the line is solid.
+/// Limited slopes (h, n, t) of a row of cells, for faces that take them precomputed.
 pub fn slopes<R: Real, const MASKED: bool>(theta: R, l: &Line<'_, R>, out: [&mut [R]; 3]) {
     let [oh, on, ot] = out;
     let len = oh.len();
@@ -155,27 +182,27 @@ pub fn slopes<R: Real, const MASKED: bool>(theta: R, l: &Line<'_, R>, out: [&mut
     let [t0, t1, t2] = l.t.map(|x| &x[..len]);
     let [s0, _, s2] = l.s.map(|x| &x[..len]);
     for i in 0..len {
-        if MASKED {
-            // Solid neighbours take mirror momenta and an extrapolated thickness.
-            let (m0, m2) = (R::ONE - s0[i], R::ONE - s2[i]);
-            oh[i] = slope_h(theta, h0[i], h1[i], h2[i], s0[i], s2[i]);
-            on[i] = slope(theta, n0[i] - m0 * n1[i], n1[i], n2[i] - m2 * n1[i]);
-            ot[i] = slope(theta, t0[i] + m0 * t1[i], t1[i], t2[i] + m2 * t1[i]);
-        } else {
-            oh[i] = slope(theta, h0[i], h1[i], h2[i]);
-            on[i] = slope(theta, n0[i], n1[i], n2[i]);
-            ot[i] = slope(theta, t0[i], t1[i], t2[i]);
-        }
+        [oh[i], on[i], ot[i]] = cell_slopes::<R, MASKED>(
+            theta,
+            [h0[i], h1[i], h2[i]],
+            [n0[i], n1[i], n2[i]],
+            [t0[i], t1[i], t2[i]],
+            s0[i],
+            s2[i],
+        );
     }
 }
 
-/// The cells left (0) and right (1) of a row of faces, with their slopes `slope[side][var]`.
+/// The cells around a row of faces: two before (0), before (1), after (2) and two after (3)
+/// each face, along the reconstruction direction.
 pub struct Faces<'a, R> {
-    pub h: [&'a [R]; 2],
-    pub n: [&'a [R]; 2],
-    pub t: [&'a [R]; 2],
-    pub s: [&'a [R]; 2],
-    pub slope: [[&'a [R]; 3]; 2],
+    pub h: [&'a [R]; 4],
+    pub n: [&'a [R]; 4],
+    pub t: [&'a [R]; 4],
+    pub s: [&'a [R]; 4],
+    /// The limited slopes `[side][var]` of the cells before (1) and after (2) the faces if
+    /// precomputed; `None` computes them here from rows 0–3.
+    pub slopes: Option<[[&'a [R]; 3]; 2]>,
     /// Cell velocities for the viscous stresses through the faces.
     pub viscous: FaceVelocities<'a, R>,
 }
@@ -208,14 +235,31 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     out_n: &mut [R],
     out_t: &mut [R],
 ) {
+    if fc.slopes.is_some() {
+        face_loop::<R, MASKED, true>(c, fc, out_h, out_n, out_t);
+    } else {
+        face_loop::<R, MASKED, false>(c, fc, out_h, out_n, out_t);
+    }
+}
+
+#[inline(always)]
+fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
+    c: &Coeffs<R>,
+    fc: &Faces<'_, R>,
+    out_h: &mut [R],
+    out_n: &mut [R],
+    out_t: &mut [R],
+) {
     let len = out_h.len();
     let out_n = &mut out_n[..len];
     let out_t = &mut out_t[..len];
-    let [h1, h2] = fc.h.map(|x| &x[..len]);
-    let [n1, n2] = fc.n.map(|x| &x[..len]);
-    let [t1, t2] = fc.t.map(|x| &x[..len]);
-    let [s1, s2] = fc.s.map(|x| &x[..len]);
-    let [[dh1, dn1, dt1], [dh2, dn2, dt2]] = fc.slope.map(|side| side.map(|x| &x[..len]));
+    let [h0, h1, h2, h3] = fc.h.map(|x| &x[..len]);
+    let [n0, n1, n2, n3] = fc.n.map(|x| &x[..len]);
+    let [t0, t1, t2, t3] = fc.t.map(|x| &x[..len]);
+    let [s0, s1, s2, s3] = fc.s.map(|x| &x[..len]);
+    let given = fc.slopes.unwrap_or([[&[][..]; 3]; 2]);
+    let [[gh1, gn1, gt1], [gh2, gn2, gt2]] =
+        given.map(|side| side.map(|x| &x[..len * GIVEN as usize]));
     let vel = &fc.viscous;
     let [a1, a2] = vel.normal.map(|x| &x[..len]);
     let [b1, b2] = vel.tangential.map(|x| &x[..len]);
@@ -224,16 +268,41 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     let (inv_dn, quarter_inv_da) = (vel.inv_spacing, vel.quarter_inv_spacing_along);
     let (g, eps2) = (c.g_normal, c.eps2);
     let half_g = R::HALF * g;
+    let theta = c.theta;
     for f in 0..len {
+        // Limited slopes of both cells, recomputed per face: cheaper than a pass that stores
+        // them and a second that reloads them.
+        let ([dh1, dn1, dt1], [dh2, dn2, dt2]) = if GIVEN {
+            ([gh1[f], gn1[f], gt1[f]], [gh2[f], gn2[f], gt2[f]])
+        } else {
+            (
+                cell_slopes::<R, MASKED>(
+                    theta,
+                    [h0[f], h1[f], h2[f]],
+                    [n0[f], n1[f], n2[f]],
+                    [t0[f], t1[f], t2[f]],
+                    s0[f],
+                    s2[f],
+                ),
+                cell_slopes::<R, MASKED>(
+                    theta,
+                    [h1[f], h2[f], h3[f]],
+                    [n1[f], n2[f], n3[f]],
+                    [t1[f], t2[f], t3[f]],
+                    s1[f],
+                    s3[f],
+                ),
+            )
+        };
         let (hl, nl, tl) = (
-            h1[f] + R::HALF * dh1[f],
-            n1[f] + R::HALF * dn1[f],
-            t1[f] + R::HALF * dt1[f],
+            h1[f] + R::HALF * dh1,
+            n1[f] + R::HALF * dn1,
+            t1[f] + R::HALF * dt1,
         );
         let (hr, nr, tr) = (
-            h2[f] - R::HALF * dh2[f],
-            n2[f] - R::HALF * dn2[f],
-            t2[f] - R::HALF * dt2[f],
+            h2[f] - R::HALF * dh2,
+            n2[f] - R::HALF * dn2,
+            t2[f] - R::HALF * dt2,
         );
         let (hl2, nl2, tl2, hr2, nr2, tr2) = if MASKED {
             // A solid cell on one side of the face: that side is the mirror of the other.

@@ -1,7 +1,9 @@
 //! One Euler stage as a sweep over a chunk of rows: each chunk walks its rows in order,
-//! keeping the y-slopes and y-face fluxes of the row below in rolling buffers, so that every
-//! slope and face flux is computed once (plus one face row per chunk), and writes the new
-//! state with its velocities (the next stage's input) in the same pass.
+//! keeping the y-face fluxes of the row below in a rolling buffer, so that every face flux is
+//! computed once (plus one face row per chunk), and writes the new state with its velocities
+//! (the next stage's input) in the same pass. Four loops per row: the y-faces above it (their
+//! limited slopes recomputed in the loop, which measured faster than a pass that stores a
+//! row's y-slopes and two that reload them), the row's x-slopes, its x-faces, and the update.
 
 use std::marker::PhantomData;
 
@@ -16,9 +18,9 @@ pub(crate) struct Scratch<R> {
     activity: Vec<R>,
     /// |u| + c and |v| + c of the new state of one row.
     speed: [Vec<R>; 2],
-    /// x-slopes of one row's cells −1 ..= nx, and y-slopes of two rows (rolling).
+    /// x-slopes of one row's cells −1 ..= nx.
     sx: [Vec<R>; 3],
-    sy: [[Vec<R>; 3]; 2],
+    /// Fluxes through one row's x-faces, and through the y-faces below and above it (rolling).
     fx: [Vec<R>; 3],
     gy: [[Vec<R>; 3]; 2],
 }
@@ -31,7 +33,6 @@ impl<R: Real> Scratch<R> {
             activity: row(nx),
             speed: [row(nx), row(nx)],
             sx: [row(nx + 2), row(nx + 2), row(nx + 2)],
-            sy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
             fx: [row(nx + 1), row(nx + 1), row(nx + 1)],
             gy: [[row(nx), row(nx), row(nx)], [row(nx), row(nx), row(nx)]],
         }
@@ -146,55 +147,26 @@ impl<R: Real> View<'_, R> {
         r * self.stride + self.x0
     }
 
-    /// y-slopes of the cells of padded row `pr` (1 ..= ny + 2).
-    fn y_slopes(&self, c: &Coeffs<R>, pr: usize, out: &mut [Vec<R>; 3]) {
-        let nx = self.nx;
-        let at = |r: usize| self.row(r) + GHOST..self.row(r) + GHOST + nx;
-        let rows = [at(pr - 1), at(pr), at(pr + 1)];
-        let line = Line {
-            h: rows.clone().map(|r| &self.st.h[r]),
-            n: rows.clone().map(|r| &self.st.n[r]),
-            t: rows.clone().map(|r| &self.st.m[r]),
-            s: rows.map(|r| &self.s[r]),
-        };
-        let [a, b, d] = out;
-        let out = [&mut a[..nx], &mut b[..nx], &mut d[..nx]];
-        if self.solid_rows[pr - 1..=pr + 1].iter().any(|s| *s) {
-            kernel::slopes::<R, true>(c.theta, &line, out);
-        } else {
-            kernel::slopes::<R, false>(c.theta, &line, out);
-        }
-    }
-
     /// y-fluxes (convective − viscous) through the face between padded rows `pr − 1` and
-    /// `pr`, given their y-slopes.
-    fn y_faces(
-        &self,
-        c: &Coeffs<R>,
-        pr: usize,
-        below: &[Vec<R>; 3],
-        above: &[Vec<R>; 3],
-        out: &mut [Vec<R>; 3],
-    ) {
+    /// `pr` (2 ..= ny + 2).
+    fn y_faces(&self, c: &Coeffs<R>, pr: usize, out: &mut [Vec<R>; 3]) {
         let nx = self.nx;
         let shifted = |r: usize, shift: isize| {
             let start = (self.row(r) + GHOST) as isize + shift;
             start as usize..start as usize + nx
         };
         let at = |r: usize| shifted(r, 0);
-        let rows = [at(pr - 1), at(pr)];
+        let rows = [at(pr - 2), at(pr - 1), at(pr), at(pr + 1)];
+        let sides = [at(pr - 1), at(pr)];
         let faces = Faces {
             h: rows.clone().map(|r| &self.st.h[r]),
             n: rows.clone().map(|r| &self.st.n[r]),
             t: rows.clone().map(|r| &self.st.m[r]),
-            s: rows.clone().map(|r| &self.s[r]),
-            slope: [
-                below.each_ref().map(|x| &x[..]),
-                above.each_ref().map(|x| &x[..]),
-            ],
+            s: rows.map(|r| &self.s[r]),
+            slopes: None,
             viscous: FaceVelocities {
-                normal: rows.clone().map(|r| &self.v[r]),
-                tangential: rows.map(|r| &self.u[r]),
+                normal: sides.clone().map(|r| &self.v[r]),
+                tangential: sides.map(|r| &self.u[r]),
                 ahead: [pr - 1, pr].map(|r| &self.v[shifted(r, 1)]),
                 behind: [pr - 1, pr].map(|r| &self.v[shifted(r, -1)]),
                 inv_spacing: c.inv_dy,
@@ -202,7 +174,7 @@ impl<R: Real> View<'_, R> {
             },
         };
         let [oh, on, ot] = out.each_mut().map(|x| &mut x[..nx]);
-        if self.solid_rows[pr - 1] || self.solid_rows[pr] {
+        if self.solid_rows[pr - 2..=pr + 1].iter().any(|s| *s) {
             kernel::face_fluxes::<R, true>(c, &faces, oh, on, ot);
         } else {
             kernel::face_fluxes::<R, false>(c, &faces, oh, on, ot);
@@ -241,14 +213,14 @@ impl<R: Real> View<'_, R> {
         let (up, dn) = (self.row(j + GHOST + 1), self.row(j + GHOST - 1));
         let off = |r: usize, k: usize| r + k..r + k + nx + 1;
         let faces = Faces {
-            h: [1, 2].map(|k| &self.st.h[win(k)]),
-            n: [1, 2].map(|k| &self.st.m[win(k)]),
-            t: [1, 2].map(|k| &self.st.n[win(k)]),
-            s: [1, 2].map(|k| &self.s[win(k)]),
-            slope: [
+            h: [0, 1, 2, 3].map(|k| &self.st.h[win(k)]),
+            n: [0, 1, 2, 3].map(|k| &self.st.m[win(k)]),
+            t: [0, 1, 2, 3].map(|k| &self.st.n[win(k)]),
+            s: [0, 1, 2, 3].map(|k| &self.s[win(k)]),
+            slopes: Some([
                 sx.each_ref().map(|x| &x[..nx + 1]),
                 sx.each_ref().map(|x| &x[1..nx + 2]),
-            ],
+            ]),
             viscous: FaceVelocities {
                 normal: [1, 2].map(|k| &self.u[win(k)]),
                 tangential: [1, 2].map(|k| &self.v[win(k)]),
@@ -294,24 +266,17 @@ impl<R: Real> View<'_, R> {
             activity,
             speed,
             sx,
-            sy,
             fx,
             gy,
         } = scr;
         let (below, above) = gy.split_at_mut(1);
         let (mut gb, mut ga) = (&mut below[0], &mut above[0]);
-        let (slo, shi) = sy.split_at_mut(1);
-        let (mut ys_lo, mut ys_hi) = (&mut slo[0], &mut shi[0]);
         // Interior row j is padded row j + 2; the face below it lies between padded rows
-        // j + 1 and j + 2, and each row's y-slopes serve the faces below and above it.
-        self.y_slopes(c, j0 + 1, ys_lo);
-        self.y_slopes(c, j0 + 2, ys_hi);
-        self.y_faces(c, j0 + 2, ys_lo, ys_hi, gb);
+        // j + 1 and j + 2, and the face above it serves as the next row's face below.
+        self.y_faces(c, j0 + 2, gb);
         for r in 0..rows {
             let j = j0 + r;
-            std::mem::swap(&mut ys_lo, &mut ys_hi);
-            self.y_slopes(c, j + 3, ys_hi);
-            self.y_faces(c, j + 3, ys_lo, ys_hi, ga);
+            self.y_faces(c, j + 3, ga);
             let (fin, fout) = self.x_faces(c, j, sx, fx);
             sums.inflow += fin;
             sums.outflow += fout;
