@@ -256,12 +256,25 @@ impl<R: Real> Engine<R> {
         let rows = (0..GHOST)
             .chain(ny + GHOST..last)
             .map(|r| r * stride..(r + 1) * stride);
-        let sides = (GHOST..ny + GHOST).flat_map(|r| {
+        let mut acc = rows.fold([R::ZERO; 4], |acc, r| combine(acc, span(r)));
+        // The side ghosts, cell by cell: a vector call per two-cell span cost more than the
+        // work (2 % of a step at 1200 × 360, serial between the parallel sweeps).
+        for r in GHOST..ny + GHOST {
             let b = r * stride;
-            [b..b + GHOST, b + GHOST + nx..b + stride]
-        });
-        rows.chain(sides)
-            .fold([R::ZERO; 4], |acc, r| combine(acc, span(r)))
+            for k in (b..b + GHOST).chain(b + GHOST + nx..b + stride) {
+                let (h, m, n) = (st.h[k], st.m[k], st.n[k]);
+                let (u, v) = kernel::cell_velocity(&c, h, m, n);
+                (vel_u[k], vel_v[k]) = (u, v);
+                let cell = if MAXIMA {
+                    let [sx, sy] = kernel::wave_speeds(&c, h, u, v);
+                    [sx, sy, h, R::ZERO]
+                } else {
+                    [R::ZERO; 4]
+                };
+                acc = combine(acc, [cell[0], cell[1], cell[2], h + u + v]);
+            }
+        }
+        acc
     }
 
     fn non_finite(&self) -> SolverError {

@@ -7,8 +7,10 @@
 //! cell see the mirror state (h, −n, t) of themselves there (reflective, no-penetration
 //! walls: numerics notes §4), so the mass flux through a wall face is exactly zero.
 
-use super::material::Material;
 use super::real::Real;
+
+mod friction;
+pub use friction::FrictionCoeffs;
 
 /// Per-stage constants of the scheme, precomputed once per stage.
 #[derive(Debug, Clone, Copy)]
@@ -34,66 +36,6 @@ pub struct Coeffs<R> {
     /// ν (2.11), zero when viscosity is off.
     pub nu: R,
     pub friction: FrictionCoeffs<R>,
-}
-
-/// Friction-law constants (2.6)–(2.8) in the form the inner loop uses.
-#[derive(Debug, Clone, Copy)]
-pub struct FrictionCoeffs<R> {
-    pub mu1: R,
-    /// μ2 − μ1.
-    pub dmu: R,
-    pub mu3: R,
-    /// β / 𝓛 (1/m).
-    pub beta_over_l: R,
-    /// 1 / 𝓛 (1/m).
-    pub inv_l: R,
-    pub beta_star: R,
-    pub inv_beta_star: R,
-    pub gamma: R,
-    pub kappa: R,
-    /// κ = 1 (the paper): the inner loop then avoids `powf`, which does not vectorise.
-    pub kappa_is_one: bool,
-}
-
-impl<R: Real> FrictionCoeffs<R> {
-    /// The constants of a material's friction law, in the field precision.
-    pub fn of(m: &Material) -> Self {
-        FrictionCoeffs {
-            mu1: R::of(m.mu1()),
-            dmu: R::of(m.mu2() - m.mu1()),
-            mu3: R::of(m.mu3()),
-            beta_over_l: R::of(m.beta / m.friction_length_m),
-            inv_l: R::of(1.0 / m.friction_length_m),
-            beta_star: R::of(m.beta_star),
-            inv_beta_star: R::of(1.0 / m.beta_star),
-            gamma: R::of(m.gamma),
-            kappa: R::of(m.kappa),
-            kappa_is_one: m.kappa == 1.0,
-        }
-    }
-
-    /// (μ_S,max(h_static), μ(h, Fr)) of the cell update, (2.5)–(2.8), from one division
-    /// instead of four. Moving material, branch-free: with Fr_c = max(Fr, β*) and
-    /// w = min(Fr/β*, 1)^κ, μ = μ_S,max(h) + w (μ_D(h, Fr_c) − μ_S,max(h)), which is μ_D for
-    /// Fr ≥ β* and μ_I for Fr < β*. Written as μ_D = μ1 + (μ2 − μ1) (Fr_c + Γ)/(Fr_c + Γ +
-    /// h β/𝓛) (2.6); its denominator and both μ_S,max denominators 1 + h/𝓛 share the
-    /// reciprocal of their product (≤ ~10⁸ for h ≤ 100 m, 𝓛 ≥ 1 µm).
-    #[inline(always)]
-    pub fn thresholds<const KAPPA_ONE: bool>(&self, h: R, froude: R, h_static: R) -> (R, R) {
-        let fr_c = froude.max(self.beta_star) + self.gamma;
-        let d_dyn = fr_c + h * self.beta_over_l;
-        let d_moving = R::ONE + h * self.inv_l;
-        let d_static = R::ONE + h_static * self.inv_l;
-        let inv = R::ONE / (d_dyn * d_moving * d_static);
-        let mu_d = self.mu1 + self.dmu * fr_c * (d_moving * d_static * inv);
-        let s = self.mu3 + self.dmu * (d_dyn * d_static * inv);
-        let mu_static = self.mu3 + self.dmu * (d_dyn * d_moving * inv);
-        let mut w = (froude * self.inv_beta_star).min(R::ONE);
-        if !KAPPA_ONE {
-            w = w.powf(self.kappa);
-        }
-        (mu_static, s + w * (mu_d - s))
-    }
 }
 
 /// minmod(a, b, c): the smallest-magnitude argument if all share a sign, else 0.
@@ -366,7 +308,8 @@ pub struct RowUpdate<'a, R> {
     /// Desingularised stage-start velocities of the row's interior cells.
     pub u: &'a [R],
     pub v: &'a [R],
-    pub s: &'a [R],
+    /// Fluid mask of the row's cells; `None` if none is solid (the update skips the mask).
+    pub s: Option<&'a [R]>,
     /// x-face fluxes (convective − viscous), `cells + 1` long: mass, x-momentum, y-momentum.
     pub fx: [&'a [R]; 3],
     /// y-face fluxes (convective − viscous) below and above the row: mass, y-momentum
@@ -446,7 +389,15 @@ pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         speed: [sx, sy],
         activity,
     } = out;
-    update_row_slices::<R, COMBINE, KAPPA_ONE>(c, r, h, m, n, u, v, clamp, sx, sy, activity)
+    if r.s.is_some() {
+        update_row_slices::<R, COMBINE, KAPPA_ONE, true>(
+            c, r, h, m, n, u, v, clamp, sx, sy, activity,
+        )
+    } else {
+        update_row_slices::<R, COMBINE, KAPPA_ONE, false>(
+            c, r, h, m, n, u, v, clamp, sx, sy, activity,
+        )
+    }
 }
 
 /// `update_row` on separate `&mut` arguments: only function arguments tell LLVM that the
@@ -454,7 +405,7 @@ pub fn update_row<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
 /// vectorise the loop (3× slower).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
+fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool, const MASKED: bool>(
     c: &Coeffs<R>,
     r: &RowUpdate<'_, R>,
     out_h: &mut [R],
@@ -473,14 +424,14 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
     let (out_u, out_v) = (&mut out_u[..len], &mut out_v[..len]);
     let clamp = &mut clamp[..len];
     let (speed_x, speed_y) = (&mut speed_x[..len], &mut speed_y[..len]);
-    let (h, m, n, u, v, s) = (
+    let (h, m, n, u, v) = (
         &r.h[..len],
         &r.m[..len],
         &r.n[..len],
         &r.u[..len],
         &r.v[..len],
-        &r.s[..len],
     );
+    let s = &r.s.unwrap_or(&[])[..len * MASKED as usize];
     let [fh, fm, fn_] = r.fx.map(|x| &x[..len + 1]);
     let [gbh, gbn, gbt] = r.gy_below.map(|x| &x[..len]);
     let [gah, gan, gat] = r.gy_above.map(|x| &x[..len]);
@@ -506,8 +457,13 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         let tau = g_dt * h_new * mu;
         let norm = (mx * mx + my * my).sqrt();
         let keep = (R::ONE - tau / norm.max(R::of(1e-30))).max(R::ZERO);
-        let keep = R::select(h_new >= c.h_dry, keep, R::ZERO) * s[i];
-        let (h_out, m_out, n_out) = (h_new * s[i], keep * mx, keep * my);
+        let mut keep = R::select(h_new >= c.h_dry, keep, R::ZERO);
+        let mut h_out = h_new;
+        if MASKED {
+            keep = keep * s[i];
+            h_out = h_out * s[i];
+        }
+        let (m_out, n_out) = (keep * mx, keep * my);
         activity[i] = (h_out - hs).abs() + ms.abs() + ns.abs() + m_out.abs() + n_out.abs();
         let (h_out, m_out, n_out) = if COMBINE {
             (
@@ -522,14 +478,11 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
         out_m[i] = m_out;
         out_n[i] = n_out;
         // Velocities of the stored (rounded) state: bitwise those a separate pass would give.
-        let w = inv_thickness(h_out, c.eps2);
-        let (u_out, v_out) = (m_out * w, n_out * w);
+        let (u_out, v_out) = cell_velocity(c, h_out, m_out, n_out);
         out_u[i] = u_out;
         out_v[i] = v_out;
         if COMBINE {
-            let cel = (c.g_normal * h_out).sqrt();
-            speed_x[i] = u_out.abs() + cel;
-            speed_y[i] = v_out.abs() + cel;
+            [speed_x[i], speed_y[i]] = wave_speeds(c, h_out, u_out, v_out);
         }
     }
     let (out_h, out_m, out_n) = (&out_h[..len], &out_m[..len], &out_n[..len]);
@@ -551,6 +504,20 @@ fn update_row_slices<R: Real, const COMBINE: bool, const KAPPA_ONE: bool>(
     }
 }
 
+/// Desingularised velocity (u, v) of a cell of thickness `h` and momenta (`m`, `n`).
+#[inline(always)]
+pub fn cell_velocity<R: Real>(c: &Coeffs<R>, h: R, m: R, n: R) -> (R, R) {
+    let w = inv_thickness(h, c.eps2);
+    (m * w, n * w)
+}
+
+/// Wave speeds |u| + √(g h cos ζ) and |v| + √(g h cos ζ) of a cell, the CFL condition's input.
+#[inline(always)]
+pub fn wave_speeds<R: Real>(c: &Coeffs<R>, h: R, u: R, v: R) -> [R; 2] {
+    let cel = (c.g_normal * h).sqrt();
+    [u.abs() + cel, v.abs() + cel]
+}
+
 /// Desingularised velocities of a row of cells and their wave-speed maxima
 /// (max |u| + c, max |v| + c, max h, and a NaN-propagating checksum); `sx`, `sy` are scratch.
 /// Used for ghost cells, and for the whole grid when the state was set from outside (the
@@ -570,14 +537,11 @@ pub fn velocities<R: Real, const MAXIMA: bool>(
     let (m, n, u, v) = (&m[..len], &n[..len], &mut u[..len], &mut v[..len]);
     let (sx, sy) = (&mut sx[..len], &mut sy[..len]);
     for i in 0..len {
-        let w = inv_thickness(h[i], c.eps2);
-        let (ui, vi) = (m[i] * w, n[i] * w);
+        let (ui, vi) = cell_velocity(c, h[i], m[i], n[i]);
         u[i] = ui;
         v[i] = vi;
         if MAXIMA {
-            let cel = (c.g_normal * h[i]).sqrt();
-            sx[i] = ui.abs() + cel;
-            sy[i] = vi.abs() + cel;
+            [sx[i], sy[i]] = wave_speeds(c, h[i], ui, vi);
         }
     }
     let (u, v, sx, sy) = (&u[..len], &v[..len], &sx[..len], &sy[..len]);

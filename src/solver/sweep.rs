@@ -287,7 +287,7 @@ impl<R: Real> View<'_, R> {
                 n: &self.st.n[cells.clone()],
                 u: &self.u[cells.clone()],
                 v: &self.v[cells.clone()],
-                s: &self.s[cells],
+                s: self.solid_rows[j + GHOST].then(|| &self.s[cells]),
                 fx: [&fx[0], &fx[1], &fx[2]],
                 gy_below: [&gb[0], &gb[1], &gb[2]],
                 gy_above: [&ga[0], &ga[1], &ga[2]],
