@@ -21,8 +21,9 @@ use crate::storage::jobs;
 use crate::theory;
 
 /// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
-/// benchmark's 1.0e8 cell-steps/s on 2 threads of this machine, shared evenly.
-pub const THROUGHPUT_PER_THREAD: f64 = 5.0e7;
+/// benchmark's 1.2e8 cell-steps/s on 2 threads of this machine (its medians are 1.28–1.41e8,
+/// docs/performance.md), shared evenly.
+pub const THROUGHPUT_PER_THREAD: f64 = 6.0e7;
 /// Most time steps a job may need (the paper's case needs 6e5).
 pub const MAX_STEPS: f64 = 1e9;
 /// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
@@ -277,6 +278,6 @@ mod tests {
         // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
         assert_eq!(e["estimated_steps"], json!(600_000.0));
         let secs = e["estimated_seconds"].as_f64().unwrap();
-        assert!((secs - 432_000.0 * 6e5 / 1e8).abs() < 1e-6, "{secs}");
+        assert!((secs - 432_000.0 * 6e5 / 1.2e8).abs() < 1e-6, "{secs}");
     }
 }

@@ -184,6 +184,7 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     }
 }
 
+/// `face_fluxes` with the slopes given (`GIVEN`) or computed in the loop.
 #[inline(always)]
 fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
     c: &Coeffs<R>,
@@ -212,8 +213,9 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
     let half_g = R::HALF * g;
     let theta = c.theta;
     for f in 0..len {
-        // Limited slopes of both cells, recomputed per face: cheaper than a pass that stores
-        // them and a second that reloads them.
+        // Limited slopes of both cells: given (x-faces: one slope pass over the row, read
+        // back from L1), or recomputed per face (y-faces: measured faster than a pass that
+        // stores a row's slopes for the faces below and above it).
         let ([dh1, dn1, dt1], [dh2, dn2, dt2]) = if GIVEN {
             ([gh1[f], gn1[f], gt1[f]], [gh2[f], gn2[f], gt2[f]])
         } else {
