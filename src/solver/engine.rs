@@ -265,13 +265,13 @@ impl<R: Real> Engine<R> {
                 let (h, m, n) = (st.h[k], st.m[k], st.n[k]);
                 let (u, v) = kernel::cell_velocity(&c, h, m, n);
                 (vel_u[k], vel_v[k]) = (u, v);
-                let cell = if MAXIMA {
+                let [sx, sy, h_max] = if MAXIMA {
                     let [sx, sy] = kernel::wave_speeds(&c, h, u, v);
-                    [sx, sy, h, R::ZERO]
+                    [sx, sy, h]
                 } else {
-                    [R::ZERO; 4]
+                    [R::ZERO; 3]
                 };
-                acc = combine(acc, [cell[0], cell[1], cell[2], h + u + v]);
+                acc = combine(acc, [sx, sy, h_max, h + u + v]);
             }
         }
         acc
