@@ -63,6 +63,40 @@ pub fn viscous_step_limit_s(min_spacing_m: f64, nu: f64, h_max_m: f64) -> f64 {
     min_spacing_m.powi(2) / (4.0 * nu * h_max_m.sqrt())
 }
 
+/// The explicit limits on one time step of the scheme (numerics notes §5): the CFL condition
+/// and the viscous limit. The one rule for the solver's step and the service's estimates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepLimits {
+    /// CFL number / max(a_x / dx, a_y / dy) (s); ∞ when nothing moves.
+    pub cfl_s: f64,
+    /// [`viscous_step_limit_s`] (s); ∞ without viscosity or material.
+    pub viscous_s: f64,
+}
+
+impl StepLimits {
+    /// The limits for cell spacings `dx`, `dy` (m), the largest wave speeds |u| + c and
+    /// |v| + c (m/s), ν of (2.11) and the thickest layer (m).
+    pub fn new(cfl: f64, dx: f64, dy: f64, wave_speeds_m_s: [f64; 2], nu: f64, h_max_m: f64) -> Self {
+        let [ax, ay] = wave_speeds_m_s;
+        let wave = (ax / dx).max(ay / dy);
+        StepLimits {
+            cfl_s: if wave > 0.0 { cfl / wave } else { f64::INFINITY },
+            viscous_s: if nu > 0.0 && h_max_m > 0.0 {
+                viscous_step_limit_s(dx.min(dy), nu, h_max_m)
+            } else {
+                f64::INFINITY
+            },
+        }
+    }
+
+    /// The step taken: the smaller limit, under every cap that applies.
+    pub fn step_s(&self, caps: impl IntoIterator<Item = Option<f64>>) -> f64 {
+        caps.into_iter()
+            .flatten()
+            .fold(self.cfl_s.min(self.viscous_s), f64::min)
+    }
+}
+
 /// Numerical parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Numerics {

@@ -9,7 +9,7 @@
 use std::sync::Mutex;
 
 use super::boundary::Boundaries;
-use super::config::{EndBoundary, SolverConfig, viscous_step_limit_s};
+use super::config::{EndBoundary, SolverConfig, StepLimits};
 use super::geometry::Grid;
 use super::kernel::{self, Coeffs, FrictionCoeffs};
 use super::material::GRAVITY;
@@ -306,24 +306,9 @@ impl<R: Real> Engine<R> {
     fn time_step(&self, t: f64, maxima: [f64; 3]) -> f64 {
         let [ax, ay, hmax] = maxima;
         let g = &self.grid;
-        let wave = (ax / g.dx).max(ay / g.dy);
-        let mut dt = if wave > 0.0 {
-            self.cfl / wave
-        } else {
-            f64::INFINITY
-        };
-        if self.nu > 0.0 && hmax > 0.0 {
-            dt = dt.min(viscous_step_limit_s(g.dx.min(g.dy), self.nu, hmax));
-        }
-        if let Some(cap) = self.max_dt {
-            dt = dt.min(cap);
-        }
-        if let Some(cap) = self.deposit_max_dt
-            && self.bounds.drainage.is_some_and(|d| t >= d.start_s)
-        {
-            dt = dt.min(cap);
-        }
-        dt
+        let limits = StepLimits::new(self.cfl, g.dx, g.dy, [ax, ay], self.nu, hmax);
+        let draining = self.bounds.drainage.is_some_and(|d| t >= d.start_s);
+        limits.step_s([self.max_dt, self.deposit_max_dt.filter(|_| draining)])
     }
 
     /// One SSP-RK2 step, with dt clipped so as not to pass `t_target`. Returns dt.
