@@ -9,6 +9,8 @@ use std::time::Duration;
 
 use clap::Parser;
 
+use crate::scenario::plan::Limits;
+
 /// `chuteflow serve` options.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ServeArgs {
@@ -72,6 +74,14 @@ impl ServeArgs {
                 let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
                 (cores / self.workers.max(1) as usize).max(1)
             }
+        }
+    }
+
+    /// The limits on the runs this server accepts.
+    pub fn limits(&self) -> Limits {
+        Limits {
+            max_cells: self.max_cells,
+            max_snapshots: self.max_snapshots,
         }
     }
 

@@ -29,7 +29,20 @@ fn main() -> anyhow::Result<()> {
     match cli.command {
         Some(Command::Run(args)) => chuteflow::cli::run(args),
         Some(Command::Bench(args)) => chuteflow::cli::bench(args),
-        Some(Command::Serve(args)) => chuteflow::api::serve_blocking(args),
-        None => chuteflow::api::serve_blocking(chuteflow::config::ServeArgs::from_env()),
+        Some(Command::Serve(args)) => serve(args),
+        None => serve(chuteflow::config::ServeArgs::from_env()),
     }
+}
+
+/// Logs to stderr (filter from `RUST_LOG`, default `info`), then serves until a signal.
+fn serve(args: chuteflow::config::ServeArgs) -> anyhow::Result<()> {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .with_writer(std::io::stderr)
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .init();
+    chuteflow::app::serve_blocking(args)
 }

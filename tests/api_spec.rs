@@ -5,7 +5,7 @@
 
 use std::collections::BTreeSet;
 
-use chuteflow::api::meta::OPENAPI_YAML;
+use chuteflow::api::OPENAPI_YAML;
 use chuteflow::api::route_table;
 use chuteflow::scenario::Scenario;
 use chuteflow::scenario::validate::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG};

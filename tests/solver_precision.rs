@@ -4,7 +4,7 @@
 //! moving switch at the dead-zone tip and the grain-free threshold amplify round-off by one
 //! cell), the maximum thickness within 2 %; both close the mass balance.
 
-use chuteflow::runner::{Advance, RunOf, RunResult};
+use chuteflow::run::{Advance, RunOf, RunResult};
 use chuteflow::scenario::parse_scenario;
 use chuteflow::solver::Real;
 

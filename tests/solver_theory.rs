@@ -4,7 +4,7 @@
 //! stagnation thickness is checked against the centre-line momentum balance (7.15) that
 //! (7.16) simplifies (see `head_budget`).
 
-use chuteflow::runner::{Advance, Run, RunResult};
+use chuteflow::run::{Advance, Run, RunResult};
 use chuteflow::scenario::{InitialSpec, Scenario, parse_scenario};
 use chuteflow::solver::Fields;
 use chuteflow::solver::diagnostics::STATIC_SPEED_M_S;

@@ -19,10 +19,9 @@ use super::extract::Query;
 use super::jobs::{find, find_live};
 use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
-use crate::fields;
+use crate::encodings;
 use crate::scenario::Scenario;
-use crate::storage::blobs::{self, BlobKind, FIELD_NAMES, FieldBlob};
-use crate::storage::jobs;
+use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob};
 
 /// Download bodies are sent in chunks of this size.
 const CHUNK: usize = 64 * 1024;
@@ -48,7 +47,7 @@ pub async fn snapshots(
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
     let row = find_live(&state, &id).await?;
-    let stored = blobs::list_snapshots(state.db().pool(), row.seq).await?;
+    let stored = state.db().list_snapshots(row.seq).await?;
     let list: Vec<Value> = stored
         .iter()
         .map(|(index, time_s)| json!({ "index": index, "time_s": time_s, "fields": FIELD_NAMES, "links": field_links(&row.id, *index) }))
@@ -73,8 +72,7 @@ pub async fn snapshot_field(
         ))
     };
     let index: i64 = index.parse().ok().filter(|i| *i >= 0).ok_or_else(missing)?;
-    if !FIELD_NAMES.contains(&field.as_str())
-        || !blobs::snapshot_exists(state.db().pool(), row.seq, index).await?
+    if !FIELD_NAMES.contains(&field.as_str()) || !state.db().snapshot_exists(row.seq, index).await?
     {
         return Err(missing());
     }
@@ -126,17 +124,16 @@ async fn field_response(
     media: &'static str,
     name: &str,
 ) -> Result<Response, ApiError> {
-    let pool = state.db().pool();
+    let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
-    let blob = blobs::get_blob(pool, seq, kind, field)
-        .await?
-        .ok_or_else(gone)?;
-    let scenario: Scenario = jobs::scenario(pool, seq)
+    let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
+    let scenario: Scenario = db
+        .job_scenario(seq)
         .await?
         .and_then(|s| serde_json::from_str(&s).ok())
         .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?;
     let solid = if media == PNG {
-        blobs::get_blob(pool, seq, BlobKind::Solid, "solid").await?
+        db.field_blob(seq, BlobKind::Solid, "solid").await?
     } else {
         None
     };
@@ -191,15 +188,15 @@ fn encode(
         values.len()
     );
     Ok(Bytes::from(match media {
-        NPY => fields::encode_npy(&values, rows, cols),
-        RAW => fields::encode_raw_le(&values),
+        NPY => encodings::encode_npy(&values, rows, cols),
+        RAW => encodings::encode_raw_le(&values),
         _ => {
             let solid = match solid {
                 Some(b) => b.into_mask()?,
                 None => vec![false; values.len()],
             };
-            let scale = fields::auto_scale(field, &values, grain);
-            fields::encode_png(&values, rows, cols, &solid, scale)
+            let scale = encodings::auto_scale(field, &values, grain);
+            encodings::encode_png(&values, rows, cols, &solid, scale)
         }
     }))
 }

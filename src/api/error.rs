@@ -5,6 +5,7 @@ use axum::response::{IntoResponse, Response};
 use serde_json::{Value, json};
 
 use crate::scenario::FieldError;
+use crate::storage::StorageError;
 
 /// OGC API – Processes exception types.
 pub const NO_SUCH_JOB: &str =
@@ -49,7 +50,7 @@ pub enum ApiError {
     #[error("a valid bearer token is required to create or dismiss jobs")]
     Unauthorized,
     #[error("the database is unavailable: {0}")]
-    Database(#[from] sqlx::Error),
+    Storage(#[from] StorageError),
     #[error("internal error: {0:#}")]
     Internal(#[from] anyhow::Error),
 }
@@ -67,7 +68,8 @@ impl ApiError {
             ApiError::PayloadTooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::NotAcceptable(_) => StatusCode::NOT_ACCEPTABLE,
-            ApiError::QueueFull(_) | ApiError::Database(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::Storage(StorageError::Corrupt(_)) => StatusCode::INTERNAL_SERVER_ERROR,
+            ApiError::QueueFull(_) | ApiError::Storage(_) => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
@@ -124,7 +126,7 @@ impl IntoResponse for ApiError {
             ApiError::QueueFull(_) => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_S));
             }
-            ApiError::Database(_) => {
+            ApiError::Storage(_) if status == StatusCode::SERVICE_UNAVAILABLE => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(5));
             }
             ApiError::Unauthorized => {

@@ -9,7 +9,7 @@ use super::AppState;
 use super::auth::Authorized;
 use super::error::ApiError;
 use super::extract::{Query, job_id};
-use crate::storage::jobs::{self, JobRow, JobStatus};
+use crate::storage::{JobRow, JobStatus};
 
 /// OGC `statusInfo` of a job, plus the solver's progress figures.
 pub fn status_info(row: &JobRow) -> Value {
@@ -52,9 +52,7 @@ pub fn status_info(row: &JobRow) -> Value {
 /// Looks a job up by its path id (404 no-such-job when unknown).
 pub async fn find(state: &AppState, raw_id: &str) -> Result<JobRow, ApiError> {
     let id = job_id(raw_id)?;
-    jobs::get(state.db().pool(), &id)
-        .await?
-        .ok_or(ApiError::NoSuchJob(id))
+    state.db().job(&id).await?.ok_or(ApiError::NoSuchJob(id))
 }
 
 /// Looks up a job whose outputs may be read: dismissed jobs have none (404 no-such-job).
@@ -79,7 +77,9 @@ pub async fn dismiss(
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
     let id = job_id(&id)?;
-    let row = jobs::dismiss(state.db().pool(), &id)
+    let row = state
+        .db()
+        .dismiss_job(&id)
         .await?
         .ok_or_else(|| ApiError::NoSuchJob(id.clone()))?;
     state.jobs().cancel(&id);
@@ -129,7 +129,7 @@ pub async fn list(
         ),
     };
     // One more than asked tells whether a next page exists.
-    let mut rows = jobs::list(state.db().pool(), &statuses, cursor, limit + 1).await?;
+    let mut rows = state.db().list_jobs(&statuses, cursor, limit + 1).await?;
     let more = rows.len() > limit as usize;
     rows.truncate(limit as usize);
     let status_param = if statuses.is_empty() {

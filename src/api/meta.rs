@@ -9,7 +9,6 @@ use serde_json::{Value, json};
 
 use super::error::ApiError;
 use super::{AppState, PROCESS_ID};
-use crate::storage::jobs;
 
 /// The OpenAPI document served at `/openapi.yaml`.
 pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
@@ -54,7 +53,7 @@ pub async fn openapi() -> Response {
 }
 
 pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiError> {
-    let (queued, running) = jobs::counts(state.db().pool()).await?;
+    let (queued, running) = state.db().job_counts().await?;
     Ok(Json(json!({
         "status": "ok",
         "version": env!("CARGO_PKG_VERSION"),

@@ -3,40 +3,37 @@
 //! [`ROUTES`](routes) is the one table the router is built from; a test checks it against
 //! the paths and methods of `openapi.yaml`.
 
-pub mod auth;
-pub mod downloads;
-pub mod error;
-pub mod execute;
-pub mod extract;
-pub mod jobs;
-pub mod meta;
-pub mod negotiate;
-pub mod results;
+mod auth;
+mod downloads;
+mod error;
+mod execute;
+mod extract;
+mod jobs;
+mod meta;
+mod negotiate;
+mod results;
 
-use std::net::SocketAddr;
+pub use meta::OPENAPI_YAML;
+
 use std::sync::Arc;
 
-use anyhow::Context;
 use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{HeaderName, HeaderValue, Method, header};
 use axum::routing::{MethodFilter, MethodRouter, on};
-use tokio::net::TcpListener;
-use tokio::task::JoinHandle;
-use tokio_util::sync::CancellationToken;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::trace::TraceLayer;
 
 use crate::config::ServeArgs;
-use crate::jobs::{JobHandle, JobSystem, WorkerSettings};
-use crate::storage::{self, Db};
+use crate::jobs::JobHandle;
+use crate::storage::Db;
 
 /// The process this service offers.
 pub const PROCESS_ID: &str = "obstacle-flow";
 
 /// State shared by the handlers.
 #[derive(Clone)]
-pub struct AppState(Arc<Inner>);
+pub(crate) struct AppState(Arc<Inner>);
 
 struct Inner {
     db: Db,
@@ -47,6 +44,17 @@ struct Inner {
 }
 
 impl AppState {
+    /// The handlers' state over a database and a worker pool.
+    pub(crate) fn new(db: Db, jobs: JobHandle, config: ServeArgs) -> anyhow::Result<AppState> {
+        Ok(AppState(Arc::new(Inner {
+            db,
+            jobs,
+            threads_per_job: config.threads_per_job(),
+            process_description: meta::process_description()?,
+            config,
+        })))
+    }
+
     pub fn db(&self) -> &Db {
         &self.0.db
     }
@@ -75,7 +83,7 @@ macro_rules! route {
 }
 
 /// Every route of the API. The router is built from this table.
-pub fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
+pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
     vec![
         route!(GET "/" => meta::landing),
         route!(GET "/conformance" => meta::conformance),
@@ -105,7 +113,7 @@ pub fn route_table() -> Vec<(String, &'static str)> {
 }
 
 /// The application's router.
-pub fn router(state: AppState) -> Router {
+pub(crate) fn router(state: AppState) -> Router {
     let mut router = Router::new();
     for (_, path, handler) in routes() {
         router = router.route(path, handler);
@@ -154,138 +162,4 @@ fn cors_layer(origins: &[String]) -> Option<CorsLayer> {
             .allow_headers([header::CONTENT_TYPE, header::AUTHORIZATION, header::ACCEPT])
             .expose_headers(exposed.map(HeaderName::from_static)),
     )
-}
-
-/// The running service: HTTP server and worker pool on one database.
-pub struct Application {
-    address: SocketAddr,
-    db: Db,
-    jobs: JobSystem,
-    stop: CancellationToken,
-    server: JoinHandle<std::io::Result<()>>,
-}
-
-impl Application {
-    /// Opens and migrates the database, requeues jobs a previous process left running,
-    /// starts the workers and binds the listener (port 0 picks a free port).
-    pub async fn build(config: ServeArgs) -> anyhow::Result<Application> {
-        let db = Db::open(&config.database, config.db_connections)
-            .await
-            .with_context(|| format!("opening the database {}", config.database.display()))?;
-        let requeued =
-            storage::jobs::requeue_running(db.pool(), "requeued after a server restart").await?;
-        if requeued > 0 {
-            tracing::info!(
-                requeued,
-                "jobs left running by a previous process were requeued"
-            );
-        }
-        let threads_per_job = config.threads_per_job();
-        let workers = config.workers;
-        let jobs = JobSystem::start(
-            db.clone(),
-            WorkerSettings {
-                workers: workers as usize,
-                threads_per_job,
-                checkpoint_interval: config.checkpoint_interval(),
-                max_snapshots: config.max_snapshots,
-            },
-        );
-        let listener = TcpListener::bind(&config.bind)
-            .await
-            .with_context(|| format!("binding {}", config.bind))?;
-        let address = listener.local_addr()?;
-        let state = AppState(Arc::new(Inner {
-            db: db.clone(),
-            jobs: jobs.handle(),
-            threads_per_job,
-            process_description: meta::process_description()?,
-            config,
-        }));
-        let stop = CancellationToken::new();
-        let server = tokio::spawn(
-            axum::serve(listener, router(state))
-                .with_graceful_shutdown(stop.clone().cancelled_owned())
-                .into_future(),
-        );
-        tracing::info!(workers, threads_per_job, "listening on http://{address}");
-        Ok(Application {
-            address,
-            db,
-            jobs,
-            stop,
-            server,
-        })
-    }
-
-    pub fn address(&self) -> SocketAddr {
-        self.address
-    }
-
-    /// A token that stops the application gracefully when cancelled.
-    pub fn stop_token(&self) -> CancellationToken {
-        self.stop.clone()
-    }
-
-    /// Serves until SIGINT/SIGTERM (or the stop token), then shuts down gracefully.
-    pub async fn run_until_stopped(self) -> anyhow::Result<()> {
-        tokio::select! {
-            _ = shutdown_signal() => tracing::info!("shutdown signal received"),
-            _ = self.stop.cancelled() => {}
-        }
-        self.shutdown().await
-    }
-
-    /// Stops taking requests and work, checkpoints running jobs and requeues them.
-    pub async fn shutdown(self) -> anyhow::Result<()> {
-        self.stop.cancel();
-        self.jobs.shutdown().await;
-        let served = self.server.await;
-        self.db.close().await;
-        tracing::info!("stopped");
-        served??;
-        Ok(())
-    }
-}
-
-async fn shutdown_signal() {
-    let ctrl_c = async {
-        if tokio::signal::ctrl_c().await.is_err() {
-            std::future::pending::<()>().await;
-        }
-    };
-    #[cfg(unix)]
-    let term = async {
-        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
-            Ok(mut s) => {
-                s.recv().await;
-            }
-            Err(_) => std::future::pending::<()>().await,
-        }
-    };
-    #[cfg(not(unix))]
-    let term = std::future::pending::<()>();
-    tokio::select! {
-        _ = ctrl_c => {}
-        _ = term => {}
-    }
-}
-
-/// Builds a tokio runtime and serves until SIGINT/SIGTERM.
-pub fn serve_blocking(args: ServeArgs) -> anyhow::Result<()> {
-    tracing_subscriber::fmt()
-        .with_env_filter(
-            tracing_subscriber::EnvFilter::try_from_default_env()
-                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
-        )
-        .with_writer(std::io::stderr)
-        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
-        .init();
-    let runtime = tokio::runtime::Builder::new_multi_thread()
-        .enable_all()
-        .build()?;
-    runtime.block_on(async {
-        let app = Application::build(args).await?;
-        app.run_until_stopped().await
-    })
 }

@@ -5,14 +5,14 @@ use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::{HeaderMap, header};
 use axum::response::{IntoResponse, Response};
-use serde_json::{Map, Value, json};
+use serde_json::{Value, json};
 
 use super::AppState;
 use super::error::ApiError;
 use super::jobs::{find, find_live};
 use super::negotiate::{self, CSV, JSON};
-use crate::storage::blobs::{self, FIELD_NAMES};
-use crate::storage::jobs::{self, JobRow, JobStatus};
+use crate::run::{Sample, series_table};
+use crate::storage::{FIELD_NAMES, JobRow, JobStatus};
 
 /// Results exist only for successful jobs: 404 result-not-ready while queued or running,
 /// 409 with the reason for a failed job, 404 no-such-job once dismissed.
@@ -45,7 +45,9 @@ pub async fn results(
 ) -> Result<Json<Value>, ApiError> {
     let row = find(&state, &id).await?;
     require_successful(&row)?;
-    let stored = jobs::result(state.db().pool(), row.seq)
+    let stored = state
+        .db()
+        .job_result(row.seq)
         .await?
         .ok_or_else(|| ApiError::Dismissed { id: row.id.clone() })?;
     let mut result: Value = serde_json::from_str(&stored).map_err(anyhow::Error::from)?;
@@ -77,16 +79,23 @@ pub async fn timeseries(
 ) -> Result<Response, ApiError> {
     let row = find_live(&state, &id).await?;
     let format = negotiate::choose(&headers, &[JSON, CSV])?;
-    let samples = blobs::samples(state.db().pool(), row.seq).await?;
-    let samples: Vec<Value> = samples
+    let samples: Vec<Value> = state
+        .db()
+        .samples(row.seq)
+        .await?
         .iter()
         .map(|s| serde_json::from_str(s))
         .collect::<Result<_, _>>()
         .map_err(anyhow::Error::from)?;
     if format == CSV {
+        let series: Vec<Sample> = samples
+            .iter()
+            .map(|s| serde_json::from_value(s.clone()))
+            .collect::<Result<_, _>>()
+            .map_err(anyhow::Error::from)?;
         return Ok((
             [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
-            to_csv(&samples),
+            series_table(&series).to_csv(),
         )
             .into_response());
     }
@@ -99,48 +108,4 @@ pub async fn timeseries(
         ],
     }))
     .into_response())
-}
-
-/// CSV of flat JSON objects: `time_s` and `step` first, then the other keys sorted; nulls
-/// are empty cells.
-pub fn to_csv(samples: &[Value]) -> String {
-    let mut columns: Vec<String> = vec!["time_s".into(), "step".into()];
-    let mut others: Vec<String> = samples
-        .iter()
-        .filter_map(Value::as_object)
-        .flat_map(Map::keys)
-        .filter(|k| *k != "time_s" && *k != "step")
-        .cloned()
-        .collect();
-    others.sort();
-    others.dedup();
-    columns.extend(others);
-    let mut out = columns.join(",");
-    out.push('\n');
-    for sample in samples {
-        let cells: Vec<String> = columns
-            .iter()
-            .map(|c| match sample.get(c) {
-                None | Some(Value::Null) => String::new(),
-                Some(Value::String(s)) => format!("\"{}\"", s.replace('"', "\"\"")),
-                Some(v) => v.to_string(),
-            })
-            .collect();
-        out.push_str(&cells.join(","));
-        out.push('\n');
-    }
-    out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::to_csv;
-    use serde_json::json;
-
-    #[test]
-    fn csv_columns_and_nulls() {
-        let csv = to_csv(&[json!({"step": 1, "time_s": 0.5, "b": null, "a": 2.5})]);
-        assert_eq!(csv, "time_s,step,a,b\n0.5,1,2.5,\n");
-        assert_eq!(to_csv(&[]), "time_s,step\n");
-    }
 }

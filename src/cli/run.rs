@@ -8,8 +8,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 
-use crate::fields::{self, encode_npy};
-use crate::runner::{Advance, Progress, Run, series_csv};
+use crate::encodings::{self, encode_npy};
+use crate::run::{Advance, Progress, Run, series_table};
 use crate::scenario::parse_scenario;
 use crate::solver::Fields;
 
@@ -65,7 +65,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         args.out.join("result.json"),
         serde_json::to_string_pretty(&result)?,
     )?;
-    std::fs::write(args.out.join("timeseries.csv"), series_csv(run.series()))?;
+    std::fs::write(
+        args.out.join("timeseries.csv"),
+        series_table(run.series()).to_csv(),
+    )?;
     eprintln!(
         "done: {} steps in {:.1} s ({:.3e} cell-steps/s, {:.1} % skipped as static); mass balance \
          error {:.2e}; outputs in {}",
@@ -93,10 +96,10 @@ fn write_fields(dir: &Path, prefix: &str, f: &Fields, grain_diameter_m: f64) -> 
             encode_npy(data, rows, cols),
         )?;
     }
-    let scale = fields::auto_scale("h", &f.h, grain_diameter_m);
+    let scale = encodings::auto_scale("h", &f.h, grain_diameter_m);
     std::fs::write(
         dir.join(format!("{prefix}h.png")),
-        fields::encode_png(&f.h, rows, cols, &f.solid, scale),
+        encodings::encode_png(&f.h, rows, cols, &f.solid, scale),
     )?;
     Ok(())
 }

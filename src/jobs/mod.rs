@@ -10,13 +10,13 @@
 //! Shutdown: the [`JobSystem`]'s token stops the claim loops; running jobs checkpoint and
 //! go back to the queue, to be resumed by the next start.
 
-pub mod queue;
-pub mod worker;
-pub mod writer;
+mod queue;
+mod worker;
+mod writer;
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
 
 use tokio::sync::Notify;
@@ -35,7 +35,8 @@ pub struct WorkerSettings {
     pub max_snapshots: usize,
 }
 
-/// Shared state of the worker pool.
+/// Shared state of the worker pool. A poisoned lock is recovered, as in the solver: the map
+/// is consistent after every insert or remove, so a panic elsewhere cannot leave it torn.
 #[derive(Debug, Default)]
 pub(crate) struct Shared {
     /// Wakes an idle worker when a job is queued.
@@ -49,13 +50,16 @@ impl Shared {
         let flag = Arc::new(AtomicBool::new(false));
         self.cancels
             .lock()
-            .unwrap()
+            .unwrap_or_else(PoisonError::into_inner)
             .insert(id.to_string(), flag.clone());
         flag
     }
 
     fn unregister(&self, id: &str) {
-        self.cancels.lock().unwrap().remove(id);
+        self.cancels
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .remove(id);
     }
 }
 
@@ -123,7 +127,8 @@ impl JobHandle {
 
     /// Asks the worker running job `id` (if any, in this process) to stop.
     pub fn cancel(&self, id: &str) {
-        if let Some(flag) = self.shared.cancels.lock().unwrap().get(id) {
+        let cancels = self.shared.cancels.lock();
+        if let Some(flag) = cancels.unwrap_or_else(PoisonError::into_inner).get(id) {
             flag.store(true, Ordering::SeqCst);
         }
     }

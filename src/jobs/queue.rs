@@ -12,11 +12,8 @@ use tokio_util::sync::CancellationToken;
 use super::worker::{self, Finished, JobRun, Outcome};
 use super::writer::{StoreStats, Writer};
 use super::{Shared, WorkerSettings};
-use crate::fields;
 use crate::scenario::Scenario;
-use crate::storage::Db;
-use crate::storage::blobs::{self, PackedFields};
-use crate::storage::jobs::{self, Claimed, Completion};
+use crate::storage::{Claimed, Completion, Db};
 
 /// Messages in flight between a solver thread and its writer (each snapshot holds a copy
 /// of the fields, so keep this small).
@@ -36,7 +33,7 @@ impl WorkerLoop {
     pub async fn run(self) {
         tracing::debug!(worker = self.number, "worker started");
         while !self.shutdown.is_cancelled() {
-            match jobs::claim_next(self.db.pool()).await {
+            match self.db.claim_next_job().await {
                 Ok(Some(claimed)) => self.run_job(claimed).await,
                 Ok(None) => {
                     tokio::select! {
@@ -61,7 +58,7 @@ impl WorkerLoop {
         if let Err(e) = self.execute(claimed, cancel).await {
             tracing::error!(job = %id, error = format!("{e:#}"), "job ended with an internal error");
             let message = format!("internal error: {e:#}");
-            if let Err(e) = jobs::mark_failed(self.db.pool(), seq, &message).await {
+            if let Err(e) = self.db.mark_failed(seq, &message).await {
                 tracing::error!(job = %id, error = %e, "could not mark the job failed");
             }
         }
@@ -70,32 +67,20 @@ impl WorkerLoop {
 
     async fn execute(&self, claimed: Claimed, cancel: Arc<AtomicBool>) -> anyhow::Result<()> {
         let seq = claimed.row.seq;
-        let pool = self.db.pool();
+        let db = &self.db;
         let scenario: Scenario = match serde_json::from_str(&claimed.scenario) {
             Ok(s) => s,
             Err(e) => {
-                jobs::mark_failed(
-                    pool,
-                    seq,
-                    &format!("the stored scenario is unreadable: {e}"),
-                )
-                .await?;
+                db.mark_failed(seq, &format!("the stored scenario is unreadable: {e}"))
+                    .await?;
                 return Ok(());
             }
         };
-        let checkpoint = match blobs::checkpoint(pool, seq).await? {
-            Some((time_s, packed)) => {
-                let bytes =
-                    tokio::task::spawn_blocking(move || fields::decompress(&packed)).await??;
-                Some((time_s, bytes))
-            }
-            None => {
-                // Whatever a previous attempt stored before dying is stale: start clean.
-                let mut conn = pool.acquire().await?;
-                blobs::delete_job_data(&mut conn, seq).await?;
-                None
-            }
-        };
+        let checkpoint = db.checkpoint(seq).await?;
+        if checkpoint.is_none() {
+            // Whatever a previous attempt stored before dying is stale: start clean.
+            db.reset_job(seq).await?;
+        }
         let (tx, rx) = mpsc::channel(CHANNEL_CAPACITY);
         let writer = Writer {
             db: self.db.clone(),
@@ -126,12 +111,8 @@ impl WorkerLoop {
         let stats = match writer.await? {
             Ok(stats) => stats,
             Err(e) => {
-                jobs::mark_failed(
-                    pool,
-                    seq,
-                    &format!("storing the job's outputs failed: {e:#}"),
-                )
-                .await?;
+                db.mark_failed(seq, &format!("storing the job's outputs failed: {e:#}"))
+                    .await?;
                 return Ok(());
             }
         };
@@ -139,20 +120,19 @@ impl WorkerLoop {
             Outcome::Finished(done) => self.complete(seq, *done, stats).await?,
             Outcome::Cancelled => {
                 // The row is already dismissed; remove what was stored meanwhile.
-                let mut conn = pool.acquire().await?;
-                blobs::delete_job_data(&mut conn, seq).await?;
+                db.reset_job(seq).await?;
                 tracing::info!(job = %claimed.row.id, "job dismissed");
             }
             Outcome::Interrupted { time_s } => {
                 let message = format!(
                     "interrupted by a server shutdown at t = {time_s:.3} s; queued to resume"
                 );
-                jobs::requeue(pool, seq, &message).await?;
+                db.requeue(seq, &message).await?;
                 tracing::info!(job = %claimed.row.id, time_s, "job checkpointed and requeued");
             }
             Outcome::Failed(message) => {
                 tracing::warn!(job = %claimed.row.id, %message, "job failed");
-                jobs::mark_failed(pool, seq, &message).await?;
+                db.mark_failed(seq, &message).await?;
             }
         }
         Ok(())
@@ -161,21 +141,13 @@ impl WorkerLoop {
     async fn complete(&self, seq: i64, done: Finished, stats: StoreStats) -> anyhow::Result<()> {
         let mut result = serde_json::to_value(&done.result)?;
         result["storage"] = storage_report(&stats, done.handover_s, done.wall_s);
-        let samples = done
-            .series
-            .iter()
-            .map(serde_json::to_string)
-            .collect::<Result<Vec<_>, _>>()?;
-        let deposit_fields = done.deposit;
-        let deposit =
-            tokio::task::spawn_blocking(move || PackedFields::pack(&deposit_fields)).await?;
         let completion = Completion {
             result_json: result.to_string(),
-            samples,
-            deposit,
+            series: done.series,
+            deposit: done.deposit,
             end_progress: done.progress,
         };
-        if jobs::complete(self.db.pool(), seq, &completion).await? {
+        if self.db.complete_job(seq, completion).await? {
             tracing::info!(
                 seq,
                 wall_s = done.wall_s,
@@ -185,8 +157,7 @@ impl WorkerLoop {
             );
         } else {
             // Dismissed just before the end.
-            let mut conn = self.db.pool().acquire().await?;
-            blobs::delete_job_data(&mut conn, seq).await?;
+            self.db.reset_job(seq).await?;
         }
         Ok(())
     }

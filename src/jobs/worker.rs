@@ -12,7 +12,7 @@ use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
 
 use super::writer::WriterMsg;
-use crate::runner::{Advance, Progress, Run, RunResult, Sample};
+use crate::run::{Advance, Progress, Run, RunResult, Sample};
 use crate::scenario::Scenario;
 use crate::solver::Fields;
 

@@ -1,7 +1,6 @@
 //! The async side of a running job: stores what the solver thread hands over, in order
-//! (so a checkpoint is never stored before the snapshots it has already passed). CPU work
-//! (encoding, compression) runs on the blocking pool, database writes are short
-//! transactions.
+//! (so a checkpoint is never stored before the snapshots it has already passed). Storage
+//! does the encoding and compression on the blocking pool and writes short transactions.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,10 +9,8 @@ use std::time::Instant;
 use serde::Serialize;
 use tokio::sync::mpsc;
 
-use crate::fields;
-use crate::runner::{Progress, Sample, Snapshot};
-use crate::storage::blobs::{self, BlobKind, PackedFields};
-use crate::storage::{Db, jobs};
+use crate::run::{Progress, Sample, Snapshot};
+use crate::storage::Db;
 
 /// What the solver thread hands over.
 pub enum WriterMsg {
@@ -65,7 +62,7 @@ impl Writer {
                     progress,
                 } => {
                     if let Some(t) = resumed_from_s {
-                        jobs::record_resume(self.db.pool(), self.seq, t).await?;
+                        self.db.record_resume(self.seq, t).await?;
                     }
                     self.progress(&progress).await?;
                 }
@@ -80,12 +77,9 @@ impl Writer {
                 }
                 WriterMsg::Checkpoint { time_s, bytes } => {
                     let t = Instant::now();
-                    let packed =
-                        tokio::task::spawn_blocking(move || fields::compress(&bytes)).await?;
-                    stats.encode_s += t.elapsed().as_secs_f64();
-                    let t = Instant::now();
-                    blobs::put_checkpoint(self.db.pool(), self.seq, time_s, &packed).await?;
-                    stats.write_s += t.elapsed().as_secs_f64();
+                    let encode_s = self.db.store_checkpoint(self.seq, time_s, bytes).await?;
+                    stats.encode_s += encode_s;
+                    stats.write_s += t.elapsed().as_secs_f64() - encode_s;
                     stats.checkpoints_stored += 1;
                 }
             }
@@ -95,7 +89,7 @@ impl Writer {
 
     async fn progress(&self, p: &Progress) -> anyhow::Result<()> {
         let message = format!("running: t = {:.3} s of {:.3} s", p.time_s, p.end_time_s);
-        if !jobs::record_progress(self.db.pool(), self.seq, p, &message).await? {
+        if !self.db.record_progress(self.seq, p, &message).await? {
             // Dismissed (possibly by another process sharing the database).
             self.cancel.store(true, Ordering::SeqCst);
         }
@@ -109,32 +103,17 @@ impl Writer {
         samples: &[Sample],
         stats: &mut StoreStats,
     ) -> anyhow::Result<()> {
-        let samples = samples
-            .iter()
-            .map(serde_json::to_string)
-            .collect::<Result<Vec<_>, _>>()?;
         let keep = snapshot.index < self.max_snapshots;
-        let t = Instant::now();
-        let (index, time_s) = (snapshot.index as i64, snapshot.time_s);
-        let packed = if keep {
-            Some(tokio::task::spawn_blocking(move || PackedFields::pack(&snapshot.fields)).await?)
-        } else {
-            None
-        };
-        stats.encode_s += t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let mut tx = crate::storage::write_tx(self.db.pool()).await?;
-        if let Some(packed) = &packed {
-            blobs::put_snapshot(&mut tx, self.seq, index, time_s).await?;
-            packed
-                .write(&mut tx, self.seq, BlobKind::Snapshot(index))
-                .await?;
+        let cost = self
+            .db
+            .store_snapshot(self.seq, snapshot, keep, samples_start, samples)
+            .await?;
+        if keep {
             stats.snapshots_stored += 1;
-            stats.snapshot_bytes_stored += packed.stored_bytes() as u64;
+            stats.snapshot_bytes_stored += cost.stored_bytes;
         }
-        blobs::put_samples(&mut tx, self.seq, samples_start, &samples).await?;
-        tx.commit().await?;
-        stats.write_s += t.elapsed().as_secs_f64();
+        stats.encode_s += cost.encode_s;
+        stats.write_s += cost.write_s;
         Ok(())
     }
 }

@@ -9,10 +9,14 @@ pub mod validate;
 use serde::{Deserialize, Serialize};
 
 use crate::solver::config::{Drainage, EndBoundary, InitialState, Numerics, SolverConfig};
+use crate::solver::diagnostics::first_rectangle;
 use crate::solver::geometry::Obstacle;
 use crate::solver::material::Material;
+use crate::theory::TheoryInput;
 
-pub use validate::{FieldError, ValidationErrors, parse_scenario};
+pub use validate::{FieldError, ValidationErrors, escape_token, parse_scenario};
+
+pub mod plan;
 
 /// A simulation scenario as submitted by users.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -189,6 +193,19 @@ impl Scenario {
         };
         let u0 = fr * (crate::solver::material::GRAVITY * h0 * z.cos()).sqrt();
         (h0, u0, fr)
+    }
+
+    /// The theory's inputs for this scenario (the first rectangular obstacle's width).
+    pub fn theory_input(&self) -> TheoryInput {
+        let (h0, u0, froude) = self.inflow_state();
+        TheoryInput {
+            material: self.material.material(),
+            zeta: self.zeta(),
+            h0,
+            u0,
+            froude,
+            obstacle_width_m: first_rectangle(&self.obstacles).map(|r| r.width_m),
+        }
     }
 
     /// Number of grid cells.

@@ -26,6 +26,17 @@ pub struct FieldError {
     pub reason: String,
 }
 
+impl FieldError {
+    /// The same problem with its pointer under `prefix` (a pointer into an enclosing
+    /// document, e.g. `/inputs`).
+    pub fn under(self, prefix: &str) -> FieldError {
+        FieldError {
+            pointer: format!("{prefix}{}", self.pointer),
+            reason: self.reason,
+        }
+    }
+}
+
 /// All problems found in one scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, thiserror::Error)]
 #[error("invalid scenario: {} problem(s)", .0.len())]
@@ -78,7 +89,7 @@ impl Scenario {
 }
 
 /// Escapes one JSON-pointer reference token (RFC 6901 §3).
-pub(crate) fn escape_token(token: &str) -> String {
+pub fn escape_token(token: &str) -> String {
     token.replace('~', "~0").replace('/', "~1")
 }
 
@@ -402,5 +413,7 @@ impl Checker {
     }
 }
 
+#[cfg(test)]
+mod material_tests;
 #[cfg(test)]
 mod tests;

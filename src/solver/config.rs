@@ -76,11 +76,22 @@ pub struct StepLimits {
 impl StepLimits {
     /// The limits for cell spacings `dx`, `dy` (m), the largest wave speeds |u| + c and
     /// |v| + c (m/s), ν of (2.11) and the thickest layer (m).
-    pub fn new(cfl: f64, dx: f64, dy: f64, wave_speeds_m_s: [f64; 2], nu: f64, h_max_m: f64) -> Self {
+    pub fn new(
+        cfl: f64,
+        dx: f64,
+        dy: f64,
+        wave_speeds_m_s: [f64; 2],
+        nu: f64,
+        h_max_m: f64,
+    ) -> Self {
         let [ax, ay] = wave_speeds_m_s;
         let wave = (ax / dx).max(ay / dy);
         StepLimits {
-            cfl_s: if wave > 0.0 { cfl / wave } else { f64::INFINITY },
+            cfl_s: if wave > 0.0 {
+                cfl / wave
+            } else {
+                f64::INFINITY
+            },
             viscous_s: if nu > 0.0 && h_max_m > 0.0 {
                 viscous_step_limit_s(dx.min(dy), nu, h_max_m)
             } else {

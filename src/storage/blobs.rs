@@ -1,12 +1,18 @@
 //! Field arrays, time-series samples and checkpoints of jobs.
 //!
 //! Fields are stored as raw little-endian f32 arrays (the solid mask as one byte per cell),
-//! zlib-compressed at rest when larger than [`COMPRESS_ABOVE`] bytes. The write helpers take
-//! a connection so that callers can group them in one transaction.
+//! zlib-compressed at rest when larger than [`COMPRESS_ABOVE`] bytes ([`super::compress`]).
+//! The SQL helpers take a connection so that the operations on [`Db`] can group them in one
+//! transaction.
 
-use sqlx::{SqliteConnection, SqlitePool};
+use std::time::Instant;
 
-use crate::fields;
+use sqlx::SqliteConnection;
+
+use super::compress::{compress, decompress};
+use super::{Db, StorageError, now, write_tx};
+use crate::encodings;
+use crate::run::{Sample, Snapshot};
 use crate::solver::Fields;
 
 /// Blobs larger than this (bytes) are compressed at rest.
@@ -48,7 +54,7 @@ impl FieldBlob {
     pub fn pack(raw: Vec<u8>, rows: usize, cols: usize) -> FieldBlob {
         let raw_len = raw.len() as i64;
         let (compressed, data) = if raw.len() > COMPRESS_ABOVE {
-            let packed = fields::compress(&raw);
+            let packed = compress(&raw);
             if packed.len() < raw.len() {
                 (true, packed)
             } else {
@@ -67,23 +73,24 @@ impl FieldBlob {
     }
 
     /// The raw bytes.
-    pub fn unpack(self) -> anyhow::Result<Vec<u8>> {
+    pub fn unpack(self) -> Result<Vec<u8>, StorageError> {
         let raw = if self.compressed {
-            fields::decompress(&self.data)?
+            decompress(&self.data)?
         } else {
             self.data
         };
-        anyhow::ensure!(
-            raw.len() as i64 == self.raw_len,
-            "stored blob has {} bytes, expected {}",
-            raw.len(),
-            self.raw_len
-        );
+        if raw.len() as i64 != self.raw_len {
+            return Err(StorageError::Corrupt(format!(
+                "stored blob has {} bytes, expected {}",
+                raw.len(),
+                self.raw_len
+            )));
+        }
         Ok(raw)
     }
 
     /// The values of an f32 field.
-    pub fn into_f32(self) -> anyhow::Result<Vec<f32>> {
+    pub fn into_f32(self) -> Result<Vec<f32>, StorageError> {
         Ok(self
             .unpack()?
             .chunks_exact(4)
@@ -92,7 +99,7 @@ impl FieldBlob {
     }
 
     /// The solid mask.
-    pub fn into_mask(self) -> anyhow::Result<Vec<bool>> {
+    pub fn into_mask(self) -> Result<Vec<bool>, StorageError> {
         Ok(self.unpack()?.into_iter().map(|b| b != 0).collect())
     }
 }
@@ -115,7 +122,7 @@ impl PackedFields {
             .map(|(name, data)| {
                 (
                     *name,
-                    FieldBlob::pack(fields::encode_raw_le(data), rows, cols),
+                    FieldBlob::pack(encodings::encode_raw_le(data), rows, cols),
                 )
             })
             .collect();
@@ -132,7 +139,7 @@ impl PackedFields {
     }
 
     /// Writes the fields under `kind` and the job's solid mask.
-    pub async fn write(
+    pub(super) async fn write(
         &self,
         conn: &mut SqliteConnection,
         job_seq: i64,
@@ -171,25 +178,8 @@ async fn put_blob(
     Ok(())
 }
 
-/// One stored array, if present.
-pub async fn get_blob(
-    pool: &SqlitePool,
-    job_seq: i64,
-    kind: BlobKind,
-    field: &str,
-) -> sqlx::Result<Option<FieldBlob>> {
-    let (kind, idx) = kind.key();
-    sqlx::query_as("SELECT rows, cols, compressed, raw_len, data FROM blobs WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?")
-        .bind(job_seq)
-        .bind(kind)
-        .bind(idx)
-        .bind(field)
-        .fetch_optional(pool)
-        .await
-}
-
 /// Records snapshot `idx` (its fields are written with [`PackedFields::write`]).
-pub async fn put_snapshot(
+async fn put_snapshot(
     conn: &mut SqliteConnection,
     job_seq: i64,
     idx: i64,
@@ -204,27 +194,16 @@ pub async fn put_snapshot(
     Ok(())
 }
 
-/// Stored snapshots of a job: (index, simulated time), in index order.
-pub async fn list_snapshots(pool: &SqlitePool, job_seq: i64) -> sqlx::Result<Vec<(i64, f64)>> {
-    sqlx::query_as("SELECT idx, time_s FROM snapshots WHERE job_seq = ? ORDER BY idx")
-        .bind(job_seq)
-        .fetch_all(pool)
-        .await
-}
-
-/// Whether snapshot `idx` exists.
-pub async fn snapshot_exists(pool: &SqlitePool, job_seq: i64, idx: i64) -> sqlx::Result<bool> {
-    let row: Option<(i64,)> =
-        sqlx::query_as("SELECT idx FROM snapshots WHERE job_seq = ? AND idx = ?")
-            .bind(job_seq)
-            .bind(idx)
-            .fetch_optional(pool)
-            .await?;
-    Ok(row.is_some())
+/// Time-series samples as stored: one JSON object each.
+pub(super) fn sample_rows(samples: &[Sample]) -> Result<Vec<String>, StorageError> {
+    samples
+        .iter()
+        .map(|s| serde_json::to_string(s).map_err(|e| StorageError::Corrupt(e.to_string())))
+        .collect()
 }
 
 /// Writes time-series samples (JSON objects) starting at index `start`.
-pub async fn put_samples(
+async fn put_samples(
     conn: &mut SqliteConnection,
     job_seq: i64,
     start: usize,
@@ -242,7 +221,7 @@ pub async fn put_samples(
 }
 
 /// Replaces the whole time series of a job.
-pub async fn replace_samples(
+pub(super) async fn replace_samples(
     conn: &mut SqliteConnection,
     job_seq: i64,
     samples: &[String],
@@ -254,45 +233,11 @@ pub async fn replace_samples(
     put_samples(conn, job_seq, 0, samples).await
 }
 
-/// The time series of a job (JSON objects), in order.
-pub async fn samples(pool: &SqlitePool, job_seq: i64) -> sqlx::Result<Vec<String>> {
-    let rows: Vec<(String,)> =
-        sqlx::query_as("SELECT data FROM samples WHERE job_seq = ? ORDER BY idx")
-            .bind(job_seq)
-            .fetch_all(pool)
-            .await?;
-    Ok(rows.into_iter().map(|(s,)| s).collect())
-}
-
-/// Stores the latest checkpoint of a job (replacing the previous one).
-pub async fn put_checkpoint(
-    pool: &SqlitePool,
-    job_seq: i64,
-    time_s: f64,
-    data: &[u8],
-) -> sqlx::Result<()> {
-    sqlx::query(
-        "INSERT OR REPLACE INTO checkpoints (job_seq, time_s, created, data) VALUES (?, ?, ?, ?)",
-    )
-    .bind(job_seq)
-    .bind(time_s)
-    .bind(super::now())
-    .bind(data)
-    .execute(pool)
-    .await?;
-    Ok(())
-}
-
-/// The latest checkpoint of a job: (simulated time, compressed bytes).
-pub async fn checkpoint(pool: &SqlitePool, job_seq: i64) -> sqlx::Result<Option<(f64, Vec<u8>)>> {
-    sqlx::query_as("SELECT time_s, data FROM checkpoints WHERE job_seq = ?")
-        .bind(job_seq)
-        .fetch_optional(pool)
-        .await
-}
-
 /// Deletes a job's checkpoint.
-pub async fn delete_checkpoint(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
+pub(super) async fn delete_checkpoint(
+    conn: &mut SqliteConnection,
+    job_seq: i64,
+) -> sqlx::Result<()> {
     sqlx::query("DELETE FROM checkpoints WHERE job_seq = ?")
         .bind(job_seq)
         .execute(conn)
@@ -302,7 +247,7 @@ pub async fn delete_checkpoint(conn: &mut SqliteConnection, job_seq: i64) -> sql
 
 /// Deletes everything stored for a job besides its row: blobs, snapshots, samples and
 /// checkpoint.
-pub async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
+pub(super) async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
     for sql in [
         "DELETE FROM blobs WHERE job_seq = ?",
         "DELETE FROM snapshots WHERE job_seq = ?",
@@ -312,4 +257,146 @@ pub async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx:
         sqlx::query(sql).bind(job_seq).execute(&mut *conn).await?;
     }
     Ok(())
+}
+
+/// What storing one snapshot cost.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SnapshotCost {
+    /// Bytes stored for the fields (after compression); 0 when the fields were not kept.
+    pub stored_bytes: u64,
+    /// Encoding and compressing (s, on the blocking pool).
+    pub encode_s: f64,
+    /// The database transaction (s).
+    pub write_s: f64,
+}
+
+impl Db {
+    /// Stores a snapshot (its fields only when `keep_fields`) and the time-series samples
+    /// from index `samples_start` on, in one transaction.
+    pub async fn store_snapshot(
+        &self,
+        job_seq: i64,
+        snapshot: Snapshot,
+        keep_fields: bool,
+        samples_start: usize,
+        samples: &[Sample],
+    ) -> Result<SnapshotCost, StorageError> {
+        let samples = sample_rows(samples)?;
+        let (index, time_s) = (snapshot.index as i64, snapshot.time_s);
+        let t = Instant::now();
+        let packed = if keep_fields {
+            Some(tokio::task::spawn_blocking(move || PackedFields::pack(&snapshot.fields)).await?)
+        } else {
+            None
+        };
+        let encode_s = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let mut tx = write_tx(&self.pool).await?;
+        if let Some(packed) = &packed {
+            put_snapshot(&mut tx, job_seq, index, time_s).await?;
+            packed
+                .write(&mut tx, job_seq, BlobKind::Snapshot(index))
+                .await?;
+        }
+        put_samples(&mut tx, job_seq, samples_start, &samples).await?;
+        tx.commit().await?;
+        Ok(SnapshotCost {
+            stored_bytes: packed.map_or(0, |p| p.stored_bytes() as u64),
+            encode_s,
+            write_s: t.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// Removes everything a job stored besides its row (a fresh start, or a dismissal).
+    pub async fn reset_job(&self, job_seq: i64) -> Result<(), StorageError> {
+        let mut conn = self.pool.acquire().await?;
+        delete_job_data(&mut conn, job_seq).await?;
+        Ok(())
+    }
+
+    /// One stored array, if present.
+    pub async fn field_blob(
+        &self,
+        job_seq: i64,
+        kind: BlobKind,
+        field: &str,
+    ) -> Result<Option<FieldBlob>, StorageError> {
+        let (kind, idx) = kind.key();
+        sqlx::query_as("SELECT rows, cols, compressed, raw_len, data FROM blobs WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?")
+            .bind(job_seq)
+            .bind(kind)
+            .bind(idx)
+            .bind(field)
+            .fetch_optional(&self.pool)
+            .await
+            .map_err(StorageError::from)
+    }
+
+    /// Stored snapshots of a job: (index, simulated time), in index order.
+    pub async fn list_snapshots(&self, job_seq: i64) -> Result<Vec<(i64, f64)>, StorageError> {
+        sqlx::query_as("SELECT idx, time_s FROM snapshots WHERE job_seq = ? ORDER BY idx")
+            .bind(job_seq)
+            .fetch_all(&self.pool)
+            .await
+            .map_err(StorageError::from)
+    }
+
+    /// Whether snapshot `idx` exists.
+    pub async fn snapshot_exists(&self, job_seq: i64, idx: i64) -> Result<bool, StorageError> {
+        let row: Option<(i64,)> =
+            sqlx::query_as("SELECT idx FROM snapshots WHERE job_seq = ? AND idx = ?")
+                .bind(job_seq)
+                .bind(idx)
+                .fetch_optional(&self.pool)
+                .await?;
+        Ok(row.is_some())
+    }
+
+    /// The time series of a job (JSON objects), in order.
+    pub async fn samples(&self, job_seq: i64) -> Result<Vec<String>, StorageError> {
+        let rows: Vec<(String,)> =
+            sqlx::query_as("SELECT data FROM samples WHERE job_seq = ? ORDER BY idx")
+                .bind(job_seq)
+                .fetch_all(&self.pool)
+                .await?;
+        Ok(rows.into_iter().map(|(s,)| s).collect())
+    }
+
+    /// Stores the latest checkpoint of a job (replacing the previous one), compressed.
+    /// Returns the time spent compressing (s, on the blocking pool).
+    pub async fn store_checkpoint(
+        &self,
+        job_seq: i64,
+        time_s: f64,
+        bytes: Vec<u8>,
+    ) -> Result<f64, StorageError> {
+        let t = Instant::now();
+        let packed = tokio::task::spawn_blocking(move || compress(&bytes)).await?;
+        let encode_s = t.elapsed().as_secs_f64();
+        sqlx::query(
+            "INSERT OR REPLACE INTO checkpoints (job_seq, time_s, created, data) VALUES (?, ?, ?, ?)",
+        )
+        .bind(job_seq)
+        .bind(time_s)
+        .bind(now())
+        .bind(packed)
+        .execute(&self.pool)
+        .await?;
+        Ok(encode_s)
+    }
+
+    /// The latest checkpoint of a job: (simulated time, checkpoint bytes as stored by
+    /// [`Db::store_checkpoint`], decompressed).
+    pub async fn checkpoint(&self, job_seq: i64) -> Result<Option<(f64, Vec<u8>)>, StorageError> {
+        let row: Option<(f64, Vec<u8>)> =
+            sqlx::query_as("SELECT time_s, data FROM checkpoints WHERE job_seq = ?")
+                .bind(job_seq)
+                .fetch_optional(&self.pool)
+                .await?;
+        let Some((time_s, packed)) = row else {
+            return Ok(None);
+        };
+        let bytes = tokio::task::spawn_blocking(move || decompress(&packed)).await??;
+        Ok(Some((time_s, bytes)))
+    }
 }

@@ -4,11 +4,12 @@
 //! overwrites a dismissal and two workers never claim the same job.
 
 use serde::{Deserialize, Serialize};
-use sqlx::SqlitePool;
 
+use super::StorageError;
 use super::blobs::{self, BlobKind, PackedFields};
-use super::now;
-use crate::runner::Progress;
+use super::{Db, now};
+use crate::run::{Progress, Sample};
+use crate::solver::Fields;
 
 /// OGC API – Processes job status.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -87,268 +88,279 @@ pub struct Claimed {
     pub scenario: String,
 }
 
-/// Inserts a queued job unless `max_queued` jobs are already waiting (then `None`).
-pub async fn insert(
-    pool: &SqlitePool,
-    id: &str,
-    process_id: &str,
-    scenario_json: &str,
-    end_time_s: f64,
-    max_queued: usize,
-) -> sqlx::Result<Option<JobRow>> {
-    let t = now();
-    sqlx::query_as(concat!(
-        "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
-         SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
-         WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?6 \
-         RETURNING ",
-        status_columns!()
-    ))
-    .bind(id)
-    .bind(process_id)
-    .bind(scenario_json)
-    .bind(&t)
-    .bind(end_time_s)
-    .bind(max_queued as i64)
-    .fetch_optional(pool)
-    .await
-}
-
-/// The status row of a job.
-pub async fn get(pool: &SqlitePool, id: &str) -> sqlx::Result<Option<JobRow>> {
-    sqlx::query_as(concat!(
-        "SELECT ",
-        status_columns!(),
-        " FROM jobs WHERE id = ?"
-    ))
-    .bind(id)
-    .fetch_optional(pool)
-    .await
-}
-
-/// Jobs newest first, optionally only those with one of `statuses`, starting below the
-/// cursor `before_seq`; at most `limit`.
-pub async fn list(
-    pool: &SqlitePool,
-    statuses: &[JobStatus],
-    before_seq: Option<i64>,
-    limit: u32,
-) -> sqlx::Result<Vec<JobRow>> {
-    let filter = (!statuses.is_empty()).then(|| {
-        serde_json::to_string(&statuses.iter().map(|s| s.as_str()).collect::<Vec<_>>()).unwrap()
-    });
-    sqlx::query_as(concat!(
-        "SELECT ",
-        status_columns!(),
-        " FROM jobs WHERE (?1 IS NULL OR status IN (SELECT value FROM json_each(?1))) \
-          AND (?2 IS NULL OR seq < ?2) ORDER BY seq DESC LIMIT ?3"
-    ))
-    .bind(filter)
-    .bind(before_seq)
-    .bind(i64::from(limit))
-    .fetch_all(pool)
-    .await
-}
-
-/// Numbers of queued and running jobs.
-pub async fn counts(pool: &SqlitePool) -> sqlx::Result<(i64, i64)> {
-    sqlx::query_as(
-        "SELECT COALESCE(SUM(status = 'accepted'), 0), COALESCE(SUM(status = 'running'), 0) FROM jobs \
-         WHERE status IN ('accepted', 'running')",
-    )
-    .fetch_one(pool)
-    .await
-}
-
-/// Atomically claims the oldest queued job (FIFO) and marks it running.
-pub async fn claim_next(pool: &SqlitePool) -> sqlx::Result<Option<Claimed>> {
-    let t = now();
-    let row: Option<JobRow> = sqlx::query_as(concat!(
-        "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running' \
-         WHERE seq = (SELECT seq FROM jobs WHERE status = 'accepted' ORDER BY created, seq LIMIT 1) \
-         RETURNING ",
-        status_columns!()
-    ))
-    .bind(&t)
-    .fetch_optional(pool)
-    .await?;
-    let Some(row) = row else { return Ok(None) };
-    let (scenario,): (String,) = sqlx::query_as("SELECT scenario FROM jobs WHERE seq = ?")
-        .bind(row.seq)
-        .fetch_one(pool)
-        .await?;
-    Ok(Some(Claimed { row, scenario }))
-}
-
-/// Records progress of a running job; `false` when the job is no longer running (dismissed).
-pub async fn record_progress(
-    pool: &SqlitePool,
-    seq: i64,
-    p: &Progress,
-    message: &str,
-) -> sqlx::Result<bool> {
-    let done = sqlx::query(
-        "UPDATE jobs SET progress = ?, simulated_time_s = ?, step = ?, eta_s = ?, cell_steps_per_s = ?, \
-         message = ?, updated = ? WHERE seq = ? AND status = 'running'",
-    )
-    .bind(p.percent)
-    .bind(p.time_s)
-    .bind(p.step as i64)
-    .bind(p.eta_s)
-    .bind(p.cell_steps_per_s)
-    .bind(message)
-    .bind(now())
-    .bind(seq)
-    .execute(pool)
-    .await?;
-    Ok(done.rows_affected() == 1)
-}
-
-/// Notes that a running job resumed from a checkpoint at `time_s`.
-pub async fn record_resume(pool: &SqlitePool, seq: i64, time_s: f64) -> sqlx::Result<()> {
-    sqlx::query("UPDATE jobs SET resumed_from_s = ?, updated = ? WHERE seq = ?")
-        .bind(time_s)
-        .bind(now())
-        .bind(seq)
-        .execute(pool)
-        .await?;
-    Ok(())
-}
-
-/// Puts jobs left `running` (by a process that died or was stopped) back in the queue.
-pub async fn requeue_running(pool: &SqlitePool, message: &str) -> sqlx::Result<u64> {
-    let done = sqlx::query(
-        "UPDATE jobs SET status = 'accepted', message = ?, updated = ? WHERE status = 'running'",
-    )
-    .bind(message)
-    .bind(now())
-    .execute(pool)
-    .await?;
-    Ok(done.rows_affected())
-}
-
-/// Puts one running job back in the queue (graceful shutdown; it has a checkpoint).
-pub async fn requeue(pool: &SqlitePool, seq: i64, message: &str) -> sqlx::Result<()> {
-    sqlx::query("UPDATE jobs SET status = 'accepted', message = ?, eta_s = NULL, updated = ? WHERE seq = ? AND status = 'running'")
-        .bind(message)
-        .bind(now())
-        .bind(seq)
-        .execute(pool)
-        .await?;
-    Ok(())
-}
-
-/// Marks a running job failed with a message (its checkpoint is dropped).
-pub async fn mark_failed(pool: &SqlitePool, seq: i64, message: &str) -> sqlx::Result<()> {
-    let mut tx = super::write_tx(pool).await?;
-    let t = now();
-    sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL WHERE seq = ? AND status = 'running'")
-        .bind(message)
-        .bind(&t)
-        .bind(&t)
-        .bind(seq)
-        .execute(&mut *tx)
-        .await?;
-    blobs::delete_checkpoint(&mut tx, seq).await?;
-    tx.commit().await
-}
-
 /// What a successful run leaves behind.
 pub struct Completion {
     pub result_json: String,
-    pub samples: Vec<String>,
-    pub deposit: PackedFields,
+    pub series: Vec<Sample>,
+    pub deposit: Fields,
     pub end_progress: Progress,
 }
 
-/// Commits the result, the time series and the deposit together with the status change.
-/// Returns `false` (and changes nothing) when the job is no longer running.
-pub async fn complete(pool: &SqlitePool, seq: i64, c: &Completion) -> sqlx::Result<bool> {
-    let mut tx = super::write_tx(pool).await?;
-    let t = now();
-    let p = &c.end_progress;
-    let done = sqlx::query(
-        "UPDATE jobs SET status = 'successful', message = 'finished', result = ?, finished = ?, updated = ?, \
-         progress = 100, simulated_time_s = ?, step = ?, eta_s = 0, cell_steps_per_s = ? \
-         WHERE seq = ? AND status = 'running'",
-    )
-    .bind(&c.result_json)
-    .bind(&t)
-    .bind(&t)
-    .bind(p.time_s)
-    .bind(p.step as i64)
-    .bind(p.cell_steps_per_s)
-    .bind(seq)
-    .execute(&mut *tx)
-    .await?;
-    if done.rows_affected() != 1 {
-        tx.rollback().await?;
-        return Ok(false);
-    }
-    blobs::replace_samples(&mut tx, seq, &c.samples).await?;
-    c.deposit.write(&mut tx, seq, BlobKind::Deposit).await?;
-    blobs::delete_checkpoint(&mut tx, seq).await?;
-    tx.commit().await?;
-    Ok(true)
-}
-
-/// The result JSON of a job, if it has one.
-pub async fn result(pool: &SqlitePool, seq: i64) -> sqlx::Result<Option<String>> {
-    let row: Option<(Option<String>,)> = sqlx::query_as("SELECT result FROM jobs WHERE seq = ?")
-        .bind(seq)
-        .fetch_optional(pool)
-        .await?;
-    Ok(row.and_then(|(r,)| r))
-}
-
-/// The scenario JSON of a job.
-pub async fn scenario(pool: &SqlitePool, seq: i64) -> sqlx::Result<Option<String>> {
-    let row: Option<(String,)> = sqlx::query_as("SELECT scenario FROM jobs WHERE seq = ?")
-        .bind(seq)
-        .fetch_optional(pool)
-        .await?;
-    Ok(row.map(|(s,)| s))
-}
-
-/// Dismisses a job: a queued or running one is marked dismissed (the worker stops it); a
-/// finished one is marked dismissed and its result, blobs and samples are removed.
-/// Returns the updated row, or `None` for an unknown job.
-pub async fn dismiss(pool: &SqlitePool, id: &str) -> sqlx::Result<Option<JobRow>> {
-    let mut tx = super::write_tx(pool).await?;
-    let row: Option<(i64, String)> = sqlx::query_as("SELECT seq, status FROM jobs WHERE id = ?")
-        .bind(id)
-        .fetch_optional(&mut *tx)
-        .await?;
-    let Some((seq, status)) = row else {
-        return Ok(None);
-    };
-    if status != "dismissed" {
+impl Db {
+    /// Inserts a queued job unless `max_queued` jobs are already waiting (then `None`).
+    pub async fn insert_job(
+        &self,
+        id: &str,
+        process_id: &str,
+        scenario_json: &str,
+        end_time_s: f64,
+        max_queued: usize,
+    ) -> Result<Option<JobRow>, StorageError> {
         let t = now();
-        let message = match status.as_str() {
-            "accepted" => "dismissed before it started",
-            "running" => "dismissed while running",
-            _ => "dismissed; its results were removed",
-        };
-        sqlx::query(
-            "UPDATE jobs SET status = 'dismissed', message = ?, result = NULL, eta_s = NULL, \
-             finished = COALESCE(finished, ?), updated = ? WHERE seq = ?",
+        sqlx::query_as(concat!(
+            "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
+             SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
+             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?6 \
+             RETURNING ",
+            status_columns!()
+        ))
+        .bind(id)
+        .bind(process_id)
+        .bind(scenario_json)
+        .bind(&t)
+        .bind(end_time_s)
+        .bind(max_queued as i64)
+        .fetch_optional(&self.pool)
+        .await
+            .map_err(StorageError::from)
+    }
+
+    /// The status row of a job.
+    pub async fn job(&self, id: &str) -> Result<Option<JobRow>, StorageError> {
+        sqlx::query_as(concat!(
+            "SELECT ",
+            status_columns!(),
+            " FROM jobs WHERE id = ?"
+        ))
+        .bind(id)
+        .fetch_optional(&self.pool)
+        .await
+        .map_err(StorageError::from)
+    }
+
+    /// Jobs newest first, optionally only those with one of `statuses`, starting below the
+    /// cursor `before_seq`; at most `limit`.
+    pub async fn list_jobs(
+        &self,
+        statuses: &[JobStatus],
+        before_seq: Option<i64>,
+        limit: u32,
+    ) -> Result<Vec<JobRow>, StorageError> {
+        let filter = (!statuses.is_empty()).then(|| {
+            serde_json::to_string(&statuses.iter().map(|s| s.as_str()).collect::<Vec<_>>()).unwrap()
+        });
+        sqlx::query_as(concat!(
+            "SELECT ",
+            status_columns!(),
+            " FROM jobs WHERE (?1 IS NULL OR status IN (SELECT value FROM json_each(?1))) \
+              AND (?2 IS NULL OR seq < ?2) ORDER BY seq DESC LIMIT ?3"
+        ))
+        .bind(filter)
+        .bind(before_seq)
+        .bind(i64::from(limit))
+        .fetch_all(&self.pool)
+        .await
+        .map_err(StorageError::from)
+    }
+
+    /// Numbers of queued and running jobs.
+    pub async fn job_counts(&self) -> Result<(i64, i64), StorageError> {
+        sqlx::query_as(
+            "SELECT COALESCE(SUM(status = 'accepted'), 0), COALESCE(SUM(status = 'running'), 0) FROM jobs \
+             WHERE status IN ('accepted', 'running')",
+        )
+        .fetch_one(&self.pool)
+        .await
+            .map_err(StorageError::from)
+    }
+
+    /// Atomically claims the oldest queued job (FIFO) and marks it running.
+    pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
+        let t = now();
+        let row: Option<JobRow> = sqlx::query_as(concat!(
+            "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running' \
+             WHERE seq = (SELECT seq FROM jobs WHERE status = 'accepted' ORDER BY created, seq LIMIT 1) \
+             RETURNING ",
+            status_columns!()
+        ))
+        .bind(&t)
+        .fetch_optional(&self.pool)
+        .await?;
+        let Some(row) = row else { return Ok(None) };
+        let (scenario,): (String,) = sqlx::query_as("SELECT scenario FROM jobs WHERE seq = ?")
+            .bind(row.seq)
+            .fetch_one(&self.pool)
+            .await?;
+        Ok(Some(Claimed { row, scenario }))
+    }
+
+    /// Records progress of a running job; `false` when the job is no longer running (dismissed).
+    pub async fn record_progress(
+        &self,
+        seq: i64,
+        p: &Progress,
+        message: &str,
+    ) -> Result<bool, StorageError> {
+        let done = sqlx::query(
+            "UPDATE jobs SET progress = ?, simulated_time_s = ?, step = ?, eta_s = ?, cell_steps_per_s = ?, \
+             message = ?, updated = ? WHERE seq = ? AND status = 'running'",
+        )
+        .bind(p.percent)
+        .bind(p.time_s)
+        .bind(p.step as i64)
+        .bind(p.eta_s)
+        .bind(p.cell_steps_per_s)
+        .bind(message)
+        .bind(now())
+        .bind(seq)
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected() == 1)
+    }
+
+    /// Notes that a running job resumed from a checkpoint at `time_s`.
+    pub async fn record_resume(&self, seq: i64, time_s: f64) -> Result<(), StorageError> {
+        sqlx::query("UPDATE jobs SET resumed_from_s = ?, updated = ? WHERE seq = ?")
+            .bind(time_s)
+            .bind(now())
+            .bind(seq)
+            .execute(&self.pool)
+            .await?;
+        Ok(())
+    }
+
+    /// Puts jobs left `running` (by a process that died or was stopped) back in the queue.
+    pub async fn requeue_running(&self, message: &str) -> Result<u64, StorageError> {
+        let done = sqlx::query(
+            "UPDATE jobs SET status = 'accepted', message = ?, updated = ? WHERE status = 'running'",
         )
         .bind(message)
+        .bind(now())
+        .execute(&self.pool)
+        .await?;
+        Ok(done.rows_affected())
+    }
+
+    /// Puts one running job back in the queue (graceful shutdown; it has a checkpoint).
+    pub async fn requeue(&self, seq: i64, message: &str) -> Result<(), StorageError> {
+        sqlx::query("UPDATE jobs SET status = 'accepted', message = ?, eta_s = NULL, updated = ? WHERE seq = ? AND status = 'running'")
+            .bind(message)
+            .bind(now())
+            .bind(seq)
+            .execute(&self.pool)
+            .await?;
+        Ok(())
+    }
+
+    /// Marks a running job failed with a message (its checkpoint is dropped).
+    pub async fn mark_failed(&self, seq: i64, message: &str) -> Result<(), StorageError> {
+        let mut tx = super::write_tx(&self.pool).await?;
+        let t = now();
+        sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL WHERE seq = ? AND status = 'running'")
+            .bind(message)
+            .bind(&t)
+            .bind(&t)
+            .bind(seq)
+            .execute(&mut *tx)
+            .await?;
+        blobs::delete_checkpoint(&mut tx, seq).await?;
+        tx.commit().await.map_err(StorageError::from)
+    }
+
+    /// Commits the result, the time series and the deposit together with the status change.
+    /// Returns `false` (and changes nothing) when the job is no longer running.
+    pub async fn complete_job(&self, seq: i64, c: Completion) -> Result<bool, StorageError> {
+        let samples = blobs::sample_rows(&c.series)?;
+        let deposit = c.deposit;
+        let deposit = tokio::task::spawn_blocking(move || PackedFields::pack(&deposit)).await?;
+        let mut tx = super::write_tx(&self.pool).await?;
+        let t = now();
+        let p = &c.end_progress;
+        let done = sqlx::query(
+            "UPDATE jobs SET status = 'successful', message = 'finished', result = ?, finished = ?, updated = ?, \
+             progress = 100, simulated_time_s = ?, step = ?, eta_s = 0, cell_steps_per_s = ? \
+             WHERE seq = ? AND status = 'running'",
+        )
+        .bind(&c.result_json)
         .bind(&t)
         .bind(&t)
+        .bind(p.time_s)
+        .bind(p.step as i64)
+        .bind(p.cell_steps_per_s)
         .bind(seq)
         .execute(&mut *tx)
         .await?;
-        blobs::delete_job_data(&mut tx, seq).await?;
+        if done.rows_affected() != 1 {
+            tx.rollback().await?;
+            return Ok(false);
+        }
+        blobs::replace_samples(&mut tx, seq, &samples).await?;
+        deposit.write(&mut tx, seq, BlobKind::Deposit).await?;
+        blobs::delete_checkpoint(&mut tx, seq).await?;
+        tx.commit().await?;
+        Ok(true)
     }
-    let row = sqlx::query_as(concat!(
-        "SELECT ",
-        status_columns!(),
-        " FROM jobs WHERE seq = ?"
-    ))
-    .bind(seq)
-    .fetch_one(&mut *tx)
-    .await?;
-    tx.commit().await?;
-    Ok(Some(row))
+
+    /// The result JSON of a job, if it has one.
+    pub async fn job_result(&self, seq: i64) -> Result<Option<String>, StorageError> {
+        let row: Option<(Option<String>,)> =
+            sqlx::query_as("SELECT result FROM jobs WHERE seq = ?")
+                .bind(seq)
+                .fetch_optional(&self.pool)
+                .await?;
+        Ok(row.and_then(|(r,)| r))
+    }
+
+    /// The scenario JSON of a job.
+    pub async fn job_scenario(&self, seq: i64) -> Result<Option<String>, StorageError> {
+        let row: Option<(String,)> = sqlx::query_as("SELECT scenario FROM jobs WHERE seq = ?")
+            .bind(seq)
+            .fetch_optional(&self.pool)
+            .await?;
+        Ok(row.map(|(s,)| s))
+    }
+
+    /// Dismisses a job: a queued or running one is marked dismissed (the worker stops it); a
+    /// finished one is marked dismissed and its result, blobs and samples are removed.
+    /// Returns the updated row, or `None` for an unknown job.
+    pub async fn dismiss_job(&self, id: &str) -> Result<Option<JobRow>, StorageError> {
+        let mut tx = super::write_tx(&self.pool).await?;
+        let row: Option<(i64, String)> =
+            sqlx::query_as("SELECT seq, status FROM jobs WHERE id = ?")
+                .bind(id)
+                .fetch_optional(&mut *tx)
+                .await?;
+        let Some((seq, status)) = row else {
+            return Ok(None);
+        };
+        if status != "dismissed" {
+            let t = now();
+            let message = match status.as_str() {
+                "accepted" => "dismissed before it started",
+                "running" => "dismissed while running",
+                _ => "dismissed; its results were removed",
+            };
+            sqlx::query(
+                "UPDATE jobs SET status = 'dismissed', message = ?, result = NULL, eta_s = NULL, \
+                 finished = COALESCE(finished, ?), updated = ? WHERE seq = ?",
+            )
+            .bind(message)
+            .bind(&t)
+            .bind(&t)
+            .bind(seq)
+            .execute(&mut *tx)
+            .await?;
+            blobs::delete_job_data(&mut tx, seq).await?;
+        }
+        let row = sqlx::query_as(concat!(
+            "SELECT ",
+            status_columns!(),
+            " FROM jobs WHERE seq = ?"
+        ))
+        .bind(seq)
+        .fetch_one(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(Some(row))
+    }
 }

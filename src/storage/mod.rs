@@ -1,12 +1,34 @@
-//! SQLite persistence (sqlx, runtime-checked queries only).
+//! Persistence behind one handle, [`Db`]: every operation the service needs is a whole
+//! operation on it (insert a job, claim the next, store a snapshot with its samples, store
+//! or read a checkpoint, complete a job, ...), so callers never see connections,
+//! transactions, SQL or the at-rest encoding. That is the seam a second back end
+//! (PostgreSQL) fills in.
 //!
-//! One database file in WAL mode: readers (the API) never wait for the workers' writes,
-//! which are short transactions. [`jobs`] holds the job rows and their state changes,
-//! [`blobs`] the field arrays (snapshots, deposit, solid mask), the time-series samples and
-//! the checkpoints.
+//! Today's back end is one SQLite file in WAL mode (sqlx, runtime-checked queries only):
+//! readers (the API) never wait for the workers' writes, which are short transactions.
+//! [`jobs`] holds the job rows and their state changes, [`blobs`] the field arrays
+//! (snapshots, deposit, solid mask), the time-series samples and the checkpoints,
+//! [`compress`] the zlib encoding of large blobs at rest.
 
-pub mod blobs;
-pub mod jobs;
+mod blobs;
+mod compress;
+mod jobs;
+
+pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob};
+pub use jobs::{Claimed, Completion, JobRow, JobStatus};
+
+/// What storage operations fail with.
+#[derive(Debug, thiserror::Error)]
+pub enum StorageError {
+    #[error("{0}")]
+    Database(#[from] sqlx::Error),
+    #[error("migrating the database: {0}")]
+    Migrate(#[from] sqlx::migrate::MigrateError),
+    #[error("stored data is unreadable: {0}")]
+    Corrupt(String),
+    #[error("a storage task failed: {0}")]
+    Task(#[from] tokio::task::JoinError),
+}
 
 use std::path::Path;
 use std::str::FromStr;
@@ -23,7 +45,7 @@ pub struct Db {
 
 impl Db {
     /// Opens (creating if missing) and migrates the database file.
-    pub async fn open(path: &Path, connections: u32) -> Result<Db, sqlx::Error> {
+    pub async fn open(path: &Path, connections: u32) -> Result<Db, StorageError> {
         let options = SqliteConnectOptions::from_str("sqlite:")?
             .filename(path)
             .create_if_missing(true)
@@ -41,10 +63,6 @@ impl Db {
         Ok(Db { pool })
     }
 
-    pub fn pool(&self) -> &SqlitePool {
-        &self.pool
-    }
-
     /// Closes the pool (waits for connections to be returned).
     pub async fn close(&self) {
         self.pool.close().await;
@@ -54,12 +72,12 @@ impl Db {
 /// Begins a write transaction. `BEGIN IMMEDIATE` takes the write lock up front, so a
 /// transaction that reads before it writes waits (busy timeout) for other writers instead of
 /// failing with SQLITE_BUSY when it upgrades its lock.
-pub async fn write_tx(pool: &SqlitePool) -> sqlx::Result<sqlx::Transaction<'static, sqlx::Sqlite>> {
+async fn write_tx(pool: &SqlitePool) -> sqlx::Result<sqlx::Transaction<'static, sqlx::Sqlite>> {
     pool.begin_with("BEGIN IMMEDIATE").await
 }
 
 /// Now as stored: RFC 3339 UTC with microseconds, so that text order is time order.
-pub fn now() -> String {
+fn now() -> String {
     chrono::Utc::now()
         .format("%Y-%m-%dT%H:%M:%S%.6fZ")
         .to_string()

@@ -5,9 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use chuteflow::api::Application;
+use chuteflow::app::Application;
 use chuteflow::config::ServeArgs;
-use chuteflow::runner::{Advance, Run};
+use chuteflow::run::{Advance, Run};
 use chuteflow::scenario::parse_scenario;
 use chuteflow::solver::Fields;
 use serde_json::{Value, json};

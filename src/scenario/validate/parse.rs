@@ -10,12 +10,17 @@ use serde::Serialize;
 use serde::de::DeserializeOwned;
 use serde_json::{Map, Value};
 
+mod obstacle;
+
+use obstacle::obstacle;
+
+use crate::solver::geometry::Obstacle;
+
 use super::{FieldError, escape_token};
 use crate::scenario::{
     DomainSpec, InflowSpec, InitialSpec, MaterialPreset, MaterialSpec, NumericsSpec, Scenario,
     ScheduleSpec,
 };
-use crate::solver::geometry::Obstacle;
 use crate::solver::material::Material;
 
 /// The result of the structural pass: the scenario (defaults where a section failed), the
@@ -41,14 +46,6 @@ const TOP_LEVEL: [&str; 9] = [
 const PRESETS: [(&str, MaterialPreset); 2] = [
     ("masonry_sand", MaterialPreset::MasonrySand),
     ("glass_beads", MaterialPreset::GlassBeads),
-];
-const OBSTACLE_FIELDS: [(&str, &[&str]); 3] = [
-    (
-        "rectangle",
-        &["front_x_m", "center_y_m", "length_m", "width_m"],
-    ),
-    ("circle", &["center_x_m", "center_y_m", "radius_m"]),
-    ("polygon", &["vertices_m"]),
 ];
 const INITIAL_TYPES: [&str; 2] = ["precursor", "uniform_flow"];
 
@@ -386,72 +383,4 @@ fn initial(value: &Value, errors: &mut Vec<FieldError>) -> Option<InitialSpec> {
         }
     };
     spec.filter(|_| errors.len() == before)
-}
-
-fn obstacle(value: &Value, i: usize, errors: &mut Vec<FieldError>) -> Option<Obstacle> {
-    let base = format!("/obstacles/{i}");
-    let types: Vec<&str> = OBSTACLE_FIELDS.iter().map(|t| t.0).collect();
-    let obj = object(
-        value,
-        &base,
-        &format!("{{\"type\": one of {}, …}}", quoted(&types)),
-        errors,
-    )?;
-    let before = errors.len();
-    let ty = match obj.get("type").map(|t| t.as_str()) {
-        Some(Some(t)) => t,
-        Some(None) => {
-            errors.push(err(
-                format!("{base}/type"),
-                format!("must be a string, one of {}", quoted(&types)),
-            ));
-            return None;
-        }
-        None => {
-            errors.push(err(
-                format!("{base}/type"),
-                format!("missing obstacle type; expected one of {}", quoted(&types)),
-            ));
-            return None;
-        }
-    };
-    let Some((_, fields)) = OBSTACLE_FIELDS.iter().find(|(t, _)| *t == ty) else {
-        errors.push(err(
-            format!("{base}/type"),
-            format!(
-                "unknown obstacle type \"{ty}\"; expected one of {}",
-                quoted(&types)
-            ),
-        ));
-        return None;
-    };
-    for k in obj
-        .keys()
-        .filter(|k| *k != "type" && !fields.contains(&k.as_str()))
-    {
-        errors.push(err(
-            format!("{base}/{}", escape_token(k)),
-            format!("unknown field for a {ty}; expected {}", quoted(fields)),
-        ));
-    }
-    for f in *fields {
-        let ptr = format!("{base}/{f}");
-        let result = match obj.get(*f) {
-            None => Err(err(
-                ptr,
-                format!("missing; a {ty} needs {}", quoted(fields)),
-            )),
-            Some(v) if *f == "vertices_m" => de::<Vec<[f64; 2]>>(v, &ptr).map(drop),
-            Some(v) => de::<f64>(v, &ptr).map(drop),
-        };
-        if let Err(e) = result {
-            errors.push(e);
-        }
-    }
-    if errors.len() > before {
-        return None;
-    }
-    de::<Obstacle>(value, &base)
-        .map_err(|e| errors.push(e))
-        .ok()
 }

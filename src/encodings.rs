@@ -1,14 +1,13 @@
 //! Encodings of a 2-D f32 field for download and for the offline command:
 //! NPY 1.0 (`<f4`, C order, shape [cells_y, cells_x]), raw little-endian f32, and PNG
 //! pictures (colour-mapped, obstacle grey, grain-free purple as in the paper's figures),
-//! plus zlib compression of blobs at rest.
+//! and tables as CSV ([`csv`]).
 //!
 //! Fields are row-major `[rows = cells_y][cols = cells_x]`: element `j * cols + i` is the
 //! cell at column i (x increasing downslope) and row j (y increasing across the slope).
 
+pub mod csv;
 mod png_image;
-
-use std::io::{Read, Write};
 
 pub use png_image::{ColourScale, auto_scale, encode_png, encode_png_upscaled};
 
@@ -29,8 +28,6 @@ pub enum FieldsError {
     NotTwoDimensional(Vec<usize>),
     #[error("data has {actual} bytes, expected {expected}")]
     LengthMismatch { expected: usize, actual: usize },
-    #[error("decompression failed: {0}")]
-    Decompress(#[from] std::io::Error),
 }
 
 const NPY_MAGIC: &[u8; 6] = b"\x93NUMPY";
@@ -161,23 +158,6 @@ pub fn decode_raw_le(bytes: &[u8]) -> Result<Vec<f32>, FieldsError> {
         });
     }
     Ok(decode_f32_le(bytes))
-}
-
-/// zlib-compresses a blob (fast level: blobs at rest are written often, read rarely).
-pub fn compress(bytes: &[u8]) -> Vec<u8> {
-    let mut enc = flate2::write::ZlibEncoder::new(
-        Vec::with_capacity(bytes.len() / 2 + 64),
-        flate2::Compression::fast(),
-    );
-    enc.write_all(bytes).expect("writing to a Vec cannot fail");
-    enc.finish().expect("writing to a Vec cannot fail")
-}
-
-/// Inverse of [`compress`].
-pub fn decompress(bytes: &[u8]) -> Result<Vec<u8>, FieldsError> {
-    let mut out = Vec::with_capacity(bytes.len() * 3);
-    flate2::read::ZlibDecoder::new(bytes).read_to_end(&mut out)?;
-    Ok(out)
 }
 
 #[cfg(test)]

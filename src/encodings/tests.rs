@@ -149,16 +149,3 @@ fn png_velocity_and_mask_scales() {
         [247, 247, 247]
     );
 }
-
-#[test]
-fn compress_round_trip() {
-    let data = encode_npy(&ramp(50, 80), 50, 80);
-    let z = compress(&data);
-    assert!(z.len() < data.len());
-    assert_eq!(decompress(&z).unwrap(), data);
-    assert_eq!(decompress(&compress(&[])).unwrap(), Vec::<u8>::new());
-    assert!(matches!(
-        decompress(b"definitely not zlib"),
-        Err(FieldsError::Decompress(_))
-    ));
-}

@@ -1,100 +1,17 @@
-//! Drives a solver through a scenario's schedule: snapshots, the diagnostics time series,
-//! steady-state and deposit diagnostics, progress, checkpoints and the final result.
-//!
-//! Pure: the caller (the offline `run` command or a service worker) does all I/O. It calls
-//! [`Run::advance`] repeatedly; each call runs a bounded number of steps, so the caller can
-//! report progress and cancel between calls.
+//! The run state machine: drives a solver through a scenario's schedule (snapshots, the
+//! diagnostics time series, steady-state and deposit diagnostics, progress, checkpoints)
+//! and builds the final result.
 
 use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
+use super::checkpoint;
+use super::report::{InflowResult, Progress, RunResult, RunStats, Sample, Snapshot};
 use crate::scenario::Scenario;
-use crate::solver::diagnostics::{self, DepositDiagnostics, FlowDiagnostics};
-use crate::solver::{Fields, MassBudget, Real, Solver, SolverError, SolverState};
-use crate::theory::{self, Predictions, TheoryInput};
-
-/// `inflow` group of a result.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct InflowResult {
-    pub thickness_m: f64,
-    pub velocity_m_s: f64,
-    pub froude: f64,
-}
-
-/// `mass_balance` group of a result (m³).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct MassBalance {
-    pub inflow_m3: f64,
-    pub outflow_m3: f64,
-    pub in_domain_m3: f64,
-    pub initial_m3: f64,
-    pub clamp_m3: f64,
-    pub relative_error: f64,
-}
-
-impl From<MassBudget> for MassBalance {
-    fn from(b: MassBudget) -> Self {
-        MassBalance {
-            inflow_m3: b.inflow_m3,
-            outflow_m3: b.outflow_m3,
-            in_domain_m3: b.in_domain_m3,
-            initial_m3: b.initial_m3,
-            clamp_m3: b.clamp_m3,
-            relative_error: b.relative_error(),
-        }
-    }
-}
-
-/// `run` group of a result.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct RunStats {
-    pub steps: u64,
-    pub cells: usize,
-    pub wall_time_s: f64,
-    /// Solver throughput: grid cells × steps per wall-clock second (all cells, the skipped
-    /// static tiles included).
-    pub cell_steps_per_s: f64,
-    /// Share of the cell-steps skipped as exactly static (static-tile skipping).
-    #[serde(default)]
-    pub skipped_cell_fraction: f64,
-    pub simulated_time_s: f64,
-    /// True when `stop_when_static` ended the run before `end_time_s`.
-    pub stopped_when_static: bool,
-    pub threads: usize,
-}
-
-/// One row of the diagnostics time series (sampled at the snapshot interval).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Sample {
-    pub time_s: f64,
-    pub step: u64,
-    #[serde(flatten)]
-    pub flow: FlowDiagnostics,
-    pub in_domain_m3: f64,
-    pub inflow_m3: f64,
-    pub outflow_m3: f64,
-}
-
-/// The complete result of a run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunResult {
-    pub inflow: InflowResult,
-    /// Flow diagnostics at steady state (just before drainage, or at the end without drainage).
-    pub steady: Option<FlowDiagnostics>,
-    pub deposit: DepositDiagnostics,
-    pub theory: Predictions,
-    pub mass_balance: MassBalance,
-    pub run: RunStats,
-}
-
-/// A stored snapshot of the fields.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Snapshot {
-    pub index: usize,
-    pub time_s: f64,
-    pub fields: Fields,
-}
+use crate::solver::diagnostics::{self, FlowDiagnostics};
+use crate::solver::{Fields, Real, Solver, SolverError, SolverState};
+use crate::theory;
 
 /// What one call of [`Run::advance`] produced.
 #[derive(Debug)]
@@ -105,18 +22,6 @@ pub enum Advance {
     Snapshot(Box<Snapshot>),
     /// The run is complete; call [`Run::finish`].
     Finished,
-}
-
-/// Progress of a run, for status reports.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Progress {
-    pub time_s: f64,
-    pub end_time_s: f64,
-    pub step: u64,
-    /// 0–100.
-    pub percent: f64,
-    pub cell_steps_per_s: f64,
-    pub eta_s: Option<f64>,
 }
 
 /// Runner state that must survive a checkpoint besides the solver state.
@@ -182,19 +87,11 @@ impl<R: Real> RunOf<R> {
         threads: usize,
         checkpoint: &[u8],
     ) -> Result<Self, SolverError> {
-        let bad = |why: &str| SolverError::Config(format!("unreadable checkpoint: {why}"));
-        if checkpoint.len() < 8 {
-            return Err(bad("too short"));
-        }
-        let meta_len = u64::from_le_bytes(checkpoint[..8].try_into().unwrap()) as usize;
-        let meta = checkpoint
-            .get(8..8 + meta_len)
-            .ok_or_else(|| bad("truncated"))?;
-        let (runner, solver_state): (RunnerState, SolverState) =
-            serde_json::from_slice(meta).map_err(|e| bad(&e.to_string()))?;
+        let (meta, fields) = checkpoint::decode(checkpoint)
+            .map_err(|why| SolverError::Config(format!("unreadable checkpoint: {why}")))?;
+        let (runner, solver_state): (RunnerState, SolverState) = meta;
         let mut run = Self::new(scenario, threads)?;
-        run.solver
-            .restore(&solver_state, &checkpoint[8 + meta_len..])?;
+        run.solver.restore(&solver_state, fields)?;
         run.steps_at_start = run.solver.steps();
         run.time_at_start_s = run.solver.time_s();
         run.state = runner;
@@ -207,13 +104,7 @@ impl<R: Real> RunOf<R> {
         runner.wall_before_s = self.wall_time_s();
         runner.steps_before = self.solver.steps();
         let (solver_state, fields) = self.solver.save();
-        let meta =
-            serde_json::to_vec(&(runner, solver_state)).expect("checkpoint metadata serialises");
-        let mut out = Vec::with_capacity(8 + meta.len() + fields.len());
-        out.extend_from_slice(&(meta.len() as u64).to_le_bytes());
-        out.extend_from_slice(&meta);
-        out.extend_from_slice(&fields);
-        out
+        checkpoint::encode(&(runner, solver_state), &fields)
     }
 
     pub fn scenario(&self) -> &Scenario {
@@ -382,7 +273,7 @@ impl<R: Real> RunOf<R> {
             },
             steady: self.state.steady,
             deposit: diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
-            theory: theory::predict(&theory_input(&self.scenario)),
+            theory: theory::predict(&self.scenario.theory_input()),
             mass_balance: self.solver.mass_budget().into(),
             run: RunStats {
                 steps,
@@ -406,46 +297,4 @@ impl<R: Real> RunOf<R> {
             },
         }
     }
-}
-
-/// The theory's inputs for a scenario (the first rectangular obstacle's width).
-pub fn theory_input(scenario: &Scenario) -> TheoryInput {
-    let (h0, u0, froude) = scenario.inflow_state();
-    TheoryInput {
-        material: scenario.material.material(),
-        zeta: scenario.zeta(),
-        h0,
-        u0,
-        froude,
-        obstacle_width_m: diagnostics::first_rectangle(&scenario.obstacles).map(|r| r.width_m),
-    }
-}
-
-/// The time series as CSV (header + one row per sample; empty cells where a diagnostic does
-/// not apply). Used by the offline command and the API's `text/csv` representation.
-pub fn series_csv(series: &[Sample]) -> String {
-    let mut out = String::from(
-        "time_s,step,dead_zone_length_m,vacuum_length_m,stagnation_thickness_m,corner_thickness_m,\
-         bow_shock_standoff_m,max_thickness_m,static_volume_m3,in_domain_m3,inflow_m3,outflow_m3\n",
-    );
-    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:e}"));
-    for s in series {
-        let f = &s.flow;
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{:e},{:e},{:e},{:e},{:e}\n",
-            s.time_s,
-            s.step,
-            opt(f.dead_zone_length_m),
-            opt(f.vacuum_length_m),
-            opt(f.stagnation_thickness_m),
-            opt(f.corner_thickness_m),
-            opt(f.bow_shock_standoff_m),
-            f.max_thickness_m,
-            f.static_volume_m3,
-            s.in_domain_m3,
-            s.inflow_m3,
-            s.outflow_m3
-        ));
-    }
-    out
 }

@@ -1,0 +1,135 @@
+//! Start-up and shut-down of the service: the database, the worker pool and the HTTP server
+//! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]).
+
+use std::net::SocketAddr;
+
+use anyhow::Context;
+use tokio::net::TcpListener;
+use tokio::task::JoinHandle;
+use tokio_util::sync::CancellationToken;
+
+use crate::api::{AppState, router};
+use crate::config::ServeArgs;
+use crate::jobs::{JobSystem, WorkerSettings};
+use crate::storage::Db;
+
+/// The running service: HTTP server and worker pool on one database.
+pub struct Application {
+    address: SocketAddr,
+    db: Db,
+    jobs: JobSystem,
+    stop: CancellationToken,
+    server: JoinHandle<std::io::Result<()>>,
+}
+
+impl Application {
+    /// Opens and migrates the database, requeues jobs a previous process left running,
+    /// starts the workers and binds the listener (port 0 picks a free port).
+    pub async fn build(config: ServeArgs) -> anyhow::Result<Application> {
+        let db = Db::open(&config.database, config.db_connections)
+            .await
+            .with_context(|| format!("opening the database {}", config.database.display()))?;
+        let requeued = db
+            .requeue_running("requeued after a server restart")
+            .await?;
+        if requeued > 0 {
+            tracing::info!(
+                requeued,
+                "jobs left running by a previous process were requeued"
+            );
+        }
+        let threads_per_job = config.threads_per_job();
+        let workers = config.workers;
+        let jobs = JobSystem::start(
+            db.clone(),
+            WorkerSettings {
+                workers: workers as usize,
+                threads_per_job,
+                checkpoint_interval: config.checkpoint_interval(),
+                max_snapshots: config.max_snapshots,
+            },
+        );
+        let listener = TcpListener::bind(&config.bind)
+            .await
+            .with_context(|| format!("binding {}", config.bind))?;
+        let address = listener.local_addr()?;
+        let state = AppState::new(db.clone(), jobs.handle(), config)?;
+        let stop = CancellationToken::new();
+        let server = tokio::spawn(
+            axum::serve(listener, router(state))
+                .with_graceful_shutdown(stop.clone().cancelled_owned())
+                .into_future(),
+        );
+        tracing::info!(workers, threads_per_job, "listening on http://{address}");
+        Ok(Application {
+            address,
+            db,
+            jobs,
+            stop,
+            server,
+        })
+    }
+
+    pub fn address(&self) -> SocketAddr {
+        self.address
+    }
+
+    /// A token that stops the application gracefully when cancelled.
+    pub fn stop_token(&self) -> CancellationToken {
+        self.stop.clone()
+    }
+
+    /// Serves until SIGINT/SIGTERM (or the stop token), then shuts down gracefully.
+    pub async fn run_until_stopped(self) -> anyhow::Result<()> {
+        tokio::select! {
+            _ = shutdown_signal() => tracing::info!("shutdown signal received"),
+            _ = self.stop.cancelled() => {}
+        }
+        self.shutdown().await
+    }
+
+    /// Stops taking requests and work, checkpoints running jobs and requeues them.
+    pub async fn shutdown(self) -> anyhow::Result<()> {
+        self.stop.cancel();
+        self.jobs.shutdown().await;
+        let served = self.server.await;
+        self.db.close().await;
+        tracing::info!("stopped");
+        served??;
+        Ok(())
+    }
+}
+
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        if tokio::signal::ctrl_c().await.is_err() {
+            std::future::pending::<()>().await;
+        }
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {}
+        _ = term => {}
+    }
+}
+
+/// Builds a tokio runtime and serves until SIGINT/SIGTERM.
+pub fn serve_blocking(args: ServeArgs) -> anyhow::Result<()> {
+    let runtime = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()?;
+    runtime.block_on(async {
+        let app = Application::build(args).await?;
+        app.run_until_stopped().await
+    })
+}

@@ -1,0 +1,230 @@
+//! Planning a run before it is queued: the time steps a scenario will take, what it costs on
+//! this machine, and whether it fits a server's limits. The API's dry run and job creation,
+//! the offline commands and (soon) studies all plan through here, so the rules cannot drift.
+//!
+//! The time step is the solver's own rule ([`StepLimits`]), applied to the inflow state with
+//! safety factors for what the flow does near the obstacle.
+
+use serde::Serialize;
+
+use super::{FieldError, Scenario};
+use crate::solver::config::StepLimits;
+use crate::solver::material::GRAVITY;
+
+/// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
+/// benchmark's 1.2e8 cell-steps/s on 2 threads of this machine (its medians are 1.28–1.41e8,
+/// docs/performance.md), shared evenly.
+pub const THROUGHPUT_PER_THREAD: f64 = 6.0e7;
+/// Most time steps a job may need (the paper's case needs 6e5).
+pub const MAX_STEPS: f64 = 1e9;
+/// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
+pub const WAVE_SPEED_SAFETY: f64 = 1.5;
+/// Thickness near the obstacle relative to the inflow's, for the viscous time-step limit
+/// (the paper's cases reach 3–4 h0 against the block).
+pub const THICKENING: f64 = 4.0;
+
+/// The time steps a scenario will take (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeSteps {
+    /// The solver's limits at the thickened, faster inflow state.
+    pub limits: StepLimits,
+    /// The step before drainage: the smaller limit under `max_time_step_s`.
+    pub dt_s: f64,
+    /// The step from the drainage start on, also under `deposit_max_time_step_s`.
+    pub deposit_dt_s: f64,
+}
+
+impl TimeSteps {
+    /// The steps of a valid scenario.
+    pub fn of(s: &Scenario) -> TimeSteps {
+        let (h0, u0, _) = s.inflow_state();
+        let wave = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
+        let dx = s.domain.length_m / s.domain.cells_x as f64;
+        let dy = s.domain.width_m / s.domain.cells_y as f64;
+        let nu = s.material.material().nu(s.zeta());
+        let limits = StepLimits::new(s.numerics.cfl, dx, dy, [wave, wave], nu, THICKENING * h0);
+        let cap = s.numerics.max_time_step_s;
+        TimeSteps {
+            limits,
+            dt_s: limits.step_s([cap]),
+            deposit_dt_s: limits.step_s([cap, s.numerics.deposit_max_time_step_s]),
+        }
+    }
+}
+
+/// What a scenario costs on a server with `solver_threads` threads per job.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CostEstimate {
+    pub cells: usize,
+    pub time_step_s: f64,
+    pub estimated_steps: f64,
+    pub solver_threads: usize,
+    pub throughput_cell_steps_per_s: f64,
+    pub estimated_seconds: f64,
+}
+
+impl CostEstimate {
+    /// Steps to `end_time_s` at the pre-drainage step, seconds from the benchmark throughput.
+    pub fn of(s: &Scenario, solver_threads: usize) -> CostEstimate {
+        let dt = TimeSteps::of(s).dt_s;
+        // Finite even for degenerate inputs (JSON has no infinity).
+        let steps = (s.schedule.end_time_s / dt).ceil().min(f64::MAX);
+        let throughput = THROUGHPUT_PER_THREAD * solver_threads as f64;
+        let cells = s.cells();
+        CostEstimate {
+            cells,
+            time_step_s: dt,
+            estimated_steps: steps,
+            solver_threads,
+            throughput_cell_steps_per_s: throughput,
+            estimated_seconds: (cells as f64 * steps / throughput).min(f64::MAX),
+        }
+    }
+}
+
+/// A server's limits on the runs it accepts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Largest cells_x × cells_y.
+    pub max_cells: usize,
+    /// Most snapshots, end_time_s / snapshot_interval_s + 1.
+    pub max_snapshots: usize,
+}
+
+impl Limits {
+    /// The problems of a valid scenario under these limits, with pointers into the scenario.
+    pub fn problems(&self, s: &Scenario) -> Vec<FieldError> {
+        let mut problems = Vec::new();
+        let cells = s.domain.cells_x.saturating_mul(s.domain.cells_y);
+        if cells > self.max_cells {
+            problems.push(problem(
+                "/domain",
+                format!(
+                    "cells_x × cells_y = {cells} exceeds this server's limit of {} cells",
+                    self.max_cells
+                ),
+            ));
+        }
+        let (end, interval) = (s.schedule.end_time_s, s.schedule.snapshot_interval_s);
+        if interval > 0.0 && end.is_finite() {
+            let snapshots = (end / interval).floor() + 1.0;
+            if snapshots > self.max_snapshots as f64 {
+                problems.push(problem(
+                    "/schedule/snapshot_interval_s",
+                    format!(
+                        "end_time_s / snapshot_interval_s + 1 = {snapshots} snapshots exceeds this server's limit of {}",
+                        self.max_snapshots
+                    ),
+                ));
+            }
+        }
+        match cap_problem(s) {
+            Some(p) => problems.push(p),
+            None => problems.extend(step_count_problem(s)),
+        }
+        problems
+    }
+}
+
+/// Parses and validates a scenario and checks it against `limits`: the scenario, or every
+/// problem with its pointer into the scenario JSON.
+pub fn accept(json: &serde_json::Value, limits: &Limits) -> Result<Scenario, Vec<FieldError>> {
+    let scenario = super::parse_scenario(json).map_err(|e| e.0)?;
+    let problems = limits.problems(&scenario);
+    if problems.is_empty() {
+        Ok(scenario)
+    } else {
+        Err(problems)
+    }
+}
+
+fn problem(pointer: &str, reason: String) -> FieldError {
+    FieldError {
+        pointer: pointer.into(),
+        reason,
+    }
+}
+
+/// Duration of the deposit phase (s): from the drainage start to the end.
+fn deposit_phase_s(s: &Scenario) -> f64 {
+    let end = s.schedule.end_time_s;
+    s.schedule
+        .drain_start_s
+        .map_or(0.0, |start| (end - start).max(0.0))
+}
+
+/// A time-step cap so small that its phase alone needs more than [`MAX_STEPS`] steps.
+fn cap_problem(s: &Scenario) -> Option<FieldError> {
+    let caps = [
+        (
+            "max_time_step_s",
+            s.numerics.max_time_step_s,
+            s.schedule.end_time_s,
+            "end_time_s",
+        ),
+        (
+            "deposit_max_time_step_s",
+            s.numerics.deposit_max_time_step_s,
+            deposit_phase_s(s),
+            "(end_time_s - drain_start_s)",
+        ),
+    ];
+    caps.into_iter().find_map(|(field, cap, span, span_name)| {
+        let steps = cap.map_or(0.0, |cap| span / cap);
+        (steps > MAX_STEPS).then(|| {
+            problem(
+                &format!("/numerics/{field}"),
+                format!(
+                    "{span_name} / {field} = {steps:.3e} steps exceeds {MAX_STEPS:e}; use a larger cap or null"
+                ),
+            )
+        })
+    })
+}
+
+/// Near ζ1, ν (2.11) grows without bound and the explicit viscous limit shrinks the step:
+/// a run that would need more than [`MAX_STEPS`] steps is refused rather than left running.
+fn step_count_problem(s: &Scenario) -> Option<FieldError> {
+    let dt = TimeSteps::of(s);
+    let deposit = deposit_phase_s(s);
+    let steps = (s.schedule.end_time_s - deposit) / dt.dt_s + deposit / dt.deposit_dt_s;
+    if !(steps.is_nan() || steps > MAX_STEPS) {
+        return None;
+    }
+    let StepLimits { cfl_s, viscous_s } = dt.limits;
+    let (pointer, cause) = if viscous_s <= cfl_s {
+        (
+            "/slope_deg",
+            format!(
+                "the viscous time-step limit is {viscous_s:.3e} s at this slope (ν of (2.11) grows without bound towards zeta1); choose a slope further from zeta1 or coarser cells"
+            ),
+        )
+    } else {
+        (
+            "/domain",
+            format!(
+                "the CFL time step is {cfl_s:.3e} s; use coarser cells or a shorter end_time_s"
+            ),
+        )
+    };
+    Some(problem(
+        pointer,
+        format!(
+            "the run would need about {steps:.3e} time steps to end_time_s, more than {MAX_STEPS:e}: {cause}"
+        ),
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_case_estimate() {
+        let e = CostEstimate::of(&Scenario::default(), 2);
+        // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
+        assert_eq!(e.estimated_steps, 600_000.0);
+        let secs = e.estimated_seconds;
+        assert!((secs - 432_000.0 * 6e5 / 1.2e8).abs() < 1e-6, "{secs}");
+    }
+}
