@@ -35,6 +35,12 @@ pub struct ServeArgs {
     /// Most snapshots one job may store (end_time_s / snapshot_interval_s + 1).
     #[arg(long, env = "CHUTEFLOW_MAX_SNAPSHOTS", default_value_t = 200)]
     pub max_snapshots: usize,
+    /// Most members of one study (422 above).
+    #[arg(long, env = "CHUTEFLOW_MAX_STUDY_MEMBERS", default_value_t = 500)]
+    pub max_study_members: usize,
+    /// Largest estimated wall time of a whole study, in seconds (422 above; default 7 days).
+    #[arg(long, env = "CHUTEFLOW_MAX_STUDY_SECONDS", default_value_t = 604_800.0)]
+    pub max_study_seconds: f64,
     /// Most jobs waiting in the queue; further submissions get 503 with Retry-After.
     #[arg(long, env = "CHUTEFLOW_MAX_QUEUED", default_value_t = 100)]
     pub max_queued: usize,

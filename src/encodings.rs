@@ -7,9 +7,10 @@
 //! cell at column i (x increasing downslope) and row j (y increasing across the slope).
 
 pub mod csv;
+pub mod plot;
 mod png_image;
 
-pub use png_image::{ColourScale, auto_scale, encode_png, encode_png_upscaled};
+pub use png_image::{ColourScale, auto_scale, encode_png, encode_png_upscaled, encode_rgb};
 
 /// Errors of decoding field blobs.
 #[derive(Debug, thiserror::Error)]

@@ -4,7 +4,8 @@
 //!
 //! Dependencies point one way:
 //! `app` (start-up) → `api` (HTTP) → `jobs` (queue, workers) → `storage` (one handle) →
-//! `run` (the run state machine and its reports) → `scenario` (input, validation, planning)
+//! `run` (the run state machine and its reports) → `study` (design studies: members,
+//! tables, plots) → `scenario` (input, validation, planning)
 //! → `solver`, `theory` (pure numerics). `encodings` turns arrays and tables into download
 //! formats (NPY, raw, PNG, CSV); `cli` holds the offline commands.
 //!
@@ -21,4 +22,5 @@ pub mod run;
 pub mod scenario;
 pub mod solver;
 pub(crate) mod storage;
+pub mod study;
 pub mod theory;

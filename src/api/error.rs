@@ -14,6 +14,7 @@ pub const RESULT_NOT_READY: &str =
     "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/result-not-ready";
 /// This service's own problem types.
 pub const INVALID_SCENARIO: &str = "urn:chuteflow:problem:invalid-scenario";
+pub const INVALID_STUDY: &str = "urn:chuteflow:problem:invalid-study";
 pub const JOB_FAILED: &str = "urn:chuteflow:problem:job-failed";
 pub const QUEUE_FULL: &str = "urn:chuteflow:problem:queue-full";
 
@@ -33,10 +34,14 @@ pub enum ApiError {
     ResultNotReady { id: String, status: &'static str },
     #[error("job {id} failed: {message}")]
     JobFailed { id: String, message: String },
+    #[error("no study with id {0:?}")]
+    NoSuchStudy(String),
     #[error("{0}")]
     NotFound(String),
     #[error("the scenario is invalid: {} problem(s)", .0.len())]
     InvalidScenario(Vec<FieldError>),
+    #[error("the study is invalid: {} problem(s)", .0.len())]
+    InvalidStudy(Vec<FieldError>),
     #[error("{0}")]
     BadRequest(String),
     #[error("{0}")]
@@ -61,9 +66,11 @@ impl ApiError {
             ApiError::NoSuchJob(_)
             | ApiError::Dismissed { .. }
             | ApiError::ResultNotReady { .. } => StatusCode::NOT_FOUND,
-            ApiError::NotFound(_) => StatusCode::NOT_FOUND,
+            ApiError::NotFound(_) | ApiError::NoSuchStudy(_) => StatusCode::NOT_FOUND,
             ApiError::JobFailed { .. } => StatusCode::CONFLICT,
-            ApiError::InvalidScenario(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::InvalidScenario(_) | ApiError::InvalidStudy(_) => {
+                StatusCode::UNPROCESSABLE_ENTITY
+            }
             ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
             ApiError::PayloadTooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
@@ -81,6 +88,7 @@ impl ApiError {
             ApiError::ResultNotReady { .. } => RESULT_NOT_READY,
             ApiError::JobFailed { .. } => JOB_FAILED,
             ApiError::InvalidScenario(_) => INVALID_SCENARIO,
+            ApiError::InvalidStudy(_) => INVALID_STUDY,
             ApiError::QueueFull(_) => QUEUE_FULL,
             _ => "about:blank",
         }
@@ -117,7 +125,9 @@ impl IntoResponse for ApiError {
             tracing::error!(error = %self, "request failed");
         }
         let extra = match &self {
-            ApiError::InvalidScenario(errors) => Some(("errors", json!(errors))),
+            ApiError::InvalidScenario(errors) | ApiError::InvalidStudy(errors) => {
+                Some(("errors", json!(errors)))
+            }
             _ => None,
         };
         let mut response = problem(status, self.type_uri(), &self.to_string(), extra);

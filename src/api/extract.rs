@@ -57,3 +57,27 @@ pub fn job_id(raw: &str) -> Result<String, ApiError> {
         .map(|u| u.to_string())
         .map_err(|_| ApiError::NoSuchJob(raw.to_string()))
 }
+
+/// Default and largest page sizes of the lists.
+pub const DEFAULT_LIMIT: u32 = 100;
+pub const MAX_LIMIT: u32 = 1000;
+
+/// The `limit` and `cursor` of a paged list: 400 when out of range or malformed.
+pub fn paging(limit: Option<u32>, cursor: Option<&str>) -> Result<(u32, Option<i64>), ApiError> {
+    let limit = limit.unwrap_or(DEFAULT_LIMIT);
+    if !(1..=MAX_LIMIT).contains(&limit) {
+        return Err(ApiError::BadRequest(format!(
+            "limit must be between 1 and {MAX_LIMIT}"
+        )));
+    }
+    let cursor = match cursor {
+        None => None,
+        Some(c) => Some(
+            c.parse::<i64>()
+                .ok()
+                .filter(|c| *c > 0)
+                .ok_or_else(|| ApiError::BadRequest("invalid cursor".into()))?,
+        ),
+    };
+    Ok((limit, cursor))
+}

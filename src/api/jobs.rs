@@ -45,6 +45,7 @@ pub fn status_info(row: &JobRow) -> Value {
         "eta_s": row.eta_s,
         "cell_steps_per_s": row.cell_steps_per_s,
         "resumed_from_s": row.resumed_from_s,
+        "study": row.study_id.as_ref().map(|s| json!({ "studyID": s, "index": row.study_index })),
         "links": links,
     })
 }

@@ -12,6 +12,8 @@ mod jobs;
 mod meta;
 mod negotiate;
 mod results;
+mod plots;
+mod studies;
 
 pub use meta::OPENAPI_YAML;
 
@@ -101,6 +103,13 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(GET "/jobs/{jobId}/timeseries" => results::timeseries),
         route!(GET "/jobs/{jobId}/snapshots" => downloads::snapshots),
         route!(GET "/jobs/{jobId}/snapshots/{index}/{field}" => downloads::snapshot_field),
+        route!(POST "/studies" => studies::create),
+        route!(GET "/studies" => studies::list),
+        route!(POST "/studies/validate" => studies::validate),
+        route!(GET "/studies/{studyId}" => studies::status),
+        route!(DELETE "/studies/{studyId}" => studies::dismiss),
+        route!(GET "/studies/{studyId}/results" => studies::results),
+        route!(GET "/studies/{studyId}/plots/{name}" => plots::plot),
     ]
 }
 

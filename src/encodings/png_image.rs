@@ -182,16 +182,21 @@ pub fn encode_png_upscaled(
             pixels.extend_from_slice(&line);
         }
     }
+    let w = u32::try_from(width).expect("image width fits in u32");
+    let h = u32::try_from(height).expect("image height fits in u32");
+    encode_rgb(&pixels, w, h)
+}
+
+/// PNG bytes of an 8-bit RGB image, rows top to bottom.
+pub fn encode_rgb(pixels: &[u8], width: u32, height: u32) -> Vec<u8> {
     let mut out = Vec::new();
     {
-        let w = u32::try_from(width).expect("image width fits in u32");
-        let h = u32::try_from(height).expect("image height fits in u32");
-        let mut encoder = png::Encoder::new(&mut out, w, h);
+        let mut encoder = png::Encoder::new(&mut out, width, height);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
         let mut writer = encoder.write_header().expect("PNG header of a valid size");
         writer
-            .write_image_data(&pixels)
+            .write_image_data(pixels)
             .expect("PNG data of the declared size");
         writer.finish().expect("PNG written to memory");
     }

@@ -50,9 +50,11 @@ impl JobStatus {
 macro_rules! status_columns {
     () => {
         "seq, id, process_id, status, message, created, started, finished, updated, progress, \
-         simulated_time_s, end_time_s, step, eta_s, cell_steps_per_s, resumed_from_s"
+         simulated_time_s, end_time_s, step, eta_s, cell_steps_per_s, resumed_from_s, study_id, \
+         study_index"
     };
 }
+pub(super) use status_columns;
 
 /// A job's status row.
 #[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
@@ -73,6 +75,9 @@ pub struct JobRow {
     pub eta_s: Option<f64>,
     pub cell_steps_per_s: Option<f64>,
     pub resumed_from_s: Option<f64>,
+    /// The study this job is a member of, and its index there.
+    pub study_id: Option<String>,
+    pub study_index: Option<i64>,
 }
 
 impl JobRow {
@@ -97,7 +102,8 @@ pub struct Completion {
 }
 
 impl Db {
-    /// Inserts a queued job unless `max_queued` jobs are already waiting (then `None`).
+    /// Inserts a queued job unless `max_queued` single jobs are already waiting (then `None`;
+    /// study members have their own limit).
     pub async fn insert_job(
         &self,
         id: &str,
@@ -110,7 +116,7 @@ impl Db {
         sqlx::query_as(concat!(
             "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
              SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
-             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?6 \
+             WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted' AND study_id IS NULL) < ?6 \
              RETURNING ",
             status_columns!()
         ))
@@ -174,12 +180,17 @@ impl Db {
             .map_err(StorageError::from)
     }
 
-    /// Atomically claims the oldest queued job (FIFO) and marks it running.
+    /// Atomically claims the next queued job and marks it running. Fair between groups: the
+    /// single jobs form one group and each study another; the group served least recently
+    /// (its latest start is the oldest, or it has none) goes next, FIFO within a group. So a
+    /// 300-member study and a single job submitted after it alternate, and studies take turns.
     pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
         let t = now();
         let row: Option<JobRow> = sqlx::query_as(concat!(
             "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running' \
-             WHERE seq = (SELECT seq FROM jobs WHERE status = 'accepted' ORDER BY created, seq LIMIT 1) \
+             WHERE seq = (SELECT j.seq FROM jobs j WHERE j.status = 'accepted' ORDER BY \
+               (SELECT MAX(k.started) FROM jobs k \
+                WHERE COALESCE(k.study_id, '') = COALESCE(j.study_id, '')), j.created, j.seq LIMIT 1) \
              RETURNING ",
             status_columns!()
         ))
@@ -333,25 +344,7 @@ impl Db {
         let Some((seq, status)) = row else {
             return Ok(None);
         };
-        if status != "dismissed" {
-            let t = now();
-            let message = match status.as_str() {
-                "accepted" => "dismissed before it started",
-                "running" => "dismissed while running",
-                _ => "dismissed; its results were removed",
-            };
-            sqlx::query(
-                "UPDATE jobs SET status = 'dismissed', message = ?, result = NULL, eta_s = NULL, \
-                 finished = COALESCE(finished, ?), updated = ? WHERE seq = ?",
-            )
-            .bind(message)
-            .bind(&t)
-            .bind(&t)
-            .bind(seq)
-            .execute(&mut *tx)
-            .await?;
-            blobs::delete_job_data(&mut tx, seq).await?;
-        }
+        dismiss_in(&mut tx, seq, &status).await?;
         let row = sqlx::query_as(concat!(
             "SELECT ",
             status_columns!(),
@@ -363,4 +356,33 @@ impl Db {
         tx.commit().await?;
         Ok(Some(row))
     }
+}
+
+/// Dismisses job `seq` (now `status`) inside a transaction: a queued or running one is marked
+/// dismissed (its worker stops it); a finished one also loses its result, blobs and samples.
+pub(super) async fn dismiss_in(
+    conn: &mut sqlx::SqliteConnection,
+    seq: i64,
+    status: &str,
+) -> sqlx::Result<()> {
+    if status == "dismissed" {
+        return Ok(());
+    }
+    let t = now();
+    let message = match status {
+        "accepted" => "dismissed before it started",
+        "running" => "dismissed while running",
+        _ => "dismissed; its results were removed",
+    };
+    sqlx::query(
+        "UPDATE jobs SET status = 'dismissed', message = ?, result = NULL, eta_s = NULL, \
+         finished = COALESCE(finished, ?), updated = ? WHERE seq = ?",
+    )
+    .bind(message)
+    .bind(&t)
+    .bind(&t)
+    .bind(seq)
+    .execute(&mut *conn)
+    .await?;
+    blobs::delete_job_data(conn, seq).await
 }

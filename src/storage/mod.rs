@@ -7,15 +7,18 @@
 //! Today's back end is one SQLite file in WAL mode (sqlx, runtime-checked queries only):
 //! readers (the API) never wait for the workers' writes, which are short transactions.
 //! [`jobs`] holds the job rows and their state changes, [`blobs`] the field arrays
-//! (snapshots, deposit, solid mask), the time-series samples and the checkpoints,
+//! (snapshots, deposit, solid mask), the time-series samples and the checkpoints, [`studies`]
+//! the studies and their members,
 //! [`compress`] the zlib encoding of large blobs at rest.
 
 mod blobs;
 mod compress;
 mod jobs;
+mod studies;
 
 pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob};
 pub use jobs::{Claimed, Completion, JobRow, JobStatus};
+pub use studies::{MemberRow, NewMember, NewStudy, StudyRow};
 
 /// What storage operations fail with.
 #[derive(Debug, thiserror::Error)]

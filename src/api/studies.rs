@@ -1,0 +1,294 @@
+//! Design studies: `POST /studies` (and the dry run `POST /studies/validate`), the study list,
+//! a study's status, its dismissal, its results table (JSON or CSV) and its plots.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{HeaderMap, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+use super::auth::Authorized;
+use super::error::ApiError;
+use super::extract::{JsonBody, Query, paging};
+use super::negotiate::{self, CSV, JSON};
+use super::{AppState, PROCESS_ID};
+use crate::study::report::{Counts, MemberResult, results_table, table_json};
+use crate::study::{Study, StudyLimits, expand};
+use crate::storage::{MemberRow, NewMember, NewStudy, StudyRow};
+
+/// This server's limits on studies.
+fn limits(state: &AppState) -> StudyLimits {
+    let c = state.config();
+    StudyLimits {
+        member: c.limits(),
+        max_members: c.max_study_members,
+        max_seconds: c.max_study_seconds,
+        solver_threads: state.threads_per_job(),
+    }
+}
+
+/// Expands and checks a study body off the async runtime (thousands of members validate
+/// for a while).
+async fn checked(state: &AppState, body: Value) -> Result<(Study, Value), ApiError> {
+    let limits = limits(state);
+    tokio::task::spawn_blocking(move || expand(&body, &limits).map(|s| (s, body)))
+        .await
+        .map_err(anyhow::Error::from)?
+        .map_err(ApiError::InvalidStudy)
+}
+
+pub async fn create(
+    State(state): State<AppState>,
+    _auth: Authorized,
+    JsonBody(body): JsonBody,
+) -> Result<Response, ApiError> {
+    let (study, body) = checked(&state, body).await?;
+    let id = uuid::Uuid::new_v4().to_string();
+    let members = study
+        .members
+        .iter()
+        .map(|m| {
+            let values: serde_json::Map<String, Value> = m.values.iter().cloned().collect();
+            Ok(NewMember {
+                job_id: uuid::Uuid::new_v4().to_string(),
+                scenario_json: serde_json::to_string(&m.scenario)?,
+                end_time_s: m.scenario.schedule.end_time_s,
+                values_json: Value::Object(values).to_string(),
+            })
+        })
+        .collect::<Result<Vec<_>, serde_json::Error>>()
+        .map_err(anyhow::Error::from)?;
+    let row = state
+        .db()
+        .insert_study(NewStudy {
+            id: &id,
+            name: &study.name,
+            spec_json: &body.to_string(),
+            parameters_json: &json!(study.parameters).to_string(),
+            process_id: PROCESS_ID,
+            members,
+        })
+        .await?;
+    state.jobs().notify_queued();
+    tracing::info!(study = %id, members = study.members.len(), "study queued");
+    let info = study_info(&state, &row).await?;
+    Ok((
+        StatusCode::CREATED,
+        [(header::LOCATION, format!("/studies/{id}"))],
+        Json(info),
+    )
+        .into_response())
+}
+
+pub async fn validate(
+    State(state): State<AppState>,
+    JsonBody(body): JsonBody,
+) -> Result<Json<Value>, ApiError> {
+    let (study, _) = checked(&state, body).await?;
+    let threads = state.threads_per_job();
+    Ok(Json(json!({
+        "valid": true,
+        "name": study.name,
+        "parameters": study.parameters,
+        "members": study.members.len(),
+        "values": study.members.iter().map(|m| m.values.iter().cloned().collect::<serde_json::Map<_, _>>()).collect::<Vec<_>>(),
+        "cost": { "estimated_seconds": study.estimated_seconds(threads), "solver_threads": threads },
+    })))
+}
+
+/// A study by its path id (404 when unknown).
+pub(super) async fn find(state: &AppState, raw: &str) -> Result<StudyRow, ApiError> {
+    let id = uuid::Uuid::parse_str(raw)
+        .map(|u| u.to_string())
+        .map_err(|_| ApiError::NoSuchStudy(raw.to_string()))?;
+    state
+        .db()
+        .study(&id)
+        .await?
+        .ok_or(ApiError::NoSuchStudy(id))
+}
+
+fn parameters(row: &StudyRow) -> Vec<String> {
+    serde_json::from_str(&row.parameters).unwrap_or_default()
+}
+
+fn values(m: &MemberRow) -> Value {
+    m.values_json
+        .as_deref()
+        .and_then(|v| serde_json::from_str(v).ok())
+        .unwrap_or_else(|| json!({}))
+}
+
+/// A study's status document: status and counts from its members, progress, ETA, members.
+async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError> {
+    let members = state.db().study_members(&row.id, false).await?;
+    let counts = Counts::of(members.iter().map(|m| m.job.status.as_str()));
+    let n = members.len().max(1) as f64;
+    let progress = members
+        .iter()
+        .map(|m| match m.job.status.as_str() {
+            "accepted" | "running" => m.job.progress.clamp(0.0, 100.0),
+            _ => 100.0,
+        })
+        .sum::<f64>()
+        / n;
+    let id = &row.id;
+    Ok(json!({
+        "studyID": id,
+        "name": row.name,
+        "status": counts.status(row.dismissed),
+        "created": row.created,
+        "progress": progress.floor() as i64,
+        "eta_s": eta_s(&members),
+        "counts": counts,
+        "parameters": parameters(row),
+        "members": members.iter().map(|m| json!({
+            "index": m.job.study_index,
+            "jobID": m.job.id,
+            "status": m.job.status,
+            "progress": m.job.progress.clamp(0.0, 100.0).floor() as i64,
+            "values": values(m),
+            "reused": m.reused_from.is_some(),
+        })).collect::<Vec<_>>(),
+        "links": [
+            { "href": format!("/studies/{id}"), "rel": "self", "type": JSON, "title": "study status" },
+            { "href": format!("/studies/{id}/results"), "rel": "related", "type": JSON, "title": "results table" },
+            { "href": format!("/studies/{id}/results"), "rel": "alternate", "type": CSV, "title": "results table (CSV)" },
+        ],
+    }))
+}
+
+/// Remaining wall time (s): the members still to run times the mean wall time of those that
+/// ran here, less the running members' progress; `None` before any finished.
+fn eta_s(members: &[MemberRow]) -> Option<f64> {
+    let walls: Vec<f64> = members
+        .iter()
+        .filter(|m| m.job.status == "successful" && m.reused_from.is_none())
+        .filter_map(|m| Some(seconds_between(m.job.started.as_deref()?, m.job.finished.as_deref()?)))
+        .collect();
+    let left: f64 = members
+        .iter()
+        .map(|m| match m.job.status.as_str() {
+            "accepted" => 1.0,
+            "running" => 1.0 - m.job.progress.clamp(0.0, 100.0) / 100.0,
+            _ => 0.0,
+        })
+        .sum();
+    if left == 0.0 {
+        return Some(0.0);
+    }
+    (!walls.is_empty()).then(|| left * walls.iter().sum::<f64>() / walls.len() as f64)
+}
+
+fn seconds_between(a: &str, b: &str) -> f64 {
+    let parse = |s: &str| chrono::DateTime::parse_from_rfc3339(s).ok();
+    match (parse(a), parse(b)) {
+        (Some(a), Some(b)) => (b - a).num_microseconds().unwrap_or(0) as f64 * 1e-6,
+        _ => 0.0,
+    }
+}
+
+pub async fn status(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let row = find(&state, &id).await?;
+    Ok(Json(study_info(&state, &row).await?))
+}
+
+pub async fn dismiss(
+    State(state): State<AppState>,
+    _auth: Authorized,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let row = find(&state, &id).await?;
+    let running = state
+        .db()
+        .dismiss_study(&row.id)
+        .await?
+        .ok_or_else(|| ApiError::NoSuchStudy(row.id.clone()))?;
+    for job in &running {
+        state.jobs().cancel(job);
+    }
+    tracing::info!(study = %row.id, "study dismissed");
+    let row = find(&state, &row.id).await?;
+    Ok(Json(study_info(&state, &row).await?))
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ListQuery {
+    limit: Option<u32>,
+    cursor: Option<String>,
+}
+
+pub async fn list(
+    State(state): State<AppState>,
+    Query(q): Query<ListQuery>,
+) -> Result<Json<Value>, ApiError> {
+    let (limit, cursor) = paging(q.limit, q.cursor.as_deref())?;
+    let mut rows = state.db().list_studies(cursor, limit + 1).await?;
+    let more = rows.len() > limit as usize;
+    rows.truncate(limit as usize);
+    let mut studies = Vec::with_capacity(rows.len());
+    for row in &rows {
+        studies.push(study_info(&state, row).await?);
+    }
+    let mut links = vec![json!({ "href": format!("/studies?limit={limit}"), "rel": "self", "type": JSON })];
+    if let (true, Some(last)) = (more, rows.last()) {
+        links.push(json!({
+            "href": format!("/studies?limit={limit}&cursor={}", last.seq),
+            "rel": "next", "type": JSON, "title": "next page",
+        }));
+    }
+    Ok(Json(json!({ "studies": studies, "links": links })))
+}
+
+/// The results table of a study (partial while it runs).
+pub(super) async fn table(
+    state: &AppState,
+    row: &StudyRow,
+) -> Result<crate::encodings::csv::Table, ApiError> {
+    let members = state.db().study_members(&row.id, true).await?;
+    let values: Vec<Value> = members.iter().map(values).collect();
+    let results: Vec<Option<Value>> = members
+        .iter()
+        .map(|m| m.result_json.as_deref().and_then(|r| serde_json::from_str(r).ok()))
+        .collect();
+    let rows: Vec<MemberResult> = members
+        .iter()
+        .zip(&values)
+        .zip(&results)
+        .map(|((m, v), r)| MemberResult {
+            index: m.job.study_index.unwrap_or(0) as usize,
+            job_id: &m.job.id,
+            status: &m.job.status,
+            values: v,
+            result: r.as_ref(),
+            reused: m.reused_from.is_some(),
+        })
+        .collect();
+    Ok(results_table(&parameters(row), &rows))
+}
+
+pub async fn results(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let row = find(&state, &id).await?;
+    let format = negotiate::choose(&headers, &[JSON, CSV])?;
+    let table = table(&state, &row).await?;
+    if format == CSV {
+        return Ok((
+            [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
+            table.to_csv(),
+        )
+            .into_response());
+    }
+    let mut doc = table_json(&table);
+    doc["studyID"] = json!(row.id);
+    doc["status"] = study_info(&state, &row).await?["status"].clone();
+    Ok(Json(doc).into_response())
+}

@@ -1,0 +1,245 @@
+//! Studies and their member jobs. A study row holds the body as submitted and the varied
+//! pointers; members are ordinary job rows carrying the study's id, their index and values.
+//! A member whose scenario equals that of a successful job reuses its result and outputs
+//! (copied, so that dismissing one never touches the other).
+
+use serde::Serialize;
+use sqlx::SqliteConnection;
+
+use super::jobs::{JobRow, dismiss_in};
+use super::{Db, StorageError, now, write_tx};
+
+/// A study's row.
+#[derive(Debug, Clone, PartialEq, sqlx::FromRow, Serialize)]
+pub struct StudyRow {
+    pub seq: i64,
+    pub id: String,
+    pub name: String,
+    /// The study body as submitted (JSON).
+    pub spec: String,
+    /// The varied pointers (JSON array).
+    pub parameters: String,
+    pub created: String,
+    pub dismissed: bool,
+}
+
+/// A member to insert.
+pub struct NewMember {
+    pub job_id: String,
+    pub scenario_json: String,
+    pub end_time_s: f64,
+    /// pointer → value (JSON object).
+    pub values_json: String,
+}
+
+/// A study to insert.
+pub struct NewStudy<'a> {
+    pub id: &'a str,
+    pub name: &'a str,
+    pub spec_json: &'a str,
+    pub parameters_json: &'a str,
+    pub process_id: &'a str,
+    pub members: Vec<NewMember>,
+}
+
+/// A member's job with what the study tables need.
+#[derive(Debug, Clone)]
+pub struct MemberRow {
+    pub job: JobRow,
+    pub values_json: Option<String>,
+    pub result_json: Option<String>,
+    /// The job whose results this member reused, if any.
+    pub reused_from: Option<String>,
+}
+
+/// The columns of [`StudyRow`].
+macro_rules! study_columns {
+    () => {
+        "seq, id, name, spec, parameters, created, dismissed"
+    };
+}
+
+impl Db {
+    /// Stores a study and all its members in one transaction: members with the scenario of
+    /// a successful job reuse its results, the others are queued.
+    pub async fn insert_study(&self, s: NewStudy<'_>) -> Result<StudyRow, StorageError> {
+        let mut tx = write_tx(&self.pool).await?;
+        let t = now();
+        let row: StudyRow = sqlx::query_as(concat!(
+            "INSERT INTO studies (id, name, spec, parameters, created) VALUES (?, ?, ?, ?, ?) \
+             RETURNING ",
+            study_columns!()
+        ))
+        .bind(s.id)
+        .bind(s.name)
+        .bind(s.spec_json)
+        .bind(s.parameters_json)
+        .bind(&t)
+        .fetch_one(&mut *tx)
+        .await?;
+        for (index, m) in s.members.iter().enumerate() {
+            insert_member(&mut tx, &s, index, m, &t).await?;
+        }
+        tx.commit().await?;
+        Ok(row)
+    }
+
+    /// Studies newest first, starting below the cursor `before_seq`; at most `limit`.
+    pub async fn list_studies(
+        &self,
+        before_seq: Option<i64>,
+        limit: u32,
+    ) -> Result<Vec<StudyRow>, StorageError> {
+        Ok(sqlx::query_as(concat!(
+            "SELECT ",
+            study_columns!(),
+            " FROM studies WHERE (?1 IS NULL OR seq < ?1) ORDER BY seq DESC LIMIT ?2"
+        ))
+        .bind(before_seq)
+        .bind(i64::from(limit))
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// A study's row.
+    pub async fn study(&self, id: &str) -> Result<Option<StudyRow>, StorageError> {
+        Ok(
+            sqlx::query_as(concat!("SELECT ", study_columns!(), " FROM studies WHERE id = ?"))
+                .bind(id)
+                .fetch_optional(&self.pool)
+                .await?,
+        )
+    }
+
+    /// A study's members in index order, with the results of the successful ones when
+    /// `with_results`.
+    pub async fn study_members(
+        &self,
+        study_id: &str,
+        with_results: bool,
+    ) -> Result<Vec<MemberRow>, StorageError> {
+        let jobs: Vec<JobRow> = sqlx::query_as(concat!(
+            "SELECT ",
+            super::jobs::status_columns!(),
+            " FROM jobs WHERE study_id = ? ORDER BY study_index"
+        ))
+        .bind(study_id)
+        .fetch_all(&self.pool)
+        .await?;
+        let extra: Vec<(Option<String>, Option<String>, Option<String>)> = sqlx::query_as(
+            "SELECT study_values, CASE WHEN ?2 THEN result END, reused_from FROM jobs \
+             WHERE study_id = ?1 ORDER BY study_index",
+        )
+        .bind(study_id)
+        .bind(with_results)
+        .fetch_all(&self.pool)
+        .await?;
+        Ok(jobs
+            .into_iter()
+            .zip(extra)
+            .map(|(job, (values_json, result_json, reused_from))| MemberRow {
+                job,
+                values_json,
+                result_json,
+                reused_from,
+            })
+            .collect())
+    }
+
+    /// Dismisses a study and every member (each as `DELETE /jobs/{id}` would); returns the
+    /// ids of members that were running (their workers are to be told), or `None` for an
+    /// unknown study.
+    pub async fn dismiss_study(&self, id: &str) -> Result<Option<Vec<String>>, StorageError> {
+        let mut tx = write_tx(&self.pool).await?;
+        let found = sqlx::query("UPDATE studies SET dismissed = 1 WHERE id = ?")
+            .bind(id)
+            .execute(&mut *tx)
+            .await?;
+        if found.rows_affected() == 0 {
+            return Ok(None);
+        }
+        let members: Vec<(i64, String, String)> =
+            sqlx::query_as("SELECT seq, id, status FROM jobs WHERE study_id = ?")
+                .bind(id)
+                .fetch_all(&mut *tx)
+                .await?;
+        let mut running = Vec::new();
+        for (seq, job_id, status) in members {
+            if status == "running" {
+                running.push(job_id);
+            }
+            dismiss_in(&mut tx, seq, &status).await?;
+        }
+        tx.commit().await?;
+        Ok(Some(running))
+    }
+}
+
+/// Inserts member `index`: reusing a successful job with the same scenario, or queued.
+async fn insert_member(
+    tx: &mut SqliteConnection,
+    s: &NewStudy<'_>,
+    index: usize,
+    m: &NewMember,
+    t: &str,
+) -> sqlx::Result<()> {
+    let source: Option<(i64, String)> = sqlx::query_as(
+        "SELECT seq, id FROM jobs WHERE scenario = ? AND status = 'successful' \
+         ORDER BY seq DESC LIMIT 1",
+    )
+    .bind(&m.scenario_json)
+    .fetch_optional(&mut *tx)
+    .await?;
+    let (status, message) = match &source {
+        Some((_, from)) => (
+            "successful",
+            format!("finished: reused the results of job {from} (identical scenario)"),
+        ),
+        None => ("accepted", "queued".to_string()),
+    };
+    let done = sqlx::query(
+        "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s, \
+         study_id, study_index, study_values) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+    )
+    .bind(&m.job_id)
+    .bind(s.process_id)
+    .bind(status)
+    .bind(&m.scenario_json)
+    .bind(&message)
+    .bind(t)
+    .bind(t)
+    .bind(m.end_time_s)
+    .bind(s.id)
+    .bind(index as i64)
+    .bind(&m.values_json)
+    .execute(&mut *tx)
+    .await?;
+    let Some((from_seq, from_id)) = source else {
+        return Ok(());
+    };
+    let seq = done.last_insert_rowid();
+    sqlx::query(
+        "UPDATE jobs SET (result, started, finished, progress, simulated_time_s, step, eta_s, \
+         cell_steps_per_s, reused_from) = (SELECT result, ?1, ?1, 100, simulated_time_s, step, 0, \
+         cell_steps_per_s, ?2 FROM jobs WHERE seq = ?3) WHERE seq = ?4",
+    )
+    .bind(t)
+    .bind(&from_id)
+    .bind(from_seq)
+    .bind(seq)
+    .execute(&mut *tx)
+    .await?;
+    for copy in [
+        "INSERT INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data) \
+         SELECT ?1, kind, idx, field, rows, cols, compressed, raw_len, data FROM blobs WHERE job_seq = ?2",
+        "INSERT INTO snapshots (job_seq, idx, time_s) SELECT ?1, idx, time_s FROM snapshots WHERE job_seq = ?2",
+        "INSERT INTO samples (job_seq, idx, data) SELECT ?1, idx, data FROM samples WHERE job_seq = ?2",
+    ] {
+        sqlx::query(copy)
+            .bind(seq)
+            .bind(from_seq)
+            .execute(&mut *tx)
+            .await?;
+    }
+    Ok(())
+}

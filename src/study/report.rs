@@ -1,0 +1,230 @@
+//! What a study reports: its status from its members', and the results table (one row per
+//! member: the varied values, the status, the steady and deposit metrics beside the paper's
+//! predictions (7.16), (7.23), (8.8) and the ratios, the wall time).
+
+use serde::Serialize;
+use serde_json::Value;
+
+use crate::encodings::csv::{Cell, Table};
+
+/// OGC-like status of a study, from its members'.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StudyStatus {
+    Accepted,
+    Running,
+    Successful,
+    Failed,
+    Dismissed,
+}
+
+/// Members per status.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+pub struct Counts {
+    pub accepted: usize,
+    pub running: usize,
+    pub successful: usize,
+    pub failed: usize,
+    pub dismissed: usize,
+}
+
+impl Counts {
+    /// Counts members by their status names.
+    pub fn of<'a>(statuses: impl IntoIterator<Item = &'a str>) -> Counts {
+        let mut c = Counts::default();
+        for s in statuses {
+            match s {
+                "accepted" => c.accepted += 1,
+                "running" => c.running += 1,
+                "successful" => c.successful += 1,
+                "failed" => c.failed += 1,
+                _ => c.dismissed += 1,
+            }
+        }
+        c
+    }
+
+    pub fn total(&self) -> usize {
+        self.accepted + self.running + self.successful + self.failed + self.dismissed
+    }
+
+    /// `accepted` while nothing started, `running` until every member finished, then
+    /// `successful` when all succeeded, else `failed`; `dismissed` when the study was.
+    pub fn status(&self, dismissed: bool) -> StudyStatus {
+        if dismissed {
+            StudyStatus::Dismissed
+        } else if self.accepted == self.total() {
+            StudyStatus::Accepted
+        } else if self.accepted + self.running > 0 {
+            StudyStatus::Running
+        } else if self.successful == self.total() {
+            StudyStatus::Successful
+        } else {
+            StudyStatus::Failed
+        }
+    }
+}
+
+/// One metric column: its name and where it sits in a stored job result.
+struct Metric {
+    column: &'static str,
+    path: &'static [&'static str],
+}
+
+const fn m(column: &'static str, path: &'static [&'static str]) -> Metric {
+    Metric { column, path }
+}
+
+/// The metric columns, in table order. Ratios follow their pair (simulated / theory).
+const METRICS: [Metric; 16] = [
+    m("froude", &["inflow", "froude"]),
+    m("inflow_thickness_m", &["inflow", "thickness_m"]),
+    m("dead_zone_length_m", &["steady", "dead_zone_length_m"]),
+    m("theory_dead_zone_length_m", &["theory", "dead_zone_length_m"]),
+    m("vacuum_length_m", &["steady", "vacuum_length_m"]),
+    m("theory_vacuum_length_m", &["theory", "vacuum_length_m"]),
+    m("stagnation_thickness_m", &["steady", "stagnation_thickness_m"]),
+    m("theory_stagnation_thickness_m", &["theory", "stagnation_thickness_m"]),
+    m("corner_thickness_m", &["steady", "corner_thickness_m"]),
+    m("max_thickness_m", &["steady", "max_thickness_m"]),
+    m("deposit_pile_length_m", &["deposit", "pile_length_m"]),
+    m("deposit_vacuum_length_m", &["deposit", "vacuum_length_m"]),
+    m("deposit_far_field_thickness_m", &["deposit", "far_field_thickness_m"]),
+    m("h_stop_m", &["theory", "h_stop_m"]),
+    m("mass_balance_relative_error", &["mass_balance", "relative_error"]),
+    m("wall_time_s", &["run", "wall_time_s"]),
+];
+
+/// (ratio column, numerator column, denominator column).
+const RATIOS: [(&str, &str, &str); 4] = [
+    ("dead_zone_ratio", "dead_zone_length_m", "theory_dead_zone_length_m"),
+    ("vacuum_ratio", "vacuum_length_m", "theory_vacuum_length_m"),
+    ("stagnation_ratio", "stagnation_thickness_m", "theory_stagnation_thickness_m"),
+    ("deposit_far_field_ratio", "deposit_far_field_thickness_m", "h_stop_m"),
+];
+
+/// The metric and ratio column names.
+pub fn metric_columns() -> impl Iterator<Item = &'static str> {
+    METRICS.iter().map(|m| m.column).chain(RATIOS.iter().map(|r| r.0))
+}
+
+/// A member as the table needs it.
+pub struct MemberResult<'a> {
+    pub index: usize,
+    pub job_id: &'a str,
+    pub status: &'a str,
+    /// pointer → value.
+    pub values: &'a Value,
+    /// The stored result JSON of a successful member.
+    pub result: Option<&'a Value>,
+    pub reused: bool,
+}
+
+/// The results table of a study with `parameters` varied: a row per member, in order.
+pub fn results_table(parameters: &[String], members: &[MemberResult]) -> Table {
+    let mut columns: Vec<String> = ["index", "jobID", "status"].map(String::from).to_vec();
+    columns.extend(parameters.iter().cloned());
+    columns.extend(metric_columns().map(String::from));
+    columns.push("reused".into());
+    let mut table = Table::new(columns);
+    for member in members {
+        let mut row = vec![
+            Cell::Integer(member.index as i64),
+            Cell::Text(member.job_id.into()),
+            Cell::Text(member.status.into()),
+        ];
+        row.extend(parameters.iter().map(|p| value_cell(member.values.get(p))));
+        let metrics: Vec<Option<f64>> = METRICS
+            .iter()
+            .map(|m| member.result.and_then(|r| number_at(r, m.path)))
+            .collect();
+        let by_name = |name: &str| {
+            METRICS
+                .iter()
+                .position(|m| m.column == name)
+                .and_then(|k| metrics[k])
+        };
+        let ratios: Vec<Option<f64>> = RATIOS
+            .iter()
+            .map(|(_, num, den)| match (by_name(num), by_name(den)) {
+                (Some(a), Some(b)) if b != 0.0 => Some(a / b),
+                _ => None,
+            })
+            .collect();
+        row.extend(metrics.into_iter().chain(ratios).map(Cell::from));
+        row.push(Cell::Text(member.reused.to_string()));
+        table.push(row);
+    }
+    table
+}
+
+fn number_at(doc: &Value, path: &[&str]) -> Option<f64> {
+    path.iter().try_fold(doc, |v, k| v.get(k))?.as_f64()
+}
+
+fn value_cell(v: Option<&Value>) -> Cell {
+    match v {
+        None | Some(Value::Null) => Cell::Empty,
+        Some(Value::Number(n)) => n.as_f64().map_or(Cell::Empty, Cell::Number),
+        Some(Value::String(s)) => Cell::Text(s.clone()),
+        Some(other) => Cell::Text(other.to_string()),
+    }
+}
+
+/// A table as JSON: `{"columns": [...], "rows": [[...], ...]}` with numbers, strings and nulls.
+pub fn table_json(table: &Table) -> Value {
+    let cell = |c: &Cell| match c {
+        Cell::Empty => Value::Null,
+        Cell::Integer(i) => Value::from(*i),
+        Cell::Number(x) => serde_json::Number::from_f64(*x).map_or(Value::Null, Value::Number),
+        Cell::Text(s) if s == "true" || s == "false" => Value::Bool(s == "true"),
+        Cell::Text(s) => Value::String(s.clone()),
+    };
+    serde_json::json!({
+        "columns": table.columns,
+        "rows": table.rows.iter().map(|r| r.iter().map(cell).collect::<Vec<_>>()).collect::<Vec<_>>(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn status_from_counts() {
+        let c = |s: &[&str]| Counts::of(s.iter().copied());
+        assert_eq!(c(&["accepted", "accepted"]).status(false), StudyStatus::Accepted);
+        assert_eq!(c(&["successful", "accepted"]).status(false), StudyStatus::Running);
+        assert_eq!(c(&["successful", "successful"]).status(false), StudyStatus::Successful);
+        assert_eq!(c(&["successful", "failed"]).status(false), StudyStatus::Failed);
+        assert_eq!(c(&["successful"]).status(true), StudyStatus::Dismissed);
+    }
+
+    #[test]
+    fn rows_carry_values_metrics_and_ratios() {
+        let result = json!({
+            "steady": {"dead_zone_length_m": 0.2, "vacuum_length_m": null},
+            "theory": {"dead_zone_length_m": 0.25, "vacuum_length_m": 0.3},
+        });
+        let values = json!({"/slope_deg": 34.0});
+        let t = results_table(
+            &["/slope_deg".into()],
+            &[MemberResult {
+                index: 0,
+                job_id: "j",
+                status: "successful",
+                values: &values,
+                result: Some(&result),
+                reused: false,
+            }],
+        );
+        let col = |name: &str| t.columns.iter().position(|c| c == name).unwrap();
+        let row = &t.rows[0];
+        assert_eq!(row[col("/slope_deg")], Cell::Number(34.0));
+        assert_eq!(row[col("dead_zone_length_m")], Cell::Number(0.2));
+        assert_eq!(row[col("dead_zone_ratio")], Cell::Number(0.2 / 0.25));
+        assert_eq!(row[col("vacuum_ratio")], Cell::Empty);
+        assert_eq!(row.len(), t.columns.len());
+    }
+}
