@@ -21,6 +21,7 @@ tags:
   - name: service
   - name: processes
   - name: jobs
+  - name: studies
 paths:
   /:
     get:
@@ -315,6 +316,176 @@ paths:
         "406": { $ref: "#/components/responses/NotAcceptable" }
         default: { $ref: "#/components/responses/Problem" }
 
+  /studies:
+    post:
+      tags: [studies]
+      operationId: createStudy
+      summary: Create a design study (many member jobs)
+      description: |
+        Builds every member (`base` with `vary` axes combined as a `grid` or `zip`, or an
+        explicit `members` list), validates each against this server's limits, and queues
+        them as ordinary jobs in one transaction. A member whose scenario equals that of a
+        successful job reuses its results (`reused: true`). `422` names each problem with a
+        pointer into the study body (e.g. `/vary/1/values/2`).
+      security:
+        - bearerAuth: []
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/StudyRequest" }
+      responses:
+        "201":
+          description: The study was created and its members queued.
+          headers:
+            Location:
+              description: The study's status URL, `/studies/{studyId}`.
+              required: true
+              schema: { type: string }
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyInfo" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "413": { $ref: "#/components/responses/PayloadTooLarge" }
+        "415": { $ref: "#/components/responses/UnsupportedMediaType" }
+        "422": { $ref: "#/components/responses/InvalidStudy" }
+        default: { $ref: "#/components/responses/Problem" }
+    get:
+      tags: [studies]
+      operationId: getStudies
+      summary: Studies, newest first, with cursor paging
+      parameters:
+        - name: limit
+          in: query
+          required: false
+          schema: { type: integer, minimum: 1, maximum: 1000, default: 100 }
+        - name: cursor
+          in: query
+          required: false
+          schema: { type: integer, minimum: 1, maximum: 9223372036854775807 }
+      responses:
+        "200":
+          description: One page of studies; a `next` link when more follow.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyList" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        default: { $ref: "#/components/responses/Problem" }
+  /studies/validate:
+    post:
+      tags: [studies]
+      operationId: validateStudy
+      summary: Check a study without queueing it
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: "#/components/schemas/StudyRequest" }
+      responses:
+        "200":
+          description: The study is valid; its members' varied values and estimated cost.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyValidation" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "413": { $ref: "#/components/responses/PayloadTooLarge" }
+        "415": { $ref: "#/components/responses/UnsupportedMediaType" }
+        "422": { $ref: "#/components/responses/InvalidStudy" }
+        default: { $ref: "#/components/responses/Problem" }
+  /studies/{studyId}:
+    parameters:
+      - $ref: "#/components/parameters/studyId"
+    get:
+      tags: [studies]
+      operationId: getStudy
+      summary: Status of a study and its members
+      responses:
+        "200":
+          description: The study's status.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyInfo" }
+        "404": { $ref: "#/components/responses/NoSuchStudy" }
+        default: { $ref: "#/components/responses/Problem" }
+    delete:
+      tags: [studies]
+      operationId: dismissStudy
+      summary: Dismiss a study and every member
+      security:
+        - bearerAuth: []
+      responses:
+        "200":
+          description: The study's status, `dismissed`.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyInfo" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "404": { $ref: "#/components/responses/NoSuchStudy" }
+        default: { $ref: "#/components/responses/Problem" }
+  /studies/{studyId}/results:
+    parameters:
+      - $ref: "#/components/parameters/studyId"
+    get:
+      tags: [studies]
+      operationId: getStudyResults
+      summary: The results table of a study (partial while it runs)
+      description: |
+        One row per member: index, job id, status, the varied values (columns named by their
+        pointers), the steady and deposit metrics beside the paper's predictions (7.16),
+        (7.23), (8.8) and the simulated/theory ratios, the wall time. JSON (columns + rows)
+        or CSV (`Accept: text/csv`).
+      responses:
+        "200":
+          description: The table.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/StudyTable" }
+            text/csv:
+              schema: { type: string }
+        "404": { $ref: "#/components/responses/NoSuchStudy" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        default: { $ref: "#/components/responses/Problem" }
+  /studies/{studyId}/plots/{name}:
+    parameters:
+      - $ref: "#/components/parameters/studyId"
+      - name: name
+        in: path
+        required: true
+        schema:
+          type: string
+          enum: [dead-zone-collapse, vacuum, vacuum-froude, metric-vs-parameter, deposits]
+      - name: format
+        in: query
+        required: false
+        schema: { type: string, enum: [svg, png] }
+      - name: metric
+        in: query
+        required: false
+        description: With metric-vs-parameter, a column of the results table.
+        schema: { type: string }
+      - name: parameter
+        in: query
+        required: false
+        description: With metric-vs-parameter, a varied pointer (a column of the results table).
+        schema: { type: string }
+    get:
+      tags: [studies]
+      operationId: getStudyPlot
+      summary: A figure of a study (SVG or PNG)
+      responses:
+        "200":
+          description: The figure, by `?format=` or the `Accept` header.
+          content:
+            image/svg+xml:
+              schema: { type: string }
+            image/png:
+              schema: { type: string, format: binary }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "404": { $ref: "#/components/responses/NoSuchStudy" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        default: { $ref: "#/components/responses/Problem" }
+
 components:
   securitySchemes:
     bearerAuth:
@@ -324,6 +495,11 @@ components:
   parameters:
     jobId:
       name: jobId
+      in: path
+      required: true
+      schema: { type: string, format: uuid }
+    studyId:
+      name: studyId
       in: path
       required: true
       schema: { type: string, format: uuid }
@@ -418,6 +594,18 @@ components:
       description: |
         The scenario is invalid or exceeds this server's limits (cells, snapshots); `errors`
         names every bad field by its JSON pointer in the request body (`/inputs/...`).
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/ValidationProblem" }
+    NoSuchStudy:
+      description: No such study, no such plot, or no such field.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    InvalidStudy:
+      description: |
+        The study is invalid or exceeds this server's limits; `errors` names every problem by
+        its JSON pointer in the study body (`/vary/0/values/2`, `/members/3/slope_deg`, ...).
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/ValidationProblem" }
@@ -578,7 +766,117 @@ components:
         eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds to the end." }
         cell_steps_per_s: { type: number, nullable: true, description: "Solver throughput." }
         resumed_from_s: { type: number, nullable: true, description: "Simulated time of the checkpoint the job was last resumed from after a restart." }
+        study:
+          type: object
+          nullable: true
+          description: The study this job is a member of, with its index there.
+          required: [studyID, index]
+          properties:
+            studyID: { type: string, format: uuid }
+            index: { type: integer, minimum: 0 }
         links: { $ref: "#/components/schemas/Links" }
+    StudyRequest:
+      type: object
+      description: |
+        `{"name", "base": <scenario>, "vary": [{"pointer", "values"}], "combine"}` or
+        `{"name", "members": [<scenario>, ...]}`. Pointers (RFC 6901) address members of the
+        base scenario with every default filled in (e.g. `/slope_deg`, `/obstacles/0/width_m`,
+        or `/obstacles` with lists of obstacles as values).
+      additionalProperties: false
+      properties:
+        name: { type: string, minLength: 1, maxLength: 200 }
+        base: { $ref: "#/components/schemas/Scenario" }
+        vary:
+          type: array
+          minItems: 1
+          items:
+            type: object
+            additionalProperties: false
+            required: [pointer, values]
+            properties:
+              pointer: { type: string, pattern: "^/" }
+              values: { type: array, minItems: 1, items: {} }
+        combine: { type: string, enum: [grid, zip], default: grid }
+        members:
+          type: array
+          minItems: 1
+          items: { $ref: "#/components/schemas/Scenario" }
+    StudyStatus:
+      type: string
+      enum: [accepted, running, successful, failed, dismissed]
+    StudyInfo:
+      type: object
+      required: [studyID, name, status, created, progress, counts, parameters, members, links]
+      properties:
+        studyID: { type: string, format: uuid }
+        name: { type: string }
+        status: { $ref: "#/components/schemas/StudyStatus" }
+        created: { type: string, format: date-time }
+        progress: { type: integer, minimum: 0, maximum: 100 }
+        eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds until every member has finished." }
+        counts:
+          type: object
+          required: [accepted, running, successful, failed, dismissed]
+          properties:
+            accepted: { type: integer, minimum: 0 }
+            running: { type: integer, minimum: 0 }
+            successful: { type: integer, minimum: 0 }
+            failed: { type: integer, minimum: 0 }
+            dismissed: { type: integer, minimum: 0 }
+        parameters: { type: array, items: { type: string } }
+        members:
+          type: array
+          items:
+            type: object
+            required: [index, jobID, status, progress, values, reused]
+            properties:
+              index: { type: integer, minimum: 0 }
+              jobID: { type: string, format: uuid }
+              status: { $ref: "#/components/schemas/JobStatus" }
+              progress: { type: integer, minimum: 0, maximum: 100 }
+              values: { type: object, additionalProperties: true }
+              reused: { type: boolean, description: "The member reused the results of an identical finished job." }
+        links: { $ref: "#/components/schemas/Links" }
+    StudyList:
+      type: object
+      required: [studies, links]
+      properties:
+        studies:
+          type: array
+          items: { $ref: "#/components/schemas/StudyInfo" }
+        links: { $ref: "#/components/schemas/Links" }
+    StudyValidation:
+      type: object
+      required: [valid, name, parameters, members, values, cost]
+      properties:
+        valid: { type: boolean }
+        name: { type: string }
+        parameters: { type: array, items: { type: string } }
+        members: { type: integer, minimum: 1 }
+        values: { type: array, items: { type: object, additionalProperties: true } }
+        cost:
+          type: object
+          required: [estimated_seconds, solver_threads]
+          properties:
+            estimated_seconds: { type: number }
+            solver_threads: { type: integer }
+    StudyTable:
+      type: object
+      required: [studyID, status, columns, rows]
+      properties:
+        studyID: { type: string, format: uuid }
+        status: { $ref: "#/components/schemas/StudyStatus" }
+        columns: { type: array, items: { type: string } }
+        rows:
+          type: array
+          items:
+            type: array
+            items:
+              nullable: true
+              oneOf:
+                - { type: number }
+                - { type: string }
+                - { type: boolean }
     JobList:
       type: object
       required: [jobs, links]

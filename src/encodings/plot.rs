@@ -1,6 +1,7 @@
 //! Charts as SVG or PNG from one drawing code (plotters): line/point charts with titles,
 //! axis labels with units and legends, and small multiples of fields on one colour scale
-//! with a colour bar. PNG text uses the embedded DejaVu Sans (its licence beside it).
+//! with a colour bar. Text is measured (and drawn in PNGs) with the embedded DejaVu Sans
+//! (its licence beside it).
 
 use std::sync::Once;
 
@@ -84,6 +85,8 @@ trait Drawing {
 }
 
 fn to_format<D: Drawing>(d: &D, format: Format) -> Result<Vec<u8>, PlotError> {
+    // Both backends measure text with the registered font.
+    register_font();
     let (w, h) = d.size();
     match format {
         Format::Svg => {
@@ -96,7 +99,6 @@ fn to_format<D: Drawing>(d: &D, format: Format) -> Result<Vec<u8>, PlotError> {
             Ok(svg.into_bytes())
         }
         Format::Png => {
-            register_font();
             let mut rgb = vec![0u8; (w * h * 3) as usize];
             {
                 let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
