@@ -20,6 +20,8 @@ enum Command {
     Serve(chuteflow::config::ServeArgs),
     /// Run one scenario to completion and write its outputs to a directory.
     Run(chuteflow::cli::RunArgs),
+    /// Run a design study locally: its members, results table and plots, to a directory.
+    Study(chuteflow::cli::StudyArgs),
     /// Measure solver throughput (cell-steps per second) on the paper's supercritical case.
     Bench(chuteflow::cli::BenchArgs),
 }
@@ -28,6 +30,7 @@ fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Some(Command::Run(args)) => chuteflow::cli::run(args),
+        Some(Command::Study(args)) => chuteflow::cli::study(args),
         Some(Command::Bench(args)) => chuteflow::cli::bench(args),
         Some(Command::Serve(args)) => serve(args),
         None => serve(chuteflow::config::ServeArgs::from_env()),

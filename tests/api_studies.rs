@@ -24,7 +24,13 @@ fn grid_study() -> Value {
 }
 
 async fn post(api: &Api, path: &str, body: &Value) -> (u16, Value) {
-    let r = api.client.post(api.url(path)).json(body).send().await.expect("POST");
+    let r = api
+        .client
+        .post(api.url(path))
+        .json(body)
+        .send()
+        .await
+        .expect("POST");
     (r.status().as_u16(), r.json().await.expect("JSON"))
 }
 
@@ -60,9 +66,20 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     let id = created["studyID"].as_str().unwrap().to_string();
     assert_eq!(created["members"].as_array().unwrap().len(), 4);
     // Grid order: the first axis slowest.
-    let values: Vec<Value> = created["members"].as_array().unwrap().iter().map(|m| m["values"].clone()).collect();
-    assert_eq!(values[1], json!({"/slope_deg": 34.0, "/obstacles/0/width_m": 0.08}));
-    assert_eq!(values[2], json!({"/slope_deg": 35.0, "/obstacles/0/width_m": 0.06}));
+    let values: Vec<Value> = created["members"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["values"].clone())
+        .collect();
+    assert_eq!(
+        values[1],
+        json!({"/slope_deg": 34.0, "/obstacles/0/width_m": 0.08})
+    );
+    assert_eq!(
+        values[2],
+        json!({"/slope_deg": 35.0, "/obstacles/0/width_m": 0.06})
+    );
 
     let done = wait_study(&app, &id, "successful").await;
     assert_eq!(done["counts"]["successful"], 4);
@@ -84,12 +101,22 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         for (col, path) in [
             ("froude", ["inflow", "froude"]),
             ("dead_zone_length_m", ["steady", "dead_zone_length_m"]),
-            ("theory_dead_zone_length_m", ["theory", "dead_zone_length_m"]),
+            (
+                "theory_dead_zone_length_m",
+                ["theory", "dead_zone_length_m"],
+            ),
             ("vacuum_length_m", ["steady", "vacuum_length_m"]),
-            ("deposit_far_field_thickness_m", ["deposit", "far_field_thickness_m"]),
+            (
+                "deposit_far_field_thickness_m",
+                ["deposit", "far_field_thickness_m"],
+            ),
             ("wall_time_s", ["run", "wall_time_s"]),
         ] {
-            assert_eq!(row[column(&table, col)], result[path[0]][path[1]], "{col} of member {k}");
+            assert_eq!(
+                row[column(&table, col)],
+                result[path[0]][path[1]],
+                "{col} of member {k}"
+            );
         }
     }
     // The same table as CSV: a header and one line per member.
@@ -104,12 +131,18 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         .await
         .unwrap();
     assert_eq!(csv.lines().count(), 5);
-    assert!(csv.starts_with("index,jobID,status,/slope_deg,/obstacles/0/width_m,"), "{csv}");
+    assert!(
+        csv.starts_with("index,jobID,status,/slope_deg,/obstacles/0/width_m,"),
+        "{csv}"
+    );
 
     for (plot, media) in [
         ("dead-zone-collapse?format=svg", "image/svg+xml"),
         ("vacuum?format=png", "image/png"),
-        ("metric-vs-parameter?metric=max_thickness_m&parameter=/slope_deg&format=svg", "image/svg+xml"),
+        (
+            "metric-vs-parameter?metric=max_thickness_m&parameter=/slope_deg&format=svg",
+            "image/svg+xml",
+        ),
         ("deposits?format=png", "image/png"),
     ] {
         let r = app.get(&format!("/studies/{id}/plots/{plot}")).await;
@@ -127,7 +160,13 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     let (code, again) = post(&app, "/studies", &grid_study()).await;
     assert_eq!(code, 201, "{again}");
     assert_eq!(again["status"], "successful", "{again}");
-    assert!(again["members"].as_array().unwrap().iter().all(|m| m["reused"] == true));
+    assert!(
+        again["members"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|m| m["reused"] == true)
+    );
     let again_id = again["studyID"].as_str().unwrap();
     let (_, table2) = app.get_json(&format!("/studies/{again_id}/results")).await;
     let dz = column(&table, "dead_zone_length_m");
@@ -136,7 +175,9 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     }
     // A reused member's fields are its own copy.
     let reused_job = again["members"][0]["jobID"].as_str().unwrap();
-    let r = app.get(&format!("/jobs/{reused_job}/results/deposit?field=h")).await;
+    let r = app
+        .get(&format!("/jobs/{reused_job}/results/deposit?field=h"))
+        .await;
     assert_eq!(r.status(), 200);
     app.stop().await;
 }
@@ -150,7 +191,12 @@ async fn invalid_axes_are_named_by_pointers_into_the_study() {
     bad["vary"][1]["pointer"] = json!("/obstacles/0/widht_m");
     let (code, body) = post(&app, "/studies", &bad).await;
     assert_eq!(code, 422, "{body}");
-    let pointers: Vec<&str> = body["errors"].as_array().unwrap().iter().map(|e| e["pointer"].as_str().unwrap()).collect();
+    let pointers: Vec<&str> = body["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["pointer"].as_str().unwrap())
+        .collect();
     assert_eq!(pointers, ["/vary/1/pointer"], "{body}");
 
     bad["vary"][1]["pointer"] = json!("/obstacles/0/width_m");
@@ -159,16 +205,36 @@ async fn invalid_axes_are_named_by_pointers_into_the_study() {
     let errors = body["errors"].as_array().unwrap();
     assert_eq!(errors.len(), 1, "{body}");
     assert_eq!(errors[0]["pointer"], "/vary/0/values/1");
-    assert!(errors[0]["reason"].as_str().unwrap().contains("/slope_deg = 89.0 gives /slope_deg"), "{body}");
+    assert!(
+        errors[0]["reason"]
+            .as_str()
+            .unwrap()
+            .contains("/slope_deg = 89.0 gives /slope_deg"),
+        "{body}"
+    );
 
     for (body, pointer) in [
-        (json!({"base": small_scenario(), "vary": [{"pointer": "/slope_deg", "values": [34.0]}, {"pointer": "/domain/cells_x", "values": [48, 40]}], "combine": "zip"}), "/vary/1/values"),
-        (json!({"members": [small_scenario(), {"slope_deg": "steep"}]}), "/members/1/slope_deg"),
-        (json!({"base": small_scenario(), "vary": [], "extra": 1}), "/extra"),
+        (
+            json!({"base": small_scenario(), "vary": [{"pointer": "/slope_deg", "values": [34.0]}, {"pointer": "/domain/cells_x", "values": [48, 40]}], "combine": "zip"}),
+            "/vary/1/values",
+        ),
+        (
+            json!({"members": [small_scenario(), {"slope_deg": "steep"}]}),
+            "/members/1/slope_deg",
+        ),
+        (
+            json!({"base": small_scenario(), "vary": [], "extra": 1}),
+            "/extra",
+        ),
     ] {
         let (code, resp) = post(&app, "/studies/validate", &body).await;
         assert_eq!(code, 422, "{resp}");
-        let found: Vec<&str> = resp["errors"].as_array().unwrap().iter().map(|e| e["pointer"].as_str().unwrap()).collect();
+        let found: Vec<&str> = resp["errors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["pointer"].as_str().unwrap())
+            .collect();
         assert!(found.contains(&pointer), "{pointer} not in {found:?}");
     }
     // Nothing was queued by the refused studies.
@@ -199,16 +265,27 @@ async fn dismissing_a_study_dismisses_its_members_and_single_jobs_are_not_starve
     );
     let mut overtaken = 0;
     for m in created["members"].as_array().unwrap() {
-        let (_, job) = app.get_json(&format!("/jobs/{}", m["jobID"].as_str().unwrap())).await;
-        if let Some(s) = job["started"].as_str() {
-            if s > created_at.as_str() && s < started_at.as_str() {
-                overtaken += 1;
-            }
+        let (_, job) = app
+            .get_json(&format!("/jobs/{}", m["jobID"].as_str().unwrap()))
+            .await;
+        if let Some(s) = job["started"].as_str()
+            && s > created_at.as_str()
+            && s < started_at.as_str()
+        {
+            overtaken += 1;
         }
     }
-    assert!(overtaken <= 1, "{overtaken} members started between the single job's creation and start");
+    assert!(
+        overtaken <= 1,
+        "{overtaken} members started between the single job's creation and start"
+    );
 
-    let r = app.client.delete(app.url(&format!("/studies/{id}"))).send().await.unwrap();
+    let r = app
+        .client
+        .delete(app.url(&format!("/studies/{id}")))
+        .send()
+        .await
+        .unwrap();
     assert_eq!(r.status(), 200);
     let dismissed: Value = r.json().await.unwrap();
     assert_eq!(dismissed["status"], "dismissed");
@@ -217,7 +294,9 @@ async fn dismissing_a_study_dismisses_its_members_and_single_jobs_are_not_starve
         let job = m["jobID"].as_str().unwrap();
         app.wait_status(job, "dismissed", LONG).await;
     }
-    let (code, _) = app.get_json("/studies/7f0c0000-0000-4000-8000-000000000000").await;
+    let (code, _) = app
+        .get_json("/studies/7f0c0000-0000-4000-8000-000000000000")
+        .await;
     assert_eq!(code, 404);
     app.stop().await;
 }

@@ -11,8 +11,8 @@ mod extract;
 mod jobs;
 mod meta;
 mod negotiate;
-mod results;
 mod plots;
+mod results;
 mod studies;
 
 pub use meta::OPENAPI_YAML;

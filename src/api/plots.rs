@@ -11,16 +11,14 @@ use super::error::ApiError;
 use super::extract::Query;
 use super::negotiate;
 use super::studies::{find, table};
-use crate::encodings::plot::{Format, Panel, SmallMultiples};
-use crate::encodings::ColourScale;
+use serde_json::Value;
+
+use crate::encodings::plot::{Format, SmallMultiples};
 use crate::scenario::Scenario;
 use crate::storage::{BlobKind, StudyRow};
 use crate::study::plots;
 
 pub const SVG: &str = "image/svg+xml";
-
-/// Most members shown side by side in `deposits`.
-pub const MAX_DEPOSIT_PANELS: usize = 9;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -80,11 +78,21 @@ pub async fn plot(
     }
     .map_err(anyhow::Error::from)?
     .map_err(anyhow::Error::from)?;
-    let media = if format == Format::Svg { SVG } else { negotiate::PNG };
+    let media = if format == Format::Svg {
+        SVG
+    } else {
+        negotiate::PNG
+    };
     Ok((
         [
             (header::CONTENT_TYPE, media.to_string()),
-            (header::CONTENT_DISPOSITION, format!("inline; filename=\"{name}.{}\"", if format == Format::Svg { "svg" } else { "png" })),
+            (
+                header::CONTENT_DISPOSITION,
+                format!(
+                    "inline; filename=\"{name}.{}\"",
+                    if format == Format::Svg { "svg" } else { "png" }
+                ),
+            ),
         ],
         bytes,
     )
@@ -94,10 +102,15 @@ pub async fn plot(
 /// The first successful members' deposit thickness on one colour scale.
 async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
     let members = state.db().study_members(&row.id, false).await?;
+    let parameters = super::studies::parameters(row);
     let mut panels = Vec::new();
     let mut grain = 0.0;
-    for m in members.iter().filter(|m| m.job.status == "successful").take(MAX_DEPOSIT_PANELS) {
-        let db = state.db();
+    let db = state.db();
+    for m in members
+        .iter()
+        .filter(|m| m.job.status == "successful")
+        .take(plots::MAX_DEPOSIT_PANELS)
+    {
         let (Some(h), Some(solid), Some(scenario)) = (
             db.field_blob(m.job.seq, BlobKind::Deposit, "h").await?,
             db.field_blob(m.job.seq, BlobKind::Solid, "solid").await?,
@@ -107,31 +120,19 @@ async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, Ap
         };
         let scenario: Scenario = serde_json::from_str(&scenario).map_err(anyhow::Error::from)?;
         grain = scenario.material.material().grain_diameter_m;
-        let (rows, cols) = (h.rows as usize, h.cols as usize);
-        let values = m.values_json.clone().unwrap_or_default();
-        panels.push(Panel {
-            title: format!("#{} {}", m.job.study_index.unwrap_or(0), values.trim_matches(|c| c == '{' || c == '}')),
-            values: h.into_f32()?,
-            solid: solid.into_mask()?,
-            rows,
-            cols,
-            length_m: scenario.domain.length_m,
-            width_m: scenario.domain.width_m,
-        });
+        let values: Value = m
+            .values_json
+            .as_deref()
+            .and_then(|v| serde_json::from_str(v).ok())
+            .unwrap_or_default();
+        panels.push(plots::deposit_panel(
+            m.job.study_index.unwrap_or(0) as usize,
+            &parameters,
+            &values,
+            &scenario,
+            h.into_f32()?,
+            solid.into_mask()?,
+        ));
     }
-    let max = panels
-        .iter()
-        .flat_map(|p| p.values.iter().copied())
-        .filter(|v| v.is_finite())
-        .fold(1e-6f32, f32::max);
-    Ok(SmallMultiples {
-        title: format!("{}: deposit thickness (first {} successful members)", row.name, panels.len()),
-        panels,
-        scale: ColourScale::Thickness {
-            max_m: max,
-            grain_free_below_m: grain as f32,
-        },
-        range: (0.0, max),
-        bar_label: "deposit thickness h (m); grain-free purple, obstacle grey".into(),
-    })
+    Ok(plots::deposits(&row.name, panels, grain))
 }

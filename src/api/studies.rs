@@ -13,9 +13,9 @@ use super::error::ApiError;
 use super::extract::{JsonBody, Query, paging};
 use super::negotiate::{self, CSV, JSON};
 use super::{AppState, PROCESS_ID};
+use crate::storage::{MemberRow, NewMember, NewStudy, StudyRow};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
 use crate::study::{Study, StudyLimits, expand};
-use crate::storage::{MemberRow, NewMember, NewStudy, StudyRow};
 
 /// This server's limits on studies.
 fn limits(state: &AppState) -> StudyLimits {
@@ -109,7 +109,7 @@ pub(super) async fn find(state: &AppState, raw: &str) -> Result<StudyRow, ApiErr
         .ok_or(ApiError::NoSuchStudy(id))
 }
 
-fn parameters(row: &StudyRow) -> Vec<String> {
+pub(super) fn parameters(row: &StudyRow) -> Vec<String> {
     serde_json::from_str(&row.parameters).unwrap_or_default()
 }
 
@@ -165,7 +165,12 @@ fn eta_s(members: &[MemberRow]) -> Option<f64> {
     let walls: Vec<f64> = members
         .iter()
         .filter(|m| m.job.status == "successful" && m.reused_from.is_none())
-        .filter_map(|m| Some(seconds_between(m.job.started.as_deref()?, m.job.finished.as_deref()?)))
+        .filter_map(|m| {
+            Some(seconds_between(
+                m.job.started.as_deref()?,
+                m.job.finished.as_deref()?,
+            ))
+        })
         .collect();
     let left: f64 = members
         .iter()
@@ -235,7 +240,8 @@ pub async fn list(
     for row in &rows {
         studies.push(study_info(&state, row).await?);
     }
-    let mut links = vec![json!({ "href": format!("/studies?limit={limit}"), "rel": "self", "type": JSON })];
+    let mut links =
+        vec![json!({ "href": format!("/studies?limit={limit}"), "rel": "self", "type": JSON })];
     if let (true, Some(last)) = (more, rows.last()) {
         links.push(json!({
             "href": format!("/studies?limit={limit}&cursor={}", last.seq),
@@ -254,7 +260,11 @@ pub(super) async fn table(
     let values: Vec<Value> = members.iter().map(values).collect();
     let results: Vec<Option<Value>> = members
         .iter()
-        .map(|m| m.result_json.as_deref().and_then(|r| serde_json::from_str(r).ok()))
+        .map(|m| {
+            m.result_json
+                .as_deref()
+                .and_then(|r| serde_json::from_str(r).ok())
+        })
         .collect();
     let rows: Vec<MemberResult> = members
         .iter()

@@ -10,7 +10,7 @@ use anyhow::Context as _;
 
 use crate::encodings::{self, encode_npy};
 use crate::run::{Advance, Progress, Run, series_table};
-use crate::scenario::parse_scenario;
+use crate::scenario::{FieldError, parse_scenario};
 use crate::solver::Fields;
 
 /// `chuteflow run SCENARIO.json --out DIR [--threads N]`.
@@ -27,20 +27,9 @@ pub struct RunArgs {
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    let text = std::fs::read_to_string(&args.scenario)
-        .with_context(|| format!("cannot read {}", args.scenario.display()))?;
-    let json: serde_json::Value =
-        serde_json::from_str(&text).context("scenario is not valid JSON")?;
-    let scenario = parse_scenario(&json).map_err(|e| {
-        let lines: Vec<String> =
-            e.0.iter()
-                .map(|f| format!("  {}: {}", f.pointer, f.reason))
-                .collect();
-        anyhow::anyhow!("invalid scenario:\n{}", lines.join("\n"))
-    })?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let json = read_json(&args.scenario)?;
+    let scenario = parse_scenario(&json).map_err(|e| invalid("scenario", &e.0))?;
+    let threads = threads_or_all(args.threads);
     let snapshots = args.out.join("snapshots");
     std::fs::create_dir_all(&snapshots)
         .with_context(|| format!("cannot create {}", snapshots.display()))?;
@@ -82,8 +71,34 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// The JSON document in a file.
+pub(super) fn read_json(path: &Path) -> anyhow::Result<serde_json::Value> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{} is not valid JSON", path.display()))
+}
+
+/// An error listing every problem of an invalid `what`, one `pointer: reason` a line.
+pub(super) fn invalid(what: &str, problems: &[FieldError]) -> anyhow::Error {
+    let lines: Vec<String> = problems
+        .iter()
+        .map(|f| format!("  {}: {}", f.pointer, f.reason))
+        .collect();
+    anyhow::anyhow!("invalid {what}:\n{}", lines.join("\n"))
+}
+
+/// The given solver threads, or all cores.
+pub(super) fn threads_or_all(threads: Option<usize>) -> usize {
+    threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+}
+
 /// Writes `PREFIX{h,u,v,static}.npy` and `PREFIXh.png`.
-fn write_fields(dir: &Path, prefix: &str, f: &Fields, grain_diameter_m: f64) -> anyhow::Result<()> {
+pub(super) fn write_fields(
+    dir: &Path,
+    prefix: &str,
+    f: &Fields,
+    grain_diameter_m: f64,
+) -> anyhow::Result<()> {
     let (rows, cols) = (f.cells_y, f.cells_x);
     for (name, data) in [
         ("h", &f.h),
@@ -105,25 +120,29 @@ fn write_fields(dir: &Path, prefix: &str, f: &Fields, grain_diameter_m: f64) -> 
 }
 
 /// Progress on stderr: a live line on a terminal, otherwise a line every 10 s.
-struct ProgressLine {
+pub(super) struct ProgressLine {
     tty: bool,
     last: Option<Instant>,
+    /// Shown before the run's progress (e.g. the member of a study).
+    pub prefix: String,
 }
 
 impl ProgressLine {
-    fn new() -> Self {
+    pub fn new() -> Self {
         ProgressLine {
             tty: std::io::stderr().is_terminal(),
             last: None,
+            prefix: String::new(),
         }
     }
 
-    fn line(p: &Progress) -> String {
+    fn line(&self, p: &Progress) -> String {
         let eta = p.eta_s.map_or("--".into(), |s| {
             format!("{}m{:02}s", (s / 60.0) as u64, (s % 60.0) as u64)
         });
         format!(
-            "t = {:8.3} / {:.1} s  {:5.1} %  ETA {eta}  {:.1} M cell-steps/s",
+            "{}t = {:8.3} / {:.1} s  {:5.1} %  ETA {eta}  {:.1} M cell-steps/s",
+            self.prefix,
             p.time_s,
             p.end_time_s,
             p.percent,
@@ -131,7 +150,7 @@ impl ProgressLine {
         )
     }
 
-    fn show(&mut self, p: &Progress) {
+    pub fn show(&mut self, p: &Progress) {
         let every = if self.tty {
             Duration::from_millis(250)
         } else {
@@ -143,14 +162,14 @@ impl ProgressLine {
         self.last = Some(Instant::now());
         let mut err = std::io::stderr();
         if self.tty {
-            let _ = write!(err, "\r{}", Self::line(p));
+            let _ = write!(err, "\r{}", self.line(p));
         } else {
-            let _ = writeln!(err, "{}", Self::line(p));
+            let _ = writeln!(err, "{}", self.line(p));
         }
         let _ = err.flush();
     }
 
-    fn finish(&mut self, p: &Progress) {
+    pub fn finish(&mut self, p: &Progress) {
         self.last = None;
         self.show(p);
         if self.tty {

@@ -128,7 +128,9 @@ impl SmallMultiples {
 fn padded(xs: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = xs
         .filter(|x| x.is_finite())
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         return (0.0, 1.0);
     }
@@ -279,7 +281,10 @@ impl SmallMultiples {
     }
 
     fn draw_bar<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (lo, hi) = (f64::from(self.range.0), f64::from(self.range.1.max(self.range.0 + 1e-9)));
+        let (lo, hi) = (
+            f64::from(self.range.0),
+            f64::from(self.range.1.max(self.range.0 + 1e-9)),
+        );
         let mut chart = ChartBuilder::on(area)
             .margin_top(30)
             .margin_bottom(40)
@@ -304,11 +309,17 @@ impl SmallMultiples {
                 Rectangle::new([(0.0, a), (1.0, b)], RGBColor(r, g, bl).filled())
             }))
             .map_err(failed)?;
-        if let ColourScale::Thickness { grain_free_below_m, .. } = self.scale {
+        if let ColourScale::Thickness {
+            grain_free_below_m, ..
+        } = self.scale
+        {
             let [r, g, b] = GRAIN_FREE;
             let top = f64::from(grain_free_below_m).max(lo + 0.02 * (hi - lo));
             chart
-                .draw_series([Rectangle::new([(0.0, lo), (1.0, top)], RGBColor(r, g, b).filled())])
+                .draw_series([Rectangle::new(
+                    [(0.0, lo), (1.0, top)],
+                    RGBColor(r, g, b).filled(),
+                )])
                 .map_err(failed)?;
         }
         Ok(())
@@ -337,7 +348,13 @@ mod tests {
     fn svg_has_title_labels_and_points() {
         let svg = String::from_utf8(chart().render(Format::Svg).unwrap()).unwrap();
         assert!(svg.starts_with("<svg"));
-        for text in ["dead-zone length", "theory (m)", "simulated (m)", "35°", "simulated = theory"] {
+        for text in [
+            "dead-zone length",
+            "theory (m)",
+            "simulated (m)",
+            "35°",
+            "simulated = theory",
+        ] {
             assert!(svg.contains(text), "{text} missing");
         }
         assert!(svg.matches("<circle").count() >= 2);

@@ -103,12 +103,14 @@ impl Db {
 
     /// A study's row.
     pub async fn study(&self, id: &str) -> Result<Option<StudyRow>, StorageError> {
-        Ok(
-            sqlx::query_as(concat!("SELECT ", study_columns!(), " FROM studies WHERE id = ?"))
-                .bind(id)
-                .fetch_optional(&self.pool)
-                .await?,
-        )
+        Ok(sqlx::query_as(concat!(
+            "SELECT ",
+            study_columns!(),
+            " FROM studies WHERE id = ?"
+        ))
+        .bind(id)
+        .fetch_optional(&self.pool)
+        .await?)
     }
 
     /// A study's members in index order, with the results of the successful ones when

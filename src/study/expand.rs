@@ -347,7 +347,12 @@ fn blame(axes: &[Axis], combo: &[usize], p: FieldError) -> FieldError {
             let values: Vec<String> = axes.iter().zip(combo).map(|(a, &i)| shown(a, i)).collect();
             problem(
                 "/vary",
-                format!("the member with {} is invalid at {}: {}", values.join(", "), p.pointer, p.reason),
+                format!(
+                    "the member with {} is invalid at {}: {}",
+                    values.join(", "),
+                    p.pointer,
+                    p.reason
+                ),
             )
         }
     }

@@ -2,8 +2,15 @@
 //! figure 20(b)), the vacuum length against (8.8) and against Fr (figure 22), any metric
 //! against a varied parameter, and (with the members' fields) the deposits side by side.
 
+use serde_json::Value;
+
+use crate::encodings::ColourScale;
 use crate::encodings::csv::{Cell, Table};
-use crate::encodings::plot::{Chart, Series};
+use crate::encodings::plot::{Chart, Panel, Series, SmallMultiples};
+use crate::scenario::Scenario;
+
+/// Most members shown side by side in `deposits`.
+pub const MAX_DEPOSIT_PANELS: usize = 9;
 
 /// The study plot names, as in `GET /studies/{id}/plots/{name}`.
 pub const PLOTS: [&str; 5] = [
@@ -43,7 +50,10 @@ fn grouped(t: &Table, x: usize, y: usize, group: Option<usize>, all: &str) -> Ve
         let (Some(px), Some(py)) = (number(&row[x]), number(&row[y])) else {
             continue;
         };
-        let name = group.map_or_else(|| all.to_string(), |g| format!("{} = {}", t.columns[g], label(&row[g])));
+        let name = group.map_or_else(
+            || all.to_string(),
+            |g| format!("{} = {}", t.columns[g], label(&row[g])),
+        );
         match series.iter_mut().find(|s| s.label == name) {
             Some(s) => s.points.push((px, py)),
             None => series.push(Series {
@@ -65,7 +75,13 @@ fn parameters(t: &Table) -> Vec<usize> {
 }
 
 /// Simulated against theory, with y = x: `simulated` and `theory` are column names.
-fn collapse(t: &Table, title: &str, simulated: &str, theory: &str, what: &str) -> Result<Chart, String> {
+fn collapse(
+    t: &Table,
+    title: &str,
+    simulated: &str,
+    theory: &str,
+    what: &str,
+) -> Result<Chart, String> {
     let (Some(y), Some(x)) = (column(t, simulated), column(t, theory)) else {
         return Err(format!("the results table has no {simulated} or {theory}"));
     };
@@ -128,8 +144,22 @@ pub fn vacuum_froude(t: &Table) -> Result<Chart, String> {
 
 /// `metric` against the varied `parameter`, one line per value of another varied parameter.
 pub fn metric_vs_parameter(t: &Table, metric: &str, parameter: &str) -> Result<Chart, String> {
-    let y = column(t, metric).ok_or_else(|| format!("no metric {metric:?}; the table's columns are {}", t.columns.join(", ")))?;
-    let x = column(t, parameter).ok_or_else(|| format!("no column {parameter:?}; the varied parameters are {}", parameters(t).iter().map(|&k| t.columns[k].as_str()).collect::<Vec<_>>().join(", ")))?;
+    let y = column(t, metric).ok_or_else(|| {
+        format!(
+            "no metric {metric:?}; the table's columns are {}",
+            t.columns.join(", ")
+        )
+    })?;
+    let x = column(t, parameter).ok_or_else(|| {
+        format!(
+            "no column {parameter:?}; the varied parameters are {}",
+            parameters(t)
+                .iter()
+                .map(|&k| t.columns[k].as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
     let group = parameters(t).into_iter().find(|&k| k != x);
     let mut series = grouped(t, x, y, group, metric);
     for s in series.iter_mut() {
@@ -145,17 +175,84 @@ pub fn metric_vs_parameter(t: &Table, metric: &str, parameter: &str) -> Result<C
     })
 }
 
+/// One member's final thickness as a panel of the `deposits` figure, titled by its index and
+/// its varied values in parameter order (`#3 slope_deg = 35, width_m = 0.06`).
+pub fn deposit_panel(
+    index: usize,
+    parameters: &[String],
+    values: &Value,
+    scenario: &Scenario,
+    h: Vec<f32>,
+    solid: Vec<bool>,
+) -> Panel {
+    let varied: Vec<String> = parameters
+        .iter()
+        .map(|p| {
+            let name = p.rsplit('/').next().unwrap_or(p);
+            format!("{name} = {}", values.get(p).unwrap_or(&Value::Null))
+        })
+        .collect();
+    Panel {
+        title: format!("#{index} {}", varied.join(", ")),
+        values: h,
+        solid,
+        rows: scenario.domain.cells_y,
+        cols: scenario.domain.cells_x,
+        length_m: scenario.domain.length_m,
+        width_m: scenario.domain.width_m,
+    }
+}
+
+/// The members' final thickness side by side on one colour scale (0 to the largest value),
+/// grain-free (thinner than a grain diameter `grain_m`) purple.
+pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMultiples {
+    let max = panels
+        .iter()
+        .flat_map(|p| p.values.iter().copied())
+        .filter(|v| v.is_finite())
+        .fold(1e-6f32, f32::max);
+    SmallMultiples {
+        title: format!(
+            "{study_name}: final thickness (the deposit), {} members",
+            panels.len()
+        ),
+        panels,
+        scale: ColourScale::Thickness {
+            max_m: max,
+            grain_free_below_m: grain_m as f32,
+        },
+        range: (0.0, max),
+        bar_label: "thickness h (m); grain-free purple, obstacle grey".into(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn table() -> Table {
         let mut t = Table::new(
-            ["index", "jobID", "status", "/slope_deg", "/obstacles/0/width_m", "dead_zone_length_m", "theory_dead_zone_length_m"]
-                .map(String::from)
-                .to_vec(),
+            [
+                "index",
+                "jobID",
+                "status",
+                "/slope_deg",
+                "/obstacles/0/width_m",
+                "dead_zone_length_m",
+                "theory_dead_zone_length_m",
+            ]
+            .map(String::from)
+            .to_vec(),
         );
-        for (k, (slope, w, l)) in [(34.0, 0.06, 0.1), (34.0, 0.08, 0.12), (35.0, 0.06, 0.08), (35.0, 0.08, 0.1)].into_iter().enumerate() {
+        for (k, (slope, w, l)) in [
+            (34.0, 0.06, 0.1),
+            (34.0, 0.08, 0.12),
+            (35.0, 0.06, 0.08),
+            (35.0, 0.08, 0.1),
+        ]
+        .into_iter()
+        .enumerate()
+        {
             t.push(vec![
                 Cell::Integer(k as i64),
                 Cell::Text(format!("j{k}")),
@@ -174,12 +271,16 @@ mod tests {
         let c = dead_zone_collapse(&table()).unwrap();
         assert_eq!(c.series.len(), 2);
         assert_eq!(c.series[0].label, "/slope_deg = 34");
-        assert_eq!(c.series[0].points, vec![(0.11000000000000001, 0.1), (0.132, 0.12)]);
+        assert_eq!(
+            c.series[0].points,
+            vec![(0.11000000000000001, 0.1), (0.132, 0.12)]
+        );
     }
 
     #[test]
     fn metric_against_a_parameter_one_line_per_other_value() {
-        let c = metric_vs_parameter(&table(), "dead_zone_length_m", "/obstacles/0/width_m").unwrap();
+        let c =
+            metric_vs_parameter(&table(), "dead_zone_length_m", "/obstacles/0/width_m").unwrap();
         assert_eq!(c.series.len(), 2);
         assert_eq!(c.series[1].points, vec![(0.06, 0.08), (0.08, 0.1)]);
         assert!(metric_vs_parameter(&table(), "nope", "/slope_deg").is_err());

@@ -65,7 +65,10 @@ pub fn set(doc: &mut Value, pointer: &str, value: Value) -> Result<(), String> {
 /// Do the two pointers name the same member or one inside the other?
 pub fn overlaps(a: &str, b: &str) -> bool {
     let inside = |outer: &str, inner: &str| {
-        inner == outer || inner.strip_prefix(outer).is_some_and(|r| r.starts_with('/'))
+        inner == outer
+            || inner
+                .strip_prefix(outer)
+                .is_some_and(|r| r.starts_with('/'))
     };
     inside(a, b) || inside(b, a)
 }
@@ -82,8 +85,16 @@ mod tests {
         set(&mut doc, "/list/1/w", json!(3)).unwrap();
         set(&mut doc, "/list", json!([])).unwrap();
         assert_eq!(doc, json!({"a": {"b~/c": 5}, "list": []}));
-        assert!(set(&mut doc, "/a/x", json!(1)).unwrap_err().contains("no member /a/x"));
-        assert!(set(&mut doc, "/list/0", json!(1)).unwrap_err().contains("0 items"));
+        assert!(
+            set(&mut doc, "/a/x", json!(1))
+                .unwrap_err()
+                .contains("no member /a/x")
+        );
+        assert!(
+            set(&mut doc, "/list/0", json!(1))
+                .unwrap_err()
+                .contains("0 items")
+        );
         assert!(set(&mut doc, "a", json!(1)).is_err());
         assert!(set(&mut doc, "", json!(1)).is_err());
         assert!(tokens("/a~2").is_err());

@@ -80,32 +80,62 @@ const METRICS: [Metric; 16] = [
     m("froude", &["inflow", "froude"]),
     m("inflow_thickness_m", &["inflow", "thickness_m"]),
     m("dead_zone_length_m", &["steady", "dead_zone_length_m"]),
-    m("theory_dead_zone_length_m", &["theory", "dead_zone_length_m"]),
+    m(
+        "theory_dead_zone_length_m",
+        &["theory", "dead_zone_length_m"],
+    ),
     m("vacuum_length_m", &["steady", "vacuum_length_m"]),
     m("theory_vacuum_length_m", &["theory", "vacuum_length_m"]),
-    m("stagnation_thickness_m", &["steady", "stagnation_thickness_m"]),
-    m("theory_stagnation_thickness_m", &["theory", "stagnation_thickness_m"]),
+    m(
+        "stagnation_thickness_m",
+        &["steady", "stagnation_thickness_m"],
+    ),
+    m(
+        "theory_stagnation_thickness_m",
+        &["theory", "stagnation_thickness_m"],
+    ),
     m("corner_thickness_m", &["steady", "corner_thickness_m"]),
     m("max_thickness_m", &["steady", "max_thickness_m"]),
     m("deposit_pile_length_m", &["deposit", "pile_length_m"]),
     m("deposit_vacuum_length_m", &["deposit", "vacuum_length_m"]),
-    m("deposit_far_field_thickness_m", &["deposit", "far_field_thickness_m"]),
+    m(
+        "deposit_far_field_thickness_m",
+        &["deposit", "far_field_thickness_m"],
+    ),
     m("h_stop_m", &["theory", "h_stop_m"]),
-    m("mass_balance_relative_error", &["mass_balance", "relative_error"]),
+    m(
+        "mass_balance_relative_error",
+        &["mass_balance", "relative_error"],
+    ),
     m("wall_time_s", &["run", "wall_time_s"]),
 ];
 
 /// (ratio column, numerator column, denominator column).
 const RATIOS: [(&str, &str, &str); 4] = [
-    ("dead_zone_ratio", "dead_zone_length_m", "theory_dead_zone_length_m"),
+    (
+        "dead_zone_ratio",
+        "dead_zone_length_m",
+        "theory_dead_zone_length_m",
+    ),
     ("vacuum_ratio", "vacuum_length_m", "theory_vacuum_length_m"),
-    ("stagnation_ratio", "stagnation_thickness_m", "theory_stagnation_thickness_m"),
-    ("deposit_far_field_ratio", "deposit_far_field_thickness_m", "h_stop_m"),
+    (
+        "stagnation_ratio",
+        "stagnation_thickness_m",
+        "theory_stagnation_thickness_m",
+    ),
+    (
+        "deposit_far_field_ratio",
+        "deposit_far_field_thickness_m",
+        "h_stop_m",
+    ),
 ];
 
 /// The metric and ratio column names.
 pub fn metric_columns() -> impl Iterator<Item = &'static str> {
-    METRICS.iter().map(|m| m.column).chain(RATIOS.iter().map(|r| r.0))
+    METRICS
+        .iter()
+        .map(|m| m.column)
+        .chain(RATIOS.iter().map(|r| r.0))
 }
 
 /// A member as the table needs it.
@@ -194,10 +224,22 @@ mod tests {
     #[test]
     fn status_from_counts() {
         let c = |s: &[&str]| Counts::of(s.iter().copied());
-        assert_eq!(c(&["accepted", "accepted"]).status(false), StudyStatus::Accepted);
-        assert_eq!(c(&["successful", "accepted"]).status(false), StudyStatus::Running);
-        assert_eq!(c(&["successful", "successful"]).status(false), StudyStatus::Successful);
-        assert_eq!(c(&["successful", "failed"]).status(false), StudyStatus::Failed);
+        assert_eq!(
+            c(&["accepted", "accepted"]).status(false),
+            StudyStatus::Accepted
+        );
+        assert_eq!(
+            c(&["successful", "accepted"]).status(false),
+            StudyStatus::Running
+        );
+        assert_eq!(
+            c(&["successful", "successful"]).status(false),
+            StudyStatus::Successful
+        );
+        assert_eq!(
+            c(&["successful", "failed"]).status(false),
+            StudyStatus::Failed
+        );
         assert_eq!(c(&["successful"]).status(true), StudyStatus::Dismissed);
     }
 

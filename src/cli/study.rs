@@ -1,0 +1,155 @@
+//! `chuteflow study STUDY.json --out DIR`: a design study run locally, member after member,
+//! with the service's validation, results table (`results.csv`, `results.json`) and plots
+//! (`plots/*.svg`, `plots/*.png`); each member's result and deposit under `members/NNNN/`.
+//! Identical members are solved once.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use serde_json::Value;
+
+use super::run::{ProgressLine, invalid, read_json, threads_or_all, write_fields};
+use crate::encodings::plot::Format;
+use crate::run::{Advance, Run};
+use crate::scenario::plan::Limits;
+use crate::scenario::validate::MAX_CELLS;
+use crate::study::plots;
+use crate::study::report::{MemberResult, results_table, table_json};
+use crate::study::{StudyLimits, expand};
+
+/// `chuteflow study STUDY.json --out DIR [--threads N]`.
+#[derive(Debug, clap::Args)]
+pub struct StudyArgs {
+    /// Study JSON file (the body of `POST /studies`).
+    pub study: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Solver threads (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+}
+
+pub fn study(args: StudyArgs) -> anyhow::Result<()> {
+    let body = read_json(&args.study)?;
+    let threads = threads_or_all(args.threads);
+    let limits = StudyLimits {
+        member: Limits {
+            max_cells: MAX_CELLS,
+            max_snapshots: usize::MAX,
+        },
+        max_members: usize::MAX,
+        max_seconds: f64::INFINITY,
+        solver_threads: threads,
+    };
+    let study = expand(&body, &limits).map_err(|e| invalid("study", &e))?;
+    let n = study.members.len();
+    eprintln!(
+        "study {:?}: {n} members, estimated {:.0} s on {threads} threads",
+        study.name,
+        study.estimated_seconds(threads)
+    );
+    let members_dir = args.out.join("members");
+    let plots_dir = args.out.join("plots");
+    for dir in [&members_dir, &plots_dir] {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let mut solved: HashMap<String, Value> = HashMap::new();
+    let mut results: Vec<(Value, bool)> = Vec::with_capacity(n);
+    let mut panels = Vec::new();
+    let mut grain = 0.0;
+    let mut bar = ProgressLine::new();
+    for (k, member) in study.members.iter().enumerate() {
+        let key = serde_json::to_string(&member.scenario)?;
+        let dir = members_dir.join(format!("{k:04}"));
+        std::fs::create_dir_all(&dir)?;
+        let values: Value = Value::Object(member.values.iter().cloned().collect());
+        if let Some(result) = solved.get(&key) {
+            std::fs::write(
+                dir.join("result.json"),
+                serde_json::to_string_pretty(result)?,
+            )?;
+            results.push((result.clone(), true));
+            continue;
+        }
+        bar.prefix = format!("member {}/{n}  ", k + 1);
+        let mut run = Run::new(&member.scenario, threads)?;
+        while !matches!(run.advance()?, Advance::Finished) {
+            bar.show(&run.progress());
+        }
+        bar.finish(&run.progress());
+        let result = serde_json::to_value(run.finish())?;
+        let fields = run.fields();
+        grain = member.scenario.material.material().grain_diameter_m;
+        write_fields(&dir, "deposit_", &fields, grain)?;
+        std::fs::write(
+            dir.join("result.json"),
+            serde_json::to_string_pretty(&result)?,
+        )?;
+        if panels.len() < plots::MAX_DEPOSIT_PANELS {
+            panels.push(plots::deposit_panel(
+                k,
+                &study.parameters,
+                &values,
+                &member.scenario,
+                fields.h,
+                fields.solid,
+            ));
+        }
+        solved.insert(key, result.clone());
+        results.push((result, false));
+    }
+    let values: Vec<Value> = study
+        .members
+        .iter()
+        .map(|m| Value::Object(m.values.iter().cloned().collect()))
+        .collect();
+    let ids: Vec<String> = (0..n).map(|k| format!("member-{k:04}")).collect();
+    let rows: Vec<MemberResult> = results
+        .iter()
+        .enumerate()
+        .map(|(k, (result, reused))| MemberResult {
+            index: k,
+            job_id: &ids[k],
+            status: "successful",
+            values: &values[k],
+            result: Some(result),
+            reused: *reused,
+        })
+        .collect();
+    let table = results_table(&study.parameters, &rows);
+    std::fs::write(args.out.join("results.csv"), table.to_csv())?;
+    std::fs::write(
+        args.out.join("results.json"),
+        serde_json::to_string_pretty(&table_json(&table))?,
+    )?;
+    let figures = [
+        ("dead-zone-collapse", plots::dead_zone_collapse(&table)),
+        ("vacuum", plots::vacuum(&table)),
+        ("vacuum-froude", plots::vacuum_froude(&table)),
+    ];
+    for (name, chart) in figures {
+        let chart = chart.map_err(anyhow::Error::msg)?;
+        write_both(&plots_dir, name, |f| chart.render(f))?;
+    }
+    let deposits = plots::deposits(&study.name, panels, grain);
+    write_both(&plots_dir, "deposits", |f| deposits.render(f))?;
+    eprintln!(
+        "done: {n} members; results and plots in {}",
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Writes `NAME.svg` and `NAME.png`.
+fn write_both(
+    dir: &Path,
+    name: &str,
+    render: impl Fn(Format) -> Result<Vec<u8>, crate::encodings::plot::PlotError>,
+) -> anyhow::Result<()> {
+    for (format, ext) in [(Format::Svg, "svg"), (Format::Png, "png")] {
+        std::fs::write(dir.join(format!("{name}.{ext}")), render(format)?)?;
+    }
+    Ok(())
+}
