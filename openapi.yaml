@@ -21,18 +21,29 @@ tags:
   - name: service
   - name: processes
   - name: jobs
+  - name: dashboard
+    description: The web dashboard served by the service (HTML, CSS, JavaScript) and its two JSON helpers.
 paths:
   /:
     get:
       tags: [service]
       operationId: getLandingPage
       summary: Landing page with links
+      description: |
+        JSON for API clients. A client that prefers `text/html` to JSON (a web browser) is
+        redirected to the dashboard (`303`, `Location: /dashboard`).
       responses:
         "200":
           description: Links to the API definition, conformance, processes and jobs.
           content:
             application/json:
               schema: { $ref: "#/components/schemas/LandingPage" }
+        "303":
+          description: The client prefers HTML; the dashboard is at `/dashboard`.
+          headers:
+            Location:
+              required: true
+              schema: { type: string, enum: [/dashboard] }
         default: { $ref: "#/components/responses/Problem" }
   /conformance:
     get:
@@ -315,6 +326,93 @@ paths:
         "406": { $ref: "#/components/responses/NotAcceptable" }
         default: { $ref: "#/components/responses/Problem" }
 
+  /dashboard:
+    get:
+      tags: [dashboard]
+      operationId: getDashboard
+      summary: The web dashboard (a single page; its views are hash routes such as `#/jobs/{jobId}`)
+      responses:
+        "200":
+          description: The dashboard's HTML page.
+          content:
+            text/html:
+              schema: { type: string }
+        "304": { description: Not modified (the `If-None-Match` ETag matches). }
+        default: { $ref: "#/components/responses/Problem" }
+  /dashboard/{asset}:
+    parameters:
+      - name: asset
+        in: path
+        required: true
+        description: A file of the dashboard (scripts, style sheet, icon), embedded in the binary.
+        schema:
+          type: string
+          enum: [index.html, style.css, favicon.svg, app.js, api.js, util.js, colormap.js, field_viewer.js,
+                 field_controls.js, plots.js, jobs_page.js, job_page.js, job_results.js, scenario_view.js,
+                 studies_page.js, study_page.js, compare.js, forms.js, scenario_form.js]
+    get:
+      tags: [dashboard]
+      operationId: getDashboardAsset
+      summary: A file of the dashboard
+      responses:
+        "200":
+          description: The file.
+          content:
+            text/html:
+              schema: { type: string }
+            text/javascript:
+              schema: { type: string }
+            text/css:
+              schema: { type: string }
+            image/svg+xml:
+              schema: { type: string }
+        "304": { description: Not modified (the `If-None-Match` ETag matches). }
+        "404": { $ref: "#/components/responses/NotFound" }
+        default: { $ref: "#/components/responses/Problem" }
+  /dashboard/api/config:
+    get:
+      tags: [dashboard]
+      operationId: getDashboardConfig
+      summary: What the dashboard needs to know about this server (limits, token, studies, example scenarios)
+      responses:
+        "200":
+          description: The server's capabilities for the dashboard.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/DashboardConfig" }
+        default: { $ref: "#/components/responses/Problem" }
+  /dashboard/api/scenarios:
+    get:
+      tags: [dashboard]
+      operationId: getDashboardScenarios
+      summary: The stored scenarios of the jobs asked for (names, grids and obstacles for the dashboard)
+      parameters:
+        - name: ids
+          in: query
+          required: true
+          description: 1 to 100 job ids, comma-separated. Unknown ids are left out of the answer.
+          style: form
+          explode: false
+          schema:
+            type: array
+            minItems: 1
+            maxItems: 100
+            items: { type: string, format: uuid }
+      responses:
+        "200":
+          description: The normalised scenario of each known job, by job id.
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [scenarios]
+                properties:
+                  scenarios:
+                    type: object
+                    additionalProperties: { $ref: "#/components/schemas/Scenario" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        default: { $ref: "#/components/responses/Problem" }
+
 components:
   securitySchemes:
     bearerAuth:
@@ -379,6 +477,11 @@ components:
         WWW-Authenticate:
           required: true
           schema: { type: string }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    NotFound:
+      description: No such resource.
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
@@ -477,6 +580,33 @@ components:
                 properties:
                   pointer: { type: string, description: "RFC 6901 JSON pointer into the request body." }
                   reason: { type: string }
+    DashboardConfig:
+      type: object
+      required: [version, studies, token_required, limits, grain_free_below_m, examples]
+      properties:
+        version: { type: string }
+        studies: { type: boolean, description: Whether this server offers the studies API. }
+        token_required: { type: boolean, description: Whether creating and dismissing need a bearer token. }
+        limits:
+          type: object
+          required: [max_cells, max_snapshots, max_body_bytes, max_queued]
+          properties:
+            max_cells: { type: integer, minimum: 0 }
+            max_snapshots: { type: integer, minimum: 0 }
+            max_body_bytes: { type: integer, minimum: 0 }
+            max_queued: { type: integer, minimum: 0 }
+        workers: { type: integer, minimum: 1 }
+        solver_threads_per_job: { type: integer, minimum: 1 }
+        grain_free_below_m: { type: number, description: Thickness (m) below which the dashboard draws a cell as grain-free. }
+        examples:
+          type: array
+          items:
+            type: object
+            required: [id, title, scenario]
+            properties:
+              id: { type: string }
+              title: { type: string }
+              scenario: { type: object }
     LandingPage:
       type: object
       required: [title, links]

@@ -30,6 +30,7 @@ pub async fn landing() -> Json<Value> {
             link("/processes", "http://www.opengis.net/def/rel/ogc/1.0/processes", "application/json", "processes"),
             link("/jobs", "http://www.opengis.net/def/rel/ogc/1.0/job-list", "application/json", "jobs"),
             link("/health", "service", "application/json", "health check"),
+            link("/dashboard", "alternate", "text/html", "web dashboard: jobs, studies, fields and plots"),
         ],
     }))
 }

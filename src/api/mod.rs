@@ -4,6 +4,7 @@
 //! the paths and methods of `openapi.yaml`.
 
 mod auth;
+mod dashboard;
 mod downloads;
 mod error;
 mod execute;
@@ -85,7 +86,7 @@ macro_rules! route {
 /// Every route of the API. The router is built from this table.
 pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
     vec![
-        route!(GET "/" => meta::landing),
+        route!(GET "/" => dashboard::browsers_to_dashboard(meta::landing)),
         route!(GET "/conformance" => meta::conformance),
         route!(GET "/openapi.yaml" => meta::openapi),
         route!(GET "/health" => meta::health),
@@ -101,6 +102,10 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(GET "/jobs/{jobId}/timeseries" => results::timeseries),
         route!(GET "/jobs/{jobId}/snapshots" => downloads::snapshots),
         route!(GET "/jobs/{jobId}/snapshots/{index}/{field}" => downloads::snapshot_field),
+        route!(GET "/dashboard" => dashboard::index),
+        route!(GET "/dashboard/{asset}" => dashboard::asset),
+        route!(GET "/dashboard/api/config" => dashboard::config),
+        route!(GET "/dashboard/api/scenarios" => dashboard::scenarios),
     ]
 }
 

@@ -1,0 +1,362 @@
+#!/usr/bin/env python3
+"""Real-browser test of the dashboard (issue 11): headless Chromium through Selenium against
+a live `chuteflow serve`.
+
+    python3 scripts/dashboard_browser_test.py --base http://127.0.0.1:8091 \
+        --screenshots /tmp/shots [--token TOKEN]
+
+It submits a tiny job through the form (first provoking a 422 to see the error at its
+field, and with --token a wrong token to see the 401 retry), waits on the job page until the
+job has finished, and checks that the field viewer's canvas is not blank, the time-series
+plots are drawn, the results tables show the API's numbers (fetched here independently)
+and the browser console has no errors. When the server has the studies API (POST /studies
+is not 404) it also submits a 2 x 2 study through the form and checks its members, results
+table and plots; otherwise it says so and skips that part. Screenshots go to --screenshots.
+Ends with 'dashboard: N passed, M failed'; exit status 1 on any failure.
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+
+from selenium import webdriver
+from selenium.common.exceptions import TimeoutException
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.common.action_chains import ActionChains
+from selenium.webdriver.common.by import By
+from selenium.webdriver.support.ui import WebDriverWait
+
+PASSED, FAILED = [], []
+
+
+def ok(name):
+    PASSED.append(name)
+    print(f"  ok    {name}", flush=True)
+
+
+def fail(name, why):
+    FAILED.append(name)
+    print(f"  FAIL  {name}: {why}", flush=True)
+
+
+def check(name, condition, why=""):
+    (ok(name) if condition else fail(name, why or "condition false"))
+    return condition
+
+
+def api(base, path, method="GET", body=None, token=None, accept="application/json"):
+    """(status, parsed JSON or text) of a request to the service, from Python."""
+    data = None if body is None else json.dumps(body).encode()
+    req = urllib.request.Request(base + path, data=data, method=method)
+    req.add_header("Accept", accept)
+    if data is not None:
+        req.add_header("Content-Type", "application/json")
+    if token:
+        req.add_header("Authorization", f"Bearer {token}")
+    try:
+        with urllib.request.urlopen(req, timeout=20) as r:
+            text = r.read().decode()
+            status = r.status
+    except urllib.error.HTTPError as e:
+        text = e.read().decode()
+        status = e.code
+    try:
+        return status, json.loads(text)
+    except ValueError:
+        return status, text
+
+
+def driver_for(screens):
+    options = webdriver.ChromeOptions()
+    for flag in ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--disable-dev-shm-usage", "--window-size=1400,1000", "--hide-scrollbars",
+                 f"--user-data-dir={tempfile.mkdtemp(prefix='chrome-', dir=screens)}"]:
+        options.add_argument(flag)
+    options.binary_location = os.environ.get("CHROMIUM", "/usr/bin/chromium")
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    service = Service(os.environ.get("CHROMEDRIVER", "/usr/bin/chromedriver"))
+    return webdriver.Chrome(service=service, options=options)
+
+
+def shot(driver, screens, name, full=True):
+    """A screenshot of the whole page (the window grown to the document's height)."""
+    if full:
+        height, chrome = driver.execute_script(
+            "return [Math.ceil(document.documentElement.scrollHeight), window.outerHeight - window.innerHeight]")
+        driver.set_window_size(1400, min(max(height, 760), 5000) + chrome)
+        time.sleep(0.6)  # the canvases redraw on resize
+    path = os.path.join(screens, name)
+    driver.save_screenshot(path)
+    driver.set_window_size(1400, 1000)
+    print(f"  shot  {path}", flush=True)
+
+
+def wait(driver, timeout, what, predicate):
+    try:
+        return WebDriverWait(driver, timeout, poll_frequency=0.25).until(lambda d: predicate(d))
+    except TimeoutException:
+        raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+
+
+def set_input(driver, element, text):
+    """Replaces an input's text and fires the input event as typing would."""
+    element.clear()
+    element.send_keys(text)
+
+
+DISTINCT_COLOURS_JS = """
+const c = arguments[0];
+const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+const seen = new Set();
+for (let k = 0; k < d.length; k += 4) seen.add((d[k] << 16) | (d[k + 1] << 8) | d[k + 2]);
+return seen.size;
+"""
+
+
+def same_number(shown, expected):
+    if expected is None:
+        return shown in ("null", "—")
+    try:
+        got = float(shown.replace("−", "-"))
+    except ValueError:
+        return False
+    return math.isclose(got, float(expected), rel_tol=1e-9, abs_tol=1e-300)
+
+
+def close_number(text, expected, rel=6e-4):
+    """Displayed text (4 significant digits) against the API's number."""
+    if expected is None:
+        return text.strip() == "—"
+    try:
+        got = float(text.replace("−", "-").replace("—", "nan"))
+    except ValueError:
+        return False
+    return math.isclose(got, expected, rel_tol=rel, abs_tol=1e-12)
+
+
+def console_errors(driver, expected_statuses):
+    """SEVERE console entries, less failed loads of the statuses the test provoked."""
+    bad = []
+    for entry in driver.get_log("browser"):
+        if entry.get("level") != "SEVERE":
+            continue
+        msg = entry.get("message", "")
+        if "Failed to load resource" in msg and any(f"status of {s}" in msg for s in expected_statuses):
+            continue
+        bad.append(msg)
+    return bad
+
+
+def test_job(driver, args, screens, expected_statuses):
+    base = args.base
+    print("== job through the form", flush=True)
+    driver.get(base + "/")
+    wait(driver, 15, "the dashboard after GET /", lambda d: d.find_elements(By.ID, "jobs-table"))
+    check("GET / in a browser lands on /dashboard", driver.current_url.split("#")[0].endswith("/dashboard"), driver.current_url)
+
+    driver.get(base + "/dashboard#/new/job")
+    form = wait(driver, 15, "the job form", lambda d: d.find_element(By.ID, "job-form"))
+    cells_x = form.find_element(By.CSS_SELECTOR, 'input[data-pointer="/domain/cells_x"]')
+    check("the form starts from the tiny example", cells_x.get_attribute("value") == "48", cells_x.get_attribute("value"))
+
+    # A 422: the error appears at the field and in the list beside the JSON.
+    set_input(driver, cells_x, "2")
+    form.find_element(By.ID, "check-job").click()
+    wait(driver, 15, "the cells_x error", lambda d: cells_x.find_element(By.XPATH, "following-sibling::div").text.strip())
+    note = cells_x.find_element(By.XPATH, "following-sibling::div").text
+    listed = [li.get_attribute("data-pointer") for li in form.find_elements(By.CSS_SELECTOR, "#inputs-errors li")]
+    check("a 422 is shown at the offending field", "4" in note and "invalid" in cells_x.get_attribute("class"), note)
+    check("and listed with its pointer beside the JSON", "/inputs/domain/cells_x" in listed, listed)
+    expected_statuses.add(422)
+    shot(driver, screens, "form-error.png")
+
+    set_input(driver, cells_x, "48")
+    name = f"browser test {int(time.time())}"
+    set_input(driver, form.find_element(By.CSS_SELECTOR, 'input[data-pointer="/name"]'), name)
+    scenario = json.loads(form.find_element(By.CSS_SELECTOR, "textarea.json").get_attribute("value"))
+    check("the fields edit the JSON", scenario["domain"]["cells_x"] == 48 and scenario["name"] == name, scenario)
+    form.find_element(By.ID, "check-job").click()
+    wait(driver, 15, "the dry run", lambda d: d.find_element(By.CSS_SELECTOR, "#form-result .ok-box"))
+    ok("the dry run reports a valid scenario")
+
+    form.find_element(By.ID, "submit-job").click()
+    if args.token:
+        dialog = wait(driver, 10, "the token dialog", lambda d: d.find_element(By.ID, "token-dialog") if d.find_element(By.ID, "token-dialog").is_displayed() else None)
+        set_input(driver, dialog.find_element(By.ID, "token-input"), "wrong-token")
+        dialog.find_element(By.ID, "token-ok").click()
+        wait(driver, 10, "the dialog again after the 401", lambda d: d.find_element(By.ID, "token-dialog").is_displayed() and "401" in d.find_element(By.ID, "token-reason").text)
+        ok("a refused token (401) asks for the token again")
+        expected_statuses.add(401)
+        set_input(driver, dialog.find_element(By.ID, "token-input"), args.token)
+        dialog.find_element(By.ID, "token-ok").click()
+    wait(driver, 20, "the job page", lambda d: "#/jobs/" in d.current_url)
+    job_id = driver.current_url.split("#/jobs/")[1]
+    ok(f"submitted job {job_id}")
+
+    wait(driver, args.timeout, "the job to finish on the page",
+         lambda d: d.find_elements(By.CSS_SELECTOR, ".page-head .badge-successful, .page-head .badge-failed"))
+    status, job = api(base, f"/jobs/{job_id}")
+    if not check("the job page shows it successful", job.get("status") == "successful" and driver.find_elements(By.CSS_SELECTOR, ".page-head .badge-successful"), job):
+        return None
+    wait(driver, 20, "the deposit in the field viewer", lambda d: (d.find_element(By.CSS_SELECTOR, ".field-viewer").get_attribute("data-rendered") or "").startswith("deposit:"))
+    canvas = driver.find_element(By.CSS_SELECTOR, ".field-viewer canvas.field-canvas")
+    colours = driver.execute_script(DISTINCT_COLOURS_JS, canvas)
+    check("the field viewer's canvas is not blank", colours >= 20, f"{colours} distinct colours")
+    ActionChains(driver).move_to_element_with_offset(canvas, 40, 0).perform()
+    readout = driver.find_element(By.CSS_SELECTOR, ".field-viewer .readout").text
+    check("the readout gives x, y and the value", "x =" in readout and "y =" in readout and " m" in readout, readout)
+
+    paths = driver.execute_script("return [...document.querySelectorAll('#timeseries-plots svg.ts-plot path.series')].map(p => p.getAttribute('d').length)")
+    check("the time-series plots are drawn", len(paths) >= 3 and max(paths) > 20, paths)
+
+    status, results = api(base, f"/jobs/{job_id}/results")
+    doc = results.get("result", results) if isinstance(results, dict) else {}
+    rows = driver.find_elements(By.CSS_SELECTOR, "#theory-table tbody tr")
+    problems = []
+    for row in rows:
+        key = row.get_attribute("data-key")
+        for cls, group in (("sim", "steady"), ("theory", "theory")):
+            cell = row.find_element(By.CSS_SELECTOR, f"td.{cls}")
+            expected = doc.get(group, {}).get(key)
+            scale = 1000 if key.endswith("thickness_m") else 1
+            if not same_number(cell.get_attribute("data-value"), expected):
+                problems.append(f"{group}.{key}: data-value {cell.get_attribute('data-value')} vs {expected}")
+            if not close_number(cell.text, None if expected is None else expected * scale):
+                problems.append(f"{group}.{key}: shows {cell.text!r} vs {expected}")
+    check("the theory table shows the API's numbers", len(rows) == 3 and not problems, problems or f"{len(rows)} rows")
+    problems = []
+    cells = 0
+    for card in driver.find_elements(By.CSS_SELECTOR, "#result-groups [data-group]"):
+        group = card.get_attribute("data-group")
+        for row in card.find_elements(By.CSS_SELECTOR, "tr[data-key]"):
+            key = row.get_attribute("data-key")
+            cell = row.find_element(By.CSS_SELECTOR, "td.num")
+            expected = doc.get(group, {}).get(key)
+            cells += 1
+            if isinstance(expected, bool):
+                ok_cell = cell.text == str(expected).lower()
+            else:
+                ok_cell = same_number(cell.get_attribute("data-value"), expected) and close_number(cell.text, expected)
+            if not ok_cell:
+                problems.append(f"{group}.{key}: {cell.text!r} / {cell.get_attribute('data-value')} vs {expected}")
+    check("every result group shows the API's numbers", cells >= 20 and not problems, problems or f"{cells} cells")
+
+    # Another field and a typed colour range.
+    from selenium.webdriver.support.ui import Select
+    Select(driver.find_element(By.CSS_SELECTOR, '.field-viewer select[aria-label="field"]')).select_by_value("u")
+    wait(driver, 10, "the u field", lambda d: d.find_element(By.CSS_SELECTOR, ".field-viewer").get_attribute("data-rendered") == "deposit:u")
+    Select(driver.find_element(By.CSS_SELECTOR, '.field-viewer select[aria-label="field"]')).select_by_value("h")
+    wait(driver, 10, "the h field", lambda d: d.find_element(By.CSS_SELECTOR, ".field-viewer").get_attribute("data-rendered") == "deposit:h")
+    set_input(driver, driver.find_element(By.CSS_SELECTOR, 'input[aria-label="colour maximum"]'), "2\n")
+    wait(driver, 10, "the typed range", lambda d: "typed" in d.find_element(By.CSS_SELECTOR, ".range-mode").text)
+    ok("field choice and a typed colour range redraw the viewer")
+    driver.find_element(By.XPATH, "//button[contains(., 'auto (this field)')]").click()
+    time.sleep(0.5)
+    driver.execute_script("window.scrollTo(0, 0)")
+    shot(driver, screens, "job.png")
+
+    driver.get(base + "/dashboard#/jobs")
+    wait(driver, 15, "the job in the list", lambda d: d.find_elements(By.CSS_SELECTOR, f'#jobs-table tr[data-job-id="{job_id}"][data-status="successful"]'))
+    row = driver.find_element(By.CSS_SELECTOR, f'#jobs-table tr[data-job-id="{job_id}"]')
+    check("the jobs list shows the job by name with its progress", name in row.text and "100 %" in row.text, row.text)
+    shot(driver, screens, "jobs.png")
+    return job_id
+
+
+def test_study(driver, args, screens):
+    base = args.base
+    print("== study through the form", flush=True)
+    status, _ = api(base, "/studies", method="POST", body={}, token=args.token)
+    if status == 404:
+        print("  skip  the studies API is absent (POST /studies answered 404): study checks skipped", flush=True)
+        driver.get(base + "/dashboard#/studies")
+        wait(driver, 15, "the studies notice", lambda d: d.find_elements(By.ID, "studies-unavailable"))
+        ok("the studies page says 'studies unavailable'")
+        return
+    driver.get(base + "/dashboard#/new/study")
+    form = wait(driver, 15, "the study form", lambda d: d.find_element(By.ID, "study-form"))
+    check("the form proposes 2 x 2 members", "4 members" in form.find_element(By.ID, "member-count").text, form.find_element(By.ID, "member-count").text)
+    name = f"browser study {int(time.time())}"
+    set_input(driver, form.find_element(By.ID, "study-name"), name)
+    form.find_element(By.ID, "check-study").click()
+    wait(driver, 20, "the study dry run", lambda d: d.find_elements(By.CSS_SELECTOR, "#form-result .ok-box, #form-result .notice"))
+    check("the study dry run is valid", bool(driver.find_elements(By.CSS_SELECTOR, "#form-result .ok-box")), driver.find_element(By.ID, "form-result").text)
+    form.find_element(By.ID, "submit-study").click()
+    wait(driver, 20, "the study page", lambda d: "#/studies/" in d.current_url)
+    study_id = driver.current_url.split("#/studies/")[1]
+    ok(f"submitted study {study_id}")
+    wait(driver, args.timeout, "the study to finish on the page", lambda d: d.find_elements(By.CSS_SELECTOR, ".page-head .badge-successful, .page-head .badge-failed"))
+    status, study = api(base, f"/studies/{study_id}")
+    check("the study finished successfully", study.get("status") == "successful", study.get("status"))
+    members = driver.find_elements(By.CSS_SELECTOR, "#members-table tbody tr")
+    check("every member is listed", len(members) == len(study.get("members", [])) == 4, f"{len(members)} rows")
+    status, results = api(base, f"/studies/{study_id}/results")
+    wait(driver, 20, "the results table", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#study-results tbody tr")) == len(results["rows"]))
+    columns = results["columns"]
+    shown = {}
+    for tr in driver.find_elements(By.CSS_SELECTOR, "#study-results tbody tr"):
+        cells = [td.get_attribute("data-value") for td in tr.find_elements(By.CSS_SELECTOR, "td")]
+        shown[cells[columns.index("index")]] = cells
+    problems = []
+    for row in results["rows"]:
+        cells = shown.get(str(row[columns.index("index")]))
+        if cells is None:
+            problems.append(f"member {row[0]} missing")
+            continue
+        for c, v, s in zip(columns, row, cells):
+            good = same_number(s, v) if isinstance(v, (int, float)) and not isinstance(v, bool) else s == ("null" if v is None else str(v))
+            if not good:
+                problems.append(f"member {row[0]} {c}: {s} vs {v}")
+    check("the results table shows the API's numbers for every member", not problems, problems)
+    header = driver.find_element(By.CSS_SELECTOR, f'#study-results th[data-column="{columns[-1]}"]')
+    header.click()
+    check("clicking a header sorts the table", "sorted-asc" in driver.find_element(By.CSS_SELECTOR, f'#study-results th[data-column="{columns[-1]}"]').get_attribute("class"))
+    wait(driver, 30, "the study plots", lambda d: d.find_elements(By.CSS_SELECTOR, "#study-plots img") and all(
+        d.execute_script("return arguments[0].complete && arguments[0].naturalWidth", img) for img in d.find_elements(By.CSS_SELECTOR, "#study-plots img")))
+    n = len(driver.find_elements(By.CSS_SELECTOR, "#study-plots img"))
+    check("the study plots are rendered", n >= 3, f"{n} images")
+    wait(driver, 30, "the comparison", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#compare-grid canvas")) >= 3)
+    colours = [driver.execute_script(DISTINCT_COLOURS_JS, c) for c in driver.find_elements(By.CSS_SELECTOR, "#compare-grid canvas")]
+    check("the comparison shows two deposits and their difference", len(colours) >= 3 and min(colours) >= 10, colours)
+    driver.execute_script("window.scrollTo(0, 0)")
+    shot(driver, screens, "study.png")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--base", required=True, help="the server, e.g. http://127.0.0.1:8091")
+    parser.add_argument("--screenshots", required=True, help="directory for the PNG screenshots")
+    parser.add_argument("--token", default=os.environ.get("CHUTEFLOW_TOKEN"), help="the server's bearer token, if it has one")
+    parser.add_argument("--timeout", type=float, default=120, help="seconds to wait for a job or study to finish")
+    args = parser.parse_args()
+    args.base = args.base.rstrip("/")
+    os.makedirs(args.screenshots, exist_ok=True)
+    driver = driver_for(args.screenshots)
+    expected = set()
+    try:
+        for part in (lambda: test_job(driver, args, args.screenshots, expected), lambda: test_study(driver, args, args.screenshots)):
+            try:
+                part()
+            except AssertionError as e:
+                fail("a step", str(e))
+                shot(driver, args.screenshots, f"failure-{len(FAILED)}.png")
+            except Exception as e:  # a broken page: report it with the console
+                fail("a step", f"{type(e).__name__}: {e}")
+                shot(driver, args.screenshots, f"failure-{len(FAILED)}.png")
+        errors = console_errors(driver, expected)
+        check("the browser console has no errors", not errors, errors)
+    finally:
+        driver.quit()
+    print(f"dashboard: {len(PASSED)} passed, {len(FAILED)} failed")
+    return 1 if FAILED else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

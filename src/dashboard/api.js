@@ -1,0 +1,177 @@
+// The service's HTTP API as the dashboard uses it: JSON reads, writes with the bearer token
+// (asked for once, kept in sessionStorage, retried after a 401), raw float32 fields with
+// their grid headers, and downloads that need an Accept header.
+
+const TOKEN_KEY = 'chuteflow-token';
+
+/** A non-2xx answer: `status`, and the problem+json document when there is one. */
+export class ApiError extends Error {
+  constructor(status, problem, url) {
+    super(problem && (problem.detail || problem.title) ? `${problem.detail || problem.title} (HTTP ${status})` : `HTTP ${status} for ${url}`);
+    this.status = status;
+    this.problem = problem || {};
+    this.url = url;
+  }
+}
+
+async function problemOf(response) {
+  const type = response.headers.get('content-type') || '';
+  if (type.includes('json')) {
+    try { return await response.json(); } catch { return null; }
+  }
+  return null;
+}
+
+async function request(url, options = {}) {
+  const response = await fetch(url, { cache: 'no-store', ...options });
+  if (!response.ok && response.status !== 304) throw new ApiError(response.status, await problemOf(response), url);
+  return response;
+}
+
+export async function getJSON(url) {
+  const response = await request(url, { headers: { Accept: 'application/json' } });
+  return response.json();
+}
+
+/** GET that answers null on 404 (a resource that is not there yet, or an API that is absent). */
+export async function getJSONOr404(url) {
+  try {
+    return await getJSON(url);
+  } catch (e) {
+    if (e instanceof ApiError && e.status === 404) return null;
+    throw e;
+  }
+}
+
+export function storedToken() {
+  return sessionStorage.getItem(TOKEN_KEY) || '';
+}
+
+/** Opens the token dialog; resolves with the token, or null when cancelled. */
+export function askToken(reason) {
+  const dialog = document.getElementById('token-dialog');
+  const input = document.getElementById('token-input');
+  const note = document.getElementById('token-reason');
+  note.textContent = reason || 'This server requires a bearer token to create and dismiss jobs.';
+  input.value = storedToken();
+  return new Promise((resolve) => {
+    const done = () => {
+      dialog.removeEventListener('close', done);
+      if (dialog.returnValue === 'ok' && input.value.trim()) {
+        sessionStorage.setItem(TOKEN_KEY, input.value.trim());
+        resolve(input.value.trim());
+      } else {
+        resolve(null);
+      }
+    };
+    dialog.addEventListener('close', done);
+    dialog.returnValue = '';
+    dialog.showModal();
+    input.focus();
+  });
+}
+
+let configPromise = null;
+/** The dashboard's view of the server (`/dashboard/api/config`), fetched once. */
+export function config() {
+  if (!configPromise) configPromise = getJSON('/dashboard/api/config');
+  return configPromise;
+}
+
+/**
+ * A write (POST or DELETE). With a token configured it is sent; a 401 opens the token
+ * dialog and retries once with the new token. Resolves with `{status, headers, body}`.
+ */
+export async function write(method, url, body, { auth = true } = {}) {
+  const cfg = await config().catch(() => ({}));
+  let token = storedToken();
+  if (auth && cfg.token_required && !token) {
+    token = await askToken();
+    if (!token) throw new ApiError(401, { detail: 'a bearer token is needed to do this' }, url);
+  }
+  for (let attempt = 0; ; attempt += 1) {
+    const headers = { Accept: 'application/json' };
+    if (body !== undefined) headers['Content-Type'] = 'application/json';
+    if (token) headers.Authorization = `Bearer ${token}`;
+    const response = await fetch(url, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
+    if (response.status === 401 && attempt === 0 && auth) {
+      token = await askToken('The server refused the token (401). Enter the bearer token to retry.');
+      if (token) continue;
+    }
+    const parsed = await problemOf(response);
+    if (!response.ok) throw new ApiError(response.status, parsed, url);
+    return { status: response.status, headers: response.headers, body: parsed };
+  }
+}
+
+export const postJSON = (url, body, options) => write('POST', url, body, options);
+/** A POST that needs no token (the dry runs). */
+export const check = (url, body) => write('POST', url, body, { auth: false });
+export const del = (url) => write('DELETE', url);
+
+const fieldCache = new Map();
+const FIELD_CACHE_SIZE = 48;
+
+/**
+ * A stored field as raw float32: `{data, rows, cols, dx, dy, x0, y0}` (x0, y0: centre of
+ * cell (0, 0) in metres; row j is y, column i is x). Finished snapshots and deposits never
+ * change, so they are cached (a few dozen, least recently used dropped).
+ */
+export async function getField(url) {
+  if (fieldCache.has(url)) {
+    const hit = fieldCache.get(url);
+    fieldCache.delete(url);
+    fieldCache.set(url, hit);
+    return hit;
+  }
+  const promise = (async () => {
+    const response = await request(url, { headers: { Accept: 'application/octet-stream' } });
+    const pair = (name) => (response.headers.get(name) || '').split(',').map(Number);
+    const [rows, cols] = pair('x-array-shape');
+    const [dx, dy] = pair('x-grid-spacing');
+    const [x0, y0] = pair('x-grid-origin');
+    const data = new Float32Array(await response.arrayBuffer());
+    if (!(rows > 0 && cols > 0) || data.length !== rows * cols) throw new Error(`field ${url}: ${data.length} values for shape ${rows} × ${cols}`);
+    return { data, rows, cols, dx, dy, x0, y0 };
+  })();
+  fieldCache.set(url, promise);
+  promise.catch(() => fieldCache.delete(url));
+  while (fieldCache.size > FIELD_CACHE_SIZE) fieldCache.delete(fieldCache.keys().next().value);
+  return promise;
+}
+
+/** Downloads `url` as `filename`, asking for `accept` (links cannot set Accept headers). */
+export async function download(url, accept, filename) {
+  const response = await request(url, { headers: { Accept: accept } });
+  const blob = await response.blob();
+  saveBlob(blob, filename);
+}
+
+export function saveBlob(blob, filename) {
+  const href = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = href;
+  a.download = filename;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(href), 10000);
+}
+
+const scenarioCache = new Map();
+
+/** The stored scenarios of jobs by id (one request for all the missing ones). */
+export async function scenarios(ids) {
+  const missing = [...new Set(ids)].filter((id) => id && !scenarioCache.has(id));
+  for (let k = 0; k < missing.length; k += 100) {
+    const chunk = missing.slice(k, k + 100);
+    const doc = await getJSON(`/dashboard/api/scenarios?ids=${chunk.join(',')}`);
+    for (const id of chunk) scenarioCache.set(id, doc.scenarios[id] || null);
+  }
+  return Object.fromEntries(ids.map((id) => [id, scenarioCache.get(id) || null]));
+}
+
+/** The rich result document: the OGC engineer may move it under `result`. */
+export function resultDoc(doc) {
+  return (doc && doc.result) || doc;
+}

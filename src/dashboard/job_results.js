@@ -1,0 +1,95 @@
+// What a job found: the diagnostics time series as small plots (with the paper's
+// predictions dashed), the results beside theory (simulated, theory, ratio) and every
+// result group as a table. Cells carry the API's raw number in data-value.
+
+import { linePlot, plotCard } from './plots.js';
+import { el, fmt, keyAndUnit } from './util.js';
+
+/** Time-series plots: the samples' keys, display unit and scale, and the theory key. */
+const SERIES = [
+  { title: 'Dead-zone length', unit: 'm', keys: ['dead_zone_length_m'], theory: 'dead_zone_length_m' },
+  { title: 'Vacuum length', unit: 'm', keys: ['vacuum_length_m'], theory: 'vacuum_length_m' },
+  { title: 'Stagnation thickness (upstream face)', unit: 'mm', scale: 1000, keys: ['stagnation_thickness_m'], theory: 'stagnation_thickness_m' },
+  { title: 'Maximum thickness', unit: 'mm', scale: 1000, keys: ['max_thickness_m'] },
+  { title: 'Bow-shock stand-off', unit: 'm', keys: ['bow_shock_standoff_m'] },
+  { title: 'Volumes (inflow, outflow: cumulative)', unit: 'cm³', scale: 1e6, keys: ['in_domain_m3', 'static_volume_m3', 'inflow_m3', 'outflow_m3'], labels: ['in domain', 'at rest', 'inflow', 'outflow'] },
+];
+
+/** The grid of time-series plots for `samples`; theory and drainage start when known. */
+export function timeSeriesPlots(samples, theory, drainStart) {
+  const grid = el('div', { class: 'plots', id: 'timeseries-plots' });
+  for (const s of SERIES) {
+    if (!s.keys.some((k) => samples.some((p) => k in p))) continue;
+    const scale = s.scale || 1;
+    const series = s.keys.map((k, i) => ({
+      label: s.labels ? s.labels[i] : 'simulated',
+      points: samples.map((p) => [p.time_s, p[k] === null || p[k] === undefined ? null : p[k] * scale]),
+    }));
+    const refs = s.theory && theory && Number.isFinite(theory[s.theory]) ? [{ y: theory[s.theory] * scale, label: 'theory (steady)' }] : [];
+    const vlines = Number.isFinite(drainStart) ? [{ x: drainStart, label: `inflow drainage starts at ${drainStart} s` }] : [];
+    const plot = linePlot({
+      title: s.title, xLabel: 'time t (s)', yLabel: `${s.title.split(' (')[0].toLowerCase()} (${s.unit})`,
+      series, refs, vlines, empty: samples.length ? 'not formed (null) yet' : 'no samples yet',
+    });
+    plot.dataset.series = s.keys.join(',');
+    grid.append(plotCard(plot));
+  }
+  return grid;
+}
+
+/** Steady quantities the paper predicts: [label, key, display unit, scale]. */
+export const COMPARED = [
+  ['dead-zone length', 'dead_zone_length_m', 'm', 1],
+  ['vacuum length', 'vacuum_length_m', 'm', 1],
+  ['stagnation thickness', 'stagnation_thickness_m', 'mm', 1000],
+];
+
+function numCell(value, scale, cls) {
+  const shown = value === null || value === undefined ? null : value * scale;
+  return el('td', { class: `num ${cls}`, 'data-value': value === null || value === undefined ? 'null' : String(value), text: fmt(shown) });
+}
+
+/** Simulated (steady state, before drainage) beside the paper's theory, with the ratio. */
+export function theoryTable(result) {
+  const steady = result.steady || {};
+  const theory = result.theory || {};
+  const rows = COMPARED.map(([label, key, unit, scale]) => {
+    const sim = steady[key];
+    const th = theory[key];
+    const ratio = Number.isFinite(sim) && Number.isFinite(th) && th !== 0 ? sim / th : null;
+    const ratioCell = el('td', { class: 'num ratio', 'data-value': ratio === null ? 'null' : String(ratio), text: ratio === null ? '—' : ratio.toFixed(3) });
+    if (ratio !== null) ratioCell.classList.add(Math.abs(ratio - 1) <= 0.1 ? 'close' : 'far');
+    return el('tr', { 'data-key': key }, el('td', { text: label }), el('td', { text: unit }),
+      numCell(sim, scale, 'sim'), numCell(th, scale, 'theory'), ratioCell);
+  });
+  return el('table', { class: 'data', id: 'theory-table' },
+    el('thead', {}, el('tr', {}, ['quantity', 'unit', 'simulated', 'theory', 'simulated / theory'].map((h, k) => el('th', { class: k > 1 ? 'num' : '', text: h })))),
+    el('caption', { class: 'muted small', text: 'Simulated: the steady state just before drainage (result.steady); theory: Tregaskis et al. (2022) for this scenario. — where the quantity did not form or does not apply.' }),
+    el('tbody', {}, rows));
+}
+
+const GROUPS = [
+  ['inflow', 'Inflow'],
+  ['steady', 'Steady state (before drainage)'],
+  ['deposit', 'Deposit'],
+  ['theory', 'Theory (the paper)'],
+  ['mass_balance', 'Mass balance'],
+  ['run', 'Run'],
+];
+
+/** Every result group as a key–value table in the API's SI units. */
+export function resultGroups(result) {
+  const wrap = el('div', { class: 'plots', id: 'result-groups' });
+  for (const [group, title] of GROUPS) {
+    const values = result[group];
+    if (!values || typeof values !== 'object') continue;
+    const rows = Object.entries(values).map(([key, value]) => {
+      const [name, unit] = keyAndUnit(key);
+      return el('tr', { 'data-key': key }, el('td', { text: name }),
+        el('td', { class: 'num', 'data-value': value === null ? 'null' : String(value), text: typeof value === 'boolean' ? String(value) : fmt(value) }),
+        el('td', { class: 'muted', text: unit }));
+    });
+    wrap.append(el('div', { class: 'plot-card', 'data-group': group }, el('h3', { text: title }), el('table', { class: 'kv' }, el('tbody', {}, rows))));
+  }
+  return wrap;
+}
