@@ -30,7 +30,7 @@ from selenium.common.exceptions import TimeoutException
 from selenium.webdriver.chrome.service import Service
 from selenium.webdriver.common.action_chains import ActionChains
 from selenium.webdriver.common.by import By
-from selenium.webdriver.support.ui import WebDriverWait
+from selenium.webdriver.support.ui import Select, WebDriverWait
 
 PASSED, FAILED = [], []
 
@@ -165,6 +165,10 @@ def test_job(driver, args, screens, expected_statuses):
     form = wait(driver, 15, "the job form", lambda d: d.find_element(By.ID, "job-form"))
     cells_x = form.find_element(By.CSS_SELECTOR, 'input[data-pointer="/domain/cells_x"]')
     check("the form starts from the tiny example", cells_x.get_attribute("value") == "48", cells_x.get_attribute("value"))
+    if args.example != "tiny":
+        Select(form.find_element(By.ID, "example-select")).select_by_value(args.example)
+        form.find_element(By.XPATH, ".//button[contains(., 'Start from this example')]").click()
+    original_cells_x = cells_x.get_attribute("value")
 
     # A 422: the error appears at the field and in the list beside the JSON.
     set_input(driver, cells_x, "2")
@@ -177,11 +181,11 @@ def test_job(driver, args, screens, expected_statuses):
     expected_statuses.add(422)
     shot(driver, screens, "form-error.png")
 
-    set_input(driver, cells_x, "48")
-    name = f"browser test {int(time.time())}"
+    set_input(driver, cells_x, original_cells_x)
+    name = args.name or f"browser test {int(time.time())}"
     set_input(driver, form.find_element(By.CSS_SELECTOR, 'input[data-pointer="/name"]'), name)
     scenario = json.loads(form.find_element(By.CSS_SELECTOR, "textarea.json").get_attribute("value"))
-    check("the fields edit the JSON", scenario["domain"]["cells_x"] == 48 and scenario["name"] == name, scenario)
+    check("the fields edit the JSON", scenario["domain"]["cells_x"] == int(original_cells_x) and scenario["name"] == name, scenario)
     form.find_element(By.ID, "check-job").click()
     wait(driver, 15, "the dry run", lambda d: d.find_element(By.CSS_SELECTOR, "#form-result .ok-box"))
     ok("the dry run reports a valid scenario")
@@ -249,7 +253,6 @@ def test_job(driver, args, screens, expected_statuses):
     check("every result group shows the API's numbers", cells >= 20 and not problems, problems or f"{cells} cells")
 
     # Another field and a typed colour range.
-    from selenium.webdriver.support.ui import Select
     Select(driver.find_element(By.CSS_SELECTOR, '.field-viewer select[aria-label="field"]')).select_by_value("u")
     wait(driver, 10, "the u field", lambda d: d.find_element(By.CSS_SELECTOR, ".field-viewer").get_attribute("data-rendered") == "deposit:u")
     Select(driver.find_element(By.CSS_SELECTOR, '.field-viewer select[aria-label="field"]')).select_by_value("h")
@@ -280,10 +283,10 @@ def test_study(driver, args, screens):
         wait(driver, 15, "the studies notice", lambda d: d.find_elements(By.ID, "studies-unavailable"))
         ok("the studies page says 'studies unavailable'")
         return
-    driver.get(base + "/dashboard#/new/study")
+    driver.get(base + f"/dashboard#/new/study?example={args.example}")
     form = wait(driver, 15, "the study form", lambda d: d.find_element(By.ID, "study-form"))
     check("the form proposes 2 x 2 members", "4 members" in form.find_element(By.ID, "member-count").text, form.find_element(By.ID, "member-count").text)
-    name = f"browser study {int(time.time())}"
+    name = f"{args.name or 'browser'} study {int(time.time())}"
     set_input(driver, form.find_element(By.ID, "study-name"), name)
     form.find_element(By.ID, "check-study").click()
     wait(driver, 20, "the study dry run", lambda d: d.find_elements(By.CSS_SELECTOR, "#form-result .ok-box, #form-result .notice"))
@@ -335,6 +338,8 @@ def main():
     parser.add_argument("--screenshots", required=True, help="directory for the PNG screenshots")
     parser.add_argument("--token", default=os.environ.get("CHUTEFLOW_TOKEN"), help="the server's bearer token, if it has one")
     parser.add_argument("--timeout", type=float, default=120, help="seconds to wait for a job or study to finish")
+    parser.add_argument("--example", default="tiny", help="the form's example scenario to submit (tiny in CI; small for the README's pictures)")
+    parser.add_argument("--name", help="name of the submitted job")
     args = parser.parse_args()
     args.base = args.base.rstrip("/")
     os.makedirs(args.screenshots, exist_ok=True)

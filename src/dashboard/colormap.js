@@ -63,6 +63,7 @@ export function cssColour(name, t) {
 export function drawColourBar(ctx, { x, y, w, h, map, min, max, label }) {
   ctx.save();
   ctx.font = '11px system-ui, sans-serif';
+  ctx.textAlign = 'left';
   ctx.fillStyle = '#222';
   ctx.strokeStyle = '#444';
   if (map === 'static') {
@@ -99,7 +100,7 @@ export function drawColourBar(ctx, { x, y, w, h, map, min, max, label }) {
     ctx.fillText(tickLabel(t, ticks), x + w + 6, py);
   }
   // The label, rotated, to the right of the tick labels.
-  ctx.translate(x + w + 52, y + h / 2);
+  ctx.translate(x + w + 46, y + h / 2);
   ctx.rotate(-Math.PI / 2);
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';

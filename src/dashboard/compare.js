@@ -69,7 +69,7 @@ export class Comparison {
     const [min, max] = autoRange(info.map, fields);
     this.grid.replaceChildren();
     this.members.forEach((m, k) => {
-      const panel = new FieldPanel({ maxHeight: 300, minWidth: 420 });
+      const panel = new FieldPanel({ maxHeight: 300, minWidth: 340 });
       this.panels.push(panel);
       this.grid.append(panel.element);
       const s = scen[m.jobID];
@@ -81,7 +81,7 @@ export class Comparison {
     });
     const a = Number(this.diffA.value);
     const b = Number(this.diffB.value);
-    const panel = new FieldPanel({ maxHeight: 300, minWidth: 420 });
+    const panel = new FieldPanel({ maxHeight: 300, minWidth: 340 });
     this.panels.push(panel);
     this.grid.append(panel.element);
     const diff = a !== b ? differenceField(fields[a], fields[b]) : null;
@@ -94,7 +94,7 @@ export class Comparison {
     const sb = scen[this.members[b].jobID];
     panel.render({
       field: diff, map: 'diverging', min: dmin, max: dmax,
-      label: `difference of ${info.name}${info.unit ? ` (${info.unit})` : ''}`, unit: info.unit, quantity: `Δ${kind}`,
+      label: `Δ${kind}${info.unit ? ` (${info.unit})` : ''}`, unit: info.unit, quantity: `Δ${kind}`,
       obstacles: [...((sa && sa.obstacles) || []), ...((sb && sb.obstacles) || [])], grainFreeNote: `${this.note} in both`,
       title: `Difference #${this.members[a].index} − #${this.members[b].index}`,
     });

@@ -88,7 +88,7 @@ export function inObstacle(obstacles, x, y) {
   });
 }
 
-const M = { left: 62, right: 104, top: 30, bottom: 44 };
+const M = { left: 66, right: 104, top: 30, bottom: 44 };
 
 /** One field on a canvas with its readout line. */
 export class FieldPanel {
@@ -127,10 +127,19 @@ export class FieldPanel {
     const { field, map, min, max, title, label, obstacles, grainFreeNote } = this.spec;
     const { grid, values, free } = field;
     const e = this.extent();
-    const cssW = Math.max(this.minWidth, (this.element.parentElement || this.element).clientWidth || 640);
+    const cssW = Math.max(this.minWidth, this.element.clientWidth || (this.element.parentElement || {}).clientWidth || 640);
     const plotW = cssW - M.left - M.right;
+    // Title and legend share the top line unless the panel is too narrow for both.
+    const measure = document.createElement('canvas').getContext('2d');
+    measure.font = '600 13px system-ui, sans-serif';
+    const titleW = measure.measureText(title || '').width;
+    measure.font = '11px system-ui, sans-serif';
+    const legendW = measure.measureText(`grain-free (${grainFreeNote || 'h < 0.1 mm'})obstacle`).width + 40;
+    const twoLines = titleW + legendW + 16 > plotW;
+    const m = { ...M, top: twoLines ? 48 : M.top };
+    this.m = m;
     const plotH = Math.max(70, Math.min(this.maxHeight, plotW * ((e.ymax - e.ymin) / (e.xmax - e.xmin))));
-    const cssH = plotH + M.top + M.bottom;
+    const cssH = plotH + m.top + m.bottom;
     const dpr = window.devicePixelRatio || 1;
     const c = this.canvas;
     c.width = Math.round(cssW * dpr);
@@ -168,13 +177,13 @@ export class FieldPanel {
     off.height = grid.rows;
     off.getContext('2d').putImageData(img, 0, 0);
     ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(off, M.left, M.top, plotW, plotH);
+    ctx.drawImage(off, m.left, m.top, plotW, plotH);
 
-    const X = (x) => M.left + ((x - e.xmin) / (e.xmax - e.xmin)) * plotW;
-    const Y = (y) => M.top + plotH - ((y - e.ymin) / (e.ymax - e.ymin)) * plotH;
+    const X = (x) => m.left + ((x - e.xmin) / (e.xmax - e.xmin)) * plotW;
+    const Y = (y) => m.top + plotH - ((y - e.ymin) / (e.ymax - e.ymin)) * plotH;
     ctx.save();
     ctx.beginPath();
-    ctx.rect(M.left, M.top, plotW, plotH);
+    ctx.rect(m.left, m.top, plotW, plotH);
     ctx.clip();
     for (const o of obstacles || []) {
       ctx.beginPath();
@@ -196,7 +205,7 @@ export class FieldPanel {
     // Axes in metres.
     ctx.strokeStyle = '#333';
     ctx.lineWidth = 1;
-    ctx.strokeRect(M.left + 0.5, M.top + 0.5, plotW, plotH);
+    ctx.strokeRect(m.left + 0.5, m.top + 0.5, plotW, plotH);
     ctx.fillStyle = '#222';
     ctx.font = '11px system-ui, sans-serif';
     const xt = niceTicks(e.xmin, e.xmax, Math.max(3, Math.floor(plotW / 80)));
@@ -204,24 +213,24 @@ export class FieldPanel {
     ctx.textBaseline = 'top';
     for (const t of xt) {
       ctx.beginPath();
-      ctx.moveTo(X(t) + 0.5, M.top + plotH);
-      ctx.lineTo(X(t) + 0.5, M.top + plotH + 4);
+      ctx.moveTo(X(t) + 0.5, m.top + plotH);
+      ctx.lineTo(X(t) + 0.5, m.top + plotH + 4);
       ctx.stroke();
-      ctx.fillText(tickLabel(t, xt), X(t), M.top + plotH + 6);
+      ctx.fillText(tickLabel(t, xt), X(t), m.top + plotH + 6);
     }
-    ctx.fillText('x (m), downslope →', M.left + plotW / 2, M.top + plotH + 24);
-    const yt = niceTicks(e.ymin, e.ymax, Math.max(2, Math.floor(plotH / 40)));
+    ctx.fillText('x (m), downslope →', m.left + plotW / 2, m.top + plotH + 24);
+    const yt = niceTicks(e.ymin, e.ymax, Math.max(2, Math.floor(plotH / 60)));
     ctx.textAlign = 'right';
     ctx.textBaseline = 'middle';
     for (const t of yt) {
       ctx.beginPath();
-      ctx.moveTo(M.left - 4, Y(t) + 0.5);
-      ctx.lineTo(M.left, Y(t) + 0.5);
+      ctx.moveTo(m.left - 4, Y(t) + 0.5);
+      ctx.lineTo(m.left, Y(t) + 0.5);
       ctx.stroke();
-      ctx.fillText(tickLabel(t, yt), M.left - 6, Y(t));
+      ctx.fillText(tickLabel(t, yt), m.left - 6, Y(t));
     }
     ctx.save();
-    ctx.translate(16, M.top + plotH / 2);
+    ctx.translate(16, m.top + plotH / 2);
     ctx.rotate(-Math.PI / 2);
     ctx.textAlign = 'center';
     ctx.fillText('y (m), across the slope', 0, 0);
@@ -231,28 +240,29 @@ export class FieldPanel {
     ctx.textAlign = 'left';
     ctx.textBaseline = 'alphabetic';
     ctx.font = '600 13px system-ui, sans-serif';
-    ctx.fillText(title || '', M.left, M.top - 10);
+    ctx.fillText(title || '', m.left, twoLines ? 16 : m.top - 10);
     ctx.font = '11px system-ui, sans-serif';
     const items = [[GRAIN_FREE_COLOUR, `grain-free (${grainFreeNote || 'h < 0.1 mm'})`], [OBSTACLE_FILL, 'obstacle']];
-    let lx = M.left + plotW;
+    let lx = m.left + plotW;
     ctx.textAlign = 'right';
     for (const [colour, text] of items.reverse()) {
-      ctx.fillText(text, lx, M.top - 10);
+      ctx.fillText(text, lx, m.top - 10);
       lx -= ctx.measureText(text).width + 14;
       ctx.fillStyle = colour;
-      ctx.fillRect(lx + 2, M.top - 19, 10, 10);
-      ctx.strokeRect(lx + 2.5, M.top - 18.5, 9, 9);
+      ctx.fillRect(lx + 2, m.top - 19, 10, 10);
+      ctx.strokeRect(lx + 2.5, m.top - 18.5, 9, 9);
       ctx.fillStyle = '#222';
       lx -= 10;
     }
-    drawColourBar(ctx, { x: M.left + plotW + 14, y: M.top, w: 14, h: plotH, map, min, max, label });
+    drawColourBar(ctx, { x: m.left + plotW + 14, y: m.top, w: 14, h: plotH, map, min, max, label });
   }
 
   onMove(event) {
     if (!this.spec || !this.layout) return;
     const { plotW, plotH, e } = this.layout;
-    const px = event.offsetX - M.left;
-    const py = event.offsetY - M.top;
+    const m = this.m || M;
+    const px = event.offsetX - m.left;
+    const py = event.offsetY - m.top;
     if (px < 0 || py < 0 || px >= plotW || py >= plotH) return;
     const x = e.xmin + (px / plotW) * (e.xmax - e.xmin);
     const y = e.ymax - (py / plotH) * (e.ymax - e.ymin);

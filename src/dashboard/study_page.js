@@ -106,7 +106,7 @@ export async function studyPage(view, { id, config }) {
     const head = el('tr', {}, cols.map((c, k) => el('th', {
       class: `sortable num ${k === sort.column ? (sort.dir > 0 ? 'sorted-asc' : 'sorted-desc') : ''}`, 'data-column': c, title: `sort by ${c}`,
       onclick: () => { sort = { column: k, dir: k === sort.column ? -sort.dir : 1 }; renderResults(); },
-    }, c)));
+    }, c.replace(/_/g, '_\u200b'))));
     const body = rows.map((r) => el('tr', { 'data-index': r[cols.indexOf('index')] }, r.map((v, k) => {
       const raw = v === null || v === undefined ? 'null' : String(v);
       if (cols[k] === 'jobID' && v) return el('td', { 'data-value': raw }, el('a', { href: `#/jobs/${v}`, class: 'mono' }, shortId(v)));

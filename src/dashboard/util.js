@@ -104,7 +104,8 @@ export function niceTicks(min, max, count = 5) {
 /** Tick label: as few decimals as the step needs. */
 export function tickLabel(v, ticks) {
   const step = ticks.length > 1 ? Math.abs(ticks[1] - ticks[0]) : Math.abs(v) || 1;
-  const decimals = Math.max(0, Math.min(6, -Math.floor(Math.log10(step) + 1e-9)));
+  let decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  while (decimals < 8 && Math.abs(Math.round(step * 10 ** decimals) - step * 10 ** decimals) > 1e-6) decimals += 1;
   const s = v.toFixed(decimals);
   return s.startsWith('-') ? `−${s.slice(1)}` : s;
 }
