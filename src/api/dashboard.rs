@@ -27,36 +27,68 @@ use super::negotiate::{self, JSON};
 pub const DASHBOARD_PATH: &str = "/dashboard";
 const HTML: &str = "text/html";
 
+const HTML_UTF8: &str = "text/html; charset=utf-8";
+const CSS: &str = "text/css; charset=utf-8";
+const JS: &str = "text/javascript; charset=utf-8";
+const SVG: &str = "image/svg+xml";
+
+/// `(name, media type)` → `(name, media type, the file src/dashboard/name)`.
+macro_rules! asset {
+    ($name:literal, $media:expr) => {
+        ($name, $media, include_str!(concat!("../dashboard/", $name)))
+    };
+}
+
 /// `(file name, media type, content)` of every asset; `index.html` is also `/dashboard`.
 const ASSETS: &[(&str, &str, &str)] = &[
-    ("index.html", "text/html; charset=utf-8", include_str!("../dashboard/index.html")),
-    ("style.css", "text/css; charset=utf-8", include_str!("../dashboard/style.css")),
-    ("favicon.svg", "image/svg+xml", include_str!("../dashboard/favicon.svg")),
-    ("app.js", "text/javascript; charset=utf-8", include_str!("../dashboard/app.js")),
-    ("api.js", "text/javascript; charset=utf-8", include_str!("../dashboard/api.js")),
-    ("util.js", "text/javascript; charset=utf-8", include_str!("../dashboard/util.js")),
-    ("colormap.js", "text/javascript; charset=utf-8", include_str!("../dashboard/colormap.js")),
-    ("field_viewer.js", "text/javascript; charset=utf-8", include_str!("../dashboard/field_viewer.js")),
-    ("field_controls.js", "text/javascript; charset=utf-8", include_str!("../dashboard/field_controls.js")),
-    ("plots.js", "text/javascript; charset=utf-8", include_str!("../dashboard/plots.js")),
-    ("jobs_page.js", "text/javascript; charset=utf-8", include_str!("../dashboard/jobs_page.js")),
-    ("job_page.js", "text/javascript; charset=utf-8", include_str!("../dashboard/job_page.js")),
-    ("job_results.js", "text/javascript; charset=utf-8", include_str!("../dashboard/job_results.js")),
-    ("scenario_view.js", "text/javascript; charset=utf-8", include_str!("../dashboard/scenario_view.js")),
-    ("studies_page.js", "text/javascript; charset=utf-8", include_str!("../dashboard/studies_page.js")),
-    ("study_page.js", "text/javascript; charset=utf-8", include_str!("../dashboard/study_page.js")),
-    ("compare.js", "text/javascript; charset=utf-8", include_str!("../dashboard/compare.js")),
-    ("forms.js", "text/javascript; charset=utf-8", include_str!("../dashboard/forms.js")),
-    ("scenario_form.js", "text/javascript; charset=utf-8", include_str!("../dashboard/scenario_form.js")),
+    asset!("index.html", HTML_UTF8),
+    asset!("style.css", CSS),
+    asset!("favicon.svg", SVG),
+    asset!("app.js", JS),
+    asset!("api.js", JS),
+    asset!("util.js", JS),
+    asset!("colormap.js", JS),
+    asset!("field_viewer.js", JS),
+    asset!("field_controls.js", JS),
+    asset!("plots.js", JS),
+    asset!("jobs_page.js", JS),
+    asset!("job_page.js", JS),
+    asset!("job_results.js", JS),
+    asset!("scenario_view.js", JS),
+    asset!("studies_page.js", JS),
+    asset!("study_page.js", JS),
+    asset!("compare.js", JS),
+    asset!("forms.js", JS),
+    asset!("scenario_form.js", JS),
 ];
 
 /// Example scenarios offered by the submission forms: `(id, title, JSON)`.
 const EXAMPLES: &[(&str, &str, &str)] = &[
-    ("tiny", "tiny: 48 × 16 cells, 0.5 s (under a second)", include_str!("../dashboard/tiny.json")),
-    ("small", "small: 240 × 80 cells, starts filled with the inflow, 3 s with drainage (about 5–10 s)", include_str!("../dashboard/small.json")),
-    ("quick", "quick: 360 × 120 cells, stops when static (10–15 s)", include_str!("../../examples/quick.json")),
-    ("supercritical", "the paper's supercritical case (1200 × 360, 60 s: about 30 min)", include_str!("../../examples/supercritical.json")),
-    ("subcritical", "the paper's subcritical case (1200 × 360, 60 s: about 30 min)", include_str!("../../examples/subcritical.json")),
+    (
+        "tiny",
+        "tiny: 48 × 16 cells, 0.5 s (under a second)",
+        include_str!("../dashboard/tiny.json"),
+    ),
+    (
+        "small",
+        "small: 240 × 80 cells, starts filled with the inflow, 3 s with drainage (about 5–10 s)",
+        include_str!("../dashboard/small.json"),
+    ),
+    (
+        "quick",
+        "quick: 360 × 120 cells, stops when static (10–15 s)",
+        include_str!("../../examples/quick.json"),
+    ),
+    (
+        "supercritical",
+        "the paper's supercritical case (1200 × 360, 60 s: about 30 min)",
+        include_str!("../../examples/supercritical.json"),
+    ),
+    (
+        "subcritical",
+        "the paper's subcritical case (1200 × 360, 60 s: about 30 min)",
+        include_str!("../../examples/subcritical.json"),
+    ),
 ];
 
 /// Below this thickness (m) the dashboard draws a cell as grain-free.
@@ -86,9 +118,18 @@ fn asset_response(headers: &HeaderMap, media: &'static str, body: &'static str) 
     if let Ok(v) = HeaderValue::from_str(&etag) {
         h.insert(header::ETAG, v);
     }
-    h.insert(header::CONTENT_SECURITY_POLICY, HeaderValue::from_static(CSP));
-    h.insert(header::X_CONTENT_TYPE_OPTIONS, HeaderValue::from_static("nosniff"));
-    h.insert(header::REFERRER_POLICY, HeaderValue::from_static("same-origin"));
+    h.insert(
+        header::CONTENT_SECURITY_POLICY,
+        HeaderValue::from_static(CSP),
+    );
+    h.insert(
+        header::X_CONTENT_TYPE_OPTIONS,
+        HeaderValue::from_static("nosniff"),
+    );
+    h.insert(
+        header::REFERRER_POLICY,
+        HeaderValue::from_static("same-origin"),
+    );
     response
 }
 
@@ -250,9 +291,28 @@ mod tests {
         let index = find_asset("index.html").unwrap().1;
         for (name, _, _) in ASSETS.iter().filter(|(n, _, _)| *n != "index.html") {
             let referenced = index.contains(&format!("/dashboard/{name}"))
-                || ASSETS.iter().any(|(_, _, b)| b.contains(&format!("'./{name}'")));
+                || ASSETS
+                    .iter()
+                    .any(|(_, _, b)| b.contains(&format!("'./{name}'")));
             assert!(referenced, "{name} is served but nothing loads it");
         }
+    }
+
+    #[test]
+    fn openapi_lists_every_asset() {
+        let doc: Value = serde_yaml_ng::from_str(super::super::OPENAPI_YAML).unwrap();
+        let listed: Vec<&str> =
+            doc["paths"]["/dashboard/{asset}"]["parameters"][0]["schema"]["enum"]
+                .as_array()
+                .expect("an enum of the assets")
+                .iter()
+                .map(|v| v.as_str().unwrap())
+                .collect();
+        let served: Vec<&str> = ASSETS.iter().map(|(n, _, _)| *n).collect();
+        assert_eq!(
+            listed, served,
+            "openapi.yaml's /dashboard/{{asset}} enum vs. ASSETS"
+        );
     }
 
     #[test]
@@ -275,7 +335,8 @@ mod tests {
 
     #[test]
     fn browsers_prefer_html() {
-        let chrome = "text/html,application/xhtml+xml,application/xml;q=0.9,image/avif,image/webp,*/*;q=0.8";
+        let chrome =
+            "text/html,application/xhtml+xml,application/xml;q=0.9,image/avif,image/webp,*/*;q=0.8";
         assert_eq!(negotiate::preferred(chrome, &[JSON, HTML]), Some(HTML));
         assert_eq!(negotiate::preferred("*/*", &[JSON, HTML]), Some(JSON));
         assert_eq!(

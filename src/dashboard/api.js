@@ -79,13 +79,15 @@ export function config() {
 }
 
 /**
- * A write (POST or DELETE). With a token configured it is sent; a 401 opens the token
- * dialog and retries once with the new token. Resolves with `{status, headers, body}`.
+ * A write (POST or DELETE). A stored token is always sent. With `askFirst` and a server
+ * that requires a token, the token dialog opens before the first write; a 401 opens it
+ * (unless `interactive` is false) and the request is retried once with the new token.
+ * Resolves with `{status, headers, body}`.
  */
-export async function write(method, url, body, { auth = true } = {}) {
+export async function write(method, url, body, { askFirst = true, interactive = true } = {}) {
   const cfg = await config().catch(() => ({}));
   let token = storedToken();
-  if (auth && cfg.token_required && !token) {
+  if (askFirst && interactive && cfg.token_required && !token) {
     token = await askToken();
     if (!token) throw new ApiError(401, { detail: 'a bearer token is needed to do this' }, url);
   }
@@ -94,7 +96,7 @@ export async function write(method, url, body, { auth = true } = {}) {
     if (body !== undefined) headers['Content-Type'] = 'application/json';
     if (token) headers.Authorization = `Bearer ${token}`;
     const response = await fetch(url, { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
-    if (response.status === 401 && attempt === 0 && auth) {
+    if (response.status === 401 && attempt === 0 && interactive) {
       token = await askToken('The server refused the token (401). Enter the bearer token to retry.');
       if (token) continue;
     }
@@ -104,10 +106,12 @@ export async function write(method, url, body, { auth = true } = {}) {
   }
 }
 
-export const postJSON = (url, body, options) => write('POST', url, body, options);
-/** A POST that needs no token (the dry runs). */
-export const check = (url, body) => write('POST', url, body, { auth: false });
+export const postJSON = (url, body) => write('POST', url, body);
 export const del = (url) => write('DELETE', url);
+/** A dry run: needs no token (asked for only if the server answers 401). */
+export const check = (url, body) => write('POST', url, body, { askFirst: false });
+/** A dry run in the background: never opens the token dialog. */
+export const quietCheck = (url, body) => write('POST', url, body, { interactive: false });
 
 const fieldCache = new Map();
 const FIELD_CACHE_SIZE = 48;

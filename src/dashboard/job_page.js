@@ -3,7 +3,7 @@
 // the downloads. Polls every 2 s while the job is queued or running (status, and while it
 // runs the time series and snapshot list: 1.5 requests/s), then stops.
 
-import { getJSON, getJSONOr404, check, scenarios, del, download, resultDoc, ApiError } from './api.js';
+import { getJSON, getJSONOr404, quietCheck, scenarios, del, download, resultDoc, ApiError } from './api.js';
 import { FieldViewer } from './field_controls.js';
 import { timeSeriesPlots, theoryTable, resultGroups } from './job_results.js';
 import { summaryTable, scenarioSketch } from './scenario_view.js';
@@ -59,7 +59,7 @@ export async function jobPage(view, { id, config }) {
 
   if (first.status !== 'successful' && scenario) {
     // The paper's predictions for the dashed lines before the results exist.
-    check('/scenarios/validate', { inputs: scenario }).then((r) => { theory = r.body.theory; samplesSeen = -1; }).catch(() => {});
+    quietCheck('/scenarios/validate', { inputs: scenario }).then((r) => { theory = r.body.theory; samplesSeen = -1; }).catch(() => {});
   }
 
   function renderStatus() {

@@ -25,7 +25,7 @@ export function gridOf(scenario) {
 
 export function etaText(job) {
   if (job.status === 'accepted') return 'queued';
-  if (job.status !== 'running') return job.finished ? `done ${fmtTime(job.finished)}` : '—';
+  if (job.status !== 'running') return job.finished ? `${job.status === 'successful' ? 'done' : job.status} ${fmtTime(job.finished)}` : '—';
   return job.eta_s === null || job.eta_s === undefined ? 'estimating…' : fmtDuration(job.eta_s);
 }
 

@@ -2,7 +2,7 @@
 // JSON beside them (the two kept in step), a sketch to scale, and the server's 422 errors
 // shown at the field their JSON pointer names, and all of them listed beside the JSON.
 
-import { check } from './api.js';
+import { quietCheck } from './api.js';
 import { scenarioSketch } from './scenario_view.js';
 import { el, fmt, getPointer, setPointer } from './util.js';
 
@@ -27,7 +27,7 @@ const FIELDS = [
 let defaultsPromise = null;
 /** The server's defaults (the normalised empty scenario), for the fields' placeholders. */
 function defaults() {
-  if (!defaultsPromise) defaultsPromise = check('/scenarios/validate', { inputs: {} }).then((r) => r.body.scenario).catch(() => ({}));
+  if (!defaultsPromise) defaultsPromise = quietCheck('/scenarios/validate', { inputs: {} }).then((r) => r.body.scenario).catch(() => ({}));
   return defaultsPromise;
 }
 
