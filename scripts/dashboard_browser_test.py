@@ -198,8 +198,7 @@ def test_job(driver, args, screens, expected_statuses):
         wait(driver, 10, "the dialog again after the 401", lambda d: d.find_element(By.ID, "token-dialog").is_displayed() and "401" in d.find_element(By.ID, "token-reason").text)
         ok("a refused token (401) asks for the token again")
         expected_statuses.add(401)
-        set_input(driver, dialog.find_element(By.ID, "token-input"), args.token)
-        dialog.find_element(By.ID, "token-ok").click()
+        set_input(driver, dialog.find_element(By.ID, "token-input"), args.token + "\n")  # Enter confirms
     wait(driver, 20, "the job page", lambda d: "#/jobs/" in d.current_url)
     job_id = driver.current_url.split("#/jobs/")[1]
     ok(f"submitted job {job_id}")

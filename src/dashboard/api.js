@@ -55,8 +55,13 @@ export function askToken(reason) {
   note.textContent = reason || 'This server requires a bearer token to create and dismiss jobs.';
   input.value = storedToken();
   return new Promise((resolve) => {
+    const enter = (e) => {
+      if (e.key === 'Enter') { e.preventDefault(); dialog.close('ok'); }
+    };
+    input.addEventListener('keydown', enter);
     const done = () => {
       dialog.removeEventListener('close', done);
+      input.removeEventListener('keydown', enter);
       if (dialog.returnValue === 'ok' && input.value.trim()) {
         sessionStorage.setItem(TOKEN_KEY, input.value.trim());
         resolve(input.value.trim());

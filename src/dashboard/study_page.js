@@ -93,7 +93,10 @@ export async function studyPage(view, { id, config }) {
   }
 
   function renderResults() {
-    if (!results || !results.rows) return;
+    if (!results || !results.rows) {
+      resultsBox.replaceChildren(el('p', { class: 'muted', text: 'No results yet.' }));
+      return;
+    }
     const cols = results.columns;
     const rows = results.rows.slice().sort((a, b) => {
       const x = a[sort.column];
@@ -169,7 +172,7 @@ export async function studyPage(view, { id, config }) {
     const finished = (c.successful || 0) + (c.failed || 0) + (c.dismissed || 0);
     if (finished !== finishedSeen) {
       finishedSeen = finished;
-      results = await getJSON(`/studies/${id}/results`);
+      results = await getJSONOr404(`/studies/${id}/results`);
       renderResults();
       plotOptions();
       if (c.successful) renderPlots();
