@@ -4,6 +4,7 @@
 //! the paths and methods of `openapi.yaml`.
 
 mod auth;
+mod dashboard;
 mod downloads;
 mod error;
 mod execute;
@@ -87,7 +88,7 @@ macro_rules! route {
 /// Every route of the API. The router is built from this table.
 pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
     vec![
-        route!(GET "/" => meta::landing),
+        route!(GET "/" => dashboard::browsers_to_dashboard(meta::landing)),
         route!(GET "/conformance" => meta::conformance),
         route!(GET "/openapi.yaml" => meta::openapi),
         route!(GET "/health" => meta::health),
@@ -110,6 +111,10 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(DELETE "/studies/{studyId}" => studies::dismiss),
         route!(GET "/studies/{studyId}/results" => studies::results),
         route!(GET "/studies/{studyId}/plots/{name}" => plots::plot),
+        route!(GET "/dashboard" => dashboard::index),
+        route!(GET "/dashboard/{asset}" => dashboard::asset),
+        route!(GET "/dashboard/api/config" => dashboard::config),
+        route!(GET "/dashboard/api/scenarios" => dashboard::scenarios),
     ]
 }
 
