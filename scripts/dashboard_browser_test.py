@@ -313,7 +313,12 @@ def test_study(driver, args, screens):
             problems.append(f"member {row[0]} missing")
             continue
         for c, v, s in zip(columns, row, cells):
-            good = same_number(s, v) if isinstance(v, (int, float)) and not isinstance(v, bool) else s == ("null" if v is None else str(v))
+            if isinstance(v, bool):
+                good = s == ("true" if v else "false")
+            elif isinstance(v, (int, float)):
+                good = same_number(s, v)
+            else:
+                good = s == ("null" if v is None else str(v))
             if not good:
                 problems.append(f"member {row[0]} {c}: {s} vs {v}")
     check("the results table shows the API's numbers for every member", not problems, problems)
