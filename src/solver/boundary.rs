@@ -3,7 +3,7 @@
 //! Walls are solid ghost cells (mask 0), handled by the kernels' mirror states.
 
 use super::config::{Drainage, EndBoundary, SolverConfig};
-use super::engine::{GHOST, State};
+use super::layout::{GHOST, Layout, State};
 use super::real::Real;
 
 pub(crate) struct Boundaries {
@@ -45,17 +45,11 @@ impl Boundaries {
     }
 
     /// Ghost columns (`cols`) and rows (`rows`) of a padded array.
-    fn copy_periodic<T: Copy>(
-        a: &mut [T],
-        nx: usize,
-        ny: usize,
-        stride: usize,
-        cols: bool,
-        rows: bool,
-    ) {
+    fn copy_periodic<T: Copy>(a: &mut [T], layout: Layout, cols: bool, rows: bool) {
+        let (nx, ny) = (layout.nx, layout.ny);
         if cols {
-            for r in GHOST..ny + GHOST {
-                let b = r * stride;
+            for r in layout.interior_rows() {
+                let b = layout.row_start(r);
                 for g in 0..GHOST {
                     a[b + g] = a[b + nx + g];
                     a[b + nx + GHOST + g] = a[b + GHOST + g];
@@ -64,51 +58,48 @@ impl Boundaries {
         }
         if rows {
             for g in 0..GHOST {
-                a.copy_within((ny + g) * stride..(ny + g + 1) * stride, g * stride);
+                a.copy_within(layout.padded_row(ny + g), layout.row_start(g));
                 a.copy_within(
-                    (GHOST + g) * stride..(GHOST + g + 1) * stride,
-                    (ny + GHOST + g) * stride,
+                    layout.padded_row(GHOST + g),
+                    layout.row_start(ny + GHOST + g),
                 );
             }
         }
     }
 
     /// The fluid mask of the ghost cells (1 fluid, 0 wall); interior already set.
-    pub fn fill_mask<R: Real>(&self, mask: &mut [R], nx: usize, ny: usize, stride: usize) {
-        let py = ny + 2 * GHOST;
+    pub fn fill_mask<R: Real>(&self, mask: &mut [R], layout: Layout) {
         if self.ends == EndBoundary::Wall {
-            for r in 0..py {
+            for r in 0..layout.rows() {
+                let b = layout.row_start(r);
                 for g in 0..GHOST {
-                    mask[r * stride + g] = R::ZERO;
-                    mask[r * stride + nx + GHOST + g] = R::ZERO;
+                    mask[b + g] = R::ZERO;
+                    mask[b + layout.nx + GHOST + g] = R::ZERO;
                 }
             }
         }
         Self::copy_periodic(
             mask,
-            nx,
-            ny,
-            stride,
+            layout,
             self.ends == EndBoundary::Periodic,
             self.periodic_sides,
         );
         if !self.periodic_sides {
-            for g in 0..GHOST {
-                mask[g * stride..(g + 1) * stride].fill(R::ZERO);
-                mask[(ny + GHOST + g) * stride..(ny + GHOST + g + 1) * stride].fill(R::ZERO);
+            for r in layout.ghost_rows() {
+                mask[layout.padded_row(r)].fill(R::ZERO);
             }
         }
     }
 
     /// Fills the ghost cells of a state for time t.
-    pub fn fill<R: Real>(&self, st: &mut State<R>, nx: usize, ny: usize, stride: usize, t: f64) {
+    pub fn fill<R: Real>(&self, st: &mut State<R>, layout: Layout, t: f64) {
         match self.ends {
             EndBoundary::Open => {
                 let (h_in, q_in) = self.inflow_at(t);
                 let (h_in, q_in) = (R::of(h_in), R::of(q_in));
-                for r in GHOST..ny + GHOST {
-                    let b = r * stride;
-                    let last = b + GHOST + nx - 1;
+                for r in layout.interior_rows() {
+                    let b = layout.row_start(r);
+                    let last = b + GHOST + layout.nx - 1;
                     for g in 0..GHOST {
                         st.h[b + g] = h_in;
                         st.m[b + g] = q_in;
@@ -123,7 +114,7 @@ impl Boundaries {
         }
         let cols = self.ends == EndBoundary::Periodic;
         for a in [&mut st.h, &mut st.m, &mut st.n] {
-            Self::copy_periodic(a, nx, ny, stride, cols, self.periodic_sides);
+            Self::copy_periodic(a, layout, cols, self.periodic_sides);
         }
     }
 }

@@ -1,7 +1,7 @@
 //! Everything the solver needs to know about one run, in SI units, already validated.
 //! The service's scenario JSON is translated into this by `crate::scenario`.
 
-use super::geometry::Obstacle;
+use super::geometry::{Grid, Obstacle};
 use super::material::Material;
 
 /// How the upstream (x = 0) and downstream (x = L) ends of the domain behave.
@@ -185,5 +185,15 @@ impl SolverConfig {
     /// ν of (2.11) at this slope.
     pub fn nu(&self) -> f64 {
         self.material.nu(self.zeta())
+    }
+    /// The cell-centred grid on [0, L] × [−W/2, W/2].
+    pub fn grid(&self) -> Grid {
+        Grid {
+            cells_x: self.cells_x,
+            cells_y: self.cells_y,
+            dx: self.dx(),
+            dy: self.dy(),
+            width_m: self.width_m,
+        }
     }
 }

@@ -6,18 +6,21 @@
 mod boundary;
 pub mod config;
 pub mod diagnostics;
-mod engine;
 pub mod geometry;
 mod kernel;
+mod layout;
 pub mod material;
 mod real;
+// The public face is `solver::Solver`; the file is named for what it holds.
+#[allow(clippy::module_inception)]
+mod solver;
+mod ssp_rk2;
 mod sweep;
 mod team;
 mod tiles;
-mod time_stepper;
 
 pub use real::Real;
-pub use time_stepper::Solver;
+pub use solver::Solver;
 
 /// Errors a run can end with.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -7,8 +7,8 @@
 
 use std::marker::PhantomData;
 
-use super::engine::{GHOST, State};
 use super::kernel::{self, Coeffs, FaceVelocities, Faces, Line, RowOutput, RowUpdate};
+use super::layout::{GHOST, Layout, State};
 use super::real::Real;
 use super::tiles::{StaticTiles, TILE_H, TILE_W};
 
@@ -78,9 +78,8 @@ pub(crate) struct View<'a, R> {
     /// First interior column and number of columns swept.
     pub x0: usize,
     pub nx: usize,
-    /// Interior columns of the grid.
-    pub grid_nx: usize,
-    pub stride: usize,
+    /// The whole grid's.
+    pub layout: Layout,
 }
 
 /// The stage's output arrays (padded, all of the same length), shared by the chunks of a
@@ -96,8 +95,8 @@ pub(crate) struct SharedOutput<'a, R> {
 }
 
 // SAFETY: the pointers come from `&mut` borrows held for the value's lifetime `'a`, and the
-// chunks of a plan cover disjoint rectangles of cells (`tiles::StaticTiles::build_chunks`),
-// so no two threads hold overlapping slices.
+// chunks of a plan cover disjoint rectangles of cells (`tiles::Chunks`, which only `tiles`
+// builds), so no two threads hold overlapping slices.
 unsafe impl<R: Send> Send for SharedOutput<'_, R> {}
 unsafe impl<R: Send> Sync for SharedOutput<'_, R> {}
 
@@ -144,7 +143,7 @@ impl<R: Real> View<'_, R> {
     /// Start of padded row `r` (r = j + GHOST for interior row j).
     #[inline]
     fn row(&self, r: usize) -> usize {
-        r * self.stride + self.x0
+        self.layout.row_start(r) + self.x0
     }
 
     /// y-fluxes (convective − viscous) through the face between padded rows `pr − 1` and
@@ -237,7 +236,7 @@ impl<R: Real> View<'_, R> {
             kernel::face_fluxes::<R, false>(c, &faces, fh, fm, fn_);
         }
         let inflow = if self.x0 == 0 { fh[0].f64() } else { 0.0 };
-        let outflow = if self.x0 + nx == self.grid_nx {
+        let outflow = if self.x0 + nx == self.layout.nx {
             fh[nx].f64()
         } else {
             0.0
@@ -250,7 +249,7 @@ impl<R: Real> View<'_, R> {
     ///
     /// # Safety
     /// No other thread may be writing or reading these cells of `out` meanwhile.
-    pub unsafe fn chunk<const SECOND: bool>(
+    pub unsafe fn chunk<const SECOND_STAGE: bool>(
         &self,
         c: &Coeffs<R>,
         scr: &mut Scratch<R>,
@@ -305,9 +304,9 @@ impl<R: Real> View<'_, R> {
                 activity,
             };
             let row = if c.friction.kappa_is_one {
-                kernel::update_row::<R, SECOND, true>(c, &upd, row_out)
+                kernel::update_row::<R, SECOND_STAGE, true>(c, &upd, row_out)
             } else {
-                kernel::update_row::<R, SECOND, false>(c, &upd, row_out)
+                kernel::update_row::<R, SECOND_STAGE, false>(c, &upd, row_out)
             };
             self.mark_active_tiles(tiles, j, &activity[..nx]);
             sums.clamp += row.clamp.f64();

@@ -24,6 +24,7 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
+use super::layout::Layout;
 use super::real::Real;
 
 /// Tile width (cells): a multiple of the 16-lane reductions.
@@ -70,7 +71,7 @@ pub(crate) struct StaticTiles {
     /// [max |u| + c, max |v| + c, max h] of a skipped tile (material at rest: c = √(g h)).
     cached_maxima: Vec<[f64; 3]>,
     /// Chunks of this step.
-    pub chunks: Vec<Chunk>,
+    chunks: Vec<Chunk>,
     /// Chunks reaching the tile row being planned, and the next (reused buffers).
     open: Vec<usize>,
     next_open: Vec<usize>,
@@ -206,19 +207,12 @@ impl StaticTiles {
     }
 
     /// Decides this step's skipped tiles from the last step's activity and builds the
-    /// chunks over the rest; `h` is the current thickness (padded rows of `stride` with
-    /// `ghost` layers), for the cached wave speeds of newly skipped tiles. Resets the
-    /// activity flags for this step. Serial work between the sweeps, so it keeps to plain
-    /// loads and stores and returns early while nothing is at rest.
+    /// chunks over the rest; `h` is the current thickness (padded as in `layout`), for the
+    /// cached wave speeds of newly skipped tiles. Resets the activity flags for this step.
+    /// Serial work between the sweeps, so it keeps to plain loads and stores and returns
+    /// early while nothing is at rest.
     /// `inflow_steady`: the inflow ghosts are the same in this step as in the last.
-    pub fn plan<R: Real>(
-        &mut self,
-        h: &[R],
-        stride: usize,
-        ghost: usize,
-        g_normal: R,
-        inflow_steady: bool,
-    ) {
+    pub fn plan<R: Real>(&mut self, h: &[R], layout: Layout, g_normal: R, inflow_steady: bool) {
         if !self.enabled {
             return;
         }
@@ -253,7 +247,7 @@ impl StaticTiles {
                 if !self.was_skipped[t] {
                     let mut h_max = R::ZERO;
                     for j in y0..y1 {
-                        let row = (j + ghost) * stride + ghost;
+                        let row = layout.idx(0, j);
                         h_max = h[row + x0..row + x1].iter().fold(h_max, |m, x| m.max(*x));
                     }
                     // Exactly the sweep's max of |u| + c over the tile: u = 0, and √(g h)
@@ -266,6 +260,11 @@ impl StaticTiles {
         self.skipped_cell_steps += self.skipped_cells as u64;
         self.build_chunks();
         self.whole_grid = self.skipped_cells == 0;
+    }
+
+    /// The chunks of this step.
+    pub fn chunks(&self) -> &[Chunk] {
+        &self.chunks
     }
 
     /// [max |u| + c, max |v| + c, max h] over this step's skipped tiles.

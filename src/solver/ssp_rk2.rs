@@ -1,17 +1,18 @@
-//! The time-stepper: SSP-RK2 (Heun) over Euler stages E(U) = P_dt(U + dt L(U)) with the
-//! friction projection P_dt inside every stage (numerics notes §0, §2.3).
+//! The SSP-RK2 (Heun) stepper: Euler stages E(U) = P_dt(U + dt L(U)) with the friction
+//! projection P_dt inside every stage, U¹ = E(Uⁿ), Uⁿ⁺¹ = ½ Uⁿ + ½ E(U¹) (numerics notes §0,
+//! §2.3), and the time step of §5.
 //!
-//! Storage is structure-of-arrays with two ghost layers on every side, row-major with
-//! `stride = cells_x + 4`. A stage is one parallel sweep over row chunks (`sweep.rs`) that
-//! writes the new state and its velocities; only the ghost cells' velocities are computed
-//! separately, after the boundaries are filled.
+//! Fields are stored as in [`Layout`]. A stage is one parallel sweep over row chunks
+//! (`sweep.rs`) that writes the new state and its velocities; only the ghost cells'
+//! velocities are computed separately, after the boundaries are filled.
 
-use std::sync::Mutex;
+use std::sync::{Mutex, PoisonError};
 
 use super::boundary::Boundaries;
 use super::config::{EndBoundary, SolverConfig, StepLimits};
 use super::geometry::Grid;
 use super::kernel::{self, Coeffs, FrictionCoeffs};
+use super::layout::{GHOST, Layout, State};
 use super::material::GRAVITY;
 use super::real::Real;
 use super::sweep::{Scratch, SharedOutput, StageSums, View};
@@ -19,33 +20,12 @@ use super::team::Team;
 use super::tiles::StaticTiles;
 use super::{MassBudget, SolverError};
 
-pub(crate) const GHOST: usize = 2;
 /// Below this many cells a multi-thread solver uses one row chunk per thread.
 const SMALL_GRID_CELLS: usize = 200_000;
 
-/// Padded conserved fields h, hu, hv.
-#[derive(Clone)]
-pub(crate) struct State<R> {
-    pub h: Vec<R>,
-    pub m: Vec<R>,
-    pub n: Vec<R>,
-}
-
-impl<R: Real> State<R> {
-    fn zeros(len: usize) -> Self {
-        State {
-            h: vec![R::ZERO; len],
-            m: vec![R::ZERO; len],
-            n: vec![R::ZERO; len],
-        }
-    }
-}
-
 /// The numerical core, generic over the field precision.
 pub(crate) struct Engine<R> {
-    pub nx: usize,
-    pub ny: usize,
-    pub stride: usize,
+    pub layout: Layout,
     pub grid: Grid,
     /// U^n (and the SSP-RK2 result written in place).
     a: State<R>,
@@ -84,16 +64,9 @@ pub(crate) struct Engine<R> {
 
 impl<R: Real> Engine<R> {
     pub fn new(cfg: &SolverConfig, solid: &[bool], threads: usize) -> Result<Self, SolverError> {
-        let (nx, ny) = (cfg.cells_x, cfg.cells_y);
-        let stride = nx + 2 * GHOST;
-        let len = stride * (ny + 2 * GHOST);
-        let grid = Grid {
-            cells_x: nx,
-            cells_y: ny,
-            dx: cfg.dx(),
-            dy: cfg.dy(),
-            width_m: cfg.width_m,
-        };
+        let grid = cfg.grid();
+        let layout = Layout::new(grid.cells_x, grid.cells_y);
+        let (nx, ny) = (layout.nx, layout.ny);
         let threads = threads.max(1);
         // The calling thread and `threads − 1` helpers: a job uses exactly `threads` threads.
         let team = Team::new(threads)
@@ -136,27 +109,26 @@ impl<R: Real> Engine<R> {
             friction,
         };
         let bounds = Boundaries::new(cfg);
+        let len = layout.len();
         let mut mask = vec![R::ONE; len];
         for j in 0..ny {
             for i in 0..nx {
                 if solid[j * nx + i] {
-                    mask[(j + GHOST) * stride + i + GHOST] = R::ZERO;
+                    mask[layout.idx(i, j)] = R::ZERO;
                 }
             }
         }
-        bounds.fill_mask(&mut mask, nx, ny, stride);
+        bounds.fill_mask(&mut mask, layout);
         let solid_rows = mask
-            .chunks(stride)
+            .chunks(layout.stride)
             .map(|row| row.contains(&R::ZERO))
             .collect();
         Ok(Engine {
             solid_rows,
-            nx,
-            ny,
-            stride,
+            layout,
             grid,
-            a: State::zeros(len),
-            b: State::zeros(len),
+            a: State::zeros(layout),
+            b: State::zeros(layout),
             vel: std::array::from_fn(|_| [vec![R::ZERO; len], vec![R::ZERO; len]]),
             speed: [vec![R::ZERO; len], vec![R::ZERO; len]],
             interior_maxima: None,
@@ -185,17 +157,11 @@ impl<R: Real> Engine<R> {
         })
     }
 
-    /// Index of interior cell (i, j) in the padded arrays.
-    #[inline]
-    pub fn idx(&self, i: usize, j: usize) -> usize {
-        (j + GHOST) * self.stride + i + GHOST
-    }
-
     /// In-domain volume (m³), f64 sum over fluid cells.
     pub fn volume(&self) -> f64 {
         let mut total = 0.0;
-        for j in 0..self.ny {
-            let row = &self.a.h[self.idx(0, j)..self.idx(0, j) + self.nx];
+        for j in 0..self.layout.ny {
+            let row = &self.a.h[self.layout.interior_row(j)];
             total += row.iter().map(|x| x.f64()).sum::<f64>();
         }
         total * self.grid.dx * self.grid.dy
@@ -230,7 +196,7 @@ impl<R: Real> Engine<R> {
     /// false`: only when the state was set from outside) or only the ghost cells (the
     /// interior came from the stage sweep).
     fn velocities<const MAXIMA: bool>(&mut self, use_b: bool, ghosts_only: bool) -> [R; 4] {
-        let (nx, ny, stride) = (self.nx, self.ny, self.stride);
+        let layout = self.layout;
         let st = if use_b { &self.b } else { &self.a };
         let c = self.base;
         let [vel_u, vel_v] = &mut self.vel[usize::from(use_b)];
@@ -252,15 +218,13 @@ impl<R: Real> Engine<R> {
         if !ghosts_only {
             return span(0..st.h.len());
         }
-        let last = ny + 2 * GHOST;
-        let rows = (0..GHOST)
-            .chain(ny + GHOST..last)
-            .map(|r| r * stride..(r + 1) * stride);
+        let rows = layout.ghost_rows().map(|r| layout.padded_row(r));
         let mut acc = rows.fold([R::ZERO; 4], |acc, r| combine(acc, span(r)));
         // The side ghosts, cell by cell: a vector call per two-cell span cost more than the
         // work (2 % of a step at 1200 × 360, serial between the parallel sweeps).
-        for r in GHOST..ny + GHOST {
-            let b = r * stride;
+        let (nx, stride) = (layout.nx, layout.stride);
+        for r in layout.interior_rows() {
+            let b = layout.row_start(r);
             for k in (b..b + GHOST).chain(b + GHOST + nx..b + stride) {
                 let (h, m, n) = (st.h[k], st.m[k], st.n[k]);
                 let (u, v) = kernel::cell_velocity(&c, h, m, n);
@@ -287,8 +251,7 @@ impl<R: Real> Engine<R> {
     /// Ghost cells of `a` at time t and their velocities; returns the wave-speed maxima of
     /// `a` (ghosts and interior), recomputing everything when `a` was set from outside.
     fn prepare(&mut self, t: f64) -> Result<[f64; 3], SolverError> {
-        let (nx, ny, stride) = (self.nx, self.ny, self.stride);
-        self.bounds.fill(&mut self.a, nx, ny, stride, t);
+        self.bounds.fill(&mut self.a, self.layout, t);
         let interior = self.interior_maxima;
         let m = self.velocities::<true>(false, interior.is_some());
         if !m[3].is_finite() {
@@ -328,20 +291,14 @@ impl<R: Real> Engine<R> {
         }
         let inflow_steady = self.bounds.inflow_constant_from(self.last_step_start_s);
         self.last_step_start_s = t;
-        self.tiles.plan(
-            &self.a.h,
-            self.stride,
-            GHOST,
-            self.base.g_normal,
-            inflow_steady,
-        );
+        self.tiles
+            .plan(&self.a.h, self.layout, self.base.g_normal, inflow_steady);
         let mut c = self.base;
         c.dt = R::of(dt);
         c.dt_over_dx = R::of(dt / self.grid.dx);
         c.dt_over_dy = R::of(dt / self.grid.dy);
         let s1 = self.stage::<false>(&c)?;
-        let (nx, ny, stride) = (self.nx, self.ny, self.stride);
-        self.bounds.fill(&mut self.b, nx, ny, stride, t + dt);
+        self.bounds.fill(&mut self.b, self.layout, t + dt);
         self.velocities::<false>(true, true);
         // From here on `a` is overwritten: its velocities and maxima come from stage 2.
         self.interior_maxima = None;
@@ -363,15 +320,14 @@ impl<R: Real> Engine<R> {
 
     /// One Euler stage: from `a` into `b` (stage 1) or from `b` into `a`, averaged (stage 2),
     /// with the new state's velocities, over this step's chunks.
-    fn stage<const SECOND: bool>(&mut self, c: &Coeffs<R>) -> Result<StageSums, SolverError> {
-        let (nx, stride) = (self.nx, self.stride);
-        let (input, output) = if SECOND {
+    fn stage<const SECOND_STAGE: bool>(&mut self, c: &Coeffs<R>) -> Result<StageSums, SolverError> {
+        let (input, output) = if SECOND_STAGE {
             (&self.b, &mut self.a)
         } else {
             (&self.a, &mut self.b)
         };
         let [vel_a, vel_b] = &mut self.vel;
-        let (vel_in, vel_out) = if SECOND {
+        let (vel_in, vel_out) = if SECOND_STAGE {
             (&*vel_b, vel_a)
         } else {
             (&*vel_a, vel_b)
@@ -383,14 +339,13 @@ impl<R: Real> Engine<R> {
             v: &vel_in[1],
             s: &self.mask,
             x0: 0,
-            nx,
-            grid_nx: nx,
-            stride,
+            nx: self.layout.nx,
+            layout: self.layout,
         };
         let [out_u, out_v] = vel_out;
         let out = SharedOutput::new(&mut output.h, &mut output.m, &mut output.n, out_u, out_v);
         let (tiles, scratch) = (&self.tiles, &self.scratch);
-        let chunks = &tiles.chunks;
+        let chunks = tiles.chunks();
         let run = |member: usize, k: usize| {
             let chunk = &chunks[k];
             let view = View {
@@ -398,9 +353,12 @@ impl<R: Real> Engine<R> {
                 nx: chunk.i1 - chunk.i0,
                 ..whole
             };
-            let mut scr = scratch[member].lock().unwrap_or_else(|e| e.into_inner());
-            // SAFETY: the chunks of a plan are disjoint rectangles of cells, each swept once.
-            unsafe { view.chunk::<SECOND>(c, &mut scr, chunk.j0, chunk.rows, &out, tiles) }
+            let mut scr = scratch[member]
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner);
+            // SAFETY: the chunks of a plan are disjoint rectangles of cells (`Chunks`), each
+            // swept once.
+            unsafe { view.chunk::<SECOND_STAGE>(c, &mut scr, chunk.j0, chunk.rows, &out, tiles) }
         };
         let sums = self
             .team

@@ -1,14 +1,14 @@
-//! The public face of the solver: set-up from a [`SolverConfig`], stepping, fields,
-//! budgets, diagnostics context and checkpoints.
+//! The public face of the solver, [`Solver`]: set-up from a [`SolverConfig`], stepping (by
+//! the SSP-RK2 engine of `ssp_rk2.rs`), fields, budgets, diagnostics context and checkpoints.
 
 use super::config::{InitialState, SolverConfig};
 use super::diagnostics::{self, Context};
-use super::engine::Engine;
 use super::geometry::Grid;
 use super::real::Real;
+use super::ssp_rk2::Engine;
 use super::{Fields, MassBudget, SolverError, SolverState};
 
-/// The time-stepper. `R` is the storage and compute precision of the fields (f32 or f64);
+/// The solver of one run. `R` is the storage and compute precision of the fields (f32 or f64);
 /// time, budgets and diagnostics are f64.
 pub struct Solver<R> {
     config: SolverConfig,
@@ -25,19 +25,12 @@ impl<R: Real> Solver<R> {
     /// A solver whose steps run on its own pool of `threads` threads.
     pub fn with_threads(config: &SolverConfig, threads: usize) -> Result<Self, SolverError> {
         check(config)?;
-        let grid = Grid {
-            cells_x: config.cells_x,
-            cells_y: config.cells_y,
-            dx: config.dx(),
-            dy: config.dy(),
-            width_m: config.width_m,
-        };
-        let solid = grid.solid_mask(&config.obstacles);
+        let solid = config.grid().solid_mask(&config.obstacles);
         let mut engine = Engine::new(config, &solid, threads)?;
         let (nx, ny) = (config.cells_x, config.cells_y);
         let hp = config.numerics.precursor_thickness_m;
         // One `state_mut` for the whole fill: each call resets the static-tile plan.
-        let (origin, stride) = (engine.idx(0, 0), engine.stride);
+        let layout = engine.layout;
         let a = engine.state_mut();
         for j in 0..ny {
             for i in 0..nx {
@@ -49,7 +42,7 @@ impl<R: Real> Solver<R> {
                     }
                     InitialState::Fields { h, u, v } => (h[c], u[c], v[c]),
                 };
-                let k = origin + j * stride + i;
+                let k = layout.idx(i, j);
                 let fluid = !solid[c];
                 a.h[k] = R::of(if fluid { h } else { 0.0 });
                 a.m[k] = R::of(if fluid { h * u } else { 0.0 });
@@ -130,7 +123,7 @@ impl<R: Real> Solver<R> {
 
     /// Interior values (h, hu, hv) of cell (i, j), in f64.
     pub fn cell(&self, i: usize, j: usize) -> (f64, f64, f64) {
-        let k = self.engine.idx(i, j);
+        let k = self.engine.layout.idx(i, j);
         let a = self.engine.state();
         (a.h[k].f64(), a.m[k].f64(), a.n[k].f64())
     }
@@ -152,13 +145,13 @@ impl<R: Real> Solver<R> {
 
     /// True when every fluid cell has exactly zero momentum.
     pub fn all_static(&self) -> bool {
-        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
+        let layout = self.engine.layout;
         let a = self.engine.state();
-        (0..ny).all(|j| {
-            let k = self.engine.idx(0, j);
-            a.m[k..k + nx]
+        (0..layout.ny).all(|j| {
+            let row = layout.interior_row(j);
+            a.m[row.clone()]
                 .iter()
-                .chain(&a.n[k..k + nx])
+                .chain(&a.n[row])
                 .all(|x| *x == R::ZERO)
         })
     }
@@ -211,13 +204,12 @@ impl<R: Real> Solver<R> {
 
     /// Checkpoint: metadata and the interior fields h, hu, hv as little-endian f64.
     pub fn save(&self) -> (SolverState, Vec<u8>) {
-        let (nx, ny) = (self.config.cells_x, self.config.cells_y);
-        let mut bytes = Vec::with_capacity(nx * ny * 24);
+        let layout = self.engine.layout;
+        let mut bytes = Vec::with_capacity(layout.nx * layout.ny * 24);
         let a = self.engine.state();
         for arr in [&a.h, &a.m, &a.n] {
-            for j in 0..ny {
-                let k = self.engine.idx(0, j);
-                for x in &arr[k..k + nx] {
+            for j in 0..layout.ny {
+                for x in &arr[layout.interior_row(j)] {
                     bytes.extend_from_slice(&x.f64().to_le_bytes());
                 }
             }
@@ -243,11 +235,11 @@ impl<R: Real> Solver<R> {
         let mut values = bytes
             .chunks_exact(8)
             .map(|b| f64::from_le_bytes(b.try_into().unwrap()));
-        let stride_idx: Vec<usize> = (0..ny).map(|j| self.engine.idx(0, j)).collect();
+        let layout = self.engine.layout;
         let a = self.engine.state_mut();
         for arr in [&mut a.h, &mut a.m, &mut a.n] {
-            for &k in &stride_idx {
-                for x in &mut arr[k..k + nx] {
+            for j in 0..ny {
+                for x in &mut arr[layout.interior_row(j)] {
                     *x = R::of(values.next().unwrap_or(0.0));
                 }
             }

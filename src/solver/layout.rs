@@ -1,0 +1,97 @@
+//! Storage layout of the solver's fields: structure-of-arrays, row-major, with [`GHOST`]
+//! layers of ghost cells on every side (numerics notes §0: the stencil of a face reaches two
+//! cells to each side).
+
+use std::ops::Range;
+
+use super::real::Real;
+
+/// Ghost layers on every side of the interior.
+pub(crate) const GHOST: usize = 2;
+
+/// The padded grid: `nx` × `ny` interior cells in rows of `stride = nx + 2 GHOST` cells,
+/// `ny + 2 GHOST` rows. Padded row `r` holds interior row `j = r − GHOST`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Layout {
+    pub nx: usize,
+    pub ny: usize,
+    pub stride: usize,
+}
+
+impl Layout {
+    pub fn new(nx: usize, ny: usize) -> Self {
+        Layout {
+            nx,
+            ny,
+            stride: nx + 2 * GHOST,
+        }
+    }
+
+    /// Padded rows (interior and ghost).
+    #[inline]
+    pub fn rows(&self) -> usize {
+        self.ny + 2 * GHOST
+    }
+
+    /// Padded cells of one field.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.stride * self.rows()
+    }
+
+    /// Index of interior cell (i, j).
+    #[inline]
+    pub fn idx(&self, i: usize, j: usize) -> usize {
+        (j + GHOST) * self.stride + i + GHOST
+    }
+
+    /// Start of padded row `r`.
+    #[inline]
+    pub fn row_start(&self, r: usize) -> usize {
+        r * self.stride
+    }
+
+    /// All cells of padded row `r`, ghosts included.
+    #[inline]
+    pub fn padded_row(&self, r: usize) -> Range<usize> {
+        r * self.stride..(r + 1) * self.stride
+    }
+
+    /// The interior cells of interior row `j`.
+    #[inline]
+    pub fn interior_row(&self, j: usize) -> Range<usize> {
+        let start = self.idx(0, j);
+        start..start + self.nx
+    }
+
+    /// Padded rows of the interior.
+    #[inline]
+    pub fn interior_rows(&self) -> Range<usize> {
+        GHOST..self.ny + GHOST
+    }
+
+    /// The ghost rows below and above the interior.
+    pub fn ghost_rows(&self) -> impl Iterator<Item = usize> {
+        (0..GHOST).chain(self.ny + GHOST..self.rows())
+    }
+}
+
+/// Padded conserved fields h, hu, hv.
+#[derive(Clone)]
+pub(crate) struct State<R> {
+    pub h: Vec<R>,
+    pub m: Vec<R>,
+    pub n: Vec<R>,
+}
+
+impl<R: Real> State<R> {
+    /// All fields zero, ghosts included.
+    pub fn zeros(layout: Layout) -> Self {
+        let len = layout.len();
+        State {
+            h: vec![R::ZERO; len],
+            m: vec![R::ZERO; len],
+            n: vec![R::ZERO; len],
+        }
+    }
+}
