@@ -25,7 +25,7 @@ pub trait Real:
     const ONE: Self;
     const HALF: Self;
     const TWO: Self;
-    /// Bytes per value in checkpoints and downloads.
+    /// The type's name: "f32" or "f64".
     const NAME: &'static str;
     fn of(x: f64) -> Self;
     fn f64(self) -> f64;
@@ -40,7 +40,7 @@ pub trait Real:
     fn min(self, o: Self) -> Self {
         if self < o { self } else { o }
     }
-    /// 1 if `cond`, else 0.
+    /// `a` if `cond`, else `b` (branch-free in the vectorised loops).
     #[inline(always)]
     fn select(cond: bool, a: Self, b: Self) -> Self {
         if cond { a } else { b }

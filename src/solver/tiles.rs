@@ -44,6 +44,30 @@ pub(crate) struct Chunk {
     pub i1: usize,
 }
 
+/// The chunks of one step: disjoint rectangles of cells, each to be swept by one task. Only
+/// this module builds them, so holding one is what the sweep's shared output
+/// (`sweep::SharedOutput`) relies on for exclusive writes; disjointness is debug-asserted
+/// where they are built and tested in `tests.rs`.
+pub(crate) struct Chunks(Vec<Chunk>);
+
+impl Chunks {
+    /// Do no two chunks share a cell?
+    fn disjoint(&self) -> bool {
+        let apart = |a: &Chunk, b: &Chunk| {
+            a.i1 <= b.i0 || b.i1 <= a.i0 || a.j0 + a.rows <= b.j0 || b.j0 + b.rows <= a.j0
+        };
+        let c = &self.0;
+        (0..c.len()).all(|k| c[k + 1..].iter().all(|b| apart(&c[k], b)))
+    }
+}
+
+impl std::ops::Deref for Chunks {
+    type Target = [Chunk];
+    fn deref(&self) -> &[Chunk] {
+        &self.0
+    }
+}
+
 /// Which tiles to skip this step and the chunks that cover the rest.
 pub(crate) struct StaticTiles {
     nx: usize,
@@ -71,7 +95,7 @@ pub(crate) struct StaticTiles {
     /// [max |u| + c, max |v| + c, max h] of a skipped tile (material at rest: c = √(g h)).
     cached_maxima: Vec<[f64; 3]>,
     /// Chunks of this step.
-    chunks: Vec<Chunk>,
+    chunks: Chunks,
     /// Chunks reaching the tile row being planned, and the next (reused buffers).
     open: Vec<usize>,
     next_open: Vec<usize>,
@@ -116,7 +140,7 @@ impl StaticTiles {
             skip: vec![false; count],
             was_skipped: vec![false; count],
             cached_maxima: vec![[0.0; 3]; count],
-            chunks: Vec::new(),
+            chunks: Chunks(Vec::new()),
             open: Vec::new(),
             next_open: Vec::new(),
             chunk_cells: chunk_rows.max(1) * nx,
@@ -263,7 +287,7 @@ impl StaticTiles {
     }
 
     /// The chunks of this step.
-    pub fn chunks(&self) -> &[Chunk] {
+    pub fn chunks(&self) -> &Chunks {
         &self.chunks
     }
 
@@ -290,7 +314,8 @@ impl StaticTiles {
     /// the run keeps its columns, each cut into pieces of about `chunk_cells` cells. With
     /// nothing skipped this is the whole-grid cut into chunks of `chunk_rows` rows.
     fn build_chunks(&mut self) {
-        self.chunks.clear();
+        let chunks = &mut self.chunks.0;
+        chunks.clear();
         self.open.clear();
         for ty in 0..self.tiles_y {
             let (y0, y1) = Self::extent(ty, TILE_H, self.ny);
@@ -307,7 +332,6 @@ impl StaticTiles {
                 }
                 let i0 = Self::extent(start, TILE_W, self.nx).0;
                 let i1 = Self::extent(tx - 1, TILE_W, self.nx).1;
-                let chunks = &mut self.chunks;
                 let same = self
                     .open
                     .iter()
@@ -333,18 +357,18 @@ impl StaticTiles {
             std::mem::swap(&mut self.open, &mut self.next_open);
         }
         // Cut the merged runs into pieces of about `chunk_cells` cells.
-        let runs = self.chunks.len();
+        let runs = chunks.len();
         for k in 0..runs {
-            let run = self.chunks[k];
+            let run = chunks[k];
             let pieces = (run.rows * (run.i1 - run.i0))
                 .div_ceil(self.chunk_cells)
                 .max(1);
             let rows = run.rows.div_ceil(pieces);
-            self.chunks[k].rows = rows.min(run.rows);
+            chunks[k].rows = rows.min(run.rows);
             let mut j = run.j0 + rows;
             while j < run.j0 + run.rows {
                 let take = rows.min(run.j0 + run.rows - j);
-                self.chunks.push(Chunk {
+                chunks.push(Chunk {
                     j0: j,
                     rows: take,
                     ..run
@@ -352,95 +376,9 @@ impl StaticTiles {
                 j += take;
             }
         }
+        debug_assert!(self.chunks.disjoint(), "the chunks of a plan overlap");
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// How many chunks cover each cell.
-    fn coverage(t: &StaticTiles) -> Vec<u32> {
-        let mut count = vec![0u32; t.nx * t.ny];
-        for k in &t.chunks {
-            assert!(k.rows > 0 && k.i1 > k.i0 && k.i1 <= t.nx && k.j0 + k.rows <= t.ny);
-            assert_eq!(k.i0 % TILE_W, 0, "chunks start on a tile column");
-            for j in k.j0..k.j0 + k.rows {
-                for i in k.i0..k.i1 {
-                    count[j * t.nx + i] += 1;
-                }
-            }
-        }
-        count
-    }
-
-    /// The chunks are disjoint and cover exactly the cells of the tiles not skipped (what
-    /// the sweep's shared output relies on), for random skip patterns.
-    #[test]
-    fn chunks_cover_the_unskipped_tiles_once() {
-        let mut seed = 12345u64;
-        for (nx, ny) in [(200, 60), (1200, 360), (37, 13), (16, 4)] {
-            let mut t = StaticTiles::new(nx, ny, ny.div_ceil(8), true, [false, true], true);
-            for density in [0.0, 0.3, 0.7, 1.0] {
-                for s in &mut t.skip {
-                    seed = seed
-                        .wrapping_mul(6364136223846793005)
-                        .wrapping_add(1442695040888963407);
-                    *s = ((seed >> 33) as f64 / (1u64 << 31) as f64) < density;
-                }
-                t.build_chunks();
-                let count = coverage(&t);
-                for j in 0..ny {
-                    for i in 0..nx {
-                        let skipped = t.skip[(j / TILE_H) * t.tiles_x + i / TILE_W];
-                        assert_eq!(count[j * nx + i], u32::from(!skipped), "cell ({i}, {j})");
-                    }
-                }
-            }
-        }
-    }
-
-    /// With nothing skipped the chunks are the whole-grid cut into `chunk_rows` rows.
-    #[test]
-    fn nothing_skipped_gives_whole_rows() {
-        let t = StaticTiles::new(1200, 360, 45, true, [false, true], true);
-        assert_eq!(t.chunks.len(), 8);
-        assert!(
-            t.chunks
-                .iter()
-                .all(|k| k.rows == 45 && k.i0 == 0 && k.i1 == 1200)
-        );
-    }
-
-    /// A tile is skipped only when everything within one step's reach was quiet: clipped at
-    /// walls and the outflow, wrapped at periodic edges, and at the inflow only while it is
-    /// steady.
-    #[test]
-    fn skipping_needs_a_quiet_neighbourhood_within_reach() {
-        let (nx, ny) = (8 * TILE_W, 8 * TILE_H);
-        // Inflow at x = 0, outflow at x = L, periodic sides.
-        let mut t = StaticTiles::new(nx, ny, ny, true, [false, true], true);
-        t.quiet.fill(true);
-        t.inflow_steady = true;
-        assert!(t.skippable(3, 3) && t.skippable(0, 3) && t.skippable(7, 0) && t.skippable(7, 7));
-        t.inflow_steady = false;
-        assert!(
-            !t.skippable(0, 3) && t.skippable(1, 3),
-            "the inflow reaches one tile in"
-        );
-        t.inflow_steady = true;
-        // One active tile blocks itself and its eight neighbours.
-        t.quiet[4 * t.tiles_x + 4] = false;
-        for (tx, ty) in [(3, 3), (4, 4), (5, 5), (3, 5), (5, 4)] {
-            assert!(!t.skippable(tx, ty), "({tx}, {ty})");
-        }
-        assert!(t.skippable(2, 4) && t.skippable(6, 4) && t.skippable(4, 2));
-        // Across the periodic sides: row 0 and row 7 are neighbours; not across x.
-        t.quiet.fill(true);
-        t.quiet[2] = false;
-        assert!(!t.skippable(2, 7) && !t.skippable(3, 7) && t.skippable(2, 6));
-        t.quiet.fill(true);
-        t.quiet[3 * t.tiles_x] = false;
-        assert!(!t.skippable(1, 3) && t.skippable(7, 3), "no wrap in x");
-    }
-}
+mod tests;
