@@ -2,6 +2,11 @@
 //! rough-bed friction law (2.5)–(2.10) and the viscous term of (2.2)/(2.11), discretised with
 //! the Kurganov–Tadmor (2000) central scheme, SSP-RK2 in time and a well-balanced friction
 //! projection inside every stage. Pure computation: no I/O, no async, no service types.
+//!
+//! Files: `solver.rs` the public [`Solver`]; `ssp_rk2.rs` the SSP-RK2 stepper and its time
+//! step; `sweep.rs` one stage as a parallel sweep over row chunks; `kernel/` the inner loops
+//! of a stage; `boundary.rs` the ghost cells; `layout.rs` the padded storage; `tiles.rs`
+//! static-tile skipping and the chunk plan; `team.rs` the threads.
 
 mod boundary;
 pub mod config;
