@@ -11,6 +11,11 @@ info:
     then read `GET /jobs/{jobId}/results` and download fields. Errors are RFC 9457
     `application/problem+json` documents.
 
+    The execute request is OGC's: `inputs` (the scenario), `outputs` (which of `result`,
+    `deposit` and `snapshots`, in which media type, by value or by reference), `response`
+    (`raw`, the default, or `document`) and `subscriber` (callback URLs, to hosts on the
+    server's `CHUTEFLOW_CALLBACK_HOSTS` only). The results are presented as it asked.
+
     Authentication: when the server runs with `CHUTEFLOW_TOKEN` set, creating and dismissing
     jobs require `Authorization: Bearer <token>`; all reads stay open.
   license:
@@ -50,13 +55,37 @@ paths:
     get:
       tags: [service]
       operationId: getOpenApi
-      summary: This API definition
+      summary: This API definition (YAML)
       responses:
         "200":
           description: The OpenAPI document.
           content:
-            application/yaml:
+            application/vnd.oai.openapi;version=3.0:
               schema: { type: object, required: [openapi, paths] }
+        default: { $ref: "#/components/responses/Problem" }
+  /openapi.json:
+    get:
+      tags: [service]
+      operationId: getOpenApiJson
+      summary: This API definition (JSON)
+      responses:
+        "200":
+          description: The OpenAPI document as JSON.
+          content:
+            application/vnd.oai.openapi+json;version=3.0:
+              schema: { type: object, required: [openapi, paths] }
+        default: { $ref: "#/components/responses/Problem" }
+  /openapi.html:
+    get:
+      tags: [service]
+      operationId: getOpenApiHtml
+      summary: This API's operations (HTML)
+      responses:
+        "200":
+          description: A page listing every operation, with links to the definition.
+          content:
+            text/html:
+              schema: { type: string }
         default: { $ref: "#/components/responses/Problem" }
   /health:
     get:
@@ -76,18 +105,28 @@ paths:
       tags: [processes]
       operationId: getProcesses
       summary: The processes offered (one, obstacle-flow)
+      parameters:
+        - name: limit
+          in: query
+          description: Page size (the one process fits any page).
+          required: false
+          schema: { type: integer, minimum: 1, maximum: 10000, default: 10 }
+        - $ref: "#/components/parameters/f"
       responses:
         "200":
           description: Process summaries.
           content:
             application/json:
               schema: { $ref: "#/components/schemas/ProcessList" }
+        "400": { $ref: "#/components/responses/BadRequest" }
         default: { $ref: "#/components/responses/Problem" }
-  /processes/obstacle-flow:
+  /processes/{processId}:
+    parameters:
+      - $ref: "#/components/parameters/processId"
     get:
       tags: [processes]
       operationId: getProcessDescription
-      summary: Description of the obstacle-flow process and its inputs
+      summary: Description of the obstacle-flow process, its inputs and outputs
       description: The inputs are the members of the Scenario schema of this document.
       responses:
         "200":
@@ -95,17 +134,27 @@ paths:
           content:
             application/json:
               schema: { $ref: "#/components/schemas/ProcessDescription" }
+        "404": { $ref: "#/components/responses/NoSuchProcess" }
         default: { $ref: "#/components/responses/Problem" }
-  /processes/obstacle-flow/execution:
+  /processes/{processId}/execution:
+    parameters:
+      - $ref: "#/components/parameters/processId"
     post:
       tags: [processes]
       operationId: execute
       summary: Create a job (asynchronous execution)
       description: |
-        Validates the scenario, queues a job and answers `201 Created` with its status;
-        the job row is committed before the response.
+        Validates the execute request, queues a job and answers `201 Created` with its
+        status; the job row is committed before the response. The process executes
+        asynchronously only, whatever `Prefer` asks.
       security:
         - bearerAuth: []
+      parameters:
+        - name: Prefer
+          in: header
+          description: "RFC 7240 preferences; `respond-async` is acknowledged with `Preference-Applied`, others are ignored."
+          required: false
+          schema: { type: string }
       requestBody:
         required: true
         content:
@@ -127,11 +176,16 @@ paths:
               description: The job's status URL, `/jobs/{jobId}`.
               required: true
               schema: { type: string }
+            Preference-Applied:
+              description: "`respond-async` when the request's `Prefer` header asked for it."
+              required: false
+              schema: { type: string, enum: [respond-async] }
           content:
             application/json:
               schema: { $ref: "#/components/schemas/StatusInfo" }
         "400": { $ref: "#/components/responses/BadRequest" }
         "401": { $ref: "#/components/responses/Unauthorized" }
+        "404": { $ref: "#/components/responses/NoSuchProcess" }
         "413": { $ref: "#/components/responses/PayloadTooLarge" }
         "415": { $ref: "#/components/responses/UnsupportedMediaType" }
         "422": { $ref: "#/components/responses/InvalidScenario" }
@@ -163,10 +217,13 @@ paths:
       tags: [jobs]
       operationId: getJobs
       summary: Jobs, newest first, with cursor paging
+      description: |
+        The OGC job list. List parameters are comma-separated, or repeated
+        (`status=running&status=accepted`); filters combine with AND.
       parameters:
         - name: status
           in: query
-          description: Only jobs with one of these statuses (comma-separated).
+          description: Only jobs with one of these statuses.
           required: false
           style: form
           explode: false
@@ -174,6 +231,46 @@ paths:
             type: array
             minItems: 1
             items: { $ref: "#/components/schemas/JobStatus" }
+        - name: processID
+          in: query
+          description: Only jobs of one of these processes.
+          required: false
+          style: form
+          explode: false
+          schema:
+            type: array
+            minItems: 1
+            items: { type: string, minLength: 1, pattern: "^[^,]+$" }
+        - name: type
+          in: query
+          description: Only jobs of one of these types (every job here is `process`; other types select none).
+          required: false
+          style: form
+          explode: false
+          schema:
+            type: array
+            minItems: 1
+            items: { type: string, minLength: 1, pattern: "^[^,]+$" }
+        - name: datetime
+          in: query
+          description: |
+            Only jobs created at this RFC 3339 instant or within this interval,
+            `start/end` with `..` (or nothing) for an open end; bounds inclusive.
+          required: false
+          schema:
+            type: string
+            pattern: "^(?:(?:[0-9]{4}-(?:0[1-9]|1[0-2])-(?:0[1-9]|1[0-9]|2[0-8])T(?:[01][0-9]|2[0-3]):[0-5][0-9]:[0-5][0-9](?:[.][0-9]{1,9})?(?:Z|[+-](?:[01][0-9]|2[0-3]):[0-5][0-9]))|(?:[0-9]{4}-(?:0[1-9]|1[0-2])-(?:0[1-9]|1[0-9]|2[0-8])T(?:[01][0-9]|2[0-3]):[0-5][0-9]:[0-5][0-9](?:[.][0-9]{1,9})?(?:Z|[+-](?:[01][0-9]|2[0-3]):[0-5][0-9]))/(?:[0-9]{4}-(?:0[1-9]|1[0-2])-(?:0[1-9]|1[0-9]|2[0-8])T(?:[01][0-9]|2[0-3]):[0-5][0-9]:[0-5][0-9](?:[.][0-9]{1,9})?(?:Z|[+-](?:[01][0-9]|2[0-3]):[0-5][0-9]))|(?:[.][.])?/(?:[0-9]{4}-(?:0[1-9]|1[0-2])-(?:0[1-9]|1[0-9]|2[0-8])T(?:[01][0-9]|2[0-3]):[0-5][0-9]:[0-5][0-9](?:[.][0-9]{1,9})?(?:Z|[+-](?:[01][0-9]|2[0-3]):[0-5][0-9]))|(?:[0-9]{4}-(?:0[1-9]|1[0-2])-(?:0[1-9]|1[0-9]|2[0-8])T(?:[01][0-9]|2[0-3]):[0-5][0-9]:[0-5][0-9](?:[.][0-9]{1,9})?(?:Z|[+-](?:[01][0-9]|2[0-3]):[0-5][0-9]))/(?:[.][.])?)$"
+        - name: minDuration
+          in: query
+          description: Only jobs that ran at least this many seconds (finished, or now while running, minus started; jobs that have not started are left out).
+          required: false
+          schema: { type: integer, minimum: 0, maximum: 4294967295 }
+        - name: maxDuration
+          in: query
+          description: Only jobs that ran at most this many seconds (as minDuration).
+          required: false
+          schema: { type: integer, minimum: 0, maximum: 4294967295 }
+        - $ref: "#/components/parameters/f"
         - name: limit
           in: query
           description: Page size.
@@ -232,7 +329,52 @@ paths:
     get:
       tags: [jobs]
       operationId: getResult
-      summary: Result of a successful job, with links to the field outputs
+      summary: The outputs of a successful job, as its execute request asked
+      description: |
+        With `response: document`, a JSON document mapping each requested output id to a
+        qualified value (`{"mediaType", "value"}`; binary values base64 with `"encoding":
+        "base64"`) or, by reference, a link `{"href", "type"}`. With `response: raw` (the
+        default): one output by value is answered as itself in its media type (the deposit
+        with its X-Array headers); outputs all by reference are `204` with one `Link` header
+        each (`rel="item"`, `title` the output id); otherwise `multipart/related`, one part per
+        output with `Content-ID: <id>` (by reference: an empty part with `Content-Location`).
+      responses:
+        "200":
+          description: The requested outputs.
+          headers:
+            X-Array-Shape: { $ref: "#/components/headers/OptionalArrayShape" }
+          content:
+            application/json:
+              schema:
+                anyOf:
+                  - $ref: "#/components/schemas/ResultsDocument"
+                  - $ref: "#/components/schemas/Result"
+                  - $ref: "#/components/schemas/SnapshotList"
+            application/x-npy:
+              schema: { type: string, format: binary }
+            application/octet-stream:
+              schema: { type: string, format: binary }
+            image/png:
+              schema: { type: string, format: binary }
+            multipart/related:
+              schema: { type: string, format: binary }
+        "204":
+          description: Every requested output is by reference (raw response).
+          headers:
+            Link:
+              description: One link per output, `<href>; rel="item"; type="..."; title="<output id>"`.
+              required: true
+              schema: { type: string }
+        "404": { $ref: "#/components/responses/NotReady" }
+        "409": { $ref: "#/components/responses/JobFailed" }
+        default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/results/result:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getResultOutput
+      summary: The result output of a successful job (the result groups, with links to the field downloads)
       responses:
         "200":
           description: The result groups.
@@ -248,12 +390,13 @@ paths:
     get:
       tags: [jobs]
       operationId: getDeposit
-      summary: A field of the final deposit
+      summary: A field of the final deposit (the deposit output is its h)
       parameters:
         - name: field
           in: query
           required: false
           schema: { $ref: "#/components/schemas/FieldName" }
+        - $ref: "#/components/parameters/fieldFormat"
       responses:
         "200": { $ref: "#/components/responses/Field" }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -309,8 +452,11 @@ paths:
       tags: [jobs]
       operationId: getSnapshotField
       summary: A field of a stored snapshot
+      parameters:
+        - $ref: "#/components/parameters/fieldFormat"
       responses:
         "200": { $ref: "#/components/responses/Field" }
+        "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NoSuchJob" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
         default: { $ref: "#/components/responses/Problem" }
@@ -327,10 +473,32 @@ components:
       in: path
       required: true
       schema: { type: string, format: uuid }
+    processId:
+      name: processId
+      in: path
+      required: true
+      description: The process; this service offers one, `obstacle-flow` (others are 404 no-such-process).
+      schema: { type: string, enum: [obstacle-flow] }
+    f:
+      name: f
+      in: query
+      required: false
+      description: Response format; JSON only.
+      schema: { type: string, enum: [json] }
+    fieldFormat:
+      name: f
+      in: query
+      required: false
+      description: "The media type, overriding `Accept`: `npy` (application/x-npy), `f32` (application/octet-stream) or `png` (image/png)."
+      schema: { type: string, enum: [npy, f32, png] }
   headers:
     ArrayShape:
       description: "`rows,cols` = `cells_y,cells_x`."
       required: true
+      schema: { type: string, pattern: "^[0-9]+,[0-9]+$" }
+    OptionalArrayShape:
+      description: "With a field (the deposit output raw): `rows,cols` = `cells_y,cells_x`, beside X-Array-Dtype, X-Grid-Spacing and X-Grid-Origin."
+      required: false
       schema: { type: string, pattern: "^[0-9]+,[0-9]+$" }
     ArrayDtype:
       description: Always `<f4` (little-endian float32).
@@ -387,6 +555,11 @@ components:
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
+    NoSuchProcess:
+      description: No such process (type `http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/no-such-process`).
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
     NotReady:
       description: |
         No such job or the job was dismissed (type `.../no-such-job`), or the job is still
@@ -416,8 +589,11 @@ components:
           schema: { $ref: "#/components/schemas/Problem" }
     InvalidScenario:
       description: |
-        The scenario is invalid or exceeds this server's limits (cells, snapshots); `errors`
-        names every bad field by its JSON pointer in the request body (`/inputs/...`).
+        The execute request is invalid: the scenario is invalid or exceeds this server's
+        limits (cells, snapshots; type `urn:chuteflow:problem:invalid-scenario`), or its
+        `outputs`, `response` or `subscriber` are (type `urn:chuteflow:problem:invalid-request`,
+        e.g. a callback host not on CHUTEFLOW_CALLBACK_HOSTS). `errors` names every problem by
+        its JSON pointer in the request body (`/inputs/...`, `/subscriber/successUri`, ...).
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/ValidationProblem" }
@@ -538,12 +714,13 @@ components:
                 required: [schema]
                 properties:
                   title: { type: string }
-                  description: { type: string, nullable: true }
+                  description: { type: string }
                   minOccurs: { type: integer }
                   maxOccurs: { type: integer }
                   schema: { type: object }
             outputs:
               type: object
+              description: "`result` (JSON), `deposit` (the final thickness h: NPY, raw float32 or PNG) and `snapshots` (JSON)."
               additionalProperties:
                 type: object
                 required: [schema]
@@ -559,17 +736,17 @@ components:
       default: h
     StatusInfo:
       type: object
-      description: OGC statusInfo plus the solver's progress figures.
+      description: OGC statusInfo plus the solver's progress figures; `message`, `started` and `finished` are left out until they have a value.
       required: [jobID, processID, type, status, created, updated, progress, simulated_time_s, end_time_s, step, links]
       properties:
         jobID: { type: string, format: uuid }
         processID: { type: string, enum: [obstacle-flow] }
         type: { type: string, enum: [process] }
         status: { $ref: "#/components/schemas/JobStatus" }
-        message: { type: string, nullable: true }
+        message: { type: string }
         created: { type: string, format: date-time }
-        started: { type: string, format: date-time, nullable: true }
-        finished: { type: string, format: date-time, nullable: true }
+        started: { type: string, format: date-time }
+        finished: { type: string, format: date-time }
         updated: { type: string, format: date-time }
         progress: { type: integer, minimum: 0, maximum: 100 }
         simulated_time_s: { type: number, description: "Simulated time reached (s)." }
@@ -589,10 +766,167 @@ components:
         links: { $ref: "#/components/schemas/Links" }
     ExecuteRequest:
       type: object
+      description: An OGC API – Processes 1.0 execute request.
       required: [inputs]
       additionalProperties: false
       properties:
-        inputs: { $ref: "#/components/schemas/Scenario" }
+        inputs: { $ref: "#/components/schemas/ExecuteInputs" }
+        outputs: { $ref: "#/components/schemas/ExecuteOutputs" }
+        response:
+          type: string
+          enum: [raw, document]
+          default: raw
+          description: How `GET /jobs/{jobId}/results` presents the outputs.
+        subscriber: { $ref: "#/components/schemas/Subscriber" }
+    ExecuteInputs:
+      type: object
+      additionalProperties: false
+      description: |
+        The members of the Scenario schema (every one optional: defaults are the paper's
+        supercritical case), each given as it is or as an OGC qualified value
+        `{"value": ..., "mediaType": "application/json"}`. Inputs by reference are refused.
+      properties:
+        name:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/name"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/name" } } }]
+        slope_deg:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/slope_deg"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/slope_deg" } } }]
+        material:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/material"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/material" } } }]
+        inflow:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/inflow"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/inflow" } } }]
+        domain:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/domain"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/domain" } } }]
+        obstacles:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/obstacles"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/obstacles" } } }]
+        schedule:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/schedule"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/schedule" } } }]
+        initial:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/initial"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/initial" } } }]
+        numerics:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/numerics"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/numerics" } } }]
+    QualifiedValue:
+      type: object
+      required: [value]
+      additionalProperties: false
+      properties:
+        value: {}
+        mediaType: { type: string, enum: [application/json] }
+        encoding: { type: string }
+        schema:
+          oneOf:
+            - { type: string }
+            - { type: object }
+    ExecuteOutputs:
+      type: object
+      description: The outputs wanted (leave it out for all), each in a media type it is offered in, by value (the default) or by reference.
+      minProperties: 1
+      additionalProperties: false
+      properties:
+        result: { $ref: "#/components/schemas/JsonOutputRequest" }
+        deposit: { $ref: "#/components/schemas/FieldOutputRequest" }
+        snapshots: { $ref: "#/components/schemas/JsonOutputRequest" }
+    JsonOutputRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        format:
+          type: object
+          additionalProperties: false
+          properties:
+            mediaType: { type: string, enum: [application/json] }
+            encoding: { type: string }
+            schema: { oneOf: [{ type: string }, { type: object }] }
+        transmissionMode: { $ref: "#/components/schemas/TransmissionMode" }
+    FieldOutputRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        format:
+          type: object
+          additionalProperties: false
+          properties:
+            mediaType: { type: string, enum: [application/x-npy, application/octet-stream, image/png] }
+            encoding: { type: string }
+            schema: { oneOf: [{ type: string }, { type: object }] }
+        transmissionMode: { $ref: "#/components/schemas/TransmissionMode" }
+    TransmissionMode:
+      type: string
+      enum: [value, reference]
+      default: value
+    Subscriber:
+      type: object
+      description: |
+        Callback URLs (plain `http://`, to hosts on the server's CHUTEFLOW_CALLBACK_HOSTS;
+        others are refused with 422). Each status change of the job is POSTed there as its
+        statusInfo: `inProgressUri` when it starts running (or is queued again after a
+        restart), `successUri` when it succeeds, `failedUri` when it fails or is dismissed.
+        A subscriber that is down changes nothing for the job.
+      minProperties: 1
+      additionalProperties: false
+      properties:
+        successUri: { type: string, format: uri }
+        inProgressUri: { type: string, format: uri }
+        failedUri: { type: string, format: uri }
+    ResultsDocument:
+      type: object
+      description: The requested outputs (`response`:`document`), each a qualified value or a link.
+      additionalProperties: false
+      properties:
+        result:
+          oneOf:
+            - type: object
+              required: [mediaType, value]
+              additionalProperties: false
+              properties:
+                mediaType: { type: string, enum: [application/json] }
+                value: { $ref: "#/components/schemas/Result" }
+            - $ref: "#/components/schemas/OutputLink"
+        deposit:
+          oneOf:
+            - type: object
+              required: [mediaType, encoding, value]
+              additionalProperties: false
+              properties:
+                mediaType: { type: string, enum: [application/x-npy, application/octet-stream, image/png] }
+                encoding: { type: string, enum: [base64] }
+                value: { type: string, format: byte }
+            - $ref: "#/components/schemas/OutputLink"
+        snapshots:
+          oneOf:
+            - type: object
+              required: [mediaType, value]
+              additionalProperties: false
+              properties:
+                mediaType: { type: string, enum: [application/json] }
+                value: { $ref: "#/components/schemas/SnapshotList" }
+            - $ref: "#/components/schemas/OutputLink"
+    OutputLink:
+      type: object
+      description: An output by reference.
+      required: [href, type]
+      additionalProperties: false
+      properties:
+        href: { type: string }
+        type: { type: string }
+        title: { type: string, description: The output id. }
     Scenario:
       type: object
       additionalProperties: false
@@ -837,6 +1171,7 @@ components:
         static_volume_m3: { type: number }
     Result:
       type: object
+      description: The `result` output; its `deposit` group holds the deposit's figures (the `deposit` output is its thickness field).
       required: [inflow, deposit, theory, mass_balance, run]
       properties:
         inflow: { $ref: "#/components/schemas/InflowState" }
@@ -892,7 +1227,10 @@ components:
             background_write_s: { type: number }
             attempt_wall_s: { type: number }
             solver_wait_fraction: { type: number }
-        links: { $ref: "#/components/schemas/Links" }
+        links:
+          description: The job, its time series and snapshots, and every field of the deposit in every media type (`?field=&f=`).
+          allOf:
+            - $ref: "#/components/schemas/Links"
     Sample:
       allOf:
         - $ref: "#/components/schemas/FlowDiagnostics"

@@ -50,6 +50,11 @@ pub struct ServeArgs {
     /// Connections in the SQLite pool (readers run in parallel with the workers' writes).
     #[arg(long, env = "CHUTEFLOW_DB_CONNECTIONS", default_value_t = 8)]
     pub db_connections: u32,
+    /// Hosts (`host` or `host:port`) that callback URLs of execute requests may name,
+    /// comma-separated. Unset: every callback is refused, so that requests cannot make the
+    /// server call into its own network.
+    #[arg(long, env = "CHUTEFLOW_CALLBACK_HOSTS", value_delimiter = ',')]
+    pub callback_hosts: Vec<String>,
 }
 
 /// Wrapper to parse [`ServeArgs`] on their own (from the environment only).
@@ -109,6 +114,7 @@ mod tests {
             assert_eq!(args.checkpoint_interval_s, 30.0);
             assert!(args.token.is_none());
             assert!(args.cors_origins.is_empty());
+            assert!(args.callback_hosts.is_empty());
             assert!(args.threads_per_job() >= 1);
         }
     }

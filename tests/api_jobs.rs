@@ -65,17 +65,10 @@ async fn small_job_runs_to_successful_and_matches_the_solver() {
     let (expected, expected_snapshots) = run_directly(&scenario, 1);
     let (rows, cols) = (16, 48);
 
-    // Results: the solver's groups plus links to the field outputs.
-    let (status, result) = app.get_json(&format!("/jobs/{id}/results")).await;
+    // The result output: the solver's groups plus links to the field downloads.
+    let (status, result) = app.get_json(&format!("/jobs/{id}/results/result")).await;
     assert_eq!(status, 200, "{result}");
-    for group in [
-        "inflow",
-        "deposit",
-        "theory",
-        "mass_balance",
-        "run",
-        "storage",
-    ] {
+    for group in common::RESULT_GROUPS {
         assert!(result[group].is_object(), "missing {group}: {result}");
     }
     assert_eq!(result["run"]["cells"], rows * cols);
@@ -86,7 +79,7 @@ async fn small_job_runs_to_successful_and_matches_the_solver() {
     );
     let links = result["links"].as_array().unwrap();
     assert!(links.iter().any(
-        |l| l["href"] == format!("/jobs/{id}/results/deposit?field=h")
+        |l| l["href"] == format!("/jobs/{id}/results/deposit?field=h&f=npy")
             && l["type"] == "application/x-npy"
     ));
 

@@ -50,7 +50,7 @@ async fn check_finished_like_the_solver(app: &common::Api, id: &str, scenario: &
         .as_f64()
         .expect("the job was resumed from a checkpoint");
     assert!(resumed > 0.0 && resumed < END_TIME_S, "{done}");
-    let (_, result) = app.get_json(&format!("/jobs/{id}/results")).await;
+    let (_, result) = app.get_json(&format!("/jobs/{id}/results/result")).await;
     assert!(
         (result["run"]["simulated_time_s"].as_f64().unwrap() - END_TIME_S).abs() < 1e-9,
         "{result}"

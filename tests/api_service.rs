@@ -77,7 +77,10 @@ async fn documents_are_served() {
 
     let r = app.get("/openapi.yaml").await;
     assert_eq!(r.status(), 200);
-    assert_eq!(r.headers()["content-type"], "application/yaml");
+    assert_eq!(
+        r.headers()["content-type"],
+        "application/vnd.oai.openapi;version=3.0"
+    );
     assert!(r.text().await.unwrap().starts_with("openapi: 3.0"));
 
     let (status, health) = app.get_json("/health").await;

@@ -1,6 +1,6 @@
 //! Stored snapshots and field downloads: NPY (default), raw little-endian f32 with shape
-//! and grid headers, or a PNG picture, chosen by the `Accept` header. Bodies stream in
-//! chunks.
+//! and grid headers, or a PNG picture, chosen by the `Accept` header or named by `?f=`
+//! (the links of the results do). Bodies stream in chunks.
 
 use std::convert::Infallible;
 
@@ -21,7 +21,7 @@ use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
 use crate::encodings;
 use crate::scenario::Scenario;
-use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob};
+use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
 
 /// Download bodies are sent in chunks of this size.
 const CHUNK: usize = 64 * 1024;
@@ -42,26 +42,39 @@ fn field_links(id: &str, index: i64) -> Vec<Value> {
         .collect()
 }
 
-pub async fn snapshots(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
-) -> Result<Json<Value>, ApiError> {
-    let row = find_live(&state, &id).await?;
+/// The snapshot index of a job: each stored snapshot with links to its fields.
+pub async fn snapshot_list(state: &AppState, row: &JobRow) -> Result<Value, ApiError> {
     let stored = state.db().list_snapshots(row.seq).await?;
     let list: Vec<Value> = stored
         .iter()
         .map(|(index, time_s)| json!({ "index": index, "time_s": time_s, "fields": FIELD_NAMES, "links": field_links(&row.id, *index) }))
         .collect();
-    Ok(Json(json!({
+    Ok(json!({
         "jobID": row.id,
         "snapshots": list,
         "links": [{ "href": format!("/jobs/{}/snapshots", row.id), "rel": "self", "type": "application/json", "title": "stored snapshots" }],
-    })))
+    }))
+}
+
+pub async fn snapshots(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, ApiError> {
+    let row = find_live(&state, &id).await?;
+    Ok(Json(snapshot_list(&state, &row).await?))
+}
+
+/// `?f=npy|f32|png`: the media type, overriding `Accept` (for links that name one).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FormatQuery {
+    f: Option<String>,
 }
 
 pub async fn snapshot_field(
     State(state): State<AppState>,
     Path((id, index, field)): Path<(String, String, String)>,
+    Query(q): Query<FormatQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let row = find_live(&state, &id).await?;
@@ -76,23 +89,16 @@ pub async fn snapshot_field(
     {
         return Err(missing());
     }
-    let media = negotiate::choose(&headers, &FIELD_TYPES)?;
-    let name = format!("{}-snapshot{index}-{field}", row.id);
-    field_response(
-        &state,
-        row.seq,
-        BlobKind::Snapshot(index),
-        &field,
-        media,
-        &name,
-    )
-    .await
+    let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
+    let encoded = encode_field(&state, row.seq, BlobKind::Snapshot(index), &field, media).await?;
+    encoded.into_response(&format!("{}-snapshot{index}-{field}", row.id))
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DepositQuery {
     field: Option<String>,
+    f: Option<String>,
 }
 
 pub async fn deposit(
@@ -110,20 +116,30 @@ pub async fn deposit(
         )));
     }
     require_successful(&row)?;
-    let media = negotiate::choose(&headers, &FIELD_TYPES)?;
-    let name = format!("{}-deposit-{field}", row.id);
-    field_response(&state, row.seq, BlobKind::Deposit, &field, media, &name).await
+    let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
+    let encoded = encode_field(&state, row.seq, BlobKind::Deposit, &field, media).await?;
+    encoded.into_response(&format!("{}-deposit-{field}", row.id))
 }
 
-/// Encodes a stored field as `media` and streams it.
-async fn field_response(
+/// A stored field encoded in one media type, with the grid its headers describe.
+pub struct EncodedField {
+    pub bytes: Bytes,
+    pub media: &'static str,
+    rows: usize,
+    cols: usize,
+    /// Cell sizes and the centre of cell (0, 0), metres.
+    spacing: (f64, f64),
+    origin: (f64, f64),
+}
+
+/// Encodes a stored field as `media`.
+pub async fn encode_field(
     state: &AppState,
     seq: i64,
     kind: BlobKind,
     field: &str,
     media: &'static str,
-    name: &str,
-) -> Result<Response, ApiError> {
+) -> Result<EncodedField, ApiError> {
     let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
     let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
@@ -140,37 +156,44 @@ async fn field_response(
     let field_name = field.to_string();
     let grain = scenario.material.material().grain_diameter_m;
     let (rows, cols) = (blob.rows as usize, blob.cols as usize);
-    let body = tokio::task::spawn_blocking(move || encode(blob, solid, &field_name, media, grain))
+    let bytes = tokio::task::spawn_blocking(move || encode(blob, solid, &field_name, media, grain))
         .await
         .map_err(anyhow::Error::from)??;
     let dx = scenario.domain.length_m / cols as f64;
     let dy = scenario.domain.width_m / rows as f64;
-    let extension = match media {
-        NPY => "npy",
-        RAW => "f32",
-        _ => "png",
-    };
-    let mut response = Response::new(stream(body));
-    let h = response.headers_mut();
-    let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
-    h.insert(header::CONTENT_TYPE, HeaderValue::from_static(media));
-    h.insert(
-        header::CONTENT_DISPOSITION,
-        value(format!("attachment; filename=\"{name}.{extension}\""))?,
-    );
-    h.insert("x-array-shape", value(format!("{rows},{cols}"))?);
-    h.insert("x-array-dtype", HeaderValue::from_static("<f4"));
-    h.insert("x-grid-spacing", value(format!("{dx},{dy}"))?);
-    h.insert(
-        "x-grid-origin",
-        value(format!(
-            "{},{}",
-            0.5 * dx,
-            -0.5 * scenario.domain.width_m + 0.5 * dy
-        ))?,
-    );
-    h.insert(header::VARY, HeaderValue::from_static("accept"));
-    Ok(response)
+    Ok(EncodedField {
+        bytes,
+        media,
+        rows,
+        cols,
+        spacing: (dx, dy),
+        origin: (0.5 * dx, -0.5 * scenario.domain.width_m + 0.5 * dy),
+    })
+}
+
+impl EncodedField {
+    /// The field as a streamed download named `name` (plus the media type's extension).
+    pub fn into_response(self, name: &str) -> Result<Response, ApiError> {
+        let extension = negotiate::field_format(self.media).unwrap_or("bin");
+        let mut response = Response::new(stream(self.bytes));
+        let h = response.headers_mut();
+        let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
+        h.insert(header::CONTENT_TYPE, HeaderValue::from_static(self.media));
+        h.insert(
+            header::CONTENT_DISPOSITION,
+            value(format!("attachment; filename=\"{name}.{extension}\""))?,
+        );
+        h.insert(
+            "x-array-shape",
+            value(format!("{},{}", self.rows, self.cols))?,
+        );
+        h.insert("x-array-dtype", HeaderValue::from_static("<f4"));
+        let ((dx, dy), (x0, y0)) = (self.spacing, self.origin);
+        h.insert("x-grid-spacing", value(format!("{dx},{dy}"))?);
+        h.insert("x-grid-origin", value(format!("{x0},{y0}"))?);
+        h.insert(header::VARY, HeaderValue::from_static("accept"));
+        Ok(response)
+    }
 }
 
 fn encode(

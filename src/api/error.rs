@@ -12,8 +12,11 @@ pub const NO_SUCH_JOB: &str =
     "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/no-such-job";
 pub const RESULT_NOT_READY: &str =
     "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/result-not-ready";
+pub const NO_SUCH_PROCESS: &str =
+    "http://www.opengis.net/def/exceptions/ogcapi-processes-1/1.0/no-such-process";
 /// This service's own problem types.
 pub const INVALID_SCENARIO: &str = "urn:chuteflow:problem:invalid-scenario";
+pub const INVALID_REQUEST: &str = "urn:chuteflow:problem:invalid-request";
 pub const JOB_FAILED: &str = "urn:chuteflow:problem:job-failed";
 pub const QUEUE_FULL: &str = "urn:chuteflow:problem:queue-full";
 
@@ -27,6 +30,8 @@ pub const PROBLEM_JSON: &str = "application/problem+json";
 pub enum ApiError {
     #[error("no job with id {0:?}")]
     NoSuchJob(String),
+    #[error("no process with id {0:?}; this service offers {process}", process = super::PROCESS_ID)]
+    NoSuchProcess(String),
     #[error("job {id} was dismissed; it has no results")]
     Dismissed { id: String },
     #[error("job {id} is {status}; its results are not ready yet")]
@@ -37,6 +42,9 @@ pub enum ApiError {
     NotFound(String),
     #[error("the scenario is invalid: {} problem(s)", .0.len())]
     InvalidScenario(Vec<FieldError>),
+    /// Problems with the execute request outside its inputs (outputs, response, subscriber).
+    #[error("the execute request is invalid: {} problem(s)", .0.len())]
+    InvalidRequest(Vec<FieldError>),
     #[error("{0}")]
     BadRequest(String),
     #[error("{0}")]
@@ -61,9 +69,11 @@ impl ApiError {
             ApiError::NoSuchJob(_)
             | ApiError::Dismissed { .. }
             | ApiError::ResultNotReady { .. } => StatusCode::NOT_FOUND,
-            ApiError::NotFound(_) => StatusCode::NOT_FOUND,
+            ApiError::NotFound(_) | ApiError::NoSuchProcess(_) => StatusCode::NOT_FOUND,
             ApiError::JobFailed { .. } => StatusCode::CONFLICT,
-            ApiError::InvalidScenario(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            ApiError::InvalidScenario(_) | ApiError::InvalidRequest(_) => {
+                StatusCode::UNPROCESSABLE_ENTITY
+            }
             ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
             ApiError::PayloadTooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
@@ -79,8 +89,10 @@ impl ApiError {
         match self {
             ApiError::NoSuchJob(_) | ApiError::Dismissed { .. } => NO_SUCH_JOB,
             ApiError::ResultNotReady { .. } => RESULT_NOT_READY,
+            ApiError::NoSuchProcess(_) => NO_SUCH_PROCESS,
             ApiError::JobFailed { .. } => JOB_FAILED,
             ApiError::InvalidScenario(_) => INVALID_SCENARIO,
+            ApiError::InvalidRequest(_) => INVALID_REQUEST,
             ApiError::QueueFull(_) => QUEUE_FULL,
             _ => "about:blank",
         }
@@ -117,7 +129,9 @@ impl IntoResponse for ApiError {
             tracing::error!(error = %self, "request failed");
         }
         let extra = match &self {
-            ApiError::InvalidScenario(errors) => Some(("errors", json!(errors))),
+            ApiError::InvalidScenario(errors) | ApiError::InvalidRequest(errors) => {
+                Some(("errors", json!(errors)))
+            }
             _ => None,
         };
         let mut response = problem(status, self.type_uri(), &self.to_string(), extra);

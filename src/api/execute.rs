@@ -1,57 +1,89 @@
-//! Job creation (`POST /processes/obstacle-flow/execution`) and the dry run
-//! (`POST /scenarios/validate`). Both check a `{"inputs": <scenario>}` body the same way.
+//! Job creation (`POST /processes/{processId}/execution`) and the dry run
+//! (`POST /scenarios/validate`). Both check the execute request the same way
+//! ([`request::parse`]).
+//!
+//! The process executes asynchronously only, so every execution answers `201` with the
+//! job's statusInfo, whatever `Prefer` says (OGC 1.0 /req/core/process-execute-default-
+//! execution-mode and -auto-execution-mode); a `respond-async` preference is acknowledged
+//! with `Preference-Applied`.
 
 use axum::Json;
 use axum::extract::State;
-use axum::http::{StatusCode, header};
+use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::{Value, json};
 
 use super::auth::Authorized;
 use super::error::ApiError;
-use super::extract::JsonBody;
+use super::extract::{JsonBody, KnownProcess};
 use super::jobs::status_info;
+use super::request;
 use super::{AppState, PROCESS_ID};
-use crate::config::ServeArgs;
-use crate::scenario::plan::{self, CostEstimate};
-use crate::scenario::{FieldError, Scenario, escape_token};
+use crate::scenario::plan::CostEstimate;
+use crate::storage::NewJob;
 use crate::theory;
+
+const PREFER: HeaderName = HeaderName::from_static("prefer");
+const PREFERENCE_APPLIED: HeaderName = HeaderName::from_static("preference-applied");
+const RESPOND_ASYNC: &str = "respond-async";
 
 pub async fn execute(
     State(state): State<AppState>,
     _auth: Authorized,
+    _process: KnownProcess,
+    headers: HeaderMap,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
-    let scenario = checked_scenario(state.config(), &body)?;
+    let request = request::parse(state.config(), &body)?;
+    let (scenario, execution) = (request.scenario, request.execution);
     let id = uuid::Uuid::new_v4().to_string();
     let stored = serde_json::to_string(&scenario).map_err(anyhow::Error::from)?;
+    let execution_json = serde_json::to_string(&execution).map_err(anyhow::Error::from)?;
+    let job = NewJob {
+        id: &id,
+        process_id: PROCESS_ID,
+        scenario_json: &stored,
+        end_time_s: scenario.schedule.end_time_s,
+        execution_json: &execution_json,
+        subscribed: execution.subscriber.is_some(),
+    };
     let max_queued = state.config().max_queued;
     let row = state
         .db()
-        .insert_job(
-            &id,
-            PROCESS_ID,
-            &stored,
-            scenario.schedule.end_time_s,
-            max_queued,
-        )
+        .insert_job(&job, max_queued)
         .await?
         .ok_or(ApiError::QueueFull(max_queued))?;
     state.jobs().notify_queued();
     tracing::info!(job = %id, cells = scenario.cells(), "job queued");
-    Ok((
+    let mut response = (
         StatusCode::CREATED,
         [(header::LOCATION, format!("/jobs/{id}"))],
         Json(status_info(&row)),
     )
-        .into_response())
+        .into_response();
+    if prefers(&headers, RESPOND_ASYNC) {
+        let applied = HeaderValue::from_static(RESPOND_ASYNC);
+        response.headers_mut().insert(PREFERENCE_APPLIED, applied);
+    }
+    Ok(response)
+}
+
+/// Whether a `Prefer` header (RFC 7240) asks for `preference`.
+fn prefers(headers: &HeaderMap, preference: &str) -> bool {
+    headers
+        .get_all(PREFER)
+        .iter()
+        .filter_map(|v| v.to_str().ok())
+        .flat_map(|v| v.split(','))
+        .filter_map(|p| p.split([';', '=']).next())
+        .any(|token| token.trim().eq_ignore_ascii_case(preference))
 }
 
 pub async fn validate(
     State(state): State<AppState>,
     JsonBody(body): JsonBody,
 ) -> Result<Json<Value>, ApiError> {
-    let scenario = checked_scenario(state.config(), &body)?;
+    let scenario = request::parse(state.config(), &body)?.scenario;
     let (h0, u0, froude) = scenario.inflow_state();
     let predictions = theory::predict(&scenario.theory_input());
     Ok(Json(json!({
@@ -63,33 +95,21 @@ pub async fn validate(
     })))
 }
 
-/// Parses and validates `{"inputs": <scenario>}` and applies this server's limits; every
-/// problem is reported with its JSON pointer in the request body.
-pub fn checked_scenario(config: &ServeArgs, body: &Value) -> Result<Scenario, ApiError> {
-    let invalid = |pointer: &str, reason: &str| {
-        ApiError::InvalidScenario(vec![FieldError {
-            pointer: pointer.into(),
-            reason: reason.into(),
-        }])
-    };
-    let object = body
-        .as_object()
-        .ok_or_else(|| invalid("", "the body must be an object {\"inputs\": <scenario>}"))?;
-    let unknown: Vec<FieldError> = object
-        .keys()
-        .filter(|k| k.as_str() != "inputs")
-        .map(|k| FieldError {
-            pointer: format!("/{}", escape_token(k)),
-            reason: "unknown member".into(),
-        })
-        .collect();
-    if !unknown.is_empty() {
-        return Err(ApiError::InvalidScenario(unknown));
+#[cfg(test)]
+mod tests {
+    use axum::http::{HeaderMap, HeaderValue};
+
+    #[test]
+    fn reads_prefer_tokens() {
+        let mut headers = HeaderMap::new();
+        assert!(!super::prefers(&headers, "respond-async"));
+        headers.append(
+            "prefer",
+            HeaderValue::from_static("wait=10, Respond-Async "),
+        );
+        assert!(super::prefers(&headers, "respond-async"));
+        let mut headers = HeaderMap::new();
+        headers.append("prefer", HeaderValue::from_static("respond-sync"));
+        assert!(!super::prefers(&headers, "respond-async"));
     }
-    let inputs = object
-        .get("inputs")
-        .ok_or_else(|| invalid("/inputs", "required: the scenario"))?;
-    plan::accept(inputs, &config.limits()).map_err(|errors| {
-        ApiError::InvalidScenario(errors.into_iter().map(|e| e.under("/inputs")).collect())
-    })
 }

@@ -1,11 +1,14 @@
 //! Request extractors whose rejections are problem+json [`ApiError`]s.
 
+use std::collections::HashMap;
+
 use axum::extract::rejection::{JsonRejection, QueryRejection};
-use axum::extract::{FromRequest, FromRequestParts, Request};
+use axum::extract::{FromRequest, FromRequestParts, Path, Request};
 use axum::http::StatusCode;
 use axum::http::request::Parts;
 use serde::de::DeserializeOwned;
 
+use super::PROCESS_ID;
 use super::error::ApiError;
 
 /// A JSON request body: 415 without a JSON content type, 413 over the body limit, 400 when
@@ -56,4 +59,22 @@ pub fn job_id(raw: &str) -> Result<String, ApiError> {
     uuid::Uuid::parse_str(raw)
         .map(|u| u.to_string())
         .map_err(|_| ApiError::NoSuchJob(raw.to_string()))
+}
+
+/// The `{processId}` of a process route: 404 no-such-process unless it is this service's
+/// process (checked before the body is read).
+pub struct KnownProcess;
+
+impl<S: Send + Sync> FromRequestParts<S> for KnownProcess {
+    type Rejection = ApiError;
+
+    async fn from_request_parts(parts: &mut Parts, state: &S) -> Result<Self, ApiError> {
+        let Path(params) = Path::<HashMap<String, String>>::from_request_parts(parts, state)
+            .await
+            .map_err(|e| ApiError::NoSuchProcess(e.body_text()))?;
+        match params.get("processId") {
+            Some(id) if id == PROCESS_ID => Ok(KnownProcess),
+            other => Err(ApiError::NoSuchProcess(other.cloned().unwrap_or_default())),
+        }
+    }
 }

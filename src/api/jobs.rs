@@ -1,17 +1,17 @@
-//! Job status (`statusInfo`), the job list with cursor paging, and dismissal.
+//! Job status (`statusInfo`) and dismissal.
 
 use axum::Json;
 use axum::extract::{Path, State};
-use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::AppState;
 use super::auth::Authorized;
 use super::error::ApiError;
-use super::extract::{Query, job_id};
+use super::extract::job_id;
 use crate::storage::{JobRow, JobStatus};
 
-/// OGC `statusInfo` of a job, plus the solver's progress figures.
+/// OGC `statusInfo` of a job, plus the solver's progress figures. The OGC members without a
+/// value yet (`message`, `started`, `finished`) are left out: their schema has no null.
 pub fn status_info(row: &JobRow) -> Value {
     let id = &row.id;
     let status = row.status();
@@ -28,7 +28,7 @@ pub fn status_info(row: &JobRow) -> Value {
             "title": "results",
         }));
     }
-    json!({
+    let mut info = json!({
         "jobID": id,
         "processID": row.process_id,
         "type": "process",
@@ -46,7 +46,13 @@ pub fn status_info(row: &JobRow) -> Value {
         "cell_steps_per_s": row.cell_steps_per_s,
         "resumed_from_s": row.resumed_from_s,
         "links": links,
-    })
+    });
+    if let Some(members) = info.as_object_mut() {
+        members.retain(|k, v| {
+            !(v.is_null() && ["message", "started", "finished"].contains(&k.as_str()))
+        });
+    }
+    info
 }
 
 /// Looks a job up by its path id (404 no-such-job when unknown).
@@ -85,81 +91,4 @@ pub async fn dismiss(
     state.jobs().cancel(&id);
     tracing::info!(job = %id, "job dismissed");
     Ok(Json(status_info(&row)))
-}
-
-pub const DEFAULT_LIMIT: u32 = 100;
-pub const MAX_LIMIT: u32 = 1000;
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ListQuery {
-    /// Comma-separated statuses.
-    status: Option<String>,
-    limit: Option<u32>,
-    cursor: Option<String>,
-}
-
-pub async fn list(
-    State(state): State<AppState>,
-    Query(q): Query<ListQuery>,
-) -> Result<Json<Value>, ApiError> {
-    let statuses = match q.status.as_deref() {
-        None => Vec::new(),
-        Some(list) => list
-            .split(',')
-            .map(|s| {
-                JobStatus::parse(s.trim())
-                    .ok_or_else(|| ApiError::BadRequest(format!("unknown status {s:?}")))
-            })
-            .collect::<Result<Vec<_>, _>>()?,
-    };
-    let limit = q.limit.unwrap_or(DEFAULT_LIMIT);
-    if !(1..=MAX_LIMIT).contains(&limit) {
-        return Err(ApiError::BadRequest(format!(
-            "limit must be between 1 and {MAX_LIMIT}"
-        )));
-    }
-    let cursor = match q.cursor.as_deref() {
-        None => None,
-        Some(c) => Some(
-            c.parse::<i64>()
-                .ok()
-                .filter(|c| *c > 0)
-                .ok_or_else(|| ApiError::BadRequest("invalid cursor".into()))?,
-        ),
-    };
-    // One more than asked tells whether a next page exists.
-    let mut rows = state.db().list_jobs(&statuses, cursor, limit + 1).await?;
-    let more = rows.len() > limit as usize;
-    rows.truncate(limit as usize);
-    let status_param = if statuses.is_empty() {
-        String::new()
-    } else {
-        format!(
-            "&status={}",
-            statuses
-                .iter()
-                .map(|s| s.as_str())
-                .collect::<Vec<_>>()
-                .join(",")
-        )
-    };
-    let mut self_href = format!("/jobs?limit={limit}{status_param}");
-    if let Some(c) = cursor {
-        self_href.push_str(&format!("&cursor={c}"));
-    }
-    let mut links = vec![
-        json!({ "href": self_href, "rel": "self", "type": "application/json", "title": "this page" }),
-    ];
-    if let (true, Some(last)) = (more, rows.last()) {
-        links.push(json!({
-            "href": format!("/jobs?limit={limit}{status_param}&cursor={}", last.seq),
-            "rel": "next",
-            "type": "application/json",
-            "title": "next page",
-        }));
-    }
-    Ok(Json(
-        json!({ "jobs": rows.iter().map(status_info).collect::<Vec<_>>(), "links": links }),
-    ))
 }

@@ -1,37 +1,67 @@
-//! Landing page, conformance, the process list and description, the OpenAPI document and
-//! the health check.
+//! Landing page, conformance, the process list and description, and the health check.
 
 use axum::Json;
 use axum::extract::State;
-use axum::http::header;
-use axum::response::{IntoResponse, Response};
+use axum::http::HeaderMap;
+use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::error::ApiError;
+use super::extract::{KnownProcess, Query};
+use super::openapi::{HTML_TYPE, JSON_TYPE, YAML_TYPE};
+use super::outputs::Output;
 use super::{AppState, PROCESS_ID};
-
-/// The OpenAPI document served at `/openapi.yaml`.
-pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
-pub const OPENAPI_MEDIA_TYPE: &str = "application/yaml";
 
 fn link(href: &str, rel: &str, kind: &str, title: &str) -> Value {
     json!({ "href": href, "rel": rel, "type": kind, "title": title })
 }
 
-pub async fn landing() -> Json<Value> {
+/// The landing page. Its links are absolute (clients such as OWSLib fetch the API
+/// definition from the `service-desc` href as it is); the rest of the API links relative
+/// to the server root.
+pub async fn landing(headers: HeaderMap) -> Json<Value> {
+    let base = base_url(&headers);
+    let link = |path: &str, rel: &str, kind: &str, title: &str| {
+        link(&format!("{base}{path}"), rel, kind, title)
+    };
     Json(json!({
         "title": "chuteflow",
         "description": "Granular avalanches flowing around obstacles on rough slopes \
                         (Tregaskis, Johnson, Cui & Gray, J. Fluid Mech. 933, 2022), as OGC API – Processes.",
         "links": [
             link("/", "self", "application/json", "this document"),
-            link("/openapi.yaml", "service-desc", OPENAPI_MEDIA_TYPE, "the API definition"),
+            link("/openapi.json", "service-desc", JSON_TYPE, "the API definition (JSON)"),
+            link("/openapi.yaml", "service-desc", YAML_TYPE, "the API definition (YAML)"),
+            link("/openapi.html", "service-doc", HTML_TYPE, "the API's operations"),
             link("/conformance", "http://www.opengis.net/def/rel/ogc/1.0/conformance", "application/json", "conformance classes"),
             link("/processes", "http://www.opengis.net/def/rel/ogc/1.0/processes", "application/json", "processes"),
             link("/jobs", "http://www.opengis.net/def/rel/ogc/1.0/job-list", "application/json", "jobs"),
             link("/health", "service", "application/json", "health check"),
         ],
     }))
+}
+
+/// `scheme://host` as the client reached the server (`X-Forwarded-Host`/`-Proto` from a
+/// proxy first, then `Host`; `http` by default); empty (relative links) without a usable
+/// host.
+fn base_url(headers: &HeaderMap) -> String {
+    let get = |name: &str| {
+        let value = headers.get(name)?.to_str().ok()?;
+        value.split(',').next().map(str::trim)
+    };
+    let scheme = match get("x-forwarded-proto") {
+        Some(p) if p.eq_ignore_ascii_case("https") => "https",
+        _ => "http",
+    };
+    let host_chars = |h: &str| {
+        !h.is_empty()
+            && h.chars()
+                .all(|c| c.is_ascii_alphanumeric() || ".-:[]".contains(c))
+    };
+    match get("x-forwarded-host").or_else(|| get("host")) {
+        Some(host) if host_chars(host) => format!("{scheme}://{host}"),
+        _ => String::new(),
+    }
 }
 
 pub async fn conformance() -> Json<Value> {
@@ -42,14 +72,11 @@ pub async fn conformance() -> Json<Value> {
         "json",
         "job-list",
         "dismiss",
+        "callback",
         "oas30",
     ]
     .map(|c| format!("{base}/{c}"));
     Json(json!({ "conformsTo": classes }))
-}
-
-pub async fn openapi() -> Response {
-    ([(header::CONTENT_TYPE, OPENAPI_MEDIA_TYPE)], OPENAPI_YAML).into_response()
 }
 
 pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiError> {
@@ -81,14 +108,35 @@ fn process_summary() -> Value {
     })
 }
 
-pub async fn processes() -> Json<Value> {
-    Json(json!({
-        "processes": [process_summary()],
-        "links": [link("/processes", "self", "application/json", "processes")],
-    }))
+/// `/processes?limit=&f=json`: the one process fits any page.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProcessesQuery {
+    limit: Option<u32>,
+    f: Option<String>,
 }
 
-pub async fn process(State(state): State<AppState>) -> Json<Value> {
+pub const MAX_PROCESSES_LIMIT: u32 = 10_000;
+
+pub async fn processes(Query(q): Query<ProcessesQuery>) -> Result<Json<Value>, ApiError> {
+    if q.limit
+        .is_some_and(|l| !(1..=MAX_PROCESSES_LIMIT).contains(&l))
+    {
+        let message = format!("limit must be between 1 and {MAX_PROCESSES_LIMIT}");
+        return Err(ApiError::BadRequest(message));
+    }
+    if q.f.as_deref().is_some_and(|f| f != "json") {
+        return Err(ApiError::BadRequest(
+            "f: this list is offered as json only".into(),
+        ));
+    }
+    Ok(Json(json!({
+        "processes": [process_summary()],
+        "links": [link("/processes", "self", "application/json", "processes")],
+    })))
+}
+
+pub async fn process(State(state): State<AppState>, _process: KnownProcess) -> Json<Value> {
     Json(state.process_description().clone())
 }
 
@@ -97,36 +145,38 @@ pub async fn not_found() -> ApiError {
 }
 
 /// The process description: its inputs are the properties of the `Scenario` schema of the
-/// OpenAPI document (references resolved), so the two cannot disagree.
-pub fn process_description() -> anyhow::Result<Value> {
-    let doc: Value = serde_yaml_ng::from_str(OPENAPI_YAML)?;
+/// OpenAPI document `doc` (references resolved), so the two cannot disagree; so are the
+/// schemas of its JSON outputs.
+pub fn process_description(doc: &Value) -> anyhow::Result<Value> {
     let schemas = &doc["components"]["schemas"];
-    let scenario = resolve(&schemas["Scenario"], &doc, 0)?;
+    let scenario = resolve(&schemas["Scenario"], doc, 0)?;
     let properties = scenario["properties"]
         .as_object()
         .ok_or_else(|| anyhow::anyhow!("Scenario has no properties"))?;
     let inputs: serde_json::Map<String, Value> = properties
         .iter()
         .map(|(name, schema)| {
-            let description = schema.get("description").cloned().unwrap_or(Value::Null);
-            let input = json!({ "title": name, "description": description, "minOccurs": 0, "maxOccurs": 1, "schema": schema });
+            let mut input =
+                json!({ "title": name, "minOccurs": 0, "maxOccurs": 1, "schema": schema });
+            // OGC's description is a string: left out where the schema has none.
+            if let Some(description) = schema.get("description") {
+                input["description"] = description.clone();
+            }
             (name.clone(), input)
         })
         .collect();
-    let field = |title: &str| {
-        json!({
-            "title": title,
-            "schema": { "type": "string", "contentMediaType": "application/x-npy" },
-        })
-    };
     let mut description = process_summary();
     description["inputs"] = Value::Object(inputs);
-    description["outputs"] = json!({
-        "result": { "title": "result groups (inflow, steady, deposit, theory, mass_balance, run)",
-                    "schema": resolve(&schemas["Result"], &doc, 0)? },
-        "deposit": field("final deposit fields h, u, v, static (NPY, raw f32 or PNG)"),
-        "snapshots": field("snapshot fields h, u, v, static (NPY, raw f32 or PNG)"),
-    });
+    let mut outputs = serde_json::Map::new();
+    for output in Output::ALL {
+        let schema = match output {
+            Output::Result => resolve(&schemas["Result"], doc, 0)?,
+            Output::Snapshots => resolve(&schemas["SnapshotList"], doc, 0)?,
+            Output::Deposit => Value::Null,
+        };
+        outputs.insert(output.id().to_string(), output.description(&schema));
+    }
+    description["outputs"] = Value::Object(outputs);
     Ok(description)
 }
 
@@ -165,7 +215,8 @@ fn resolve(v: &Value, doc: &Value, depth: usize) -> anyhow::Result<Value> {
 mod tests {
     #[test]
     fn process_description_lists_the_scenario_inputs() {
-        let d = super::process_description().unwrap();
+        let doc = serde_yaml_ng::from_str(super::super::OPENAPI_YAML).unwrap();
+        let d = super::process_description(&doc).unwrap();
         for input in [
             "slope_deg",
             "material",

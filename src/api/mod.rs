@@ -4,16 +4,21 @@
 //! the paths and methods of `openapi.yaml`.
 
 mod auth;
+mod callbacks;
 mod downloads;
 mod error;
 mod execute;
 mod extract;
+mod job_list;
 mod jobs;
 mod meta;
 mod negotiate;
+mod openapi;
+mod outputs;
+mod request;
 mod results;
 
-pub use meta::OPENAPI_YAML;
+pub use openapi::OPENAPI_YAML;
 
 use std::sync::Arc;
 
@@ -21,6 +26,7 @@ use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{HeaderName, HeaderValue, Method, header};
 use axum::routing::{MethodFilter, MethodRouter, on};
+use tokio_util::sync::DropGuard;
 use tower_http::cors::{AllowOrigin, CorsLayer};
 use tower_http::trace::TraceLayer;
 
@@ -40,18 +46,27 @@ struct Inner {
     jobs: JobHandle,
     config: ServeArgs,
     threads_per_job: usize,
+    openapi: openapi::Documents,
     process_description: serde_json::Value,
+    /// Stops the callback notifier when the last handle to the state is gone.
+    _callbacks: DropGuard,
 }
 
 impl AppState {
-    /// The handlers' state over a database and a worker pool.
+    /// The handlers' state over a database and a worker pool; starts the callback notifier
+    /// (on the current tokio runtime).
     pub(crate) fn new(db: Db, jobs: JobHandle, config: ServeArgs) -> anyhow::Result<AppState> {
+        let openapi = openapi::Documents::new()?;
+        let process_description = meta::process_description(&openapi.doc)?;
+        let callbacks = callbacks::start(db.clone(), config.callback_hosts.clone())?;
         Ok(AppState(Arc::new(Inner {
             db,
             jobs,
             threads_per_job: config.threads_per_job(),
-            process_description: meta::process_description()?,
+            openapi,
+            process_description,
             config,
+            _callbacks: callbacks,
         })))
     }
 
@@ -73,9 +88,12 @@ impl AppState {
     pub fn process_description(&self) -> &serde_json::Value {
         &self.0.process_description
     }
+    fn openapi(&self) -> &openapi::Documents {
+        &self.0.openapi
+    }
 }
 
-/// `(METHOD, path, handler)`: `route!(GET "/jobs" => jobs::list)`.
+/// `(METHOD, path, handler)`: `route!(GET "/jobs" => job_list::list)`.
 macro_rules! route {
     ($method:ident $path:literal => $handler:expr) => {
         (Method::$method, $path, on(MethodFilter::$method, $handler))
@@ -87,16 +105,19 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
     vec![
         route!(GET "/" => meta::landing),
         route!(GET "/conformance" => meta::conformance),
-        route!(GET "/openapi.yaml" => meta::openapi),
+        route!(GET "/openapi.yaml" => openapi::yaml),
+        route!(GET "/openapi.json" => openapi::json),
+        route!(GET "/openapi.html" => openapi::html),
         route!(GET "/health" => meta::health),
         route!(GET "/processes" => meta::processes),
-        route!(GET "/processes/obstacle-flow" => meta::process),
-        route!(POST "/processes/obstacle-flow/execution" => execute::execute),
+        route!(GET "/processes/{processId}" => meta::process),
+        route!(POST "/processes/{processId}/execution" => execute::execute),
         route!(POST "/scenarios/validate" => execute::validate),
-        route!(GET "/jobs" => jobs::list),
+        route!(GET "/jobs" => job_list::list),
         route!(GET "/jobs/{jobId}" => jobs::status),
         route!(DELETE "/jobs/{jobId}" => jobs::dismiss),
         route!(GET "/jobs/{jobId}/results" => results::results),
+        route!(GET "/jobs/{jobId}/results/result" => results::result),
         route!(GET "/jobs/{jobId}/results/deposit" => downloads::deposit),
         route!(GET "/jobs/{jobId}/timeseries" => results::timeseries),
         route!(GET "/jobs/{jobId}/snapshots" => downloads::snapshots),
@@ -149,6 +170,8 @@ fn cors_layer(origins: &[String]) -> Option<CorsLayer> {
     };
     let exposed = [
         "location",
+        "link",
+        "preference-applied",
         "retry-after",
         "x-array-shape",
         "x-array-dtype",
@@ -159,7 +182,12 @@ fn cors_layer(origins: &[String]) -> Option<CorsLayer> {
         CorsLayer::new()
             .allow_origin(allow)
             .allow_methods([Method::GET, Method::POST, Method::DELETE])
-            .allow_headers([header::CONTENT_TYPE, header::AUTHORIZATION, header::ACCEPT])
+            .allow_headers([
+                header::CONTENT_TYPE,
+                header::AUTHORIZATION,
+                header::ACCEPT,
+                HeaderName::from_static("prefer"),
+            ])
             .expose_headers(exposed.map(HeaderName::from_static)),
     )
 }

@@ -10,6 +10,8 @@ pub const NPY: &str = "application/x-npy";
 pub const RAW: &str = "application/octet-stream";
 pub const PNG: &str = "image/png";
 pub const FIELD_TYPES: [&str; 3] = [NPY, RAW, PNG];
+/// Short names of the field media types (the `f` query parameter and file extensions).
+const FIELD_FORMATS: [(&str, &str); 3] = [("npy", NPY), ("f32", RAW), ("png", PNG)];
 
 pub const JSON: &str = "application/json";
 pub const CSV: &str = "text/csv";
@@ -28,6 +30,30 @@ pub fn choose(headers: &HeaderMap, offered: &[&'static str]) -> Result<&'static 
             offered.join(", ")
         ))
     })
+}
+
+/// The short name of a field media type.
+pub fn field_format(media: &str) -> Option<&'static str> {
+    FIELD_FORMATS
+        .iter()
+        .find(|(_, m)| *m == media)
+        .map(|(f, _)| *f)
+}
+
+/// The field media type `f` names (the query parameter, which overrides `Accept`), or the one
+/// the `Accept` header prefers.
+pub fn choose_field(f: Option<&str>, headers: &HeaderMap) -> Result<&'static str, ApiError> {
+    let Some(f) = f else {
+        return choose(headers, &FIELD_TYPES);
+    };
+    FIELD_FORMATS
+        .iter()
+        .find(|(name, _)| *name == f)
+        .map(|(_, media)| *media)
+        .ok_or_else(|| {
+            let names: Vec<&str> = FIELD_FORMATS.iter().map(|(n, _)| *n).collect();
+            ApiError::BadRequest(format!("f must be one of {}", names.join(", ")))
+        })
 }
 
 /// The offered type with the highest quality in `accept` (ties: the earlier offered type).

@@ -5,9 +5,12 @@
 
 use serde::{Deserialize, Serialize};
 
+use chrono::{DateTime, Utc};
+
 use super::StorageError;
 use super::blobs::{self, BlobKind, PackedFields};
-use super::{Db, now};
+use super::executions;
+use super::{Db, now, stamp};
 use crate::run::{Progress, Sample};
 use crate::solver::Fields;
 
@@ -53,6 +56,7 @@ macro_rules! status_columns {
          simulated_time_s, end_time_s, step, eta_s, cell_steps_per_s, resumed_from_s"
     };
 }
+pub(super) use status_columns;
 
 /// A job's status row.
 #[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
@@ -81,6 +85,30 @@ impl JobRow {
     }
 }
 
+/// A job to insert: its scenario and its execute request (JSON), and whether that names a
+/// callback subscriber.
+#[derive(Debug, Clone)]
+pub struct NewJob<'a> {
+    pub id: &'a str,
+    pub process_id: &'a str,
+    pub scenario_json: &'a str,
+    pub end_time_s: f64,
+    pub execution_json: &'a str,
+    pub subscribed: bool,
+}
+
+/// Which jobs a listing shows (OGC job-list parameters); empty lists and `None` filter
+/// nothing. Durations are in seconds, bounds inclusive.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JobFilter {
+    pub statuses: Vec<JobStatus>,
+    pub process_ids: Vec<String>,
+    pub created_from: Option<DateTime<Utc>>,
+    pub created_to: Option<DateTime<Utc>>,
+    pub min_duration_s: Option<f64>,
+    pub max_duration_s: Option<f64>,
+}
+
 /// A job claimed by a worker: its row and scenario JSON.
 #[derive(Debug, Clone)]
 pub struct Claimed {
@@ -97,32 +125,35 @@ pub struct Completion {
 }
 
 impl Db {
-    /// Inserts a queued job unless `max_queued` jobs are already waiting (then `None`).
+    /// Inserts a queued job and its execute request unless `max_queued` jobs are already
+    /// waiting (then `None`).
     pub async fn insert_job(
         &self,
-        id: &str,
-        process_id: &str,
-        scenario_json: &str,
-        end_time_s: f64,
+        job: &NewJob<'_>,
         max_queued: usize,
     ) -> Result<Option<JobRow>, StorageError> {
         let t = now();
-        sqlx::query_as(concat!(
+        let mut tx = super::write_tx(&self.pool).await?;
+        let row: Option<JobRow> = sqlx::query_as(concat!(
             "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
              SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
              WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?6 \
              RETURNING ",
             status_columns!()
         ))
-        .bind(id)
-        .bind(process_id)
-        .bind(scenario_json)
+        .bind(job.id)
+        .bind(job.process_id)
+        .bind(job.scenario_json)
         .bind(&t)
-        .bind(end_time_s)
+        .bind(job.end_time_s)
         .bind(max_queued as i64)
-        .fetch_optional(&self.pool)
-        .await
-            .map_err(StorageError::from)
+        .fetch_optional(&mut *tx)
+        .await?;
+        let Some(row) = row else { return Ok(None) };
+        let notify_from = job.subscribed.then_some("accepted");
+        executions::insert(&mut tx, row.seq, job.execution_json, notify_from).await?;
+        tx.commit().await?;
+        Ok(Some(row))
     }
 
     /// The status row of a job.
@@ -138,24 +169,40 @@ impl Db {
         .map_err(StorageError::from)
     }
 
-    /// Jobs newest first, optionally only those with one of `statuses`, starting below the
-    /// cursor `before_seq`; at most `limit`.
+    /// Jobs newest first that pass `filter`, starting below the cursor `before_seq`; at
+    /// most `limit`.
     pub async fn list_jobs(
         &self,
-        statuses: &[JobStatus],
+        filter: &JobFilter,
         before_seq: Option<i64>,
         limit: u32,
     ) -> Result<Vec<JobRow>, StorageError> {
-        let filter = (!statuses.is_empty()).then(|| {
-            serde_json::to_string(&statuses.iter().map(|s| s.as_str()).collect::<Vec<_>>()).unwrap()
-        });
+        let json_list = |items: Vec<&str>| {
+            (!items.is_empty()).then(|| serde_json::Value::from(items).to_string())
+        };
+        let statuses = json_list(filter.statuses.iter().map(|s| s.as_str()).collect());
+        let process_ids = json_list(filter.process_ids.iter().map(String::as_str).collect());
+        let (min_s, max_s) = (filter.min_duration_s, filter.max_duration_s);
+        // Durations: finished (or now, while running) minus started; jobs that never started
+        // or are queued again have none and drop out when a duration bound is given.
         sqlx::query_as(concat!(
             "SELECT ",
             status_columns!(),
             " FROM jobs WHERE (?1 IS NULL OR status IN (SELECT value FROM json_each(?1))) \
-              AND (?2 IS NULL OR seq < ?2) ORDER BY seq DESC LIMIT ?3"
+              AND (?2 IS NULL OR process_id IN (SELECT value FROM json_each(?2))) \
+              AND (?3 IS NULL OR created >= ?3) AND (?4 IS NULL OR created <= ?4) \
+              AND ((?5 IS NULL AND ?6 IS NULL) OR (started IS NOT NULL AND status <> 'accepted' \
+                   AND (julianday(COALESCE(finished, ?7)) - julianday(started)) * 86400.0 \
+                       BETWEEN COALESCE(?5, 0) AND COALESCE(?6, 1e300))) \
+              AND (?8 IS NULL OR seq < ?8) ORDER BY seq DESC LIMIT ?9"
         ))
-        .bind(filter)
+        .bind(statuses)
+        .bind(process_ids)
+        .bind(filter.created_from.map(stamp))
+        .bind(filter.created_to.map(stamp))
+        .bind(min_s)
+        .bind(max_s)
+        .bind(now())
         .bind(before_seq)
         .bind(i64::from(limit))
         .fetch_all(&self.pool)

@@ -8,14 +8,17 @@
 //! readers (the API) never wait for the workers' writes, which are short transactions.
 //! [`jobs`] holds the job rows and their state changes, [`blobs`] the field arrays
 //! (snapshots, deposit, solid mask), the time-series samples and the checkpoints,
-//! [`compress`] the zlib encoding of large blobs at rest.
+//! [`executions`] the execute requests and their callback bookkeeping, [`compress`] the zlib
+//! encoding of large blobs at rest.
 
 mod blobs;
 mod compress;
+mod executions;
 mod jobs;
 
 pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob};
-pub use jobs::{Claimed, Completion, JobRow, JobStatus};
+pub use executions::PendingNotification;
+pub use jobs::{Claimed, Completion, JobFilter, JobRow, JobStatus, NewJob};
 
 /// What storage operations fail with.
 #[derive(Debug, thiserror::Error)]
@@ -76,9 +79,12 @@ async fn write_tx(pool: &SqlitePool) -> sqlx::Result<sqlx::Transaction<'static, 
     pool.begin_with("BEGIN IMMEDIATE").await
 }
 
-/// Now as stored: RFC 3339 UTC with microseconds, so that text order is time order.
+/// Now as stored.
 fn now() -> String {
-    chrono::Utc::now()
-        .format("%Y-%m-%dT%H:%M:%S%.6fZ")
-        .to_string()
+    stamp(chrono::Utc::now())
+}
+
+/// A time as stored: RFC 3339 UTC with microseconds, so that text order is time order.
+fn stamp(t: chrono::DateTime<chrono::Utc>) -> String {
+    t.format("%Y-%m-%dT%H:%M:%S%.6fZ").to_string()
 }

@@ -21,6 +21,7 @@ pub fn config(db: &Path) -> ServeArgs {
     c.solver_threads = Some(1);
     c.token = None;
     c.cors_origins = Vec::new();
+    c.callback_hosts = Vec::new();
     c.max_cells = 20_000;
     c.max_queued = 100;
     c.max_snapshots = 200;
@@ -105,6 +106,24 @@ impl Api {
         (status, r.json().await.expect("JSON body"))
     }
 
+    /// POSTs an execute request as it is.
+    pub async fn execute(&self, body: &Value) -> reqwest::Response {
+        self.client
+            .post(self.url("/processes/obstacle-flow/execution"))
+            .json(body)
+            .send()
+            .await
+            .expect("POST")
+    }
+
+    /// POSTs an execute request and returns the job id (asserting 201).
+    pub async fn execute_ok(&self, body: &Value) -> String {
+        let r = self.execute(body).await;
+        assert_eq!(r.status(), 201, "{body}");
+        let created: Value = r.json().await.expect("JSON body");
+        created["jobID"].as_str().expect("jobID").to_string()
+    }
+
     /// Submits and returns the job id (asserting 201).
     pub async fn submit_ok(&self, scenario: &Value) -> String {
         let (status, body) = self.submit(scenario).await;
@@ -143,6 +162,16 @@ impl Api {
         .await
     }
 }
+
+/// The groups of the `result` output.
+pub const RESULT_GROUPS: [&str; 6] = [
+    "inflow",
+    "deposit",
+    "theory",
+    "mass_balance",
+    "run",
+    "storage",
+];
 
 /// A small scenario that finishes in well under a second: 0.6 × 0.2 m at 48 × 16 cells,
 /// a 3 × 8 cm block at x = 0.2 m, 0.5 s simulated, CFL-limited steps.
