@@ -382,3 +382,25 @@ fn execute_inputs_are_the_scenario_members() {
         );
     }
 }
+
+/// The README's OWSLib snippet is the part of `scripts/owslib_client.py` that CI runs.
+#[test]
+fn the_readme_shows_the_owslib_snippet_that_ci_runs() {
+    let script = include_str!("../scripts/owslib_client.py");
+    let (begin, end) = (
+        "# --- README snippet: begin ---\n",
+        "# --- README snippet: end ---",
+    );
+    let start = script.find(begin).expect("begin marker") + begin.len();
+    let stop = script.find(end).expect("end marker");
+    let snippet: String = script[start..stop]
+        .trim_end()
+        .lines()
+        .map(|l| format!("{}\n", l.strip_prefix("    ").unwrap_or(l)))
+        .collect();
+    let readme = include_str!("../README.md");
+    assert!(
+        readme.contains(&format!("```python\n{snippet}```")),
+        "README.md lacks the snippet of scripts/owslib_client.py:\n{snippet}"
+    );
+}
