@@ -98,6 +98,9 @@ pub struct Completion {
 
 impl Db {
     /// Inserts a queued job unless `max_queued` jobs are already waiting (then `None`).
+    /// `Some` means the row is committed: the insert runs in an explicit transaction whose
+    /// commit error (disk full, ...) is returned, where an autocommit `INSERT … RETURNING`
+    /// read for one row would drop it.
     pub async fn insert_job(
         &self,
         id: &str,
@@ -107,7 +110,8 @@ impl Db {
         max_queued: usize,
     ) -> Result<Option<JobRow>, StorageError> {
         let t = now();
-        sqlx::query_as(concat!(
+        let mut tx = super::write_tx(&self.pool).await?;
+        let rows: Vec<JobRow> = sqlx::query_as(concat!(
             "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
              SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
              WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted') < ?6 \
@@ -120,9 +124,10 @@ impl Db {
         .bind(&t)
         .bind(end_time_s)
         .bind(max_queued as i64)
-        .fetch_optional(&self.pool)
-        .await
-            .map_err(StorageError::from)
+        .fetch_all(&mut *tx)
+        .await?;
+        tx.commit().await?;
+        Ok(rows.into_iter().next())
     }
 
     /// The status row of a job.
