@@ -26,7 +26,7 @@ impl Application {
     /// Opens and migrates the database, requeues jobs a previous process left running,
     /// starts the workers and binds the listener (port 0 picks a free port).
     pub async fn build(config: ServeArgs) -> anyhow::Result<Application> {
-        let db = Db::open(&config.database, config.db_connections)
+        let db = Db::open(&config.database, config.db_connections, config.db_busy_timeout())
             .await
             .with_context(|| format!("opening the database {}", config.database.display()))?;
         let requeued = db
@@ -47,6 +47,7 @@ impl Application {
                 threads_per_job,
                 checkpoint_interval: config.checkpoint_interval(),
                 max_snapshots: config.max_snapshots,
+                storage_retry: config.storage_retry(),
             },
         );
         let listener = TcpListener::bind(&config.bind)

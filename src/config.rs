@@ -50,6 +50,13 @@ pub struct ServeArgs {
     /// Connections in the SQLite pool (readers run in parallel with the workers' writes).
     #[arg(long, env = "CHUTEFLOW_DB_CONNECTIONS", default_value_t = 8)]
     pub db_connections: u32,
+    /// Seconds a database operation waits for another connection's write lock.
+    #[arg(long, env = "CHUTEFLOW_DB_BUSY_TIMEOUT_S", default_value_t = 10.0)]
+    pub db_busy_timeout_s: f64,
+    /// Seconds a running job retries a write that fails for a passing reason (busy, locked,
+    /// disk full) before it is paused and requeued with its last checkpoint.
+    #[arg(long, env = "CHUTEFLOW_STORAGE_RETRY_S", default_value_t = 60.0)]
+    pub storage_retry_s: f64,
 }
 
 /// Wrapper to parse [`ServeArgs`] on their own (from the environment only).
@@ -88,6 +95,14 @@ impl ServeArgs {
     /// The checkpoint interval as a duration (at least 10 ms).
     pub fn checkpoint_interval(&self) -> Duration {
         Duration::from_secs_f64(self.checkpoint_interval_s.max(0.01))
+    }
+
+    pub fn db_busy_timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.db_busy_timeout_s)
+    }
+
+    pub fn storage_retry(&self) -> Duration {
+        Duration::from_secs_f64(self.storage_retry_s)
     }
 }
 

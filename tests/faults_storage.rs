@@ -8,7 +8,7 @@ mod faults_common;
 use std::time::Duration;
 
 use common::Api;
-use faults_common::{Tmpfs, bulky, start, tiny};
+use faults_common::{Tmpfs, bulky, medium, start, tiny, watch};
 
 /// Issue 15.1: on a full disk a submission is either stored (201 and readable) or refused
 /// with 503 problem+json; never 201 and then lost. After space is freed, submissions work.
@@ -49,5 +49,59 @@ async fn disk_full_submission_is_stored_or_refused() {
     fs.free();
     let id = api.submit_ok(&tiny(0.2)).await;
     api.wait_status(&id, "successful", Duration::from_secs(60)).await;
+    drop(server);
+}
+
+/// Issue 15.2: the disk fills up while a job runs. Its writes are retried, then it is
+/// paused and requeued (not failed, not left `running`); once space is freed it resumes from
+/// its checkpoint and finishes.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn disk_full_during_a_run_pauses_and_resumes() {
+    let Some(fs) = Tmpfs::mount(8) else { return };
+    let db = fs.path("chuteflow.db");
+    let server = start(
+        &db,
+        &[("CHUTEFLOW_CHECKPOINT_INTERVAL_S", "0.2"), ("CHUTEFLOW_STORAGE_RETRY_S", "1")],
+    );
+    let api = Api::new(&server.base);
+    let id = api.submit_ok(&medium()).await;
+    watch(&api, &id, Duration::from_secs(60), |b| b["progress"].as_i64() >= Some(10)).await;
+    fs.fill();
+    let paused = std::time::Instant::now();
+    while server.log_lines("job paused").is_empty() {
+        assert!(paused.elapsed() < Duration::from_secs(30), "never paused:\n{}", server.log_text());
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    tokio::time::sleep(Duration::from_secs(1)).await;
+    fs.free();
+    let (done, seen) =
+        watch(&api, &id, Duration::from_secs(120), |b| b["status"] == "successful").await;
+    assert!(done["resumed_from_s"].as_f64().is_some_and(|t| t > 0.0), "{done}");
+    assert!(seen.iter().any(|s| s == "accepted"), "the job was requeued: {seen:?}");
+    drop(server);
+}
+
+/// Issue 15.2: another process holds the write lock longer than the busy timeout. The job's
+/// writes wait and retry; it finishes instead of failing with "database is locked".
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn external_lock_is_waited_out() {
+    let (_dir, db) = common::temp_db();
+    let server = start(
+        &db,
+        &[("CHUTEFLOW_CHECKPOINT_INTERVAL_S", "0.2"), ("CHUTEFLOW_DB_BUSY_TIMEOUT_S", "0.3")],
+    );
+    let api = Api::new(&server.base);
+    let id = api.submit_ok(&medium()).await;
+    watch(&api, &id, Duration::from_secs(60), |b| b["progress"].as_i64() >= Some(10)).await;
+    {
+        use sqlx::Connection;
+        let url = format!("sqlite://{}", db.display());
+        let mut conn = sqlx::SqliteConnection::connect(&url).await.unwrap();
+        sqlx::query("BEGIN IMMEDIATE").execute(&mut conn).await.unwrap();
+        tokio::time::sleep(Duration::from_secs(3)).await;
+        sqlx::query("ROLLBACK").execute(&mut conn).await.unwrap();
+    }
+    watch(&api, &id, Duration::from_secs(120), |b| b["status"] == "successful").await;
+    assert!(!server.log_lines("retrying").is_empty(), "the lock was never hit");
     drop(server);
 }

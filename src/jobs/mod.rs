@@ -11,6 +11,7 @@
 //! go back to the queue, to be resumed by the next start.
 
 mod queue;
+mod retry;
 mod worker;
 mod writer;
 
@@ -33,6 +34,9 @@ pub struct WorkerSettings {
     pub checkpoint_interval: Duration,
     /// Most snapshots stored per job (later ones are dropped).
     pub max_snapshots: usize,
+    /// How long a running job retries a storage write that fails for a passing reason
+    /// (busy, locked, disk full) before it is paused and requeued.
+    pub storage_retry: Duration,
 }
 
 /// Shared state of the worker pool. A poisoned lock is recovered, as in the solver: the map

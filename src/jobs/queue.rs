@@ -1,6 +1,9 @@
 //! One worker loop: claim the oldest queued job, run it on a solver thread beside its
-//! writer task, and record how it ended.
+//! writer task, and record how it ended. Storage that keeps failing (past the retry
+//! budget) pauses the job: it goes back to the queue with its last checkpoint instead of
+//! failing, and the worker waits a moment before claiming again.
 
+use std::future::Future;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
@@ -9,17 +12,20 @@ use serde_json::json;
 use tokio::sync::{mpsc, oneshot};
 use tokio_util::sync::CancellationToken;
 
+use super::retry::{Budget, retry};
 use super::worker::{self, Finished, JobRun, Outcome};
 use super::writer::{StoreStats, Writer};
 use super::{Shared, WorkerSettings};
 use crate::scenario::Scenario;
-use crate::storage::{Claimed, Completion, Db};
+use crate::storage::{Claimed, Completion, Db, StorageError};
 
 /// Messages in flight between a solver thread and its writer (each snapshot holds a copy
 /// of the fields, so keep this small).
 const CHANNEL_CAPACITY: usize = 2;
 /// How often an idle worker looks for work it was not told about (another process).
 const IDLE_POLL: Duration = Duration::from_secs(1);
+/// Longest wait after a storage pause before claiming again.
+const PAUSE: Duration = Duration::from_secs(5);
 
 pub(crate) struct WorkerLoop {
     pub number: usize,
@@ -29,57 +35,118 @@ pub(crate) struct WorkerLoop {
     pub shutdown: CancellationToken,
 }
 
+/// Why a job stopped before an outcome could be recorded normally.
+enum Stop {
+    /// Storage kept failing: the job is paused and requeued with its last checkpoint.
+    Storage(StorageError),
+    /// Anything else that went wrong in the service (the job is marked failed).
+    Internal(anyhow::Error),
+}
+
+impl From<StorageError> for Stop {
+    fn from(e: StorageError) -> Stop {
+        Stop::Storage(e)
+    }
+}
+
 impl WorkerLoop {
     pub async fn run(self) {
         tracing::debug!(worker = self.number, "worker started");
         while !self.shutdown.is_cancelled() {
-            match self.db.claim_next_job().await {
-                Ok(Some(claimed)) => self.run_job(claimed).await,
-                Ok(None) => {
-                    tokio::select! {
-                        _ = self.shared.wake.notified() => {}
-                        _ = tokio::time::sleep(IDLE_POLL) => {}
-                        _ = self.shutdown.cancelled() => {}
+            let idle = match self.db.claim_next_job().await {
+                Ok(Some(claimed)) => {
+                    if self.run_job(claimed).await {
+                        // A storage pause: let the fault pass before claiming again.
+                        self.settings.storage_retry.min(PAUSE)
+                    } else {
+                        Duration::ZERO
                     }
                 }
+                Ok(None) => IDLE_POLL,
                 Err(e) => {
-                    tracing::error!(worker = self.number, error = %e, "claiming a job failed");
-                    tokio::time::sleep(IDLE_POLL).await;
+                    tracing::warn!(worker = self.number, error = %e, "claiming a job failed");
+                    IDLE_POLL
+                }
+            };
+            if !idle.is_zero() {
+                tokio::select! {
+                    _ = self.shared.wake.notified() => {}
+                    _ = tokio::time::sleep(idle) => {}
+                    _ = self.shutdown.cancelled() => {}
                 }
             }
         }
         tracing::debug!(worker = self.number, "worker stopped");
     }
 
-    async fn run_job(&self, claimed: Claimed) {
+    /// Runs one claimed job to a recorded end; `true` when it was paused for storage.
+    async fn run_job(&self, claimed: Claimed) -> bool {
         let (id, seq) = (claimed.row.id.clone(), claimed.row.seq);
         tracing::info!(worker = self.number, job = %id, "job started");
         let cancel = self.shared.register(&id);
-        if let Err(e) = self.execute(claimed, cancel).await {
-            tracing::error!(job = %id, error = format!("{e:#}"), "job ended with an internal error");
-            let message = format!("internal error: {e:#}");
-            if let Err(e) = self.db.mark_failed(seq, &message).await {
-                tracing::error!(job = %id, error = %e, "could not mark the job failed");
+        let paused = match self.execute(claimed, cancel).await {
+            Ok(()) => false,
+            Err(Stop::Storage(e)) => {
+                tracing::warn!(job = %id, error = %e, "storage failed; job paused and requeued");
+                let message = format!(
+                    "paused: storing the job's outputs failed ({e}); queued to resume from its last checkpoint"
+                );
+                self.final_write(&id, "requeue", || self.db.requeue(seq, &message)).await;
+                true
             }
-        }
+            Err(Stop::Internal(e)) => {
+                tracing::error!(job = %id, error = format!("{e:#}"), "job ended with an internal error");
+                self.fail(&id, seq, &format!("internal error: {e:#}")).await;
+                false
+            }
+        };
         self.shared.unregister(&id);
+        paused
     }
 
-    async fn execute(&self, claimed: Claimed, cancel: Arc<AtomicBool>) -> anyhow::Result<()> {
+    /// A job's final state change: retried until it lands or the server stops (then the
+    /// row stays `running` and the next start requeues it).
+    async fn final_write<F, Fut>(&self, id: &str, what: &str, op: F)
+    where
+        F: FnMut() -> Fut,
+        Fut: Future<Output = Result<(), StorageError>>,
+    {
+        if let Err(e) = retry(what, Budget::UntilStopped, &self.shutdown, op).await {
+            tracing::error!(job = %id, error = %e, what, "could not record the job's state; the next start requeues it");
+        }
+    }
+
+    async fn fail(&self, id: &str, seq: i64, message: &str) {
+        self.final_write(id, "mark failed", || self.db.mark_failed(seq, message))
+            .await;
+    }
+
+    /// Retries a running job's storage operation for the storage retry budget.
+    async fn patient<T, F, Fut>(&self, what: &str, op: F) -> Result<T, StorageError>
+    where
+        F: FnMut() -> Fut,
+        Fut: Future<Output = Result<T, StorageError>>,
+    {
+        let budget = Budget::Transient(self.settings.storage_retry);
+        retry(what, budget, &self.shutdown, op).await
+    }
+
+    async fn execute(&self, claimed: Claimed, cancel: Arc<AtomicBool>) -> Result<(), Stop> {
         let seq = claimed.row.seq;
+        let id = &claimed.row.id;
         let db = &self.db;
         let scenario: Scenario = match serde_json::from_str(&claimed.scenario) {
             Ok(s) => s,
             Err(e) => {
-                db.mark_failed(seq, &format!("the stored scenario is unreadable: {e}"))
-                    .await?;
+                self.fail(id, seq, &format!("the stored scenario is unreadable: {e}"))
+                    .await;
                 return Ok(());
             }
         };
-        let checkpoint = db.checkpoint(seq).await?;
+        let checkpoint = self.patient("reading the checkpoint", || db.checkpoint(seq)).await?;
         if checkpoint.is_none() {
             // Whatever a previous attempt stored before dying is stale: start clean.
-            db.reset_job(seq).await?;
+            self.patient("clearing stale outputs", || db.reset_job(seq)).await?;
         }
         let (tx, rx) = mpsc::channel(CHANNEL_CAPACITY);
         let writer = Writer {
@@ -87,6 +154,8 @@ impl WorkerLoop {
             seq,
             cancel: cancel.clone(),
             max_snapshots: self.settings.max_snapshots,
+            storage_retry: self.settings.storage_retry,
+            shutdown: self.shutdown.clone(),
         };
         let writer = tokio::spawn(writer.run(rx));
         let job = JobRun {
@@ -103,51 +172,50 @@ impl WorkerLoop {
             .name(format!("solver-{}", self.number))
             .spawn(move || {
                 let _ = done_tx.send(worker::run(job));
-            })?;
+            })
+            .map_err(|e| Stop::Internal(e.into()))?;
         let outcome = done_rx
             .await
             .unwrap_or_else(|_| Outcome::Failed("the solver thread vanished".into()));
-        // The solver thread dropped its sender: the writer drains and ends.
-        let stats = match writer.await? {
-            Ok(stats) => stats,
-            Err(e) => {
-                db.mark_failed(seq, &format!("storing the job's outputs failed: {e:#}"))
-                    .await?;
-                return Ok(());
-            }
-        };
+        // The solver thread dropped its sender: the writer drains and ends. A writer that
+        // gave up pauses the job, whatever the solver thread made of its going away.
+        let stats = writer.await.map_err(|e| Stop::Internal(e.into()))??;
         match outcome {
             Outcome::Finished(done) => self.complete(seq, *done, stats).await?,
             Outcome::Cancelled => {
                 // The row is already dismissed; remove what was stored meanwhile.
-                db.reset_job(seq).await?;
-                tracing::info!(job = %claimed.row.id, "job dismissed");
+                self.patient("clearing a dismissed job", || db.reset_job(seq)).await?;
+                tracing::info!(job = %id, "job dismissed");
             }
             Outcome::Interrupted { time_s } => {
                 let message = format!(
                     "interrupted by a server shutdown at t = {time_s:.3} s; queued to resume"
                 );
-                db.requeue(seq, &message).await?;
-                tracing::info!(job = %claimed.row.id, time_s, "job checkpointed and requeued");
+                self.final_write(id, "requeue", || db.requeue(seq, &message)).await;
+                tracing::info!(job = %id, time_s, "job checkpointed and requeued");
             }
             Outcome::Failed(message) => {
-                tracing::warn!(job = %claimed.row.id, %message, "job failed");
-                db.mark_failed(seq, &message).await?;
+                tracing::warn!(job = %id, %message, "job failed");
+                self.fail(id, seq, &message).await;
             }
         }
         Ok(())
     }
 
-    async fn complete(&self, seq: i64, done: Finished, stats: StoreStats) -> anyhow::Result<()> {
-        let mut result = serde_json::to_value(&done.result)?;
+    async fn complete(&self, seq: i64, done: Finished, stats: StoreStats) -> Result<(), Stop> {
+        let mut result =
+            serde_json::to_value(&done.result).map_err(|e| Stop::Internal(e.into()))?;
         result["storage"] = storage_report(&stats, done.handover_s, done.wall_s);
-        let completion = Completion {
+        let completion = Arc::new(Completion {
             result_json: result.to_string(),
             series: done.series,
             deposit: done.deposit,
             end_progress: done.progress,
-        };
-        if self.db.complete_job(seq, completion).await? {
+        });
+        let stored = self
+            .patient("storing the results", || self.db.complete_job(seq, completion.clone()))
+            .await?;
+        if stored {
             tracing::info!(
                 seq,
                 wall_s = done.wall_s,
@@ -157,7 +225,7 @@ impl WorkerLoop {
             );
         } else {
             // Dismissed just before the end.
-            self.db.reset_job(seq).await?;
+            self.patient("clearing a dismissed job", || self.db.reset_job(seq)).await?;
         }
         Ok(())
     }

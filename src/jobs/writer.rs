@@ -1,16 +1,24 @@
 //! The async side of a running job: stores what the solver thread hands over, in order
 //! (so a checkpoint is never stored before the snapshots it has already passed). Storage
 //! does the encoding and compression on the blocking pool and writes short transactions.
+//!
+//! Progress is best effort (a failed write is logged and skipped). Snapshots and
+//! checkpoints that fail for a passing reason are retried with backoff for the storage
+//! retry budget (the solver waits on the full channel meanwhile); past it the writer ends
+//! with the error and the job is paused and requeued with its last checkpoint.
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
+use bytes::Bytes;
 use serde::Serialize;
 use tokio::sync::mpsc;
+use tokio_util::sync::CancellationToken;
 
+use super::retry::{Budget, retry};
 use crate::run::{Progress, Sample, Snapshot};
-use crate::storage::Db;
+use crate::storage::{Db, StorageError};
 
 /// What the solver thread hands over.
 pub enum WriterMsg {
@@ -49,11 +57,14 @@ pub struct Writer {
     pub seq: i64,
     pub cancel: Arc<AtomicBool>,
     pub max_snapshots: usize,
+    /// How long a failing snapshot or checkpoint write is retried.
+    pub storage_retry: Duration,
+    pub shutdown: CancellationToken,
 }
 
 impl Writer {
     /// Stores messages until the solver thread drops its sender.
-    pub async fn run(self, mut rx: mpsc::Receiver<WriterMsg>) -> anyhow::Result<StoreStats> {
+    pub async fn run(self, mut rx: mpsc::Receiver<WriterMsg>) -> Result<StoreStats, StorageError> {
         let mut stats = StoreStats::default();
         while let Some(msg) = rx.recv().await {
             match msg {
@@ -61,12 +72,14 @@ impl Writer {
                     resumed_from_s,
                     progress,
                 } => {
-                    if let Some(t) = resumed_from_s {
-                        self.db.record_resume(self.seq, t).await?;
+                    if let Some(t) = resumed_from_s
+                        && let Err(e) = self.db.record_resume(self.seq, t).await
+                    {
+                        tracing::warn!(seq = self.seq, error = %e, "could not note the resume");
                     }
-                    self.progress(&progress).await?;
+                    self.progress(&progress).await;
                 }
-                WriterMsg::Progress(p) => self.progress(&p).await?,
+                WriterMsg::Progress(p) => self.progress(&p).await,
                 WriterMsg::Snapshot {
                     snapshot,
                     samples_start,
@@ -77,7 +90,11 @@ impl Writer {
                 }
                 WriterMsg::Checkpoint { time_s, bytes } => {
                     let t = Instant::now();
-                    let encode_s = self.db.store_checkpoint(self.seq, time_s, bytes).await?;
+                    let bytes = Bytes::from(bytes);
+                    let encode_s = retry("storing a checkpoint", self.budget(), &self.shutdown, || {
+                        self.db.store_checkpoint(self.seq, time_s, bytes.clone())
+                    })
+                    .await?;
                     stats.encode_s += encode_s;
                     stats.write_s += t.elapsed().as_secs_f64() - encode_s;
                     stats.checkpoints_stored += 1;
@@ -87,13 +104,19 @@ impl Writer {
         Ok(stats)
     }
 
-    async fn progress(&self, p: &Progress) -> anyhow::Result<()> {
+    fn budget(&self) -> Budget {
+        Budget::Transient(self.storage_retry)
+    }
+
+    /// Records progress, best effort: a failed write is logged and skipped.
+    async fn progress(&self, p: &Progress) {
         let message = format!("running: t = {:.3} s of {:.3} s", p.time_s, p.end_time_s);
-        if !self.db.record_progress(self.seq, p, &message).await? {
+        match self.db.record_progress(self.seq, p, &message).await {
+            Ok(true) => {}
             // Dismissed (possibly by another process sharing the database).
-            self.cancel.store(true, Ordering::SeqCst);
+            Ok(false) => self.cancel.store(true, Ordering::SeqCst),
+            Err(e) => tracing::warn!(seq = self.seq, error = %e, "progress not recorded"),
         }
-        Ok(())
     }
 
     async fn snapshot(
@@ -102,12 +125,14 @@ impl Writer {
         samples_start: usize,
         samples: &[Sample],
         stats: &mut StoreStats,
-    ) -> anyhow::Result<()> {
+    ) -> Result<(), StorageError> {
         let keep = snapshot.index < self.max_snapshots;
-        let cost = self
-            .db
-            .store_snapshot(self.seq, snapshot, keep, samples_start, samples)
-            .await?;
+        let snapshot = Arc::new(snapshot);
+        let cost = retry("storing a snapshot", self.budget(), &self.shutdown, || {
+            self.db
+                .store_snapshot(self.seq, snapshot.clone(), keep, samples_start, samples)
+        })
+        .await?;
         if keep {
             stats.snapshots_stored += 1;
             stats.snapshot_bytes_stored += cost.stored_bytes;

@@ -276,7 +276,7 @@ impl Db {
     pub async fn store_snapshot(
         &self,
         job_seq: i64,
-        snapshot: Snapshot,
+        snapshot: std::sync::Arc<Snapshot>,
         keep_fields: bool,
         samples_start: usize,
         samples: &[Sample],
@@ -368,7 +368,7 @@ impl Db {
         &self,
         job_seq: i64,
         time_s: f64,
-        bytes: Vec<u8>,
+        bytes: bytes::Bytes,
     ) -> Result<f64, StorageError> {
         let t = Instant::now();
         let packed = tokio::task::spawn_blocking(move || compress(&bytes)).await?;

@@ -179,23 +179,29 @@ impl Db {
             .map_err(StorageError::from)
     }
 
-    /// Atomically claims the oldest queued job (FIFO) and marks it running.
+    /// Atomically claims the oldest queued job (FIFO) and marks it running. One transaction
+    /// whose commit error is returned, so a claim that did not land is never run.
     pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
         let t = now();
-        let row: Option<JobRow> = sqlx::query_as(concat!(
+        let mut tx = super::write_tx(&self.pool).await?;
+        let rows: Vec<JobRow> = sqlx::query_as(concat!(
             "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running' \
              WHERE seq = (SELECT seq FROM jobs WHERE status = 'accepted' ORDER BY created, seq LIMIT 1) \
              RETURNING ",
             status_columns!()
         ))
         .bind(&t)
-        .fetch_optional(&self.pool)
+        .fetch_all(&mut *tx)
         .await?;
-        let Some(row) = row else { return Ok(None) };
+        let Some(row) = rows.into_iter().next() else {
+            tx.rollback().await?;
+            return Ok(None);
+        };
         let (scenario,): (String,) = sqlx::query_as("SELECT scenario FROM jobs WHERE seq = ?")
             .bind(row.seq)
-            .fetch_one(&self.pool)
+            .fetch_one(&mut *tx)
             .await?;
+        tx.commit().await?;
         Ok(Some(Claimed { row, scenario }))
     }
 
@@ -274,10 +280,15 @@ impl Db {
 
     /// Commits the result, the time series and the deposit together with the status change.
     /// Returns `false` (and changes nothing) when the job is no longer running.
-    pub async fn complete_job(&self, seq: i64, c: Completion) -> Result<bool, StorageError> {
+    pub async fn complete_job(
+        &self,
+        seq: i64,
+        c: std::sync::Arc<Completion>,
+    ) -> Result<bool, StorageError> {
         let samples = blobs::sample_rows(&c.series)?;
-        let deposit = c.deposit;
-        let deposit = tokio::task::spawn_blocking(move || PackedFields::pack(&deposit)).await?;
+        let packing = c.clone();
+        let deposit =
+            tokio::task::spawn_blocking(move || PackedFields::pack(&packing.deposit)).await?;
         let mut tx = super::write_tx(&self.pool).await?;
         let t = now();
         let p = &c.end_progress;

@@ -30,6 +30,33 @@ pub enum StorageError {
     Task(#[from] tokio::task::JoinError),
 }
 
+/// SQLite primary result codes that pass: the database is busy or locked by another
+/// connection, or the disk (or the database's size limit) is full.
+const SQLITE_BUSY: i64 = 5;
+const SQLITE_LOCKED: i64 = 6;
+const SQLITE_FULL: i64 = 13;
+
+impl StorageError {
+    /// Whether the operation may succeed if retried later: a busy or locked database, a
+    /// full disk, or no free connection. Writers retry these with backoff instead of
+    /// failing the job.
+    pub fn is_transient(&self) -> bool {
+        match self {
+            StorageError::Database(sqlx::Error::Database(e)) => e
+                .code()
+                .and_then(|c| c.parse::<i64>().ok())
+                .is_some_and(|c| matches!(c & 0xff, SQLITE_BUSY | SQLITE_LOCKED | SQLITE_FULL)),
+            StorageError::Database(sqlx::Error::PoolTimedOut) => true,
+            _ => false,
+        }
+    }
+
+    /// Whether retrying can help at all (not for stored data that is unreadable).
+    pub fn is_retryable(&self) -> bool {
+        !matches!(self, StorageError::Corrupt(_))
+    }
+}
+
 use std::path::Path;
 use std::str::FromStr;
 use std::time::Duration;
@@ -44,15 +71,20 @@ pub struct Db {
 }
 
 impl Db {
-    /// Opens (creating if missing) and migrates the database file.
-    pub async fn open(path: &Path, connections: u32) -> Result<Db, StorageError> {
+    /// Opens (creating if missing) and migrates the database file. A connection waits up to
+    /// `busy_timeout` for another's write lock before the operation fails as transient.
+    pub async fn open(
+        path: &Path,
+        connections: u32,
+        busy_timeout: Duration,
+    ) -> Result<Db, StorageError> {
         let options = SqliteConnectOptions::from_str("sqlite:")?
             .filename(path)
             .create_if_missing(true)
             .journal_mode(SqliteJournalMode::Wal)
             .synchronous(SqliteSynchronous::Normal)
             .foreign_keys(true)
-            .busy_timeout(Duration::from_secs(10));
+            .busy_timeout(busy_timeout);
         let pool = SqlitePoolOptions::new()
             .max_connections(connections.max(2))
             .min_connections(1)

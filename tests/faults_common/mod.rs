@@ -197,3 +197,43 @@ pub fn bulky(n: usize) -> Value {
     s["obstacles"] = json!([{ "type": "polygon", "vertices_m": vertices }]);
     s
 }
+
+/// A run of about 5 s on one thread (96 × 32 cells, 4 s simulated, capped steps), with a
+/// snapshot every simulated second.
+pub fn medium() -> Value {
+    json!({
+        "name": "medium",
+        "domain": { "length_m": 0.6, "width_m": 0.2, "cells_x": 96, "cells_y": 32 },
+        "obstacles": [{ "type": "rectangle", "front_x_m": 0.2, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08 }],
+        "schedule": { "end_time_s": 4.0, "drain_start_s": null, "snapshot_interval_s": 1.0 },
+        "numerics": { "max_time_step_s": 0.0001 }
+    })
+}
+
+/// Polls job `id` until `done` holds; panics on a `failed` job and after `timeout`. Returns
+/// the last status and every status seen.
+pub async fn watch(
+    api: &crate::common::Api,
+    id: &str,
+    timeout: Duration,
+    done: impl Fn(&Value) -> bool,
+) -> (Value, Vec<String>) {
+    let start = Instant::now();
+    let mut seen: Vec<String> = Vec::new();
+    loop {
+        let r = api.get(&format!("/jobs/{id}")).await;
+        if r.status() == 200 {
+            let body: Value = r.json().await.unwrap();
+            let status = body["status"].as_str().unwrap_or_default().to_string();
+            assert_ne!(status, "failed", "the job failed: {body}");
+            if seen.last() != Some(&status) {
+                seen.push(status);
+            }
+            if done(&body) {
+                return (body, seen);
+            }
+        }
+        assert!(start.elapsed() < timeout, "timed out on job {id}; statuses {seen:?}");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
