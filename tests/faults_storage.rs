@@ -105,3 +105,70 @@ async fn external_lock_is_waited_out() {
     assert!(!server.log_lines("retrying").is_empty(), "the lock was never hit");
     drop(server);
 }
+
+/// Issue 15.3: a second server on the same database refuses to start, with a clear message,
+/// and the first one's job finishes with all its outputs.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn second_server_refuses_a_held_database() {
+    let (_dir, db) = common::temp_db();
+    let server = start(&db, &[("CHUTEFLOW_CHECKPOINT_INTERVAL_S", "0.2")]);
+    let api = Api::new(&server.base);
+    let id = api.submit_ok(&medium()).await;
+    watch(&api, &id, Duration::from_secs(60), |b| b["progress"].as_i64() >= Some(5)).await;
+    let (status, log) = tokio::task::spawn_blocking({
+        let db = db.clone();
+        move || faults_common::run_to_exit(&db, &[])
+    })
+    .await
+    .unwrap();
+    assert!(status.is_some_and(|s| !s.success()), "a second server started:\n{log}");
+    assert!(log.contains("in use by another chuteflow server"), "{log}");
+    watch(&api, &id, Duration::from_secs(120), |b| b["status"] == "successful").await;
+    let (_, snaps) = api.get_json(&format!("/jobs/{id}/snapshots")).await;
+    assert_eq!(snaps["snapshots"].as_array().unwrap().len(), 5, "{snaps}");
+    assert_eq!(api.get(&format!("/jobs/{id}/results/deposit")).await.status(), 200);
+    drop(server);
+}
+
+/// Issue 15.3: a worker whose claim was taken over (another server's lease on the row)
+/// writes nothing more and deletes nothing: the job is not completed by it and its stored
+/// snapshots stay.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_worker_that_lost_its_lease_writes_nothing() {
+    use sqlx::Connection;
+    let (_dir, db) = common::temp_db();
+    let server = start(&db, &[("CHUTEFLOW_CHECKPOINT_INTERVAL_S", "0.2")]);
+    let api = Api::new(&server.base);
+    let id = api.submit_ok(&medium()).await;
+    watch(&api, &id, Duration::from_secs(60), |b| b["progress"].as_i64() >= Some(30)).await;
+    let mut conn = sqlx::SqliteConnection::connect(&format!("sqlite://{}", db.display()))
+        .await
+        .unwrap();
+    sqlx::query("UPDATE jobs SET lease = 'another-server' WHERE id = ?")
+        .bind(&id)
+        .execute(&mut conn)
+        .await
+        .unwrap();
+    let count = async |conn: &mut sqlx::SqliteConnection| -> i64 {
+        sqlx::query_scalar("SELECT COUNT(*) FROM snapshots").fetch_one(conn).await.unwrap()
+    };
+    let before = count(&mut conn).await;
+    assert!(before > 0);
+    let t = std::time::Instant::now();
+    while server.log_lines("job left to its new state").is_empty()
+        && server.log_lines("dismissed or claimed again").is_empty()
+    {
+        assert!(t.elapsed() < Duration::from_secs(30), "{}", server.log_text());
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let (status, lease): (String, String) =
+        sqlx::query_as("SELECT status, lease FROM jobs WHERE id = ?")
+            .bind(&id)
+            .fetch_one(&mut conn)
+            .await
+            .unwrap();
+    assert_eq!((status.as_str(), lease.as_str()), ("running", "another-server"));
+    assert_eq!(count(&mut conn).await, before, "snapshots changed after the lease was lost");
+    drop(server);
+}

@@ -17,7 +17,7 @@ use super::worker::{self, Finished, JobRun, Outcome};
 use super::writer::{StoreStats, Writer};
 use super::{Shared, WorkerSettings};
 use crate::scenario::Scenario;
-use crate::storage::{Claimed, Completion, Db, StorageError};
+use crate::storage::{Claimed, Completion, Db, Lease, StorageError};
 
 /// Messages in flight between a solver thread and its writer (each snapshot holds a copy
 /// of the fields, so keep this small).
@@ -81,22 +81,30 @@ impl WorkerLoop {
 
     /// Runs one claimed job to a recorded end; `true` when it was paused for storage.
     async fn run_job(&self, claimed: Claimed) -> bool {
-        let (id, seq) = (claimed.row.id.clone(), claimed.row.seq);
+        let id = claimed.row.id.clone();
+        let lease = claimed.lease.clone();
         tracing::info!(worker = self.number, job = %id, "job started");
         let cancel = self.shared.register(&id);
         let paused = match self.execute(claimed, cancel).await {
             Ok(()) => false,
+            Err(Stop::Storage(e @ StorageError::Lost(_))) => {
+                // Dismissed or claimed again meanwhile: nothing of it is ours to change.
+                tracing::info!(job = %id, reason = %e, "job left to its new state");
+                false
+            }
             Err(Stop::Storage(e)) => {
                 tracing::warn!(job = %id, error = %e, "storage failed; job paused and requeued");
                 let message = format!(
                     "paused: storing the job's outputs failed ({e}); queued to resume from its last checkpoint"
                 );
-                self.final_write(&id, "requeue", || self.db.requeue(seq, &message)).await;
+                self.final_write(&id, "requeue", || self.db.requeue(&lease, &message))
+                    .await;
                 true
             }
             Err(Stop::Internal(e)) => {
                 tracing::error!(job = %id, error = format!("{e:#}"), "job ended with an internal error");
-                self.fail(&id, seq, &format!("internal error: {e:#}")).await;
+                self.fail(&id, &lease, &format!("internal error: {e:#}"))
+                    .await;
                 false
             }
         };
@@ -116,8 +124,8 @@ impl WorkerLoop {
         }
     }
 
-    async fn fail(&self, id: &str, seq: i64, message: &str) {
-        self.final_write(id, "mark failed", || self.db.mark_failed(seq, message))
+    async fn fail(&self, id: &str, lease: &Lease, message: &str) {
+        self.final_write(id, "mark failed", || self.db.mark_failed(lease, message))
             .await;
     }
 
@@ -132,13 +140,13 @@ impl WorkerLoop {
     }
 
     async fn execute(&self, claimed: Claimed, cancel: Arc<AtomicBool>) -> Result<(), Stop> {
-        let seq = claimed.row.seq;
+        let (seq, lease) = (claimed.row.seq, &claimed.lease);
         let id = &claimed.row.id;
         let db = &self.db;
         let scenario: Scenario = match serde_json::from_str(&claimed.scenario) {
             Ok(s) => s,
             Err(e) => {
-                self.fail(id, seq, &format!("the stored scenario is unreadable: {e}"))
+                self.fail(id, lease, &format!("the stored scenario is unreadable: {e}"))
                     .await;
                 return Ok(());
             }
@@ -146,12 +154,12 @@ impl WorkerLoop {
         let checkpoint = self.patient("reading the checkpoint", || db.checkpoint(seq)).await?;
         if checkpoint.is_none() {
             // Whatever a previous attempt stored before dying is stale: start clean.
-            self.patient("clearing stale outputs", || db.reset_job(seq)).await?;
+            self.patient("clearing stale outputs", || db.reset_job(lease)).await?;
         }
         let (tx, rx) = mpsc::channel(CHANNEL_CAPACITY);
         let writer = Writer {
             db: self.db.clone(),
-            seq,
+            lease: lease.clone(),
             cancel: cancel.clone(),
             max_snapshots: self.settings.max_snapshots,
             storage_retry: self.settings.storage_retry,
@@ -181,28 +189,29 @@ impl WorkerLoop {
         // gave up pauses the job, whatever the solver thread made of its going away.
         let stats = writer.await.map_err(|e| Stop::Internal(e.into()))??;
         match outcome {
-            Outcome::Finished(done) => self.complete(seq, *done, stats).await?,
+            Outcome::Finished(done) => self.complete(lease, *done, stats).await?,
             Outcome::Cancelled => {
-                // The row is already dismissed; remove what was stored meanwhile.
-                self.patient("clearing a dismissed job", || db.reset_job(seq)).await?;
-                tracing::info!(job = %id, "job dismissed");
+                // Dismissed (the dismissal removed the outputs; none can be written after it,
+                // the lease no longer holds) or claimed again: nothing to change here.
+                tracing::info!(job = %id, "job stopped: dismissed or claimed again");
             }
             Outcome::Interrupted { time_s } => {
                 let message = format!(
                     "interrupted by a server shutdown at t = {time_s:.3} s; queued to resume"
                 );
-                self.final_write(id, "requeue", || db.requeue(seq, &message)).await;
+                self.final_write(id, "requeue", || db.requeue(lease, &message))
+                    .await;
                 tracing::info!(job = %id, time_s, "job checkpointed and requeued");
             }
             Outcome::Failed(message) => {
                 tracing::warn!(job = %id, %message, "job failed");
-                self.fail(id, seq, &message).await;
+                self.fail(id, lease, &message).await;
             }
         }
         Ok(())
     }
 
-    async fn complete(&self, seq: i64, done: Finished, stats: StoreStats) -> Result<(), Stop> {
+    async fn complete(&self, lease: &Lease, done: Finished, stats: StoreStats) -> Result<(), Stop> {
         let mut result =
             serde_json::to_value(&done.result).map_err(|e| Stop::Internal(e.into()))?;
         result["storage"] = storage_report(&stats, done.handover_s, done.wall_s);
@@ -212,21 +221,17 @@ impl WorkerLoop {
             deposit: done.deposit,
             end_progress: done.progress,
         });
-        let stored = self
-            .patient("storing the results", || self.db.complete_job(seq, completion.clone()))
-            .await?;
-        if stored {
-            tracing::info!(
-                seq,
-                wall_s = done.wall_s,
-                handover_s = done.handover_s,
-                ?stats,
-                "job successful"
-            );
-        } else {
-            // Dismissed just before the end.
-            self.patient("clearing a dismissed job", || self.db.reset_job(seq)).await?;
-        }
+        self.patient("storing the results", || {
+            self.db.complete_job(lease, completion.clone())
+        })
+        .await?;
+        tracing::info!(
+            seq = lease.seq,
+            wall_s = done.wall_s,
+            handover_s = done.handover_s,
+            ?stats,
+            "job successful"
+        );
         Ok(())
     }
 }

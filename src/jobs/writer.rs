@@ -18,7 +18,7 @@ use tokio_util::sync::CancellationToken;
 
 use super::retry::{Budget, retry};
 use crate::run::{Progress, Sample, Snapshot};
-use crate::storage::{Db, StorageError};
+use crate::storage::{Db, Lease, StorageError};
 
 /// What the solver thread hands over.
 pub enum WriterMsg {
@@ -54,7 +54,7 @@ pub struct StoreStats {
 /// The writer of one job.
 pub struct Writer {
     pub db: Db,
-    pub seq: i64,
+    pub lease: Lease,
     pub cancel: Arc<AtomicBool>,
     pub max_snapshots: usize,
     /// How long a failing snapshot or checkpoint write is retried.
@@ -64,7 +64,16 @@ pub struct Writer {
 
 impl Writer {
     /// Stores messages until the solver thread drops its sender.
-    pub async fn run(self, mut rx: mpsc::Receiver<WriterMsg>) -> Result<StoreStats, StorageError> {
+    pub async fn run(self, rx: mpsc::Receiver<WriterMsg>) -> Result<StoreStats, StorageError> {
+        let stored = self.store_all(rx).await;
+        if let Err(StorageError::Lost(_)) = stored {
+            // Nothing more of this job is ours to store: the solver stops.
+            self.cancel.store(true, Ordering::SeqCst);
+        }
+        stored
+    }
+
+    async fn store_all(&self, mut rx: mpsc::Receiver<WriterMsg>) -> Result<StoreStats, StorageError> {
         let mut stats = StoreStats::default();
         while let Some(msg) = rx.recv().await {
             match msg {
@@ -73,9 +82,9 @@ impl Writer {
                     progress,
                 } => {
                     if let Some(t) = resumed_from_s
-                        && let Err(e) = self.db.record_resume(self.seq, t).await
+                        && let Err(e) = self.db.record_resume(&self.lease, t).await
                     {
-                        tracing::warn!(seq = self.seq, error = %e, "could not note the resume");
+                        tracing::warn!(seq = self.lease.seq, error = %e, "could not note the resume");
                     }
                     self.progress(&progress).await;
                 }
@@ -92,7 +101,7 @@ impl Writer {
                     let t = Instant::now();
                     let bytes = Bytes::from(bytes);
                     let encode_s = retry("storing a checkpoint", self.budget(), &self.shutdown, || {
-                        self.db.store_checkpoint(self.seq, time_s, bytes.clone())
+                        self.db.store_checkpoint(&self.lease, time_s, bytes.clone())
                     })
                     .await?;
                     stats.encode_s += encode_s;
@@ -111,11 +120,11 @@ impl Writer {
     /// Records progress, best effort: a failed write is logged and skipped.
     async fn progress(&self, p: &Progress) {
         let message = format!("running: t = {:.3} s of {:.3} s", p.time_s, p.end_time_s);
-        match self.db.record_progress(self.seq, p, &message).await {
+        match self.db.record_progress(&self.lease, p, &message).await {
             Ok(true) => {}
-            // Dismissed (possibly by another process sharing the database).
+            // Dismissed, or claimed again: the solver stops.
             Ok(false) => self.cancel.store(true, Ordering::SeqCst),
-            Err(e) => tracing::warn!(seq = self.seq, error = %e, "progress not recorded"),
+            Err(e) => tracing::warn!(seq = self.lease.seq, error = %e, "progress not recorded"),
         }
     }
 
@@ -130,7 +139,7 @@ impl Writer {
         let snapshot = Arc::new(snapshot);
         let cost = retry("storing a snapshot", self.budget(), &self.shutdown, || {
             self.db
-                .store_snapshot(self.seq, snapshot.clone(), keep, samples_start, samples)
+                .store_snapshot(&self.lease, snapshot.clone(), keep, samples_start, samples)
         })
         .await?;
         if keep {

@@ -10,6 +10,7 @@ use std::time::Instant;
 use sqlx::SqliteConnection;
 
 use super::compress::{compress, decompress};
+use super::jobs::Lease;
 use super::{Db, StorageError, now, write_tx};
 use crate::encodings;
 use crate::run::{Sample, Snapshot};
@@ -275,7 +276,7 @@ impl Db {
     /// from index `samples_start` on, in one transaction.
     pub async fn store_snapshot(
         &self,
-        job_seq: i64,
+        lease: &Lease,
         snapshot: std::sync::Arc<Snapshot>,
         keep_fields: bool,
         samples_start: usize,
@@ -291,7 +292,9 @@ impl Db {
         };
         let encode_s = t.elapsed().as_secs_f64();
         let t = Instant::now();
+        let job_seq = lease.seq;
         let mut tx = write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
         if let Some(packed) = &packed {
             put_snapshot(&mut tx, job_seq, index, time_s).await?;
             packed
@@ -307,10 +310,12 @@ impl Db {
         })
     }
 
-    /// Removes everything a job stored besides its row (a fresh start, or a dismissal).
-    pub async fn reset_job(&self, job_seq: i64) -> Result<(), StorageError> {
-        let mut conn = self.pool.acquire().await?;
-        delete_job_data(&mut conn, job_seq).await?;
+    /// Removes everything a job stored besides its row (a fresh start).
+    pub async fn reset_job(&self, lease: &Lease) -> Result<(), StorageError> {
+        let mut tx = write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
+        delete_job_data(&mut tx, lease.seq).await?;
+        tx.commit().await?;
         Ok(())
     }
 
@@ -366,22 +371,25 @@ impl Db {
     /// Returns the time spent compressing (s, on the blocking pool).
     pub async fn store_checkpoint(
         &self,
-        job_seq: i64,
+        lease: &Lease,
         time_s: f64,
         bytes: bytes::Bytes,
     ) -> Result<f64, StorageError> {
         let t = Instant::now();
         let packed = tokio::task::spawn_blocking(move || compress(&bytes)).await?;
         let encode_s = t.elapsed().as_secs_f64();
+        let mut tx = write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
         sqlx::query(
             "INSERT OR REPLACE INTO checkpoints (job_seq, time_s, created, data) VALUES (?, ?, ?, ?)",
         )
-        .bind(job_seq)
+        .bind(lease.seq)
         .bind(time_s)
         .bind(now())
         .bind(packed)
-        .execute(&self.pool)
+        .execute(&mut *tx)
         .await?;
+        tx.commit().await?;
         Ok(encode_s)
     }
 

@@ -81,11 +81,35 @@ impl JobRow {
     }
 }
 
-/// A job claimed by a worker: its row and scenario JSON.
+/// A job claimed by a worker: its row, scenario JSON and the worker's lease on it.
 #[derive(Debug, Clone)]
 pub struct Claimed {
     pub row: JobRow,
     pub scenario: String,
+    pub lease: Lease,
+}
+
+/// A worker's hold on a running job: the row and the token its claim wrote. Every write of
+/// the job's outputs and state checks the token (and `running`) in the same transaction and
+/// fails with [`StorageError::Lost`] once the job was dismissed or claimed again.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Lease {
+    pub seq: i64,
+    pub token: String,
+}
+
+impl Lease {
+    /// Fails with [`StorageError::Lost`] unless the job is still running under this lease
+    /// (call it inside the write's transaction).
+    pub(super) async fn check(&self, conn: &mut sqlx::SqliteConnection) -> Result<(), StorageError> {
+        let held: Option<(i64,)> =
+            sqlx::query_as("SELECT seq FROM jobs WHERE seq = ? AND status = 'running' AND lease = ?")
+                .bind(self.seq)
+                .bind(&self.token)
+                .fetch_optional(conn)
+                .await?;
+        held.map(drop).ok_or(StorageError::Lost(self.seq))
+    }
 }
 
 /// What a successful run leaves behind.
@@ -183,14 +207,16 @@ impl Db {
     /// whose commit error is returned, so a claim that did not land is never run.
     pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
         let t = now();
+        let token = uuid::Uuid::new_v4().to_string();
         let mut tx = super::write_tx(&self.pool).await?;
         let rows: Vec<JobRow> = sqlx::query_as(concat!(
-            "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running' \
+            "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running', lease = ?2 \
              WHERE seq = (SELECT seq FROM jobs WHERE status = 'accepted' ORDER BY created, seq LIMIT 1) \
              RETURNING ",
             status_columns!()
         ))
         .bind(&t)
+        .bind(&token)
         .fetch_all(&mut *tx)
         .await?;
         let Some(row) = rows.into_iter().next() else {
@@ -202,19 +228,28 @@ impl Db {
             .fetch_one(&mut *tx)
             .await?;
         tx.commit().await?;
-        Ok(Some(Claimed { row, scenario }))
+        let lease = Lease {
+            seq: row.seq,
+            token,
+        };
+        Ok(Some(Claimed {
+            row,
+            scenario,
+            lease,
+        }))
     }
 
-    /// Records progress of a running job; `false` when the job is no longer running (dismissed).
+    /// Records progress of a running job; `false` when the job is no longer held under
+    /// `lease` (dismissed, or taken over).
     pub async fn record_progress(
         &self,
-        seq: i64,
+        lease: &Lease,
         p: &Progress,
         message: &str,
     ) -> Result<bool, StorageError> {
         let done = sqlx::query(
             "UPDATE jobs SET progress = ?, simulated_time_s = ?, step = ?, eta_s = ?, cell_steps_per_s = ?, \
-             message = ?, updated = ? WHERE seq = ? AND status = 'running'",
+             message = ?, updated = ? WHERE seq = ? AND status = 'running' AND lease = ?",
         )
         .bind(p.percent)
         .bind(p.time_s)
@@ -223,18 +258,20 @@ impl Db {
         .bind(p.cell_steps_per_s)
         .bind(message)
         .bind(now())
-        .bind(seq)
+        .bind(lease.seq)
+        .bind(&lease.token)
         .execute(&self.pool)
         .await?;
         Ok(done.rows_affected() == 1)
     }
 
     /// Notes that a running job resumed from a checkpoint at `time_s`.
-    pub async fn record_resume(&self, seq: i64, time_s: f64) -> Result<(), StorageError> {
-        sqlx::query("UPDATE jobs SET resumed_from_s = ?, updated = ? WHERE seq = ?")
+    pub async fn record_resume(&self, lease: &Lease, time_s: f64) -> Result<(), StorageError> {
+        sqlx::query("UPDATE jobs SET resumed_from_s = ?, updated = ? WHERE seq = ? AND lease = ?")
             .bind(time_s)
             .bind(now())
-            .bind(seq)
+            .bind(lease.seq)
+            .bind(&lease.token)
             .execute(&self.pool)
             .await?;
         Ok(())
@@ -243,7 +280,7 @@ impl Db {
     /// Puts jobs left `running` (by a process that died or was stopped) back in the queue.
     pub async fn requeue_running(&self, message: &str) -> Result<u64, StorageError> {
         let done = sqlx::query(
-            "UPDATE jobs SET status = 'accepted', message = ?, updated = ? WHERE status = 'running'",
+            "UPDATE jobs SET status = 'accepted', message = ?, updated = ?, lease = NULL WHERE status = 'running'",
         )
         .bind(message)
         .bind(now())
@@ -252,50 +289,58 @@ impl Db {
         Ok(done.rows_affected())
     }
 
-    /// Puts one running job back in the queue (graceful shutdown; it has a checkpoint).
-    pub async fn requeue(&self, seq: i64, message: &str) -> Result<(), StorageError> {
-        sqlx::query("UPDATE jobs SET status = 'accepted', message = ?, eta_s = NULL, updated = ? WHERE seq = ? AND status = 'running'")
+    /// Puts one running job back in the queue (shutdown, or a storage pause; its checkpoint
+    /// stays).
+    pub async fn requeue(&self, lease: &Lease, message: &str) -> Result<(), StorageError> {
+        let mut tx = super::write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
+        sqlx::query("UPDATE jobs SET status = 'accepted', message = ?, eta_s = NULL, updated = ?, lease = NULL WHERE seq = ?")
             .bind(message)
             .bind(now())
-            .bind(seq)
-            .execute(&self.pool)
+            .bind(lease.seq)
+            .execute(&mut *tx)
             .await?;
+        tx.commit().await?;
         Ok(())
     }
 
     /// Marks a running job failed with a message (its checkpoint is dropped).
-    pub async fn mark_failed(&self, seq: i64, message: &str) -> Result<(), StorageError> {
+    pub async fn mark_failed(&self, lease: &Lease, message: &str) -> Result<(), StorageError> {
         let mut tx = super::write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
         let t = now();
-        sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL WHERE seq = ? AND status = 'running'")
+        sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL, lease = NULL WHERE seq = ?")
             .bind(message)
             .bind(&t)
             .bind(&t)
-            .bind(seq)
+            .bind(lease.seq)
             .execute(&mut *tx)
             .await?;
-        blobs::delete_checkpoint(&mut tx, seq).await?;
+        blobs::delete_checkpoint(&mut tx, lease.seq).await?;
         tx.commit().await.map_err(StorageError::from)
     }
 
     /// Commits the result, the time series and the deposit together with the status change.
-    /// Returns `false` (and changes nothing) when the job is no longer running.
+    /// Fails with [`StorageError::Lost`] (and changes nothing) when the job is no longer
+    /// held under `lease`.
     pub async fn complete_job(
         &self,
-        seq: i64,
+        lease: &Lease,
         c: std::sync::Arc<Completion>,
-    ) -> Result<bool, StorageError> {
+    ) -> Result<(), StorageError> {
+        let seq = lease.seq;
         let samples = blobs::sample_rows(&c.series)?;
         let packing = c.clone();
         let deposit =
             tokio::task::spawn_blocking(move || PackedFields::pack(&packing.deposit)).await?;
         let mut tx = super::write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
         let t = now();
         let p = &c.end_progress;
-        let done = sqlx::query(
+        sqlx::query(
             "UPDATE jobs SET status = 'successful', message = 'finished', result = ?, finished = ?, updated = ?, \
-             progress = 100, simulated_time_s = ?, step = ?, eta_s = 0, cell_steps_per_s = ? \
-             WHERE seq = ? AND status = 'running'",
+             progress = 100, simulated_time_s = ?, step = ?, eta_s = 0, cell_steps_per_s = ?, lease = NULL \
+             WHERE seq = ?",
         )
         .bind(&c.result_json)
         .bind(&t)
@@ -306,15 +351,11 @@ impl Db {
         .bind(seq)
         .execute(&mut *tx)
         .await?;
-        if done.rows_affected() != 1 {
-            tx.rollback().await?;
-            return Ok(false);
-        }
         blobs::replace_samples(&mut tx, seq, &samples).await?;
         deposit.write(&mut tx, seq, BlobKind::Deposit).await?;
         blobs::delete_checkpoint(&mut tx, seq).await?;
         tx.commit().await?;
-        Ok(true)
+        Ok(())
     }
 
     /// The result JSON of a job, if it has one.
@@ -358,7 +399,7 @@ impl Db {
             };
             sqlx::query(
                 "UPDATE jobs SET status = 'dismissed', message = ?, result = NULL, eta_s = NULL, \
-                 finished = COALESCE(finished, ?), updated = ? WHERE seq = ?",
+                 finished = COALESCE(finished, ?), updated = ?, lease = NULL WHERE seq = ?",
             )
             .bind(message)
             .bind(&t)

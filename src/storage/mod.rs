@@ -15,7 +15,7 @@ mod compress;
 mod jobs;
 
 pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob};
-pub use jobs::{Claimed, Completion, JobRow, JobStatus};
+pub use jobs::{Claimed, Completion, JobRow, JobStatus, Lease};
 
 /// What storage operations fail with.
 #[derive(Debug, thiserror::Error)]
@@ -26,6 +26,14 @@ pub enum StorageError {
     Migrate(#[from] sqlx::migrate::MigrateError),
     #[error("stored data is unreadable: {0}")]
     Corrupt(String),
+    #[error("job {0} is no longer held by this worker (dismissed, or claimed again)")]
+    Lost(i64),
+    #[error(
+        "the database {0} is in use by another chuteflow server (it holds the lock file {0}.lock); stop that server or choose another CHUTEFLOW_DATABASE"
+    )]
+    InUse(String),
+    #[error("the lock file {path}: {error}")]
+    LockFile { path: String, error: std::io::Error },
     #[error("a storage task failed: {0}")]
     Task(#[from] tokio::task::JoinError),
 }
@@ -51,14 +59,15 @@ impl StorageError {
         }
     }
 
-    /// Whether retrying can help at all (not for stored data that is unreadable).
+    /// Whether retrying can help at all (not for unreadable data, nor a lost job).
     pub fn is_retryable(&self) -> bool {
-        !matches!(self, StorageError::Corrupt(_))
+        !matches!(self, StorageError::Corrupt(_) | StorageError::Lost(_))
     }
 }
 
 use std::path::Path;
 use std::str::FromStr;
+use std::sync::Arc;
 use std::time::Duration;
 
 use sqlx::SqlitePool;
@@ -68,6 +77,34 @@ use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, S
 #[derive(Debug, Clone)]
 pub struct Db {
     pool: SqlitePool,
+    /// The exclusive OS lock on `<database>.lock`, held while this handle lives.
+    lock: Arc<std::fs::File>,
+}
+
+/// Takes the exclusive OS file lock beside the database (`<database>.lock`, flock on Unix),
+/// so that two servers never run jobs on one database: the second refuses to start. The OS
+/// drops the lock when the process ends, however it ends.
+fn lock_beside(path: &Path) -> Result<std::fs::File, StorageError> {
+    let mut name = path.as_os_str().to_owned();
+    name.push(".lock");
+    let lock_path = std::path::PathBuf::from(name);
+    let file_error = |error| StorageError::LockFile {
+        path: lock_path.display().to_string(),
+        error,
+    };
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock_path)
+        .map_err(file_error)?;
+    match file.try_lock() {
+        Ok(()) => Ok(file),
+        Err(std::fs::TryLockError::WouldBlock) => {
+            Err(StorageError::InUse(path.display().to_string()))
+        }
+        Err(std::fs::TryLockError::Error(e)) => Err(file_error(e)),
+    }
 }
 
 impl Db {
@@ -78,6 +115,7 @@ impl Db {
         connections: u32,
         busy_timeout: Duration,
     ) -> Result<Db, StorageError> {
+        let lock = lock_beside(path)?;
         let options = SqliteConnectOptions::from_str("sqlite:")?
             .filename(path)
             .create_if_missing(true)
@@ -92,12 +130,17 @@ impl Db {
             .connect_with(options)
             .await?;
         sqlx::migrate!("./migrations").run(&pool).await?;
-        Ok(Db { pool })
+        Ok(Db {
+            pool,
+            lock: Arc::new(lock),
+        })
     }
 
-    /// Closes the pool (waits for connections to be returned).
+    /// Closes the pool (waits for connections to be returned) and releases the lock, so
+    /// that a new server may open the database in this process.
     pub async fn close(&self) {
         self.pool.close().await;
+        let _ = self.lock.unlock();
     }
 }
 

@@ -112,11 +112,30 @@ pub fn signal(pid: u32, name: &str) {
     assert!(ok.success());
 }
 
-/// Runs the binary with `env` to its exit (it must not start): exit status and stderr.
-pub fn run_to_exit(db: &Path, env: &[(&str, &str)]) -> (ExitStatus, String) {
-    let mut c = command(db, env);
-    let out = c.stderr(Stdio::piped()).output().expect("binary runs");
-    (out.status, String::from_utf8_lossy(&out.stderr).into_owned())
+/// Runs the binary with `env`, which must not start: its exit status and stderr. A server
+/// that does start is killed after 20 s (status `None`).
+pub fn run_to_exit(db: &Path, env: &[(&str, &str)]) -> (Option<ExitStatus>, String) {
+    use std::io::Read;
+    let mut child = command(db, env).spawn().expect("binary runs");
+    let mut stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = stderr.read_to_string(&mut text);
+        text
+    });
+    let t = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break Some(status);
+        }
+        if t.elapsed() > Duration::from_secs(20) {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    (status, reader.join().unwrap())
 }
 
 /// A small tmpfs mounted on a temporary directory (unmounted on drop), to make the disk
