@@ -113,11 +113,39 @@ pub struct JobFilter {
     pub max_duration_s: Option<f64>,
 }
 
-/// A job claimed by a worker: its row and scenario JSON.
+/// A job claimed by a worker: its row, scenario JSON and the worker's lease on it.
 #[derive(Debug, Clone)]
 pub struct Claimed {
     pub row: JobRow,
     pub scenario: String,
+    pub lease: Lease,
+}
+
+/// A worker's hold on a running job: the row and the token its claim wrote. Every write of
+/// the job's outputs and state checks the token (and `running`) in the same transaction and
+/// fails with [`StorageError::Lost`] once the job was dismissed or claimed again.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Lease {
+    pub seq: i64,
+    pub token: String,
+}
+
+impl Lease {
+    /// Fails with [`StorageError::Lost`] unless the job is still running under this lease
+    /// (call it inside the write's transaction).
+    pub(super) async fn check(
+        &self,
+        conn: &mut sqlx::SqliteConnection,
+    ) -> Result<(), StorageError> {
+        let held: Option<(i64,)> = sqlx::query_as(
+            "SELECT seq FROM jobs WHERE seq = ? AND status = 'running' AND lease = ?",
+        )
+        .bind(self.seq)
+        .bind(&self.token)
+        .fetch_optional(conn)
+        .await?;
+        held.map(drop).ok_or(StorageError::Lost(self.seq))
+    }
 }
 
 /// What a successful run leaves behind.
@@ -130,7 +158,10 @@ pub struct Completion {
 
 impl Db {
     /// Inserts a queued job and its execute request unless `max_queued` single jobs are
-    /// already waiting (then `None`; study members have their own limit).
+    /// already waiting (then `None`; study members have their own limit). `Some` means the
+    /// row is committed: the insert runs in an explicit transaction whose commit error (disk
+    /// full, ...) is returned, where an autocommit `INSERT … RETURNING` read for one row
+    /// would drop it.
     pub async fn insert_job(
         &self,
         job: &NewJob<'_>,
@@ -138,7 +169,7 @@ impl Db {
     ) -> Result<Option<JobRow>, StorageError> {
         let t = now();
         let mut tx = super::write_tx(&self.pool).await?;
-        let row: Option<JobRow> = sqlx::query_as(concat!(
+        let rows: Vec<JobRow> = sqlx::query_as(concat!(
             "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
              SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
              WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted' AND study_id IS NULL) < ?6 \
@@ -151,9 +182,11 @@ impl Db {
         .bind(&t)
         .bind(job.end_time_s)
         .bind(max_queued as i64)
-        .fetch_optional(&mut *tx)
+        .fetch_all(&mut *tx)
         .await?;
-        let Some(row) = row else { return Ok(None) };
+        let Some(row) = rows.into_iter().next() else {
+            return Ok(None);
+        };
         let notify_from = job.subscribed.then_some("accepted");
         executions::insert(&mut tx, row.seq, job.execution_json, notify_from).await?;
         tx.commit().await?;
@@ -225,14 +258,18 @@ impl Db {
             .map_err(StorageError::from)
     }
 
-    /// Atomically claims the next queued job and marks it running. Fair between groups: the
-    /// single jobs form one group and each study another; the group served least recently
-    /// (its latest start is the oldest, or it has none) goes next, FIFO within a group. So a
-    /// 300-member study and a single job submitted after it alternate, and studies take turns.
+    /// Atomically claims the next queued job and marks it running, in one transaction whose
+    /// commit error is returned (a claim that did not land is never run). Fair between
+    /// groups: the single jobs form one group and each study another; the group served least
+    /// recently (its latest start is the oldest, or it has none) goes next, FIFO within a
+    /// group. So a 300-member study and a single job submitted after it alternate, and
+    /// studies take turns.
     pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
         let t = now();
-        let row: Option<JobRow> = sqlx::query_as(concat!(
-            "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running' \
+        let token = uuid::Uuid::new_v4().to_string();
+        let mut tx = super::write_tx(&self.pool).await?;
+        let rows: Vec<JobRow> = sqlx::query_as(concat!(
+            "UPDATE jobs SET status = 'running', started = COALESCE(started, ?1), updated = ?1, message = 'running', lease = ?2 \
              WHERE seq = (SELECT j.seq FROM jobs j WHERE j.status = 'accepted' ORDER BY \
                (SELECT MAX(k.started) FROM jobs k \
                 WHERE COALESCE(k.study_id, '') = COALESCE(j.study_id, '')), j.created, j.seq LIMIT 1) \
@@ -240,26 +277,40 @@ impl Db {
             status_columns!()
         ))
         .bind(&t)
-        .fetch_optional(&self.pool)
+        .bind(&token)
+        .fetch_all(&mut *tx)
         .await?;
-        let Some(row) = row else { return Ok(None) };
+        let Some(row) = rows.into_iter().next() else {
+            tx.rollback().await?;
+            return Ok(None);
+        };
         let (scenario,): (String,) = sqlx::query_as("SELECT scenario FROM jobs WHERE seq = ?")
             .bind(row.seq)
-            .fetch_one(&self.pool)
+            .fetch_one(&mut *tx)
             .await?;
-        Ok(Some(Claimed { row, scenario }))
+        tx.commit().await?;
+        let lease = Lease {
+            seq: row.seq,
+            token,
+        };
+        Ok(Some(Claimed {
+            row,
+            scenario,
+            lease,
+        }))
     }
 
-    /// Records progress of a running job; `false` when the job is no longer running (dismissed).
+    /// Records progress of a running job; `false` when the job is no longer held under
+    /// `lease` (dismissed, or taken over).
     pub async fn record_progress(
         &self,
-        seq: i64,
+        lease: &Lease,
         p: &Progress,
         message: &str,
     ) -> Result<bool, StorageError> {
         let done = sqlx::query(
             "UPDATE jobs SET progress = ?, simulated_time_s = ?, step = ?, eta_s = ?, cell_steps_per_s = ?, \
-             message = ?, updated = ? WHERE seq = ? AND status = 'running'",
+             message = ?, updated = ? WHERE seq = ? AND status = 'running' AND lease = ?",
         )
         .bind(p.percent)
         .bind(p.time_s)
@@ -268,18 +319,20 @@ impl Db {
         .bind(p.cell_steps_per_s)
         .bind(message)
         .bind(now())
-        .bind(seq)
+        .bind(lease.seq)
+        .bind(&lease.token)
         .execute(&self.pool)
         .await?;
         Ok(done.rows_affected() == 1)
     }
 
     /// Notes that a running job resumed from a checkpoint at `time_s`.
-    pub async fn record_resume(&self, seq: i64, time_s: f64) -> Result<(), StorageError> {
-        sqlx::query("UPDATE jobs SET resumed_from_s = ?, updated = ? WHERE seq = ?")
+    pub async fn record_resume(&self, lease: &Lease, time_s: f64) -> Result<(), StorageError> {
+        sqlx::query("UPDATE jobs SET resumed_from_s = ?, updated = ? WHERE seq = ? AND lease = ?")
             .bind(time_s)
             .bind(now())
-            .bind(seq)
+            .bind(lease.seq)
+            .bind(&lease.token)
             .execute(&self.pool)
             .await?;
         Ok(())
@@ -288,7 +341,7 @@ impl Db {
     /// Puts jobs left `running` (by a process that died or was stopped) back in the queue.
     pub async fn requeue_running(&self, message: &str) -> Result<u64, StorageError> {
         let done = sqlx::query(
-            "UPDATE jobs SET status = 'accepted', message = ?, updated = ? WHERE status = 'running'",
+            "UPDATE jobs SET status = 'accepted', message = ?, updated = ?, lease = NULL WHERE status = 'running'",
         )
         .bind(message)
         .bind(now())
@@ -297,45 +350,58 @@ impl Db {
         Ok(done.rows_affected())
     }
 
-    /// Puts one running job back in the queue (graceful shutdown; it has a checkpoint).
-    pub async fn requeue(&self, seq: i64, message: &str) -> Result<(), StorageError> {
-        sqlx::query("UPDATE jobs SET status = 'accepted', message = ?, eta_s = NULL, updated = ? WHERE seq = ? AND status = 'running'")
+    /// Puts one running job back in the queue (shutdown, or a storage pause; its checkpoint
+    /// stays).
+    pub async fn requeue(&self, lease: &Lease, message: &str) -> Result<(), StorageError> {
+        let mut tx = super::write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
+        sqlx::query("UPDATE jobs SET status = 'accepted', message = ?, eta_s = NULL, updated = ?, lease = NULL WHERE seq = ?")
             .bind(message)
             .bind(now())
-            .bind(seq)
-            .execute(&self.pool)
+            .bind(lease.seq)
+            .execute(&mut *tx)
             .await?;
+        tx.commit().await?;
         Ok(())
     }
 
     /// Marks a running job failed with a message (its checkpoint is dropped).
-    pub async fn mark_failed(&self, seq: i64, message: &str) -> Result<(), StorageError> {
+    pub async fn mark_failed(&self, lease: &Lease, message: &str) -> Result<(), StorageError> {
         let mut tx = super::write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
         let t = now();
-        sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL WHERE seq = ? AND status = 'running'")
+        sqlx::query("UPDATE jobs SET status = 'failed', message = ?, finished = ?, updated = ?, eta_s = NULL, lease = NULL WHERE seq = ?")
             .bind(message)
             .bind(&t)
             .bind(&t)
-            .bind(seq)
+            .bind(lease.seq)
             .execute(&mut *tx)
             .await?;
-        blobs::delete_checkpoint(&mut tx, seq).await?;
+        blobs::delete_checkpoint(&mut tx, lease.seq).await?;
         tx.commit().await.map_err(StorageError::from)
     }
 
     /// Commits the result, the time series and the deposit together with the status change.
-    /// Returns `false` (and changes nothing) when the job is no longer running.
-    pub async fn complete_job(&self, seq: i64, c: Completion) -> Result<bool, StorageError> {
+    /// Fails with [`StorageError::Lost`] (and changes nothing) when the job is no longer
+    /// held under `lease`.
+    pub async fn complete_job(
+        &self,
+        lease: &Lease,
+        c: std::sync::Arc<Completion>,
+    ) -> Result<(), StorageError> {
+        let seq = lease.seq;
         let samples = blobs::sample_rows(&c.series)?;
-        let deposit = c.deposit;
-        let deposit = tokio::task::spawn_blocking(move || PackedFields::pack(&deposit)).await?;
+        let packing = c.clone();
+        let deposit =
+            tokio::task::spawn_blocking(move || PackedFields::pack(&packing.deposit)).await?;
         let mut tx = super::write_tx(&self.pool).await?;
+        lease.check(&mut tx).await?;
         let t = now();
         let p = &c.end_progress;
-        let done = sqlx::query(
+        sqlx::query(
             "UPDATE jobs SET status = 'successful', message = 'finished', result = ?, finished = ?, updated = ?, \
-             progress = 100, simulated_time_s = ?, step = ?, eta_s = 0, cell_steps_per_s = ? \
-             WHERE seq = ? AND status = 'running'",
+             progress = 100, simulated_time_s = ?, step = ?, eta_s = 0, cell_steps_per_s = ?, lease = NULL \
+             WHERE seq = ?",
         )
         .bind(&c.result_json)
         .bind(&t)
@@ -346,15 +412,11 @@ impl Db {
         .bind(seq)
         .execute(&mut *tx)
         .await?;
-        if done.rows_affected() != 1 {
-            tx.rollback().await?;
-            return Ok(false);
-        }
         blobs::replace_samples(&mut tx, seq, &samples).await?;
         deposit.write(&mut tx, seq, BlobKind::Deposit).await?;
         blobs::delete_checkpoint(&mut tx, seq).await?;
         tx.commit().await?;
-        Ok(true)
+        Ok(())
     }
 
     /// The result JSON of a job, if it has one.
@@ -421,7 +483,7 @@ pub(super) async fn dismiss_in(
     };
     sqlx::query(
         "UPDATE jobs SET status = 'dismissed', message = ?, result = NULL, eta_s = NULL, \
-         finished = COALESCE(finished, ?), updated = ? WHERE seq = ?",
+         finished = COALESCE(finished, ?), updated = ?, lease = NULL WHERE seq = ?",
     )
     .bind(message)
     .bind(&t)
