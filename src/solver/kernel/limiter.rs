@@ -70,6 +70,9 @@ pub struct Line<'a, R> {
 }
 
 /// Limited slopes (h, n, t) of a row of cells, for faces that take them precomputed.
+/// Inlined into the sweep's x-face pass, as the compiler did while the kernel was one file
+/// (out of line it cost ~3 % of the CPU time of a step).
+#[inline(always)]
 pub fn slopes<R: Real, const MASKED: bool>(theta: R, l: &Line<'_, R>, out: [&mut [R]; 3]) {
     let [oh, on, ot] = out;
     let len = oh.len();
