@@ -908,9 +908,11 @@ components:
       type: object
       description: |
         `{"name", "base": <scenario>, "vary": [{"pointer", "values"}], "combine"}` or
-        `{"name", "members": [<scenario>, ...]}`. Pointers (RFC 6901) address members of the
-        base scenario with every default filled in (e.g. `/slope_deg`, `/obstacles/0/width_m`,
-        or `/obstacles` with lists of obstacles as values).
+        `{"name", "members": [<scenario>, ...]}`, or the one-parameter search
+        `{"name", "base": <scenario>, "search": {"pointer", "range", "target", "tolerance"}}`.
+        Pointers (RFC 6901) address members of the base scenario with every default filled in
+        (e.g. `/slope_deg`, `/obstacles/0/width_m`, or `/obstacles` with lists of obstacles as
+        values).
       additionalProperties: false
       properties:
         name: { type: string, minLength: 1, maxLength: 200 }
@@ -930,6 +932,35 @@ components:
           type: array
           minItems: 1
           items: { $ref: "#/components/schemas/Scenario" }
+        search:
+          type: object
+          description: |
+            Finds the smallest value of the numeric member `pointer` in `range` whose member job
+            meets `target` (the metric assumed monotone in the parameter), by bisection until
+            the bracket is no wider than `tolerance`. Each evaluation is a member job; the first
+            two are the ends of the range. At most 2 + ⌈log₂((hi − lo) / tolerance)⌉
+            evaluations, which must not exceed the server's member limit.
+          additionalProperties: false
+          required: [pointer, range, target, tolerance]
+          properties:
+            pointer: { type: string, pattern: "^/" }
+            range:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: { type: number }
+              description: "[lo, hi] with lo < hi; the scenarios at both ends must be valid."
+            target: { $ref: "#/components/schemas/SearchTarget" }
+            tolerance: { type: number, exclusiveMinimum: true, minimum: 0 }
+    SearchTarget:
+      type: object
+      description: A metric column of the results table and exactly one of `at_least` and `at_most`.
+      additionalProperties: false
+      required: [metric]
+      properties:
+        metric: { type: string, example: vacuum_length_m }
+        at_least: { type: number }
+        at_most: { type: number }
     StudyStatus:
       type: string
       enum: [accepted, running, successful, failed, dismissed]
@@ -965,6 +996,30 @@ components:
               progress: { type: integer, minimum: 0, maximum: 100 }
               values: { type: object, additionalProperties: true }
               reused: { type: boolean, description: "The member reused the results of an identical finished job." }
+        search:
+          type: object
+          description: |
+            For a search study: the search and its state. The study is `running` until the
+            search is `done`, then `successful` (found or not) or `failed` (a member failed).
+          required: [pointer, range, target, tolerance, done, found, answer, bracket, evaluations, message]
+          properties:
+            pointer: { type: string }
+            range: { type: array, items: { type: number }, minItems: 2, maxItems: 2 }
+            target: { $ref: "#/components/schemas/SearchTarget" }
+            tolerance: { type: number }
+            done: { type: boolean }
+            found: { type: boolean }
+            answer: { type: number, nullable: true, description: "The smallest value found to meet the target." }
+            bracket:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: { type: number, nullable: true }
+              description: |
+                The largest value evaluated that does not meet the target and the smallest that
+                does (null where there is none); the range before its ends are evaluated.
+            evaluations: { type: integer, minimum: 0, description: "Members evaluated so far." }
+            message: { type: string, nullable: true, description: "Why the search ended." }
         links: { $ref: "#/components/schemas/Links" }
     StudyList:
       type: object

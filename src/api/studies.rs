@@ -15,6 +15,7 @@ use super::negotiate::{self, CSV, JSON};
 use super::{AppState, PROCESS_ID};
 use crate::storage::{MemberRow, NewMember, NewStudy, StudyRow};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
+use crate::study::search::Search;
 use crate::study::{Study, StudyLimits, expand};
 
 /// This server's limits on studies.
@@ -59,6 +60,7 @@ pub async fn create(
         })
         .collect::<Result<Vec<_>, serde_json::Error>>()
         .map_err(anyhow::Error::from)?;
+    let search_json = study.search.as_ref().map(|s| json!(s).to_string());
     let row = state
         .db()
         .insert_study(NewStudy {
@@ -66,6 +68,7 @@ pub async fn create(
             name: &study.name,
             spec_json: &body.to_string(),
             parameters_json: &json!(study.parameters).to_string(),
+            search_json: search_json.as_deref(),
             process_id: PROCESS_ID,
             members,
         })
@@ -134,10 +137,18 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
         .sum::<f64>()
         / n;
     let id = &row.id;
-    Ok(json!({
+    let search: Option<Search> = row
+        .search
+        .as_deref()
+        .and_then(|s| serde_json::from_str(s).ok());
+    let status = match &search {
+        Some(s) => counts.search_status(row.dismissed, s.done),
+        None => counts.status(row.dismissed),
+    };
+    let mut info = json!({
         "studyID": id,
         "name": row.name,
-        "status": counts.status(row.dismissed),
+        "status": status,
         "created": row.created,
         "progress": progress.floor() as i64,
         "eta_s": eta_s(&members),
@@ -156,7 +167,11 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
             { "href": format!("/studies/{id}/results"), "rel": "related", "type": JSON, "title": "results table" },
             { "href": format!("/studies/{id}/results"), "rel": "alternate", "type": CSV, "title": "results table (CSV)" },
         ],
-    }))
+    });
+    if let Some(s) = search {
+        info["search"] = json!(s);
+    }
+    Ok(info)
 }
 
 /// Remaining wall time (s): the members still to run times the mean wall time of those that

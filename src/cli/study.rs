@@ -44,6 +44,9 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         solver_threads: threads,
     };
     let study = expand(&body, &limits).map_err(|e| invalid("study", &e))?;
+    if study.search.is_some() {
+        anyhow::bail!("a search study runs on the server only (POST /studies)");
+    }
     let n = study.members.len();
     eprintln!(
         "study {:?}: {n} members, estimated {:.0} s on {threads} threads",

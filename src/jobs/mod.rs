@@ -11,6 +11,7 @@
 //! go back to the queue, to be resumed by the next start.
 
 mod queue;
+mod search;
 mod worker;
 mod writer;
 
@@ -75,7 +76,7 @@ impl JobSystem {
     pub fn start(db: Db, settings: WorkerSettings) -> JobSystem {
         let shared = Arc::new(Shared::default());
         let shutdown = CancellationToken::new();
-        let handles = (0..settings.workers.max(1))
+        let mut handles: Vec<_> = (0..settings.workers.max(1))
             .map(|n| {
                 let w = queue::WorkerLoop {
                     number: n,
@@ -87,6 +88,12 @@ impl JobSystem {
                 tokio::spawn(w.run())
             })
             .collect();
+        // The one-parameter searches of studies queue their next members.
+        handles.push(tokio::spawn(search::drive(
+            db,
+            shared.clone(),
+            shutdown.clone(),
+        )));
         JobSystem {
             shared,
             shutdown,

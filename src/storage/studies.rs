@@ -21,6 +21,8 @@ pub struct StudyRow {
     pub parameters: String,
     pub created: String,
     pub dismissed: bool,
+    /// The search and its state (JSON), for a search study.
+    pub search: Option<String>,
 }
 
 /// A member to insert.
@@ -38,6 +40,8 @@ pub struct NewStudy<'a> {
     pub name: &'a str,
     pub spec_json: &'a str,
     pub parameters_json: &'a str,
+    /// The search and its initial state (JSON), for a search study.
+    pub search_json: Option<&'a str>,
     pub process_id: &'a str,
     pub members: Vec<NewMember>,
 }
@@ -55,7 +59,7 @@ pub struct MemberRow {
 /// The columns of [`StudyRow`].
 macro_rules! study_columns {
     () => {
-        "seq, id, name, spec, parameters, created, dismissed"
+        "seq, id, name, spec, parameters, created, dismissed, search"
     };
 }
 
@@ -66,7 +70,8 @@ impl Db {
         let mut tx = write_tx(&self.pool).await?;
         let t = now();
         let row: StudyRow = sqlx::query_as(concat!(
-            "INSERT INTO studies (id, name, spec, parameters, created) VALUES (?, ?, ?, ?, ?) \
+            "INSERT INTO studies (id, name, spec, parameters, created, search) \
+             VALUES (?, ?, ?, ?, ?, ?) \
              RETURNING ",
             study_columns!()
         ))
@@ -75,13 +80,57 @@ impl Db {
         .bind(s.spec_json)
         .bind(s.parameters_json)
         .bind(&t)
+        .bind(s.search_json)
         .fetch_one(&mut *tx)
         .await?;
         for (index, m) in s.members.iter().enumerate() {
-            insert_member(&mut tx, &s, index, m, &t).await?;
+            insert_member(&mut tx, s.id, s.process_id, index, m, &t).await?;
         }
         tx.commit().await?;
         Ok(row)
+    }
+
+    /// The searches still going on: (study id, study body, search JSON) of the search studies
+    /// neither dismissed nor done.
+    pub async fn active_searches(&self) -> Result<Vec<(String, String, String)>, StorageError> {
+        Ok(sqlx::query_as(
+            "SELECT id, spec, search FROM studies WHERE search IS NOT NULL AND dismissed = 0 \
+             AND NOT json_extract(search, '$.done') ORDER BY seq",
+        )
+        .fetch_all(&self.pool)
+        .await?)
+    }
+
+    /// Stores a search's new state and, when it goes on, its next member (queued, or reusing
+    /// an identical finished job) after the study's last, in one transaction; nothing when
+    /// the study was dismissed meanwhile. Whether the state was stored.
+    pub async fn advance_search(
+        &self,
+        study_id: &str,
+        process_id: &str,
+        search_json: &str,
+        next: Option<NewMember>,
+    ) -> Result<bool, StorageError> {
+        let mut tx = write_tx(&self.pool).await?;
+        let stored = sqlx::query("UPDATE studies SET search = ? WHERE id = ? AND dismissed = 0")
+            .bind(search_json)
+            .bind(study_id)
+            .execute(&mut *tx)
+            .await?;
+        if stored.rows_affected() == 0 {
+            return Ok(false);
+        }
+        if let Some(m) = next {
+            let (index,): (i64,) = sqlx::query_as(
+                "SELECT COALESCE(MAX(study_index) + 1, 0) FROM jobs WHERE study_id = ?",
+            )
+            .bind(study_id)
+            .fetch_one(&mut *tx)
+            .await?;
+            insert_member(&mut tx, study_id, process_id, index as usize, &m, &now()).await?;
+        }
+        tx.commit().await?;
+        Ok(true)
     }
 
     /// Studies newest first, starting below the cursor `before_seq`; at most `limit`.
@@ -180,7 +229,8 @@ impl Db {
 /// Inserts member `index`: reusing a successful job with the same scenario, or queued.
 async fn insert_member(
     tx: &mut SqliteConnection,
-    s: &NewStudy<'_>,
+    study_id: &str,
+    process_id: &str,
     index: usize,
     m: &NewMember,
     t: &str,
@@ -204,14 +254,14 @@ async fn insert_member(
          study_id, study_index, study_values) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
     )
     .bind(&m.job_id)
-    .bind(s.process_id)
+    .bind(process_id)
     .bind(status)
     .bind(&m.scenario_json)
     .bind(&message)
     .bind(t)
     .bind(t)
     .bind(m.end_time_s)
-    .bind(s.id)
+    .bind(study_id)
     .bind(index as i64)
     .bind(&m.values_json)
     .execute(&mut *tx)

@@ -6,6 +6,7 @@
 use serde_json::{Map, Value};
 
 use super::pointer;
+use super::search::{self, Search};
 use crate::scenario::plan::{self, CostEstimate, Limits};
 use crate::scenario::{FieldError, Scenario};
 
@@ -27,6 +28,8 @@ pub struct Study {
     /// The varied pointers (empty for a list of members).
     pub parameters: Vec<String>,
     pub members: Vec<Member>,
+    /// The one-parameter search, when the study is one (its members so far: the range's ends).
+    pub search: Option<Search>,
 }
 
 /// What a server allows a study.
@@ -44,29 +47,35 @@ pub struct StudyLimits {
 
 impl Study {
     /// The estimated wall time of all members (s) on `solver_threads` threads per job.
+    /// A search is costed at its most evaluations, each the mean of its ends.
     pub fn estimated_seconds(&self, solver_threads: usize) -> f64 {
-        self.members
+        let sum: f64 = self
+            .members
             .iter()
             .map(|m| CostEstimate::of(&m.scenario, solver_threads).estimated_seconds)
-            .sum()
+            .sum();
+        match &self.search {
+            Some(s) => sum / 2.0 * search::evaluations_needed(s.range, s.tolerance) as f64,
+            None => sum,
+        }
     }
 }
 
-fn problem(pointer: impl Into<String>, reason: impl Into<String>) -> FieldError {
+pub(super) fn problem(pointer: impl Into<String>, reason: impl Into<String>) -> FieldError {
     FieldError {
         pointer: pointer.into(),
         reason: reason.into(),
     }
 }
 
-const MEMBERS: [&str; 5] = ["name", "base", "vary", "combine", "members"];
+const MEMBERS: [&str; 6] = ["name", "base", "vary", "combine", "members", "search"];
 
 /// Builds and checks every member of a study body.
 pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldError>> {
     let Some(obj) = body.as_object() else {
         return Err(vec![problem(
             "",
-            "a study is an object {\"name\", \"base\", \"vary\"} or {\"name\", \"members\"}",
+            "a study is an object {\"name\", \"base\", \"vary\"}, {\"name\", \"base\", \"search\"} or {\"name\", \"members\"}",
         )]);
     };
     let mut errors: Vec<FieldError> = obj
@@ -90,7 +99,25 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
             String::new()
         }
     };
+    let mut search = None;
     let built = match (obj.get("members"), obj.get("base")) {
+        _ if obj.contains_key("search")
+            && ["vary", "combine", "members"]
+                .iter()
+                .any(|k| obj.contains_key(*k)) =>
+        {
+            Err(vec![problem(
+                "/search",
+                "a search study has name, base and search: no vary, combine or members",
+            )])
+        }
+        (None, Some(base)) if obj.contains_key("search") => {
+            searched(obj, base, limits).map(|(s, m)| {
+                let parameters = vec![s.pointer.clone()];
+                search = Some(s);
+                (parameters, m)
+            })
+        }
         (Some(_), Some(_)) => Err(vec![problem(
             "/members",
             "give either members or base with vary, not both",
@@ -106,6 +133,7 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
         name,
         parameters,
         members,
+        search,
     });
     match study {
         Ok(study) if errors.is_empty() => {
@@ -126,7 +154,9 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
 
 /// The members count and the estimated cost of the whole study.
 fn study_limit_problems(study: &Study, limits: &StudyLimits) -> Vec<FieldError> {
-    let at = if study.parameters.is_empty() {
+    let at = if study.search.is_some() {
+        "/search"
+    } else if study.parameters.is_empty() {
         "/members"
     } else {
         "/vary"
@@ -180,6 +210,23 @@ fn listed(members: &Value, limits: &StudyLimits) -> Built {
     } else {
         Err(errors)
     }
+}
+
+/// `"base": <scenario>, "search": {...}`: the search and the ends of its range.
+fn searched(
+    obj: &Map<String, Value>,
+    base: &Value,
+    limits: &StudyLimits,
+) -> Result<(Search, Vec<Member>), Vec<FieldError>> {
+    let base = plan::accept(base, &limits.member)
+        .map_err(|e| e.into_iter().map(|e| e.under("/base")).collect::<Vec<_>>())?;
+    let canonical = serde_json::to_value(&base).expect("a scenario serialises");
+    search::parse(
+        &obj["search"],
+        &canonical,
+        &limits.member,
+        limits.max_members,
+    )
 }
 
 /// One `vary` axis: a pointer and its values.

@@ -1,11 +1,12 @@
 //! Design studies: many variants of one scenario (or a list of scenarios), solved as
 //! ordinary member jobs and read together. [`expand`] turns a study body into validated
 //! members, [`report`] derives the study's status and its results table, [`plots`] draws
-//! the study's figures.
+//! the study's figures, [`search`] the one-parameter search by bisection.
 
 pub mod expand;
 pub mod plots;
 pub mod pointer;
 pub mod report;
+pub mod search;
 
 pub use expand::{Member, Study, StudyLimits, expand};

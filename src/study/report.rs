@@ -65,6 +65,27 @@ impl Counts {
     }
 }
 
+impl Counts {
+    /// The status of a search study: `running` until the search is `done` (even between
+    /// members), then `failed` when a member failed or was dismissed, else `successful`
+    /// (whether or not a value was found).
+    pub fn search_status(&self, dismissed: bool, done: bool) -> StudyStatus {
+        if dismissed {
+            StudyStatus::Dismissed
+        } else if !done {
+            if self.accepted == self.total() {
+                StudyStatus::Accepted
+            } else {
+                StudyStatus::Running
+            }
+        } else if self.failed + self.dismissed > 0 {
+            StudyStatus::Failed
+        } else {
+            StudyStatus::Successful
+        }
+    }
+}
+
 /// One metric column: its name and where it sits in a stored job result.
 struct Metric {
     column: &'static str,
@@ -136,6 +157,23 @@ pub fn metric_columns() -> impl Iterator<Item = &'static str> {
         .iter()
         .map(|m| m.column)
         .chain(RATIOS.iter().map(|r| r.0))
+}
+
+/// The value of the metric column `column` for a member with the stored result `result`.
+pub fn metric(result: &Value, column: &str) -> Option<f64> {
+    let at = |name: &str| {
+        METRICS
+            .iter()
+            .find(|m| m.column == name)
+            .and_then(|m| number_at(result, m.path))
+    };
+    match RATIOS.iter().find(|r| r.0 == column) {
+        Some((_, num, den)) => match (at(num), at(den)) {
+            (Some(a), Some(b)) if b != 0.0 => Some(a / b),
+            _ => None,
+        },
+        None => at(column),
+    }
 }
 
 /// A member as the table needs it.

@@ -1,0 +1,130 @@
+//! The search driver: every [`TICK`], each search study that is neither dismissed nor done and
+//! whose members have all finished gets its state recomputed from the members' metric (see
+//! [`crate::study::search`]) and either its next member (the bracket's midpoint) or its end.
+//! The state lives in the studies table, so a restarted service resumes where it stopped.
+
+use std::sync::Arc;
+use std::time::Duration;
+
+use serde_json::{Value, json};
+use tokio_util::sync::CancellationToken;
+
+use super::Shared;
+use crate::scenario::parse_scenario;
+use crate::storage::{Db, MemberRow, NewMember};
+use crate::study::report;
+use crate::study::search::{Search, scenario_at};
+
+/// How often the searches are looked at.
+pub const TICK: Duration = Duration::from_millis(500);
+
+/// Drives the searches until `shutdown`.
+pub(crate) async fn drive(db: Db, shared: Arc<Shared>, shutdown: CancellationToken) {
+    let mut tick = tokio::time::interval(TICK);
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    loop {
+        tokio::select! {
+            _ = shutdown.cancelled() => return,
+            _ = tick.tick() => {}
+        }
+        if let Err(e) = advance_all(&db, &shared).await {
+            tracing::warn!(error = %e, "advancing the searches");
+        }
+    }
+}
+
+async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
+    for (id, spec, search) in db.active_searches().await? {
+        let mut search: Search = serde_json::from_str(&search)?;
+        let members = db.study_members(&id, true).await?;
+        if members
+            .iter()
+            .any(|m| matches!(m.job.status.as_str(), "accepted" | "running"))
+        {
+            continue;
+        }
+        let next = match evaluations(&search, &members) {
+            Ok(evaluated) => search.update(&evaluated),
+            Err(why) => {
+                search.fail(why);
+                None
+            }
+        };
+        let member = match next.map(|x| member_at(&spec, &search.pointer, x)) {
+            Some(Err(why)) => {
+                search.fail(why);
+                None
+            }
+            Some(Ok(m)) => Some(m),
+            None => None,
+        };
+        let queued = member.is_some();
+        let state = serde_json::to_string(&search)?;
+        if db
+            .advance_search(&id, crate::api::PROCESS_ID, &state, member)
+            .await?
+        {
+            if queued {
+                shared.wake.notify_one();
+            }
+            tracing::info!(study = %id, evaluations = search.evaluations, done = search.done,
+                bracket = ?search.bracket, "search advanced");
+        }
+    }
+    Ok(())
+}
+
+/// (parameter value, metric value) of every member; why not when a member failed or has no
+/// value of the metric.
+fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>, String> {
+    members
+        .iter()
+        .map(|m| {
+            let index = m.job.study_index.unwrap_or(0);
+            if m.job.status != "successful" {
+                return Err(format!("member {index} ({}) is {}", m.job.id, m.job.status));
+            }
+            let x = m
+                .values_json
+                .as_deref()
+                .and_then(|v| serde_json::from_str::<Value>(v).ok())
+                .and_then(|v| v.get(&search.pointer).and_then(Value::as_f64));
+            let metric = m
+                .result_json
+                .as_deref()
+                .and_then(|r| serde_json::from_str::<Value>(r).ok())
+                .and_then(|r| report::metric(&r, &search.target.metric));
+            match (x, metric) {
+                (Some(x), Some(v)) => Ok((x, v)),
+                _ => Err(format!(
+                    "member {index} ({}) has no value of {}",
+                    m.job.id, search.target.metric
+                )),
+            }
+        })
+        .collect()
+}
+
+/// The member with the searched parameter at `x`: the study's base with that value.
+fn member_at(spec: &str, pointer: &str, x: f64) -> Result<NewMember, String> {
+    let body: Value = serde_json::from_str(spec).map_err(|e| e.to_string())?;
+    let base = parse_scenario(&body["base"]).map_err(|e| format!("the base: {e:?}"))?;
+    let canonical = serde_json::to_value(&base).map_err(|e| e.to_string())?;
+    let doc = scenario_at(&canonical, pointer, x)?;
+    let scenario = parse_scenario(&doc).map_err(|e| {
+        let problems: Vec<String> =
+            e.0.iter()
+                .map(|p| format!("{}: {}", p.pointer, p.reason))
+                .collect();
+        format!(
+            "{pointer} = {x} gives an invalid scenario: {}",
+            problems.join("; ")
+        )
+    })?;
+    Ok(NewMember {
+        job_id: uuid::Uuid::new_v4().to_string(),
+        scenario_json: serde_json::to_string(&scenario).map_err(|e| e.to_string())?,
+        end_time_s: scenario.schedule.end_time_s,
+        values_json: json!({ pointer: x }).to_string(),
+    })
+}

@@ -1,0 +1,345 @@
+//! The one-parameter search of a study: `"search": {"pointer", "range": [lo, hi], "target":
+//! {"metric", "at_least" | "at_most"}, "tolerance"}` finds the smallest value of the parameter
+//! in the range that meets the target, by bisection (the metric is assumed monotone in the
+//! parameter). Each evaluation is a member job; the study's first two members are the ends of
+//! the range, lo and hi. A tighter starting bracket from the theory was not chosen: it is only
+//! available for `theory_…` metrics, whose own search costs no solver time anyway, and the ends
+//! of the range are what the user asked to be valid and checked.
+//!
+//! [`Search`] is both the question and its state, stored as one JSON document with the study
+//! and reported by `GET /studies/{id}`; [`Search::update`] recomputes the state from all the
+//! evaluations so far and names the next value to evaluate.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+use super::expand::{Member, problem};
+use super::{pointer, report};
+use crate::scenario::FieldError;
+use crate::scenario::plan::{self, Limits};
+
+/// The target a metric must meet: `at_least` or `at_most` a threshold.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    pub metric: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_least: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_most: Option<f64>,
+}
+
+impl Target {
+    /// Does the metric value `v` meet the target?
+    pub fn met_by(&self, v: f64) -> bool {
+        match (self.at_least, self.at_most) {
+            (Some(t), _) => v >= t,
+            (None, Some(t)) => v <= t,
+            (None, None) => false,
+        }
+    }
+}
+
+/// A search and its state.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Search {
+    pub pointer: String,
+    pub range: [f64; 2],
+    pub target: Target,
+    pub tolerance: f64,
+    /// The search has ended (found or not, or stopped by a failed member).
+    pub done: bool,
+    /// A value meeting the target was found.
+    pub found: bool,
+    /// The smallest value found to meet the target (when found).
+    pub answer: Option<f64>,
+    /// The largest value evaluated that does not meet the target and the smallest that does
+    /// (`null` where there is none); the range before its ends are evaluated.
+    pub bracket: [Option<f64>; 2],
+    /// Members evaluated so far.
+    pub evaluations: usize,
+    pub message: Option<String>,
+}
+
+/// Relative slack on the tolerance, so that a bracket of width `tolerance` up to rounding is
+/// narrow enough.
+const SLACK: f64 = 1e-9;
+
+/// Most evaluations a search of `range` to `tolerance` needs: the two ends and the midpoints
+/// until the bracket is no wider than the tolerance.
+pub fn evaluations_needed(range: [f64; 2], tolerance: f64) -> usize {
+    let halvings = ((range[1] - range[0]) / tolerance).log2() - SLACK;
+    2 + halvings.ceil().max(0.0) as usize
+}
+
+impl Search {
+    /// A new search (nothing evaluated).
+    pub fn new(pointer: String, range: [f64; 2], target: Target, tolerance: f64) -> Search {
+        Search {
+            pointer,
+            range,
+            target,
+            tolerance,
+            done: false,
+            found: false,
+            answer: None,
+            bracket: [Some(range[0]), Some(range[1])],
+            evaluations: 0,
+            message: None,
+        }
+    }
+
+    /// Ends the search unfound with `message`.
+    pub fn fail(&mut self, message: String) {
+        self.done = true;
+        self.found = false;
+        self.answer = None;
+        self.message = Some(message);
+    }
+
+    /// Recomputes the state from every evaluation so far, (parameter value, metric value),
+    /// the ends of the range among them; the next value to evaluate, if the search goes on.
+    pub fn update(&mut self, evaluated: &[(f64, f64)]) -> Option<f64> {
+        let [lo, hi] = self.range;
+        self.evaluations = evaluated.len();
+        let meeting = evaluated
+            .iter()
+            .filter(|(_, m)| self.target.met_by(*m))
+            .map(|e| e.0)
+            .reduce(f64::min);
+        let below = evaluated
+            .iter()
+            .filter(|(x, m)| !self.target.met_by(*m) && meeting.is_none_or(|b| *x < b))
+            .map(|e| e.0)
+            .reduce(f64::max);
+        self.bracket = [below, meeting];
+        let found = |s: &mut Search, b: f64, why: &str| {
+            s.done = true;
+            s.found = true;
+            s.answer = Some(b);
+            s.message = Some(why.to_string());
+            None
+        };
+        match (below, meeting) {
+            (_, Some(b)) if b <= lo => found(self, b, "the low end of the range meets the target"),
+            (Some(a), None) if a >= hi => {
+                self.fail("the high end of the range does not meet the target".into());
+                None
+            }
+            (Some(a), Some(b)) if b - a <= self.tolerance * (1.0 + SLACK) => {
+                found(self, b, "the bracket is within the tolerance")
+            }
+            (Some(a), Some(b)) => Some(0.5 * (a + b)),
+            _ if evaluated.len() < 2 => None,
+            _ => {
+                self.fail("the evaluations do not bracket the target".into());
+                None
+            }
+        }
+    }
+}
+
+/// The scenario JSON `canonical` with the searched parameter set to `x`.
+pub fn scenario_at(canonical: &Value, pointer: &str, x: f64) -> Result<Value, String> {
+    let mut doc = canonical.clone();
+    pointer::set(&mut doc, pointer, Value::from(x))?;
+    Ok(doc)
+}
+
+/// Checks `"search"` of a study body against the canonical base: the search and its first two
+/// members, the ends of the range.
+pub fn parse(
+    search: &Value,
+    canonical: &Value,
+    limits: &Limits,
+    max_members: usize,
+) -> Result<(Search, Vec<Member>), Vec<FieldError>> {
+    const KEYS: [&str; 4] = ["pointer", "range", "target", "tolerance"];
+    let Some(obj) = search.as_object() else {
+        return Err(vec![problem(
+            "/search",
+            "must be {\"pointer\", \"range\": [lo, hi], \"target\": {\"metric\", \"at_least\" | \"at_most\"}, \"tolerance\"}",
+        )]);
+    };
+    let mut errors: Vec<FieldError> = obj
+        .keys()
+        .filter(|k| !KEYS.contains(&k.as_str()))
+        .map(|k| problem(format!("/search/{k}"), "unknown member"))
+        .collect();
+    let pointer = match obj.get("pointer").and_then(Value::as_str) {
+        None => {
+            errors.push(problem(
+                "/search/pointer",
+                "required: a JSON pointer into the scenario",
+            ));
+            None
+        }
+        Some(p) => match pointer::member_mut(&mut canonical.clone(), p) {
+            Err(why) => {
+                errors.push(problem("/search/pointer", why));
+                None
+            }
+            Ok(v) if !v.is_number() => {
+                errors.push(problem(
+                    "/search/pointer",
+                    format!("{p} is {v} in the base, not a number"),
+                ));
+                None
+            }
+            Ok(_) => Some(p.to_string()),
+        },
+    };
+    let range = match obj
+        .get("range")
+        .and_then(Value::as_array)
+        .map(|r| r.as_slice())
+    {
+        Some([a, b]) => match (a.as_f64(), b.as_f64()) {
+            (Some(lo), Some(hi)) if lo < hi => Some([lo, hi]),
+            _ => {
+                errors.push(problem(
+                    "/search/range",
+                    "must be two numbers [lo, hi] with lo < hi",
+                ));
+                None
+            }
+        },
+        _ => {
+            errors.push(problem(
+                "/search/range",
+                "required: two numbers [lo, hi] with lo < hi",
+            ));
+            None
+        }
+    };
+    let target = parse_target(obj.get("target"), &mut errors);
+    let tolerance = match obj.get("tolerance").and_then(Value::as_f64) {
+        Some(t) if t > 0.0 && t.is_finite() => Some(t),
+        _ => {
+            errors.push(problem("/search/tolerance", "required: a number > 0"));
+            None
+        }
+    };
+    let (Some(pointer), Some(range), Some(target), Some(tolerance)) =
+        (pointer, range, target, tolerance)
+    else {
+        return Err(errors);
+    };
+    let needed = evaluations_needed(range, tolerance);
+    if needed > max_members {
+        errors.push(problem(
+            "/search/tolerance",
+            format!("the search needs up to {needed} evaluations, more than this server's limit of {max_members} members"),
+        ));
+    }
+    let mut members = Vec::new();
+    for (i, x) in range.into_iter().enumerate() {
+        let doc = scenario_at(canonical, &pointer, x).expect("checked against the base");
+        match plan::accept(&doc, limits) {
+            Ok(scenario) => members.push(Member {
+                scenario,
+                values: vec![(pointer.clone(), Value::from(x))],
+            }),
+            Err(problems) => errors.extend(problems.into_iter().map(|p| {
+                problem(
+                    format!("/search/range/{i}"),
+                    format!("{pointer} = {x} gives {}: {}", p.pointer, p.reason),
+                )
+            })),
+        }
+    }
+    if errors.is_empty() {
+        Ok((Search::new(pointer, range, target, tolerance), members))
+    } else {
+        Err(errors)
+    }
+}
+
+fn parse_target(target: Option<&Value>, errors: &mut Vec<FieldError>) -> Option<Target> {
+    let Some(obj) = target.and_then(Value::as_object) else {
+        errors.push(problem(
+            "/search/target",
+            "required: {\"metric\": <results column>, \"at_least\" | \"at_most\": <number>}",
+        ));
+        return None;
+    };
+    let before = errors.len();
+    for k in obj
+        .keys()
+        .filter(|k| !["metric", "at_least", "at_most"].contains(&k.as_str()))
+    {
+        errors.push(problem(format!("/search/target/{k}"), "unknown member"));
+    }
+    let metric = obj.get("metric").and_then(Value::as_str);
+    if !metric.is_some_and(|m| report::metric_columns().any(|c| c == m)) {
+        let columns: Vec<&str> = report::metric_columns().collect();
+        errors.push(problem(
+            "/search/target/metric",
+            format!(
+                "must be one of the results table's metrics: {}",
+                columns.join(", ")
+            ),
+        ));
+    }
+    let bound = |k: &str| obj.get(k).map(|v| v.as_f64().filter(|x| x.is_finite()));
+    let (at_least, at_most) = (bound("at_least"), bound("at_most"));
+    for (k, v) in [("at_least", at_least), ("at_most", at_most)] {
+        if v == Some(None) {
+            errors.push(problem(format!("/search/target/{k}"), "must be a number"));
+        }
+    }
+    if at_least.is_some() == at_most.is_some() {
+        errors.push(problem(
+            "/search/target",
+            "give exactly one of at_least and at_most",
+        ));
+    }
+    (errors.len() == before).then(|| Target {
+        metric: metric.unwrap_or_default().to_string(),
+        at_least: at_least.flatten(),
+        at_most: at_most.flatten(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn search() -> Search {
+        let target = Target {
+            metric: "froude".into(),
+            at_least: Some(3.3),
+            at_most: None,
+        };
+        Search::new("/inflow/froude".into(), [2.0, 6.0], target, 0.5)
+    }
+
+    /// Bisection on the identity metric: the smallest value ≥ 3.3 to within 0.5.
+    #[test]
+    fn bisection_brackets_the_crossing() {
+        let mut s = search();
+        let mut evaluated = vec![(2.0, 2.0), (6.0, 6.0)];
+        let mut xs = Vec::new();
+        while let Some(x) = s.update(&evaluated) {
+            xs.push(x);
+            evaluated.push((x, x));
+        }
+        assert_eq!(xs, [4.0, 3.0, 3.5]);
+        assert!(s.done && s.found);
+        assert_eq!(s.answer, Some(3.5));
+        assert_eq!(s.bracket, [Some(3.0), Some(3.5)]);
+        assert_eq!(s.evaluations, evaluations_needed([2.0, 6.0], 0.5));
+        assert_eq!(s.evaluations, 5);
+    }
+
+    #[test]
+    fn ends_decide_early() {
+        let mut s = search();
+        assert_eq!(s.update(&[(2.0, 4.0), (6.0, 6.0)]), None);
+        assert!(s.found && s.done);
+        assert_eq!(s.answer, Some(2.0));
+        let mut s = search();
+        assert_eq!(s.update(&[(2.0, 1.0), (6.0, 2.0)]), None);
+        assert!(s.done && !s.found);
+        assert_eq!(s.bracket, [Some(6.0), None]);
+    }
+}
