@@ -12,6 +12,7 @@
 
 mod queue;
 mod retry;
+mod search;
 mod worker;
 mod writer;
 
@@ -79,7 +80,7 @@ impl JobSystem {
     pub fn start(db: Db, settings: WorkerSettings) -> JobSystem {
         let shared = Arc::new(Shared::default());
         let shutdown = CancellationToken::new();
-        let handles = (0..settings.workers.max(1))
+        let mut handles: Vec<_> = (0..settings.workers.max(1))
             .map(|n| {
                 let w = queue::WorkerLoop {
                     number: n,
@@ -91,6 +92,12 @@ impl JobSystem {
                 tokio::spawn(w.run())
             })
             .collect();
+        // The one-parameter searches of studies queue their next members.
+        handles.push(tokio::spawn(search::drive(
+            db,
+            shared.clone(),
+            shutdown.clone(),
+        )));
         JobSystem {
             shared,
             shutdown,
