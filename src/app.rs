@@ -26,9 +26,15 @@ impl Application {
     /// Opens and migrates the database, requeues jobs a previous process left running,
     /// starts the workers and binds the listener (port 0 picks a free port).
     pub async fn build(config: ServeArgs) -> anyhow::Result<Application> {
+        config.validate()?;
         let db = Db::open(&config.database, config.db_connections, config.db_busy_timeout())
             .await
-            .with_context(|| format!("opening the database {}", config.database.display()))?;
+            .with_context(|| {
+                format!(
+                    "opening the database {} (CHUTEFLOW_DATABASE, --database)",
+                    config.database.display()
+                )
+            })?;
         let requeued = db
             .requeue_running("requeued after a server restart")
             .await?;
@@ -52,7 +58,7 @@ impl Application {
         );
         let listener = TcpListener::bind(&config.bind)
             .await
-            .with_context(|| format!("binding {}", config.bind))?;
+            .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
         let state = AppState::new(db.clone(), jobs.handle(), config)?;
         let stop = CancellationToken::new();

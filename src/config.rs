@@ -59,6 +59,41 @@ pub struct ServeArgs {
     pub storage_retry_s: f64,
 }
 
+/// A setting that makes no sense, named by its variable and flag.
+#[derive(Debug, thiserror::Error)]
+#[error("{var} (--{flag}) {reason} (got {got})")]
+pub struct ConfigError {
+    pub var: &'static str,
+    pub flag: String,
+    pub reason: String,
+    pub got: String,
+}
+
+/// Fails with a [`ConfigError`] for `var` unless `ok`.
+fn require(ok: bool, var: &'static str, reason: &str, got: impl std::fmt::Display) -> Result<(), ConfigError> {
+    if ok {
+        return Ok(());
+    }
+    let flag = var.trim_start_matches("CHUTEFLOW_").to_lowercase().replace('_', "-");
+    Err(ConfigError {
+        var,
+        flag,
+        reason: reason.into(),
+        got: got.to_string(),
+    })
+}
+
+/// Fails unless `s` is a finite number of seconds in `[min, max]` (strictly above 0 when
+/// `min` is 0 and `positive`).
+fn seconds(var: &'static str, s: f64, positive: bool, max: f64) -> Result<(), ConfigError> {
+    let (ok, range) = if positive {
+        (s > 0.0 && s <= max, format!("must be a finite number of seconds > 0 and <= {max}"))
+    } else {
+        (s >= 0.0 && s <= max, format!("must be a finite number of seconds >= 0 and <= {max}"))
+    };
+    require(ok, var, &range, s)
+}
+
 /// Wrapper to parse [`ServeArgs`] on their own (from the environment only).
 #[derive(Parser)]
 struct EnvOnly {
@@ -90,6 +125,35 @@ impl ServeArgs {
             max_cells: self.max_cells,
             max_snapshots: self.max_snapshots,
         }
+    }
+
+    /// Checks every setting that clap's parsing lets through (non-finite or out-of-range
+    /// numbers, limits of 0, unusable CORS origins), naming the first bad one.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        seconds("CHUTEFLOW_CHECKPOINT_INTERVAL_S", self.checkpoint_interval_s, true, 1e6)?;
+        seconds("CHUTEFLOW_DB_BUSY_TIMEOUT_S", self.db_busy_timeout_s, false, 3600.0)?;
+        seconds("CHUTEFLOW_STORAGE_RETRY_S", self.storage_retry_s, false, 86_400.0)?;
+        let at_least_one = "must be at least 1";
+        require(self.max_body_bytes >= 1, "CHUTEFLOW_MAX_BODY_BYTES", at_least_one, self.max_body_bytes)?;
+        require(self.max_cells >= 16, "CHUTEFLOW_MAX_CELLS", "must be at least 16 (a 4 × 4 grid)", self.max_cells)?;
+        require(self.max_snapshots >= 1, "CHUTEFLOW_MAX_SNAPSHOTS", at_least_one, self.max_snapshots)?;
+        require(self.max_queued >= 1, "CHUTEFLOW_MAX_QUEUED", at_least_one, self.max_queued)?;
+        require(
+            (1..=1000).contains(&self.db_connections),
+            "CHUTEFLOW_DB_CONNECTIONS",
+            "must be between 1 and 1000",
+            self.db_connections,
+        )?;
+        for origin in &self.cors_origins {
+            let o = origin.trim();
+            require(
+                o.is_empty() || o == "*" || axum::http::HeaderValue::from_str(o).is_ok(),
+                "CHUTEFLOW_CORS_ORIGINS",
+                "must be origins (scheme://host[:port]) or *, comma-separated",
+                format!("{o:?}"),
+            )?;
+        }
+        Ok(())
     }
 
     /// The checkpoint interval as a duration (at least 10 ms).

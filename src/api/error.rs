@@ -113,8 +113,16 @@ pub fn problem(
 impl IntoResponse for ApiError {
     fn into_response(self) -> Response {
         let status = self.status();
-        if status.is_server_error() {
-            tracing::error!(error = %self, "request failed");
+        // Logged once, here (the trace layer logs failures at debug only). A full queue or
+        // a client's mistake is not a server error; storage trouble is a warning, with its
+        // own log lines from the storage side.
+        match &self {
+            ApiError::Internal(_) | ApiError::Storage(StorageError::Corrupt(_)) => {
+                tracing::error!(error = %self, "request failed")
+            }
+            ApiError::Storage(_) => tracing::warn!(error = %self, "request refused: storage unavailable"),
+            ApiError::QueueFull(_) => tracing::info!(error = %self, "request refused"),
+            _ => tracing::debug!(error = %self, status = status.as_u16(), "request refused"),
         }
         let extra = match &self {
             ApiError::InvalidScenario(errors) => Some(("errors", json!(errors))),

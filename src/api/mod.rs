@@ -39,6 +39,7 @@ struct Inner {
     db: Db,
     jobs: JobHandle,
     config: ServeArgs,
+    access: auth::Access,
     threads_per_job: usize,
     process_description: serde_json::Value,
 }
@@ -47,6 +48,7 @@ impl AppState {
     /// The handlers' state over a database and a worker pool.
     pub(crate) fn new(db: Db, jobs: JobHandle, config: ServeArgs) -> anyhow::Result<AppState> {
         Ok(AppState(Arc::new(Inner {
+            access: auth::Access::from_config(&config)?,
             db,
             jobs,
             threads_per_job: config.threads_per_job(),
@@ -67,8 +69,8 @@ impl AppState {
     pub fn threads_per_job(&self) -> usize {
         self.0.threads_per_job
     }
-    pub fn token(&self) -> Option<&str> {
-        self.0.config.token.as_deref().filter(|t| !t.is_empty())
+    pub fn access(&self) -> &auth::Access {
+        &self.0.access
     }
     pub fn process_description(&self) -> &serde_json::Value {
         &self.0.process_description
@@ -124,7 +126,10 @@ pub(crate) fn router(state: AppState) -> Router {
         .fallback(meta::not_found)
         .layer(axum::middleware::map_response(error::problemize))
         .layer(DefaultBodyLimit::max(body_limit))
-        .layer(TraceLayer::new_for_http())
+        .layer(TraceLayer::new_for_http().on_failure(
+            // ApiError logs each failure once, at a level fitting its cause.
+            tower_http::trace::DefaultOnFailure::new().level(tracing::Level::DEBUG),
+        ))
         .with_state(state);
     match cors {
         Some(cors) => router.layer(cors),
