@@ -46,6 +46,11 @@ impl Access {
         };
         Ok(Access { token })
     }
+
+    /// Whether writes need a token.
+    pub fn token_required(&self) -> bool {
+        self.token.is_some()
+    }
 }
 
 /// The credentials of a request: `Authorization: <scheme> <token>` with a Bearer scheme in

@@ -188,7 +188,7 @@ pub async fn config(State(state): State<AppState>) -> Json<Value> {
     Json(json!({
         "version": env!("CARGO_PKG_VERSION"),
         "studies": studies_routed(),
-        "token_required": state.token().is_some(),
+        "token_required": state.access().token_required(),
         "limits": {
             "max_cells": c.max_cells,
             "max_snapshots": c.max_snapshots,
