@@ -219,8 +219,8 @@ def test_job(driver, args, screens, expected_statuses):
     paths = driver.execute_script("return [...document.querySelectorAll('#timeseries-plots svg.ts-plot path.series')].map(p => p.getAttribute('d').length)")
     check("the time-series plots are drawn", len(paths) >= 3 and max(paths) > 20, paths)
 
-    status, results = api(base, f"/jobs/{job_id}/results")
-    doc = results.get("result", results) if isinstance(results, dict) else {}
+    status, doc = api(base, f"/jobs/{job_id}/results/result")
+    doc = doc if isinstance(doc, dict) else {}
     rows = driver.find_elements(By.CSS_SELECTOR, "#theory-table tbody tr")
     problems = []
     for row in rows:

@@ -95,8 +95,8 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         // The member is an ordinary job that knows its study.
         let (_, status) = app.get_json(&format!("/jobs/{job}")).await;
         assert_eq!(status["study"], json!({"studyID": id, "index": k}));
-        let (_, result) = app.get_json(&format!("/jobs/{job}/results")).await;
-        let result = result.get("result").cloned().unwrap_or(result);
+        // The `result` output: `/results` itself is raw multipart for a member (OGC default).
+        let (_, result) = app.get_json(&format!("/jobs/{job}/results/result")).await;
         assert_eq!(row[slope_col], values[k]["/slope_deg"]);
         for (col, path) in [
             ("froude", ["inflow", "froude"]),

@@ -180,7 +180,3 @@ export async function scenarios(ids) {
   return Object.fromEntries(ids.map((id) => [id, scenarioCache.get(id) || null]));
 }
 
-/** The rich result document: the OGC engineer may move it under `result`. */
-export function resultDoc(doc) {
-  return (doc && doc.result) || doc;
-}

@@ -3,7 +3,7 @@
 // the downloads. Polls every 2 s while the job is queued or running (status, and while it
 // runs the time series and snapshot list: 1.5 requests/s), then stops.
 
-import { getJSON, getJSONOr404, quietCheck, scenarios, del, download, resultDoc, ApiError } from './api.js';
+import { getJSON, getJSONOr404, quietCheck, scenarios, del, download, ApiError } from './api.js';
 import { FieldViewer } from './field_controls.js';
 import { timeSeriesPlots, theoryTable, resultGroups } from './job_results.js';
 import { summaryTable, scenarioSketch } from './scenario_view.js';
@@ -112,7 +112,9 @@ export async function jobPage(view, { id, config }) {
   async function showResults() {
     let doc;
     try {
-      doc = resultDoc(await getJSON(`/jobs/${id}/results`));
+      // The `result` output itself: `/results` is presented as the job's execute request asked
+      // (raw multipart by default), so it is not always one JSON document.
+      doc = await getJSON(`/jobs/${id}/results/result`);
     } catch (e) {
       resultsBox.replaceChildren(el('p', { class: 'field-error', text: e.message }));
       return;
@@ -128,7 +130,7 @@ export async function jobPage(view, { id, config }) {
       el('a', { href: `/jobs/${id}/snapshots`, target: '_blank' }, 'snapshot list (JSON)'),
     ];
     if (job.status === 'successful') {
-      items.unshift(el('a', { href: `/jobs/${id}/results`, target: '_blank' }, 'results (JSON)'));
+      items.unshift(el('a', { href: `/jobs/${id}/results/result`, target: '_blank' }, 'results (JSON)'));
       for (const f of ['h', 'u', 'v', 'static']) items.push(el('a', { href: `/jobs/${id}/results/deposit?field=${f}`, download: `${shortId(id)}-deposit-${f}.npy` }, `deposit ${f} (NPY)`));
       items.push(el('button', { type: 'button', class: 'link', onclick: () => download(`/jobs/${id}/results/deposit?field=h`, 'image/png', `${shortId(id)}-deposit-h.png`) }, 'deposit h (PNG)'));
     }
