@@ -19,7 +19,7 @@ use super::request::Execution;
 use crate::storage::{Db, PendingNotification, StorageError};
 
 /// How often the database is read for status changes to tell.
-pub const POLL_INTERVAL: Duration = Duration::from_millis(250);
+const POLL_INTERVAL: Duration = Duration::from_millis(250);
 /// Attempts per callback, and the wait after each failed one.
 const ATTEMPTS: u32 = 3;
 const RETRY_AFTER: Duration = Duration::from_secs(2);
@@ -39,7 +39,7 @@ pub fn check_uri(uri: &str, allowed: &[String]) -> Result<(), String> {
         .iter()
         .map(|a| a.trim().to_ascii_lowercase())
         .any(|a| a == host || a == format!("{host}:{port}"));
-    match (listed, allowed.iter().all(|a| a.trim().is_empty())) {
+    match (listed, none_allowed(allowed)) {
         (true, _) => Ok(()),
         (false, true) => {
             Err("this server sends no callbacks (CHUTEFLOW_CALLBACK_HOSTS is empty)".into())
@@ -50,8 +50,18 @@ pub fn check_uri(uri: &str, allowed: &[String]) -> Result<(), String> {
     }
 }
 
-/// Starts the notifier; it stops when the guard is dropped.
+/// An empty allow-list (unset, or only blank entries).
+fn none_allowed(allowed: &[String]) -> bool {
+    allowed.iter().all(|a| a.trim().is_empty())
+}
+
+/// Starts the notifier; it stops when the guard is dropped. Without allowed hosts nothing
+/// could be called back, and nothing runs.
 pub fn start(db: Db, allowed: Vec<String>) -> anyhow::Result<DropGuard> {
+    let stop = CancellationToken::new();
+    if none_allowed(&allowed) {
+        return Ok(stop.drop_guard());
+    }
     let client = reqwest::Client::builder()
         .connect_timeout(CONNECT_TIMEOUT)
         .timeout(REQUEST_TIMEOUT)
@@ -59,7 +69,6 @@ pub fn start(db: Db, allowed: Vec<String>) -> anyhow::Result<DropGuard> {
         .no_proxy()
         .user_agent(concat!("chuteflow/", env!("CARGO_PKG_VERSION")))
         .build()?;
-    let stop = CancellationToken::new();
     let notifier = Notifier {
         db,
         client,

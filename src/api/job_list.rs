@@ -13,6 +13,7 @@ use super::AppState;
 use super::error::ApiError;
 use super::extract::Query;
 use super::jobs::status_info;
+use super::negotiate;
 use crate::storage::{JobFilter, JobStatus};
 
 pub const DEFAULT_LIMIT: u32 = 100;
@@ -71,8 +72,7 @@ impl ListQuery {
                 "maxDuration" => q.filter.max_duration_s = Some(seconds(&key, &value)?),
                 "limit" => q.limit = limit(&value)?,
                 "cursor" => q.cursor = Some(cursor(&value)?),
-                "f" if value == "json" => {}
-                "f" => return Err(bad("f: this list is offered as json only")),
+                "f" => negotiate::json_only(Some(&value))?,
                 _ => return Err(bad(format!("unknown query parameter {key:?}"))),
             }
             if !["limit", "cursor", "f"].contains(&key.as_str()) {

@@ -8,6 +8,7 @@ use serde_json::{Value, json};
 
 use super::error::ApiError;
 use super::extract::{KnownProcess, Query};
+use super::negotiate;
 use super::openapi::{HTML_TYPE, JSON_TYPE, YAML_TYPE};
 use super::outputs::Output;
 use super::{AppState, PROCESS_ID};
@@ -125,11 +126,7 @@ pub async fn processes(Query(q): Query<ProcessesQuery>) -> Result<Json<Value>, A
         let message = format!("limit must be between 1 and {MAX_PROCESSES_LIMIT}");
         return Err(ApiError::BadRequest(message));
     }
-    if q.f.as_deref().is_some_and(|f| f != "json") {
-        return Err(ApiError::BadRequest(
-            "f: this list is offered as json only".into(),
-        ));
-    }
+    negotiate::json_only(q.f.as_deref())?;
     Ok(Json(json!({
         "processes": [process_summary()],
         "links": [link("/processes", "self", "application/json", "processes")],

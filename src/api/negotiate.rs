@@ -32,6 +32,16 @@ pub fn choose(headers: &HeaderMap, offered: &[&'static str]) -> Result<&'static 
     })
 }
 
+/// `f=json` (or no `f`): the only format of the JSON documents.
+pub fn json_only(f: Option<&str>) -> Result<(), ApiError> {
+    match f {
+        None | Some("json") => Ok(()),
+        Some(_) => Err(ApiError::BadRequest(
+            "f: this resource is offered as json only".into(),
+        )),
+    }
+}
+
 /// The short name of a field media type.
 pub fn field_format(media: &str) -> Option<&'static str> {
     FIELD_FORMATS

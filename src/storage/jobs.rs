@@ -3,9 +3,8 @@
 //! Status transitions are guarded in SQL (`WHERE status = ...`) so that a worker never
 //! overwrites a dismissal and two workers never claim the same job.
 
-use serde::{Deserialize, Serialize};
-
 use chrono::{DateTime, Utc};
+use serde::{Deserialize, Serialize};
 
 use super::StorageError;
 use super::blobs::{self, BlobKind, PackedFields};
