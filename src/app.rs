@@ -2,6 +2,7 @@
 //! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]).
 
 use std::net::SocketAddr;
+use std::time::Duration;
 
 use anyhow::Context;
 use tokio::net::TcpListener;
@@ -12,6 +13,13 @@ use crate::api::{AppState, router};
 use crate::config::ServeArgs;
 use crate::jobs::{JobSystem, WorkerSettings};
 use crate::storage::Db;
+
+/// How long a shutdown waits for the workers to checkpoint and requeue their jobs.
+pub const JOBS_GRACE: Duration = Duration::from_secs(7);
+/// How long it then waits for open HTTP connections to finish.
+pub const HTTP_GRACE: Duration = Duration::from_secs(1);
+/// How long it waits for the database connections to close.
+pub const DB_GRACE: Duration = Duration::from_secs(1);
 
 /// The running service: HTTP server and worker pool on one database.
 pub struct Application {
@@ -95,14 +103,28 @@ impl Application {
         self.shutdown().await
     }
 
-    /// Stops taking requests and work, checkpoints running jobs and requeues them.
+    /// Stops taking requests and work, checkpoints running jobs and requeues them; within
+    /// [`JOBS_GRACE`] + [`HTTP_GRACE`] + [`DB_GRACE`] (under a container's default 10 s):
+    /// a solver still busy then (e.g. in its set-up) is left, and its job, still `running`,
+    /// is requeued by the next start; connections still open are dropped.
     pub async fn shutdown(self) -> anyhow::Result<()> {
         self.stop.cancel();
-        self.jobs.shutdown().await;
-        let served = self.server.await;
-        self.db.close().await;
+        if tokio::time::timeout(JOBS_GRACE, self.jobs.shutdown())
+            .await
+            .is_err()
+        {
+            tracing::warn!(
+                "a solver did not stop within {JOBS_GRACE:?}; its job is requeued at the next start"
+            );
+        }
+        let served = tokio::time::timeout(HTTP_GRACE, self.server).await;
+        if tokio::time::timeout(DB_GRACE, self.db.close()).await.is_err() {
+            tracing::warn!("database connections still busy at exit");
+        }
         tracing::info!("stopped");
-        served??;
+        if let Ok(served) = served {
+            served??;
+        }
         Ok(())
     }
 }
@@ -135,8 +157,11 @@ pub fn serve_blocking(args: ServeArgs) -> anyhow::Result<()> {
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
-    runtime.block_on(async {
+    let result = runtime.block_on(async {
         let app = Application::build(args).await?;
         app.run_until_stopped().await
-    })
+    });
+    // Blocking-pool work still running (a compression, a stuck write) must not delay the exit.
+    runtime.shutdown_timeout(Duration::from_millis(500));
+    result
 }

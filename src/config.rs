@@ -35,6 +35,10 @@ pub struct ServeArgs {
     /// Most snapshots one job may store (end_time_s / snapshot_interval_s + 1).
     #[arg(long, env = "CHUTEFLOW_MAX_SNAPSHOTS", default_value_t = 200)]
     pub max_snapshots: usize,
+    /// Longest estimated wall time of one job (s, set-up and solving on this server's
+    /// solver threads); longer runs get 422 naming the members that drive the cost.
+    #[arg(long, env = "CHUTEFLOW_MAX_JOB_SECONDS", default_value_t = 14_400.0)]
+    pub max_job_seconds: f64,
     /// Most jobs waiting in the queue; further submissions get 503 with Retry-After.
     #[arg(long, env = "CHUTEFLOW_MAX_QUEUED", default_value_t = 100)]
     pub max_queued: usize,
@@ -124,6 +128,8 @@ impl ServeArgs {
         Limits {
             max_cells: self.max_cells,
             max_snapshots: self.max_snapshots,
+            max_job_seconds: self.max_job_seconds,
+            solver_threads: self.threads_per_job(),
         }
     }
 
@@ -133,6 +139,7 @@ impl ServeArgs {
         seconds("CHUTEFLOW_CHECKPOINT_INTERVAL_S", self.checkpoint_interval_s, true, 1e6)?;
         seconds("CHUTEFLOW_DB_BUSY_TIMEOUT_S", self.db_busy_timeout_s, false, 3600.0)?;
         seconds("CHUTEFLOW_STORAGE_RETRY_S", self.storage_retry_s, false, 86_400.0)?;
+        seconds("CHUTEFLOW_MAX_JOB_SECONDS", self.max_job_seconds, true, 1e9)?;
         let at_least_one = "must be at least 1";
         require(self.max_body_bytes >= 1, "CHUTEFLOW_MAX_BODY_BYTES", at_least_one, self.max_body_bytes)?;
         require(self.max_cells >= 16, "CHUTEFLOW_MAX_CELLS", "must be at least 16 (a 4 × 4 grid)", self.max_cells)?;

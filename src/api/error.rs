@@ -146,17 +146,26 @@ impl IntoResponse for ApiError {
     }
 }
 
-/// Middleware: error responses produced outside the handlers (405 from the router, ...)
-/// without a body type get a problem+json body; their headers (e.g. `Allow`) are kept.
+/// Middleware: error responses produced outside the handlers (405 from the router, axum's
+/// plain-text rejections such as a path segment that is not UTF-8, ...) get a problem+json
+/// body; a plain-text body becomes the `detail`, and their headers (e.g. `Allow`) are kept.
 pub async fn problemize(response: Response) -> Response {
     let status = response.status();
+    let plain = response
+        .headers()
+        .get(header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.starts_with("text/plain"));
     if !(status.is_client_error() || status.is_server_error())
-        || response.headers().contains_key(header::CONTENT_TYPE)
+        || (response.headers().contains_key(header::CONTENT_TYPE) && !plain)
     {
         return response;
     }
-    let (mut parts, _) = response.into_parts();
+    let (mut parts, body) = response.into_parts();
+    let text = axum::body::to_bytes(body, 16 * 1024).await.unwrap_or_default();
+    let text = String::from_utf8_lossy(&text);
     let detail = match status {
+        _ if !text.trim().is_empty() => text.trim(),
         StatusCode::METHOD_NOT_ALLOWED => "this method is not allowed on this resource",
         StatusCode::NOT_FOUND => "no such resource",
         _ => status.canonical_reason().unwrap_or("error"),

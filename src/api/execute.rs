@@ -22,7 +22,7 @@ pub async fn execute(
     _auth: Authorized,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
-    let scenario = checked_scenario(state.config(), &body)?;
+    let scenario = checked_off_runtime(&state, body).await?;
     let id = uuid::Uuid::new_v4().to_string();
     let stored = serde_json::to_string(&scenario).map_err(anyhow::Error::from)?;
     let max_queued = state.config().max_queued;
@@ -51,7 +51,7 @@ pub async fn validate(
     State(state): State<AppState>,
     JsonBody(body): JsonBody,
 ) -> Result<Json<Value>, ApiError> {
-    let scenario = checked_scenario(state.config(), &body)?;
+    let scenario = checked_off_runtime(&state, body).await?;
     let (h0, u0, froude) = scenario.inflow_state();
     let predictions = theory::predict(&scenario.theory_input());
     Ok(Json(json!({
@@ -61,6 +61,15 @@ pub async fn validate(
         "theory": predictions,
         "cost": CostEstimate::of(&scenario, state.threads_per_job()),
     })))
+}
+
+/// [`checked_scenario`] on the blocking pool: validating and rasterising large polygons is
+/// CPU work that must not stall the async runtime.
+async fn checked_off_runtime(state: &AppState, body: Value) -> Result<Scenario, ApiError> {
+    let config = state.config().clone();
+    tokio::task::spawn_blocking(move || checked_scenario(&config, &body))
+        .await
+        .map_err(anyhow::Error::from)?
 }
 
 /// Parses and validates `{"inputs": <scenario>}` and applies this server's limits; every

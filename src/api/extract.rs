@@ -57,3 +57,13 @@ pub fn job_id(raw: &str) -> Result<String, ApiError> {
         .map(|u| u.to_string())
         .map_err(|_| ApiError::NoSuchJob(raw.to_string()))
 }
+
+/// Middleware of the routes that answer only JSON: 406 problem+json, before the handler
+/// runs (nothing is created), when the `Accept` header excludes `application/json`.
+pub async fn json_only(
+    req: Request,
+    next: axum::middleware::Next,
+) -> Result<axum::response::Response, ApiError> {
+    super::negotiate::choose(req.headers(), &[super::negotiate::JSON])?;
+    Ok(next.run(req).await)
+}

@@ -106,6 +106,15 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
     ]
 }
 
+/// Routes that choose among several media types themselves; every other one answers only
+/// JSON (406 to an `Accept` without it).
+const NEGOTIATED: [&str; 4] = [
+    "/openapi.yaml",
+    "/jobs/{jobId}/timeseries",
+    "/jobs/{jobId}/results/deposit",
+    "/jobs/{jobId}/snapshots/{index}/{field}",
+];
+
 /// `(METHOD, path)` of every route, for checking against the OpenAPI document.
 pub fn route_table() -> Vec<(String, &'static str)> {
     routes()
@@ -118,6 +127,11 @@ pub fn route_table() -> Vec<(String, &'static str)> {
 pub(crate) fn router(state: AppState) -> Router {
     let mut router = Router::new();
     for (_, path, handler) in routes() {
+        let handler = if NEGOTIATED.contains(&path) {
+            handler
+        } else {
+            handler.route_layer(axum::middleware::from_fn(extract::json_only))
+        };
         router = router.route(path, handler);
     }
     let cors = cors_layer(&state.config().cors_origins);

@@ -75,6 +75,14 @@ const WRITER_GONE: &str = "storing the job's outputs failed (see the server log)
 
 fn run_inner(job: JobRun) -> Outcome {
     let started = Instant::now();
+    // The set-up (rasterising the obstacles) does not look at the flags; see them first.
+    if job.cancel.load(Ordering::SeqCst) {
+        return Outcome::Cancelled;
+    }
+    if job.shutdown.is_cancelled() {
+        let time_s = job.checkpoint.as_ref().map_or(0.0, |c| c.0);
+        return Outcome::Interrupted { time_s };
+    }
     let (mut run, resumed_from_s) = match start(&job) {
         Ok(r) => r,
         Err(e) => return Outcome::Failed(e),

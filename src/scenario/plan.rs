@@ -15,6 +15,13 @@ use crate::solver::material::GRAVITY;
 /// benchmark's 1.2e8 cell-steps/s on 2 threads of this machine (its medians are 1.28–1.41e8,
 /// docs/performance.md), shared evenly.
 pub const THROUGHPUT_PER_THREAD: f64 = 6.0e7;
+/// Obstacle set-up throughput (cell × edge tests per second): the solver's solid mask tests
+/// every cell against every obstacle edge, on one thread (issue 15: 4e5 cells × 5e4
+/// vertices took 66 s here).
+pub const RASTER_TESTS_PER_S: f64 = 3.0e8;
+/// Longest set-up (rasterising the obstacles) a job may need (s): the set-up does not look
+/// at cancellation, so this bounds how late a dismissal or a shutdown is seen.
+pub const MAX_SETUP_S: f64 = 2.0;
 /// Most time steps a job may need (the paper's case needs 6e5).
 pub const MAX_STEPS: f64 = 1e9;
 /// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
@@ -60,6 +67,9 @@ pub struct CostEstimate {
     pub estimated_steps: f64,
     pub solver_threads: usize,
     pub throughput_cell_steps_per_s: f64,
+    /// Rasterising the obstacles at the start (cells × obstacle edges).
+    pub setup_seconds: f64,
+    /// Set-up and solving.
     pub estimated_seconds: f64,
 }
 
@@ -71,15 +81,28 @@ impl CostEstimate {
         let steps = (s.schedule.end_time_s / dt).ceil().min(f64::MAX);
         let throughput = THROUGHPUT_PER_THREAD * solver_threads as f64;
         let cells = s.cells();
+        let setup = cells as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S;
         CostEstimate {
             cells,
             time_step_s: dt,
             estimated_steps: steps,
             solver_threads,
             throughput_cell_steps_per_s: throughput,
-            estimated_seconds: (cells as f64 * steps / throughput).min(f64::MAX),
+            setup_seconds: setup,
+            estimated_seconds: (setup + cells as f64 * steps / throughput).min(f64::MAX),
         }
     }
+}
+
+/// Edges the solid mask tests per cell: a polygon's vertices, one for other shapes.
+fn obstacle_edges(s: &Scenario) -> usize {
+    s.obstacles
+        .iter()
+        .map(|o| match o {
+            crate::solver::geometry::Obstacle::Polygon { vertices_m } => vertices_m.len(),
+            _ => 1,
+        })
+        .sum()
 }
 
 /// A server's limits on the runs it accepts.
@@ -89,6 +112,10 @@ pub struct Limits {
     pub max_cells: usize,
     /// Most snapshots, end_time_s / snapshot_interval_s + 1.
     pub max_snapshots: usize,
+    /// Longest estimated wall time of a job (s), set-up included.
+    pub max_job_seconds: f64,
+    /// Solver threads per job (for the estimate).
+    pub solver_threads: usize,
 }
 
 impl Limits {
@@ -121,6 +148,42 @@ impl Limits {
         match cap_problem(s) {
             Some(p) => problems.push(p),
             None => problems.extend(step_count_problem(s)),
+        }
+        if problems.is_empty() {
+            problems.extend(self.cost_problems(s));
+        }
+        problems
+    }
+
+    /// A run estimated to take longer than `max_job_seconds`, or whose obstacle set-up
+    /// exceeds [`MAX_SETUP_S`]: one problem per member that drives the cost.
+    fn cost_problems(&self, s: &Scenario) -> Vec<FieldError> {
+        let e = CostEstimate::of(s, self.solver_threads.max(1));
+        let mut problems = Vec::new();
+        if e.setup_seconds > MAX_SETUP_S {
+            problems.push(problem(
+                "/obstacles",
+                format!(
+                    "rasterising the obstacles would take about {:.3e} s (cells_x × cells_y = {} times {} obstacle edges), more than {MAX_SETUP_S} s: use fewer polygon vertices or a coarser grid",
+                    e.setup_seconds, e.cells, obstacle_edges(s)
+                ),
+            ));
+        }
+        if e.estimated_seconds <= self.max_job_seconds {
+            return problems;
+        }
+        let over = format!(
+            "the run is estimated at {:.3e} s of wall time ({:.3e} steps of {:.3e} s on {} cells, {} solver thread(s)), more than this server's limit of {} s (CHUTEFLOW_MAX_JOB_SECONDS)",
+            e.estimated_seconds, e.estimated_steps, e.time_step_s, e.cells, e.solver_threads, self.max_job_seconds
+        );
+        problems.push(problem("/domain", format!("{over}: use fewer cells")));
+        problems.push(problem("/schedule/end_time_s", format!("{over}: simulate a shorter time")));
+        let cap = s.numerics.max_time_step_s;
+        if cap.is_some_and(|cap| cap <= e.time_step_s) {
+            problems.push(problem(
+                "/numerics/max_time_step_s",
+                format!("{over}: this cap sets the time step; use a larger cap or null"),
+            ));
         }
         problems
     }
@@ -224,7 +287,7 @@ mod tests {
         let e = CostEstimate::of(&Scenario::default(), 2);
         // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
         assert_eq!(e.estimated_steps, 600_000.0);
-        let secs = e.estimated_seconds;
+        let secs = e.estimated_seconds - e.setup_seconds;
         assert!((secs - 432_000.0 * 6e5 / 1.2e8).abs() < 1e-6, "{secs}");
     }
 }

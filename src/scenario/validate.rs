@@ -11,6 +11,7 @@
 mod material;
 mod parse;
 mod polygon;
+mod raster;
 
 use serde::Serialize;
 
@@ -53,6 +54,8 @@ pub const MAX_END_TIME_S: f64 = 1e4;
 pub const MAX_SNAPSHOTS: f64 = 10_000.0;
 /// Most vertices of one polygon obstacle (the simplicity check is quadratic).
 pub const MAX_POLYGON_VERTICES: usize = 10_000;
+/// Most polygon vertices of all obstacles together (bounds the validation's CPU time).
+pub const MAX_TOTAL_VERTICES: usize = 20_000;
 
 /// Parses a scenario from JSON (absent fields take their defaults) and validates it,
 /// reporting every problem found.
@@ -171,6 +174,7 @@ impl Checker {
         for (i, o) in obstacles {
             self.obstacle(s, *i, o);
         }
+        self.obstacles_on_grid(s, obstacles);
         self.schedule(s);
         self.numerics(s);
     }
@@ -209,7 +213,6 @@ impl Checker {
     fn obstacle(&mut self, s: &Scenario, i: usize, o: &Obstacle) {
         let base = format!("/obstacles/{i}");
         let p = |f: &str| format!("{base}/{f}");
-        let before = self.errors.len();
         let domain_ok = self.applies(&base, &["domain"]);
         let (l, w) = (s.domain.length_m, s.domain.width_m);
         let in_x = |x: f64| (0.0..=l).contains(&x);
@@ -258,9 +261,6 @@ impl Checker {
                 self.polygon(&p("vertices_m"), vertices_m, domain_ok.then_some((l, w)))
             }
         }
-        if self.errors.len() == before && domain_ok {
-            self.covers_a_cell(s, &base, o);
-        }
     }
 
     fn polygon(&mut self, ptr: &str, v: &[[f64; 2]], domain: Option<(f64, f64)>) {
@@ -305,8 +305,33 @@ impl Checker {
         }
     }
 
-    /// Every obstacle must contain at least one cell centre, else the solver never sees it.
-    fn covers_a_cell(&mut self, s: &Scenario, ptr: &str, o: &Obstacle) {
+    /// On the grid (scanlines, so no obstacle is too large to check): every obstacle must
+    /// contain a cell centre, else the solver never sees it; none may cover the inflow
+    /// column, and together they must leave every column open somewhere, else the flow
+    /// cannot enter or pass and the run shows nothing. Checked once every obstacle is valid.
+    fn obstacles_on_grid(&mut self, s: &Scenario, obstacles: &[(usize, Obstacle)]) {
+        let vertices: usize = obstacles
+            .iter()
+            .map(|(_, o)| match o {
+                Obstacle::Polygon { vertices_m } => vertices_m.len(),
+                _ => 0,
+            })
+            .sum();
+        if !self.require(vertices <= MAX_TOTAL_VERTICES, "/obstacles", || {
+            format!("the polygons have {vertices} vertices together, more than {MAX_TOTAL_VERTICES}")
+        }) || !self.applies("/obstacles", &["domain"])
+        {
+            return;
+        }
+        let own = |i: usize, p: &str| {
+            let base = format!("/obstacles/{i}");
+            p == base || p.starts_with(&format!("{base}/"))
+        };
+        let obstacles: Vec<&(usize, Obstacle)> = obstacles
+            .iter()
+            .filter(|(i, _)| !self.errors.iter().any(|e| own(*i, &e.pointer)))
+            .collect();
+        let all_valid = !self.failed("obstacles");
         let d = &s.domain;
         let grid = Grid {
             cells_x: d.cells_x,
@@ -315,27 +340,32 @@ impl Checker {
             dy: d.width_m / d.cells_y as f64,
             width_m: d.width_m,
         };
-        let (x0, x1, y0, y1) = o.bounds();
-        let (i0, i1) = (grid.column_at(x0), grid.column_at(x1));
-        let (j0, j1) = (grid.row_at(y0), grid.row_at(y1));
-        // Bound the work on pathological inputs (huge many-sided polygons): skip the check
-        // rather than scan more than ~5e7 point tests.
-        let vertices = match o {
-            Obstacle::Polygon { vertices_m } => vertices_m.len().max(1),
-            _ => 1,
-        };
-        let cells = (i1 - i0 + 1).saturating_mul(j1 - j0 + 1);
-        if cells.saturating_mul(vertices) > 50_000_000 {
-            return;
+        let shapes: Vec<&Obstacle> = obstacles.iter().map(|(_, o)| o).collect();
+        let cover = raster::coverage(&grid, &shapes);
+        for (k, (i, _)) in obstacles.iter().enumerate() {
+            let ptr = format!("/obstacles/{i}");
+            self.require(cover.cells[k] > 0, &ptr, || {
+                format!(
+                    "covers no cell centre at this resolution (dx = {:.4e} m, dy = {:.4e} m), so the solver would not see it: enlarge it or refine the grid",
+                    grid.dx, grid.dy
+                )
+            });
+            self.require(cover.inflow_cells[k] == 0, &ptr, || {
+                format!(
+                    "covers {} cell(s) of the inflow boundary (the first column, x < {:.4e} m): the inflow must enter through open cells",
+                    cover.inflow_cells[k], grid.dx
+                )
+            });
         }
-        let covered =
-            (j0..=j1).any(|j| (i0..=i1).any(|i| o.contains(grid.x_center(i), grid.y_center(j))));
-        self.require(covered, ptr, || {
-            format!(
-                "covers no cell centre at this resolution (dx = {:.4e} m, dy = {:.4e} m), so the solver would not see it: enlarge it or refine the grid",
-                grid.dx, grid.dy
-            )
-        });
+        if let (true, Some(i)) = (all_valid, cover.blocked_column) {
+            self.push(
+                "/obstacles",
+                format!(
+                    "the obstacles block the whole width of the chute at x = {:.4e} m (column {i}): nothing could flow past them",
+                    grid.x_center(i)
+                ),
+            );
+        }
     }
 
     fn schedule(&mut self, s: &Scenario) {

@@ -256,3 +256,14 @@ pub async fn watch(
         tokio::time::sleep(Duration::from_millis(50)).await;
     }
 }
+
+/// A polygon approximating a circle of radius `r` about (`cx`, `cy`) with `n` vertices.
+pub fn ring(cx: f64, cy: f64, r: f64, n: usize) -> Value {
+    let vertices: Vec<[f64; 2]> = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            [cx + r * a.cos(), cy + r * a.sin()]
+        })
+        .collect();
+    json!({ "type": "polygon", "vertices_m": vertices })
+}

@@ -234,10 +234,10 @@ fn obstacle_errors() {
             "/obstacles/5/center_y_m",
             "/obstacles/6/vertices_m",
             "/obstacles/7/vertices_m",
-            "/obstacles/9",
             "/obstacles/10/center_x_m",
             "/obstacles/12/vertices_m",
             "/obstacles/13/length_m",
+            "/obstacles/9",
         ],
         "{e:#?}"
     );
