@@ -172,3 +172,27 @@ async fn a_worker_that_lost_its_lease_writes_nothing() {
     assert_eq!(count(&mut conn).await, before, "snapshots changed after the lease was lost");
     drop(server);
 }
+
+/// Issue 15.4: the database file is deleted while the server runs. No connection creates
+/// an empty database in its place; /health and every request report the failure.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_deleted_database_is_reported_not_recreated() {
+    let (_dir, db) = common::temp_db();
+    let server = start(&db, &[("CHUTEFLOW_DB_CONNECTIONS", "2")]);
+    let api = Api::new(&server.base);
+    assert_eq!(api.get("/health").await.status(), 200);
+    for suffix in ["", "-wal", "-shm"] {
+        let mut name = db.as_os_str().to_owned();
+        name.push(suffix);
+        let _ = std::fs::remove_file(std::path::PathBuf::from(name));
+    }
+    let r = api.get("/health").await;
+    assert_eq!(r.status(), 503);
+    assert_eq!(r.headers()["content-type"], "application/problem+json");
+    for _ in 0..10 {
+        let (status, body) = api.submit(&tiny(0.1)).await;
+        assert_ne!(status, 201, "{body}");
+    }
+    assert!(!db.exists(), "an empty database was created in place of the deleted one");
+    drop(server);
+}

@@ -53,6 +53,7 @@ pub async fn openapi() -> Response {
 }
 
 pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiError> {
+    state.db().check()?;
     let (queued, running) = state.db().job_counts().await?;
     Ok(Json(json!({
         "status": "ok",

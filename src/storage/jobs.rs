@@ -133,6 +133,8 @@ impl Db {
         end_time_s: f64,
         max_queued: usize,
     ) -> Result<Option<JobRow>, StorageError> {
+        // A job stored in a deleted database file would be lost: refuse it.
+        self.check()?;
         let t = now();
         let mut tx = super::write_tx(&self.pool).await?;
         let rows: Vec<JobRow> = sqlx::query_as(concat!(
@@ -206,6 +208,7 @@ impl Db {
     /// Atomically claims the oldest queued job (FIFO) and marks it running. One transaction
     /// whose commit error is returned, so a claim that did not land is never run.
     pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
+        self.check()?;
         let t = now();
         let token = uuid::Uuid::new_v4().to_string();
         let mut tx = super::write_tx(&self.pool).await?;

@@ -32,6 +32,8 @@ pub enum StorageError {
         "the database {0} is in use by another chuteflow server (it holds the lock file {0}.lock); stop that server or choose another CHUTEFLOW_DATABASE"
     )]
     InUse(String),
+    #[error("the database file {0} was deleted or replaced while the server runs; restart it")]
+    Gone(String),
     #[error("the lock file {path}: {error}")]
     LockFile { path: String, error: std::io::Error },
     #[error("a storage task failed: {0}")]
@@ -79,6 +81,16 @@ pub struct Db {
     pool: SqlitePool,
     /// The exclusive OS lock on `<database>.lock`, held while this handle lives.
     lock: Arc<std::fs::File>,
+    /// The database file and its identity (device, inode) when it was opened.
+    path: Arc<std::path::PathBuf>,
+    identity: (u64, u64),
+}
+
+/// The (device, inode) of a file.
+fn identity(path: &Path) -> std::io::Result<(u64, u64)> {
+    use std::os::unix::fs::MetadataExt;
+    let m = std::fs::metadata(path)?;
+    Ok((m.dev(), m.ino()))
 }
 
 /// Takes the exclusive OS file lock beside the database (`<database>.lock`, flock on Unix),
@@ -123,17 +135,36 @@ impl Db {
             .synchronous(SqliteSynchronous::Normal)
             .foreign_keys(true)
             .busy_timeout(busy_timeout);
+        // Only this first connection may create the file; the pool's may not, so a database
+        // deleted while the server runs fails loudly instead of coming back empty.
+        {
+            use sqlx::{ConnectOptions, Connection};
+            let mut first = options.clone().connect().await?;
+            sqlx::migrate!("./migrations").run(&mut first).await?;
+            first.close().await?;
+        }
+        let identity = identity(path).map_err(|e| StorageError::Gone(format!("{} ({e})", path.display())))?;
         let pool = SqlitePoolOptions::new()
             .max_connections(connections.max(2))
             .min_connections(1)
             .acquire_timeout(Duration::from_secs(30))
-            .connect_with(options)
+            .connect_with(options.create_if_missing(false))
             .await?;
-        sqlx::migrate!("./migrations").run(&pool).await?;
         Ok(Db {
             pool,
             lock: Arc::new(lock),
+            path: Arc::new(path.to_path_buf()),
+            identity,
         })
+    }
+
+    /// Fails with [`StorageError::Gone`] when the database file is no longer the one opened
+    /// (deleted or replaced): connections already open would go on with the old file.
+    pub fn check(&self) -> Result<(), StorageError> {
+        match identity(&self.path) {
+            Ok(id) if id == self.identity => Ok(()),
+            _ => Err(StorageError::Gone(self.path.display().to_string())),
+        }
     }
 
     /// Closes the pool (waits for connections to be returned) and releases the lock, so
