@@ -41,6 +41,10 @@ pub struct ServeArgs {
     /// Largest estimated wall time of a whole study, in seconds (422 above; default 7 days).
     #[arg(long, env = "CHUTEFLOW_MAX_STUDY_SECONDS", default_value_t = 604_800.0)]
     pub max_study_seconds: f64,
+    /// Longest estimated wall time of one job (s, set-up and solving on this server's
+    /// solver threads); longer runs get 422 naming the members that drive the cost.
+    #[arg(long, env = "CHUTEFLOW_MAX_JOB_SECONDS", default_value_t = 14_400.0)]
+    pub max_job_seconds: f64,
     /// Most jobs waiting in the queue; further submissions get 503 with Retry-After.
     #[arg(long, env = "CHUTEFLOW_MAX_QUEUED", default_value_t = 100)]
     pub max_queued: usize,
@@ -149,6 +153,8 @@ impl ServeArgs {
         Limits {
             max_cells: self.max_cells,
             max_snapshots: self.max_snapshots,
+            max_job_seconds: self.max_job_seconds,
+            solver_threads: self.threads_per_job(),
         }
     }
 
@@ -173,6 +179,7 @@ impl ServeArgs {
             false,
             86_400.0,
         )?;
+        seconds("CHUTEFLOW_MAX_JOB_SECONDS", self.max_job_seconds, true, 1e9)?;
         let at_least_one = "must be at least 1";
         require(
             self.max_body_bytes >= 1,

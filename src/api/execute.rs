@@ -34,7 +34,7 @@ pub async fn execute(
     headers: HeaderMap,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
-    let request = request::parse(state.config(), &body)?;
+    let request = parsed_off_runtime(&state, body).await?;
     let (scenario, execution) = (request.scenario, request.execution);
     let id = uuid::Uuid::new_v4().to_string();
     let stored = serde_json::to_string(&scenario).map_err(anyhow::Error::from)?;
@@ -83,7 +83,7 @@ pub async fn validate(
     State(state): State<AppState>,
     JsonBody(body): JsonBody,
 ) -> Result<Json<Value>, ApiError> {
-    let scenario = request::parse(state.config(), &body)?.scenario;
+    let scenario = parsed_off_runtime(&state, body).await?.scenario;
     let (h0, u0, froude) = scenario.inflow_state();
     let predictions = theory::predict(&scenario.theory_input());
     Ok(Json(json!({
@@ -93,6 +93,18 @@ pub async fn validate(
         "theory": predictions,
         "cost": CostEstimate::of(&scenario, state.threads_per_job()),
     })))
+}
+
+/// [`request::parse`] on the blocking pool: validating and rasterising large polygons is
+/// CPU work that must not stall the async runtime.
+async fn parsed_off_runtime(
+    state: &AppState,
+    body: Value,
+) -> Result<request::ExecuteRequest, ApiError> {
+    let config = state.config().clone();
+    tokio::task::spawn_blocking(move || request::parse(&config, &body))
+        .await
+        .map_err(anyhow::Error::from)?
 }
 
 #[cfg(test)]

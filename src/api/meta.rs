@@ -82,6 +82,7 @@ pub async fn conformance() -> Json<Value> {
 }
 
 pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiError> {
+    state.db().check()?;
     let (queued, running) = state.db().job_counts().await?;
     Ok(Json(json!({
         "status": "ok",

@@ -38,6 +38,8 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         member: Limits {
             max_cells: MAX_CELLS,
             max_snapshots: usize::MAX,
+            max_job_seconds: f64::INFINITY,
+            solver_threads: threads,
         },
         max_members: usize::MAX,
         max_seconds: f64::INFINITY,

@@ -166,6 +166,8 @@ impl Db {
         job: &NewJob<'_>,
         max_queued: usize,
     ) -> Result<Option<JobRow>, StorageError> {
+        // A job stored in a deleted database file would be lost: refuse it.
+        self.check()?;
         let t = now();
         let mut tx = super::write_tx(&self.pool).await?;
         let rows: Vec<JobRow> = sqlx::query_as(concat!(
@@ -264,6 +266,7 @@ impl Db {
     /// group. So a 300-member study and a single job submitted after it alternate, and
     /// studies take turns.
     pub async fn claim_next_job(&self) -> Result<Option<Claimed>, StorageError> {
+        self.check()?;
         let t = now();
         let token = uuid::Uuid::new_v4().to_string();
         let mut tx = super::write_tx(&self.pool).await?;
