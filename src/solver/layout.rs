@@ -28,44 +28,44 @@ impl Layout {
     }
 
     /// Padded rows (interior and ghost).
-    #[inline]
+    #[inline(always)]
     pub fn rows(&self) -> usize {
         self.ny + 2 * GHOST
     }
 
     /// Padded cells of one field.
-    #[inline]
+    #[inline(always)]
     pub fn len(&self) -> usize {
         self.stride * self.rows()
     }
 
     /// Index of interior cell (i, j).
-    #[inline]
+    #[inline(always)]
     pub fn idx(&self, i: usize, j: usize) -> usize {
         (j + GHOST) * self.stride + i + GHOST
     }
 
     /// Start of padded row `r`.
-    #[inline]
+    #[inline(always)]
     pub fn row_start(&self, r: usize) -> usize {
         r * self.stride
     }
 
     /// All cells of padded row `r`, ghosts included.
-    #[inline]
+    #[inline(always)]
     pub fn padded_row(&self, r: usize) -> Range<usize> {
         r * self.stride..(r + 1) * self.stride
     }
 
     /// The interior cells of interior row `j`.
-    #[inline]
+    #[inline(always)]
     pub fn interior_row(&self, j: usize) -> Range<usize> {
         let start = self.idx(0, j);
         start..start + self.nx
     }
 
     /// Padded rows of the interior.
-    #[inline]
+    #[inline(always)]
     pub fn interior_rows(&self) -> Range<usize> {
         GHOST..self.ny + GHOST
     }

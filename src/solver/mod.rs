@@ -4,13 +4,16 @@
 //! projection inside every stage. Pure computation: no I/O, no async, no service types.
 //!
 //! Files: `solver.rs` the public [`Solver`]; `ssp_rk2.rs` the SSP-RK2 stepper and its time
-//! step; `sweep.rs` one stage as a parallel sweep over row chunks; `kernel/` the inner loops
+//! step; `sweep.rs` one stage as a parallel sweep over row chunks; `dispatch.rs` and `cpu.rs` the
+//! sweep compiled per CPU level and the run-time choice among them; `kernel/` the inner loops
 //! of a stage; `boundary.rs` the ghost cells; `layout.rs` the padded storage; `tiles.rs`
 //! static-tile skipping and the chunk plan; `team.rs` the threads.
 
 mod boundary;
 pub mod config;
+pub mod cpu;
 pub mod diagnostics;
+mod dispatch;
 pub mod geometry;
 mod kernel;
 mod layout;
@@ -24,6 +27,7 @@ mod sweep;
 mod team;
 mod tiles;
 
+pub use cpu::{CpuLevel, CpuLevelChoice, CpuLevelError};
 pub use real::Real;
 pub use solver::Solver;
 

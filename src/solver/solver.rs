@@ -2,6 +2,7 @@
 //! the SSP-RK2 engine of `ssp_rk2.rs`), fields, budgets, diagnostics context and checkpoints.
 
 use super::config::{InitialState, SolverConfig};
+use super::cpu::{CpuLevel, CpuLevelError};
 use super::diagnostics::{self, Context};
 use super::geometry::Grid;
 use super::real::Real;
@@ -69,6 +70,17 @@ impl<R: Real> Solver<R> {
     /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
     pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
         self.engine.step(t_target)
+    }
+
+    /// The CPU level the stage sweeps run at: the highest this CPU supports unless set.
+    pub fn cpu_level(&self) -> CpuLevel {
+        self.engine.cpu_level()
+    }
+
+    /// Runs the stage sweeps at `level` (a lower level than the best, for tests and mixed
+    /// fleets); fails if this CPU does not support it. Results do not depend on the level.
+    pub fn set_cpu_level(&mut self, level: CpuLevel) -> Result<(), CpuLevelError> {
+        self.engine.set_cpu_level(level)
     }
 
     /// Turns static-tile skipping on or off. It is on by default (with the static-face

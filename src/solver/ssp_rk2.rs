@@ -10,6 +10,7 @@ use std::sync::{Mutex, PoisonError};
 
 use super::boundary::Boundaries;
 use super::config::{EndBoundary, SolverConfig, StepLimits};
+use super::cpu::{CpuLevel, CpuLevelError};
 use super::geometry::Grid;
 use super::kernel::{self, Coeffs, FrictionCoeffs};
 use super::layout::{GHOST, Layout, State};
@@ -49,6 +50,8 @@ pub(crate) struct Engine<R> {
     /// Start time of the last step (s), −∞ when the state was set from outside.
     last_step_start_s: f64,
     team: Team,
+    /// The instruction set of the stage sweeps; always one this CPU supports.
+    level: CpuLevel,
     pub bounds: Boundaries,
     base: Coeffs<R>,
     cfl: f64,
@@ -144,6 +147,7 @@ impl<R: Real> Engine<R> {
             ),
             last_step_start_s: f64::NEG_INFINITY,
             team,
+            level: CpuLevel::best(),
             bounds,
             base,
             cfl: cfg.numerics.cfl,
@@ -178,6 +182,17 @@ impl<R: Real> Engine<R> {
         self.tiles.invalidate();
         self.last_step_start_s = f64::NEG_INFINITY;
         &mut self.a
+    }
+
+    /// The CPU level the sweeps run at.
+    pub fn cpu_level(&self) -> CpuLevel {
+        self.level
+    }
+
+    /// Runs the sweeps at `level` from now on, if this CPU supports it.
+    pub fn set_cpu_level(&mut self, level: CpuLevel) -> Result<(), CpuLevelError> {
+        self.level = level.check()?;
+        Ok(())
     }
 
     /// Turns static-tile skipping on or off (on by default where it is exact; see
@@ -344,7 +359,7 @@ impl<R: Real> Engine<R> {
         };
         let [out_u, out_v] = vel_out;
         let out = SharedOutput::new(&mut output.h, &mut output.m, &mut output.n, out_u, out_v);
-        let (tiles, scratch) = (&self.tiles, &self.scratch);
+        let (tiles, scratch, level) = (&self.tiles, &self.scratch, self.level);
         let chunks = tiles.chunks();
         let run = |member: usize, k: usize| {
             let chunk = &chunks[k];
@@ -357,8 +372,10 @@ impl<R: Real> Engine<R> {
                 .lock()
                 .unwrap_or_else(PoisonError::into_inner);
             // SAFETY: the chunks of a plan are disjoint rectangles of cells (`Chunks`), each
-            // swept once.
-            unsafe { view.chunk::<SECOND_STAGE>(c, &mut scr, chunk.j0, chunk.rows, &out, tiles) }
+            // swept once; `level` passed `CpuLevel::check` (`set_cpu_level`, `best`).
+            unsafe {
+                view.chunk_at::<SECOND_STAGE>(level, c, &mut scr, chunk.j0, chunk.rows, &out, tiles)
+            }
         };
         let sums = self
             .team

@@ -131,6 +131,7 @@ impl<'a, R> SharedOutput<'a, R> {
     /// # Safety
     /// No other live slice may overlap these cells.
     #[allow(clippy::mut_from_ref)]
+    #[inline(always)]
     unsafe fn cells(&self, start: usize, len: usize) -> [&mut [R]; 5] {
         assert!(start + len <= self.len);
         // SAFETY: in bounds (checked above); exclusive by the caller's contract.
@@ -141,13 +142,14 @@ impl<'a, R> SharedOutput<'a, R> {
 
 impl<R: Real> View<'_, R> {
     /// Start of padded row `r` (r = j + GHOST for interior row j).
-    #[inline]
+    #[inline(always)]
     fn row(&self, r: usize) -> usize {
         self.layout.row_start(r) + self.x0
     }
 
     /// y-fluxes (convective − viscous) through the face between padded rows `pr − 1` and
     /// `pr` (2 ..= ny + 2).
+    #[inline(always)]
     fn y_faces(&self, c: &Coeffs<R>, pr: usize, out: &mut [Vec<R>; 3]) {
         let nx = self.nx;
         let shifted = |r: usize, shift: isize| {
@@ -181,6 +183,7 @@ impl<R: Real> View<'_, R> {
     }
 
     /// x-fluxes (convective − viscous) of interior row j; returns the boundary mass fluxes.
+    #[inline(always)]
     fn x_faces(
         &self,
         c: &Coeffs<R>,
@@ -249,6 +252,9 @@ impl<R: Real> View<'_, R> {
     ///
     /// # Safety
     /// No other thread may be writing or reading these cells of `out` meanwhile.
+    ///
+    /// Inlined, with all it calls, into the per-CPU-level clones of `dispatch.rs`.
+    #[inline(always)]
     pub unsafe fn chunk<const SECOND_STAGE: bool>(
         &self,
         c: &Coeffs<R>,
@@ -323,6 +329,7 @@ impl<R: Real> View<'_, R> {
     /// (`activity` of the chunk's columns; the chunk starts on a tile boundary).
     /// Cheap where the flow moves: a tile already marked is not looked at again, and a
     /// moving tile usually shows it in its first cell.
+    #[inline(always)]
     fn mark_active_tiles(&self, tiles: &StaticTiles, j: usize, activity: &[R]) {
         let (first, ty) = (self.x0 / TILE_W, j / TILE_H);
         for (k, cells) in activity.chunks(TILE_W).enumerate() {

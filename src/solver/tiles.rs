@@ -170,13 +170,13 @@ impl StaticTiles {
     }
 
     /// Marks tile (tx, ty) as not at rest in this step (called by the sweep, any thread).
-    #[inline]
+    #[inline(always)]
     pub fn mark_active(&self, tx: usize, ty: usize) {
         self.active[ty * self.tiles_x + tx].store(true, Ordering::Relaxed);
     }
 
     /// Is tile (tx, ty) marked as not at rest in this step already?
-    #[inline]
+    #[inline(always)]
     pub fn is_active(&self, tx: usize, ty: usize) -> bool {
         self.active[ty * self.tiles_x + tx].load(Ordering::Relaxed)
     }

@@ -41,6 +41,7 @@ pub struct FaceVelocities<'a, R> {
 /// viscous) normal- and tangential-momentum fluxes: the update takes their differences, so
 /// the viscous fluxes need no rows of their own.
 /// `MASKED = false` is the fast path when neither side is solid.
+#[inline(always)]
 pub fn face_fluxes<R: Real, const MASKED: bool>(
     c: &Coeffs<R>,
     fc: &Faces<'_, R>,

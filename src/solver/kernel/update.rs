@@ -59,6 +59,7 @@ pub struct RowSums<R> {
 /// in the second SSP-RK2 stage (`SECOND_STAGE`) the average ½ (Uⁿ + E(U¹)) with Uⁿ already
 /// in `out`. Also writes the new state's velocities, so that no separate pass over the grid
 /// is needed.
+#[inline(always)]
 pub fn update_row<R: Real, const SECOND_STAGE: bool, const KAPPA_ONE: bool>(
     c: &Coeffs<R>,
     r: &RowUpdate<'_, R>,
