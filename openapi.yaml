@@ -986,7 +986,7 @@ components:
           items: { type: string }
     Health:
       type: object
-      required: [status, version, queued_jobs, running_jobs, workers, solver_threads_per_job]
+      required: [status, version, queued_jobs, running_jobs, workers, solver_threads_per_job, cpu_level]
       properties:
         status: { type: string, enum: [ok] }
         version: { type: string }
@@ -994,6 +994,12 @@ components:
         running_jobs: { type: integer, minimum: 0 }
         workers: { type: integer, minimum: 1 }
         solver_threads_per_job: { type: integer, minimum: 1 }
+        cpu_level:
+          type: string
+          enum: [generic, x86-64-v2, x86-64-v3, x86-64-v4]
+          description: >-
+            Instruction set the solver runs with: the highest this CPU supports, or the
+            lower one forced by CHUTEFLOW_CPU_LEVEL. Results do not depend on it.
     ProcessSummary:
       type: object
       required: [id, version, jobControlOptions, links]

@@ -57,12 +57,14 @@ impl Application {
             );
         }
         let threads_per_job = config.threads_per_job();
+        let cpu_level = config.cpu.resolve()?;
         let workers = config.workers;
         let jobs = JobSystem::start(
             db.clone(),
             WorkerSettings {
                 workers: workers as usize,
                 threads_per_job,
+                cpu_level,
                 checkpoint_interval: config.checkpoint_interval(),
                 max_snapshots: config.max_snapshots,
                 storage_retry: config.storage_retry(),
@@ -79,7 +81,12 @@ impl Application {
                 .with_graceful_shutdown(stop.clone().cancelled_owned())
                 .into_future(),
         );
-        tracing::info!(workers, threads_per_job, "listening on http://{address}");
+        tracing::info!(
+            workers,
+            threads_per_job,
+            cpu_level = %cpu_level,
+            "listening on http://{address}"
+        );
         Ok(Application {
             address,
             db,

@@ -10,6 +10,31 @@ use std::time::Duration;
 use clap::Parser;
 
 use crate::scenario::plan::Limits;
+use crate::solver::{CpuLevel, CpuLevelChoice};
+
+/// The CPU level of the solver's inner loops, an option of `serve`, `run`, `study` and
+/// `bench` alike.
+#[derive(Debug, Clone, clap::Args)]
+pub struct CpuArgs {
+    /// CPU level of the solver's inner loops: `auto` (the highest this CPU supports) or a
+    /// level to force: `generic`, `x86-64-v2`, `x86-64-v3`, `x86-64-v4`. Results are the same
+    /// at every level; a level this CPU lacks is refused at start-up.
+    #[arg(long, env = "CHUTEFLOW_CPU_LEVEL", default_value = "auto")]
+    pub cpu_level: CpuLevelChoice,
+}
+
+impl CpuArgs {
+    /// The level to run at, or why this CPU cannot run the one asked for.
+    pub fn resolve(&self) -> Result<CpuLevel, ConfigError> {
+        self.cpu_level.resolve().map_err(|e| {
+            config_error(
+                "CHUTEFLOW_CPU_LEVEL",
+                &format!("cannot be used: {e}"),
+                self.cpu_level,
+            )
+        })
+    }
+}
 
 /// `chuteflow serve` options.
 #[derive(Debug, Clone, clap::Args)]
@@ -72,6 +97,8 @@ pub struct ServeArgs {
     /// disk full) before it is paused and requeued with its last checkpoint.
     #[arg(long, env = "CHUTEFLOW_STORAGE_RETRY_S", default_value_t = 60.0)]
     pub storage_retry_s: f64,
+    #[command(flatten)]
+    pub cpu: CpuArgs,
 }
 
 /// A setting that makes no sense, named by its variable and flag.
@@ -92,18 +119,24 @@ fn require(
     got: impl std::fmt::Display,
 ) -> Result<(), ConfigError> {
     if ok {
-        return Ok(());
+        Ok(())
+    } else {
+        Err(config_error(var, reason, got))
     }
+}
+
+/// The [`ConfigError`] for `var`, its flag derived from the variable's name.
+fn config_error(var: &'static str, reason: &str, got: impl std::fmt::Display) -> ConfigError {
     let flag = var
         .trim_start_matches("CHUTEFLOW_")
         .to_lowercase()
         .replace('_', "-");
-    Err(ConfigError {
+    ConfigError {
         var,
         flag,
         reason: reason.into(),
         got: got.to_string(),
-    })
+    }
 }
 
 /// Fails unless `s` is a finite number of seconds in `[min, max]` (strictly above 0 when
@@ -159,8 +192,10 @@ impl ServeArgs {
     }
 
     /// Checks every setting that clap's parsing lets through (non-finite or out-of-range
-    /// numbers, limits of 0, unusable CORS origins), naming the first bad one.
+    /// numbers, limits of 0, unusable CORS origins, a CPU level this machine lacks), naming
+    /// the first bad one.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.cpu.resolve()?;
         seconds(
             "CHUTEFLOW_CHECKPOINT_INTERVAL_S",
             self.checkpoint_interval_s,

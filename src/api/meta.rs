@@ -91,6 +91,7 @@ pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiErr
         "running_jobs": running,
         "workers": state.config().workers,
         "solver_threads_per_job": state.threads_per_job(),
+        "cpu_level": state.cpu_level().name(),
     })))
 }
 

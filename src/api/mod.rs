@@ -35,6 +35,7 @@ use tower_http::trace::TraceLayer;
 
 use crate::config::ServeArgs;
 use crate::jobs::JobHandle;
+use crate::solver::CpuLevel;
 use crate::storage::Db;
 
 /// The process this service offers.
@@ -50,6 +51,8 @@ struct Inner {
     config: ServeArgs,
     access: auth::Access,
     threads_per_job: usize,
+    /// The solvers' CPU level (`/health`).
+    cpu_level: CpuLevel,
     openapi: openapi::Documents,
     process_description: serde_json::Value,
     /// Stops the callback notifier when the last handle to the state is gone.
@@ -68,6 +71,7 @@ impl AppState {
             db,
             jobs,
             threads_per_job: config.threads_per_job(),
+            cpu_level: config.cpu.resolve()?,
             openapi,
             process_description,
             config,
@@ -86,6 +90,9 @@ impl AppState {
     }
     pub fn threads_per_job(&self) -> usize {
         self.0.threads_per_job
+    }
+    pub fn cpu_level(&self) -> CpuLevel {
+        self.0.cpu_level
     }
     pub fn access(&self) -> &auth::Access {
         &self.0.access

@@ -5,8 +5,9 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use crate::config::CpuArgs;
 use crate::scenario::{InitialSpec, Scenario};
-use crate::solver::Solver;
+use crate::solver::{CpuLevel, Solver};
 
 /// `chuteflow bench [--cells-x 1200] [--cells-y 360] [--steps 200] [--threads 1,2] [--json]`.
 #[derive(Debug, clap::Args)]
@@ -26,6 +27,8 @@ pub struct BenchArgs {
     /// Print one JSON object per configuration.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub cpu: CpuArgs,
 }
 
 /// One measured configuration.
@@ -35,6 +38,8 @@ pub struct BenchResult {
     pub cells_y: usize,
     pub threads: usize,
     pub steps: u64,
+    /// The solver's CPU level (`x86-64-v4`, …).
+    pub cpu_level: &'static str,
     pub cell_steps_per_s: f64,
     pub ns_per_cell_step: f64,
     pub peak_rss_bytes: u64,
@@ -51,15 +56,17 @@ pub fn bench_scenario(cells_x: usize, cells_y: usize) -> Scenario {
     s
 }
 
-/// Times `steps` steps after a warm-up; returns cell-steps per second.
+/// Times `steps` steps after a warm-up at CPU level `level`; returns cell-steps per second.
 pub fn measure(
     cells_x: usize,
     cells_y: usize,
     threads: usize,
     steps: u64,
+    level: CpuLevel,
 ) -> anyhow::Result<BenchResult> {
     let cfg = bench_scenario(cells_x, cells_y).solver_config();
     let mut solver = Solver::<f32>::with_threads(&cfg, threads)?;
+    solver.set_cpu_level(level)?;
     // The kernel's throughput: no static tile is skipped (there would be few here anyway).
     solver.set_static_tile_skipping(false);
     solver.run_steps(20)?;
@@ -72,6 +79,7 @@ pub fn measure(
         cells_y,
         threads,
         steps,
+        cpu_level: level.name(),
         cell_steps_per_s: cell_steps / secs,
         ns_per_cell_step: secs * 1e9 / cell_steps,
         peak_rss_bytes: peak_rss_bytes(),
@@ -104,7 +112,12 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     } else {
         anyhow::bail!("--cells-y needs one value or as many as --cells-x");
     };
+    let level = args.cpu.resolve()?;
     if !args.json {
+        println!(
+            "cpu level: {level} (supported here: {})",
+            supported_levels()
+        );
         println!(
             "{:>7} {:>7} {:>7} {:>7} {:>16} {:>10} {:>10}",
             "cells_x", "cells_y", "threads", "steps", "cell-steps/s", "ns/cell", "peak MB"
@@ -112,7 +125,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     }
     for (nx, ny) in pairs {
         for &threads in &args.threads {
-            let r = measure(nx, ny, threads, args.steps)?;
+            let r = measure(nx, ny, threads, args.steps, level)?;
             if args.json {
                 println!("{}", serde_json::to_string(&r)?);
             } else {
@@ -130,4 +143,13 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The CPU levels this machine supports, comma-separated.
+fn supported_levels() -> String {
+    let names: Vec<&str> = CpuLevel::supported()
+        .into_iter()
+        .map(CpuLevel::name)
+        .collect();
+    names.join(", ")
 }

@@ -8,6 +8,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 
+use crate::config::CpuArgs;
 use crate::encodings::{self, encode_npy};
 use crate::run::{Advance, Progress, Run, series_table};
 use crate::scenario::{FieldError, parse_scenario};
@@ -24,17 +25,21 @@ pub struct RunArgs {
     /// Solver threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    #[command(flatten)]
+    pub cpu: CpuArgs,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let json = read_json(&args.scenario)?;
     let scenario = parse_scenario(&json).map_err(|e| invalid("scenario", &e.0))?;
     let threads = threads_or_all(args.threads);
+    let level = args.cpu.resolve()?;
     let snapshots = args.out.join("snapshots");
     std::fs::create_dir_all(&snapshots)
         .with_context(|| format!("cannot create {}", snapshots.display()))?;
 
     let mut run = Run::new(&scenario, threads)?;
+    run.set_cpu_level(level)?;
     let grain = scenario.material.material().grain_diameter_m;
     let mut bar = ProgressLine::new();
     loop {

@@ -10,6 +10,7 @@ use anyhow::Context as _;
 use serde_json::Value;
 
 use super::run::{ProgressLine, invalid, read_json, threads_or_all, write_fields};
+use crate::config::CpuArgs;
 use crate::encodings::plot::Format;
 use crate::run::{Advance, Run};
 use crate::scenario::plan::Limits;
@@ -29,11 +30,14 @@ pub struct StudyArgs {
     /// Solver threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    #[command(flatten)]
+    pub cpu: CpuArgs,
 }
 
 pub fn study(args: StudyArgs) -> anyhow::Result<()> {
     let body = read_json(&args.study)?;
     let threads = threads_or_all(args.threads);
+    let level = args.cpu.resolve()?;
     let limits = StudyLimits {
         member: Limits {
             max_cells: MAX_CELLS,
@@ -80,6 +84,7 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         }
         bar.prefix = format!("member {}/{n}  ", k + 1);
         let mut run = Run::new(&member.scenario, threads)?;
+        run.set_cpu_level(level)?;
         while !matches!(run.advance()?, Advance::Finished) {
             bar.show(&run.progress());
         }

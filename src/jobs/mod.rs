@@ -25,6 +25,7 @@ use tokio::sync::Notify;
 use tokio::task::JoinHandle;
 use tokio_util::sync::CancellationToken;
 
+use crate::solver::CpuLevel;
 use crate::storage::Db;
 
 /// Settings of the workers.
@@ -32,6 +33,8 @@ use crate::storage::Db;
 pub struct WorkerSettings {
     pub workers: usize,
     pub threads_per_job: usize,
+    /// CPU level of the solvers' sweeps (validated at start-up: this CPU supports it).
+    pub cpu_level: CpuLevel,
     pub checkpoint_interval: Duration,
     /// Most snapshots stored per job (later ones are dropped).
     pub max_snapshots: usize,

@@ -176,6 +176,7 @@ impl WorkerLoop {
         let job = JobRun {
             scenario,
             threads: self.settings.threads_per_job,
+            cpu_level: self.settings.cpu_level,
             checkpoint,
             cancel,
             shutdown: self.shutdown.clone(),

@@ -14,7 +14,7 @@ use tokio_util::sync::CancellationToken;
 use super::writer::WriterMsg;
 use crate::run::{Advance, Progress, Run, RunResult, Sample};
 use crate::scenario::Scenario;
-use crate::solver::Fields;
+use crate::solver::{CpuLevel, Fields};
 
 /// Progress is written at most this often.
 pub const PROGRESS_INTERVAL: Duration = Duration::from_secs(1);
@@ -23,6 +23,7 @@ pub const PROGRESS_INTERVAL: Duration = Duration::from_secs(1);
 pub struct JobRun {
     pub scenario: Scenario,
     pub threads: usize,
+    pub cpu_level: CpuLevel,
     /// Decompressed checkpoint bytes to resume from, with the simulated time they hold.
     pub checkpoint: Option<(f64, Vec<u8>)>,
     pub cancel: Arc<AtomicBool>,
@@ -163,8 +164,16 @@ fn run_inner(job: JobRun) -> Outcome {
     }))
 }
 
-/// Sets the run up: resumes from the checkpoint when there is a usable one.
+/// Sets the run up at the job's CPU level: resumes from the checkpoint when there is a
+/// usable one.
 fn start(job: &JobRun) -> Result<(Run, Option<f64>), String> {
+    let (mut run, resumed) = resume_or_new(job)?;
+    run.set_cpu_level(job.cpu_level)
+        .map_err(|e| e.to_string())?;
+    Ok((run, resumed))
+}
+
+fn resume_or_new(job: &JobRun) -> Result<(Run, Option<f64>), String> {
     if let Some((time_s, bytes)) = &job.checkpoint {
         match Run::resume(&job.scenario, job.threads, bytes) {
             Ok(run) => return Ok((run, Some(*time_s))),

@@ -10,7 +10,7 @@ use super::checkpoint;
 use super::report::{InflowResult, Progress, RunResult, RunStats, Sample, Snapshot};
 use crate::scenario::Scenario;
 use crate::solver::diagnostics::{self, FlowDiagnostics};
-use crate::solver::{Fields, Real, Solver, SolverError, SolverState};
+use crate::solver::{CpuLevel, CpuLevelError, Fields, Real, Solver, SolverError, SolverState};
 use crate::theory;
 
 /// What one call of [`Run::advance`] produced.
@@ -105,6 +105,12 @@ impl<R: Real> RunOf<R> {
         runner.steps_before = self.solver.steps();
         let (solver_state, fields) = self.solver.save();
         checkpoint::encode(&(runner, solver_state), &fields)
+    }
+
+    /// Runs the solver's sweeps at `level` (results do not depend on it); fails if this CPU
+    /// does not support it.
+    pub fn set_cpu_level(&mut self, level: CpuLevel) -> Result<(), CpuLevelError> {
+        self.solver.set_cpu_level(level)
     }
 
     pub fn scenario(&self) -> &Scenario {
