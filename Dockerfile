@@ -1,25 +1,42 @@
 # chuteflow service image: multi-stage build, slim runtime, non-root user, database on a volume.
 #
 #   docker build -t chuteflow .
-#   docker run -p 8080:8080 -v chuteflow-data:/data chuteflow
+#   docker run -p 8080:8080 -v chuteflow-data:/data --stop-timeout 15 chuteflow
 #
-# Portability: .cargo/config.toml builds with `-C target-cpu=native` (AVX2/AVX-512 on the build
-# host). For an image that runs on any x86-64 machine this build overrides it with the
-# x86-64-v2 baseline; build with `--build-arg RUSTFLAGS="-C target-cpu=native"` for the
-# fastest solver on a known host.
+# One image for every x86-64 host: the build targets the x86-64 baseline and the solver picks
+# its fastest code path (x86-64-v2, v3 with AVX2/FMA, v4 with AVX-512) at start-up
+# (`/health` reports it as `cpu_level`; CHUTEFLOW_CPU_LEVEL forces a lower one). An aarch64
+# build works the same way with plain (NEON) code.
 
 FROM rust:1-bookworm AS builder
-ARG RUSTFLAGS="-C target-cpu=x86-64-v2"
-ENV RUSTFLAGS=${RUSTFLAGS}
 WORKDIR /src
+
+# Dependencies in their own layer, rebuilt only when Cargo.toml or Cargo.lock change: build
+# them against stub sources (the manifest names a bench, so it needs a file too).
 COPY Cargo.toml Cargo.lock ./
-COPY .cargo .cargo
+RUN mkdir -p src benches \
+    && echo 'fn main() {}' > src/main.rs \
+    && touch src/lib.rs \
+    && echo 'fn main() {}' > benches/solver_step.rs \
+    && cargo build --release --locked --bin chuteflow \
+    && rm -rf src benches
+
+# The crate itself. COPY keeps the context's modification times, which can be older than the
+# stub build: touch the roots so that cargo rebuilds the crate.
 COPY src src
 COPY benches benches
 COPY migrations migrations
 COPY examples examples
 COPY openapi.yaml README.md ./
-RUN cargo build --release --locked --bin chuteflow
+RUN touch src/main.rs src/lib.rs \
+    && cargo build --release --locked --bin chuteflow \
+    && cp target/release/chuteflow /chuteflow
+# The release profile keeps line tables for profiling (debug = 1): split them off into
+# /chuteflow.debug (it stays in this stage: `docker build --target builder` to get it) and
+# ship a stripped binary that names it.
+RUN objcopy --only-keep-debug /chuteflow /chuteflow.debug \
+    && strip --strip-debug --strip-unneeded /chuteflow \
+    && objcopy --add-gnu-debuglink=/chuteflow.debug /chuteflow
 
 FROM debian:bookworm-slim
 RUN apt-get update \
@@ -27,7 +44,7 @@ RUN apt-get update \
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --uid 10001 --home-dir /data --shell /usr/sbin/nologin chuteflow \
     && mkdir -p /data && chown chuteflow:chuteflow /data
-COPY --from=builder /src/target/release/chuteflow /usr/local/bin/chuteflow
+COPY --from=builder /chuteflow /usr/local/bin/chuteflow
 COPY examples /usr/share/chuteflow/examples
 ENV CHUTEFLOW_BIND=0.0.0.0:8080 \
     CHUTEFLOW_DATABASE=/data/chuteflow.db \
@@ -36,9 +53,13 @@ VOLUME /data
 WORKDIR /data
 USER chuteflow
 EXPOSE 8080
+# The port follows CHUTEFLOW_BIND (the shell strips everything up to its last colon), so
+# `-e CHUTEFLOW_BIND=0.0.0.0:9000` keeps the health check right.
 HEALTHCHECK --interval=30s --timeout=5s --start-period=10s --retries=3 \
-    CMD curl -fsS http://127.0.0.1:8080/health || exit 1
-# SIGTERM (docker stop) checkpoints running jobs and requeues them; allow time for it.
+    CMD curl -fsS "http://127.0.0.1:${CHUTEFLOW_BIND##*:}/health" || exit 1
+# SIGTERM (docker stop) checkpoints running jobs and requeues them; the server exits within
+# 10 s (src/app.rs: ≤ 7 s for the workers, 1 s for connections, 1 s for the database), just
+# at Docker's default stop timeout: run with `--stop-timeout 15` (or `docker stop -t 15`).
 STOPSIGNAL SIGTERM
 ENTRYPOINT ["chuteflow"]
 CMD ["serve"]
