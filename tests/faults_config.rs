@@ -71,3 +71,16 @@ fn an_empty_token_is_not_auth_off() {
     refused("CHUTEFLOW_TOKEN", "", "CHUTEFLOW_TOKEN");
     refused("CHUTEFLOW_TOKEN", "  \t ", "CHUTEFLOW_TOKEN");
 }
+
+/// An unknown CPU level is a parse error; a level this CPU lacks is refused by name (issue
+/// 17; on a machine with every level only the first can be tried).
+#[test]
+fn bad_cpu_levels_are_named() {
+    refused("CHUTEFLOW_CPU_LEVEL", "x86-64-v9", "--cpu-level");
+    let lacking = chuteflow::solver::CpuLevel::ALL
+        .into_iter()
+        .find(|l| !l.is_supported());
+    if let Some(level) = lacking {
+        refused("CHUTEFLOW_CPU_LEVEL", level.name(), "CHUTEFLOW_CPU_LEVEL");
+    }
+}
