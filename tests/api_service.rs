@@ -87,6 +87,12 @@ async fn documents_are_served() {
     assert_eq!(status, 200);
     assert_eq!(health["status"], "ok");
     assert_eq!(health["workers"], 1);
+    // The solver's CPU level: one this machine supports, the best unless forced (issue 17).
+    let level: chuteflow::solver::CpuLevel = health["cpu_level"].as_str().unwrap().parse().unwrap();
+    assert!(level.is_supported(), "{level}");
+    if std::env::var_os("CHUTEFLOW_CPU_LEVEL").is_none() {
+        assert_eq!(level, chuteflow::solver::CpuLevel::best());
+    }
     app.stop().await;
 }
 
