@@ -416,6 +416,32 @@ paths:
         "406": { $ref: "#/components/responses/NotAcceptable" }
         "409": { $ref: "#/components/responses/JobFailed" }
         default: { $ref: "#/components/responses/Problem" }
+  /jobs/{jobId}/results/peak:
+    parameters:
+      - $ref: "#/components/parameters/jobId"
+    get:
+      tags: [jobs]
+      operationId: getPeakField
+      summary: A peak field of the run (maxima over every step at every cell)
+      description: >-
+        `h` the largest thickness (m), `speed` the largest speed |u| where the cell held at
+        least one grain diameter (m/s), `pressure` the largest dynamic pressure ρ|u|² (Pa, ρ the
+        material's bulk density), and `time_h`, `time_speed`, `time_pressure` when each
+        occurred (s; the pressure peaks with the speed). Every step counts, so no peak between
+        snapshots is missed.
+      parameters:
+        - name: field
+          in: query
+          required: false
+          schema: { $ref: "#/components/schemas/PeakFieldName" }
+        - $ref: "#/components/parameters/fieldFormat"
+      responses:
+        "200": { $ref: "#/components/responses/Field" }
+        "400": { $ref: "#/components/responses/BadRequest" }
+        "404": { $ref: "#/components/responses/NotReady" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        "409": { $ref: "#/components/responses/JobFailed" }
+        default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/timeseries:
     parameters:
       - $ref: "#/components/parameters/jobId"
@@ -1051,6 +1077,10 @@ components:
       type: string
       enum: [h, u, v, static]
       default: h
+    PeakFieldName:
+      type: string
+      enum: [h, speed, pressure, time_h, time_speed, time_pressure]
+      default: h
     StatusInfo:
       type: object
       description: OGC statusInfo plus the solver's progress figures; `message`, `started` and `finished` are left out until they have a value.
@@ -1475,6 +1505,7 @@ components:
         friction_length_m: { type: number, minimum: 0.000001, maximum: 0.01, description: "𝓛: frictional length scale (m), of the order of the grain size." }
         kappa: { type: number, minimum: 0.1, maximum: 10, description: "κ: exponent of the intermediate regime (2.7); 1 in the paper." }
         grain_diameter_m: { type: number, minimum: 0.000001, maximum: 0.01, description: "Grain diameter (m), powder to gravel; the grain-free threshold." }
+        bulk_density_kg_m3: { type: number, minimum: 50, maximum: 5000, default: 1600, description: "Bulk density ρ (kg/m³), grains and pores, from fresh snow to dense rock debris: turns momentum fluxes into forces (N) and pressures (Pa); the dynamics do not depend on it. Presets: masonry sand 1600, glass beads 1500." }
     Inflow:
       description: Steady uniform inflow at x = 0, by its Froude number or its thickness.
       default: { froude: 2.35 }
@@ -1673,6 +1704,10 @@ components:
             far_field_thickness_m: { type: number, nullable: true }
             volume_m3: { type: number }
         theory: { $ref: "#/components/schemas/Theory" }
+        loads:
+          type: array
+          description: One entry per obstacle, in scenario order.
+          items: { $ref: "#/components/schemas/ObstacleLoad" }
         mass_balance:
           type: object
           required: [inflow_m3, outflow_m3, in_domain_m3, initial_m3, relative_error]
@@ -1713,6 +1748,37 @@ components:
           description: The job, its time series and snapshots, and every field of the deposit in every media type (`?field=&f=`).
           allOf:
             - $ref: "#/components/schemas/Links"
+    ObstacleLoad:
+      type: object
+      description: >-
+        What one obstacle carries: the force of the flow on it (N; x downslope, y across), from
+        the momentum flux the scheme exchanges through its faces (½ ρ g cos ζ h² plus the
+        dynamic part of flow still moving into a face), and how thick the flow beside its faces
+        has been.
+      required: [index, force_x_n, force_y_n, peak_force_x_n, peak_force_y_n, peak_force_time_s]
+      properties:
+        index: { type: integer, description: "The obstacle's index in the scenario." }
+        force_x_n: { type: number, description: "Steady force (N): just before drainage, or at the end without drainage." }
+        force_y_n: { type: number }
+        peak_force_x_n: { type: number, description: "Largest downslope force over the run (N), every step counted." }
+        peak_force_y_n: { type: number, description: "Cross-slope force at the time of the peak (N)." }
+        peak_force_time_s: { type: number }
+        deposit_force_x_n: { type: number, nullable: true, description: "Force the final deposit leaves (N); null without drainage." }
+        deposit_force_y_n: { type: number, nullable: true }
+        max_run_up_m: { type: number, nullable: true, description: "Largest peak thickness in the cells beside its faces (m); null while the flow has not reached it." }
+        max_run_up_at_m:
+          type: array
+          nullable: true
+          description: Centre [x, y] of that cell (m).
+          items: { type: number }
+          minItems: 2
+          maxItems: 2
+    ObstacleForce:
+      type: object
+      required: [force_x_n, force_y_n]
+      properties:
+        force_x_n: { type: number }
+        force_y_n: { type: number }
     Sample:
       allOf:
         - $ref: "#/components/schemas/FlowDiagnostics"
@@ -1724,6 +1790,10 @@ components:
             in_domain_m3: { type: number }
             inflow_m3: { type: number }
             outflow_m3: { type: number }
+            forces:
+              type: array
+              description: The force on each obstacle (N), scenario order; in CSV the columns force_x_n_k, force_y_n_k.
+              items: { $ref: "#/components/schemas/ObstacleForce" }
     TimeSeries:
       type: object
       required: [jobID, status, samples, links]

@@ -113,28 +113,66 @@ fn reflected_shock(h0: f64, u0: f64) -> (f64, f64) {
     (s, h0 * (u0 + s) / s)
 }
 
-/// Issue test 5: a supercritical stream (Fr 2.35) into a wall — an obstacle across the whole
-/// width — makes a shock whose depth and speed match the jump conditions within 1 % and 2 %.
-#[test]
-fn normal_shock_against_a_wall_matches_jump_conditions() {
+/// The stream of issue test 5 into a full-width wall, run to `t_end`: the solver, (h0, u0).
+fn stream_against_wall(t_end: f64) -> (Solver<f64>, f64, f64) {
     let (h0, fr0) = (2.6e-3, 2.35);
     let u0 = fr0 * (g_normal() * h0).sqrt();
-    let (nx, length, wall_x) = (400, 1.0, 0.9);
-    let mut cfg = channel(nx, length, EndBoundary::Open);
+    let mut cfg = channel(400, 1.0, EndBoundary::Open);
     cfg.inflow_thickness_m = h0;
     cfg.inflow_velocity_m_s = u0;
     cfg.initial = InitialState::UniformFlow;
     cfg.obstacles = vec![Obstacle::Rectangle {
-        front_x_m: wall_x,
+        front_x_m: 0.9,
         center_y_m: 0.0,
         length_m: 0.05,
         width_m: 1.0,
     }];
     let mut s = Solver::<f64>::new(&cfg).unwrap();
-    let t_end = 1.5;
     while s.time_s() < t_end - 1e-12 {
         s.step_until(t_end).unwrap();
     }
+    (s, h0, u0)
+}
+
+/// Issue 12: the wall holding the reflected shock's plateau (at rest, depth h1 of the jump
+/// conditions) carries the hydrostatic force ½ ρ g cos ζ h1² per unit width (no weight
+/// component: gravity along the slope is off). Tolerance 2.5 %: h1 itself is matched within
+/// 1 % (test above), so h1² within 2 %, plus 0.5 % for the plateau's residual motion (the
+/// dynamic part h u (u + a) of the wall flux; |u| < 2 % u0 by the test above).
+#[test]
+fn wall_force_is_the_hydrostatic_thrust_of_the_reflected_shock() {
+    let (s, h0, u0) = stream_against_wall(1.5);
+    let (_, h1) = reflected_shock(h0, u0);
+    let rho = s.config().material.bulk_density_kg_m3;
+    let width = s.config().width_m;
+    let exact = 0.5 * rho * g_normal() * h1 * h1;
+    let force = s.forces()[0];
+    let per_width = force.force_x_n / width;
+    eprintln!("wall force {per_width:e} N/m (exact {exact:e})");
+    assert!(
+        (per_width - exact).abs() / exact < 0.025,
+        "wall force {per_width:e} N/m vs ½ ρ g' h1² = {exact:e}"
+    );
+    assert!(force.force_y_n.abs() <= 1e-9 * force.force_x_n);
+    // The peak came with the impact, before the plateau settled, and is at least as large.
+    let peak = s.peak_forces()[0];
+    assert!(peak.force_x_n >= force.force_x_n && peak.time_s <= s.time_s());
+    // Run-up: the thickest flow beside the front face is the plateau's depth or more.
+    let run_up = s.run_up(0).expect("the flow reached the wall");
+    assert!(
+        run_up.thickness_m >= 0.99 * h1,
+        "run-up {run_up:?} vs h1 {h1}"
+    );
+    assert!((run_up.at_m[0] - (0.9 - 0.5 * 1.0 / 400.0)).abs() < 1e-12);
+}
+
+/// Issue test 5: a supercritical stream (Fr 2.35) into a wall — an obstacle across the whole
+/// width — makes a shock whose depth and speed match the jump conditions within 1 % and 2 %.
+#[test]
+fn normal_shock_against_a_wall_matches_jump_conditions() {
+    let (nx, length, wall_x) = (400, 1.0, 0.9);
+    let t_end = 1.5;
+    let (s, h0, u0) = stream_against_wall(t_end);
     let (speed, h1) = reflected_shock(h0, u0);
     let f = s.fields();
     let dx = length / nx as f64;

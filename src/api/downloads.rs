@@ -20,6 +20,7 @@ use super::jobs::{find, find_live};
 use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
 use crate::encodings;
+use crate::run::PEAK_FIELD_NAMES;
 use crate::scenario::Scenario;
 use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
 
@@ -102,23 +103,55 @@ pub struct DepositQuery {
 }
 
 pub async fn deposit(
-    State(state): State<AppState>,
-    Path(id): Path<String>,
+    state: State<AppState>,
+    id: Path<String>,
     Query(q): Query<DepositQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
     let field = q.field.unwrap_or_else(|| "h".into());
-    if !FIELD_NAMES.contains(&field.as_str()) {
+    result_field(
+        state,
+        id,
+        (BlobKind::Deposit, "deposit", &FIELD_NAMES),
+        field,
+        q.f,
+        headers,
+    )
+    .await
+}
+
+/// `GET /jobs/{jobId}/results/peak?field=h|speed|pressure|time_h|time_speed|time_pressure`.
+pub async fn peak(
+    state: State<AppState>,
+    id: Path<String>,
+    Query(q): Query<DepositQuery>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let field = q.field.unwrap_or_else(|| "h".into());
+    let names = (BlobKind::Peak, "peak", &PEAK_FIELD_NAMES[..]);
+    result_field(state, id, names, field, q.f, headers).await
+}
+
+/// One field of a successful job's stored `kind` (whose fields are `names`), as asked.
+async fn result_field(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    (kind, label, names): (BlobKind, &str, &[&str]),
+    field: String,
+    format: Option<String>,
+    headers: HeaderMap,
+) -> Result<Response, ApiError> {
+    let row = find(&state, &id).await?;
+    if !names.contains(&field.as_str()) {
         return Err(ApiError::BadRequest(format!(
             "field must be one of {}",
-            FIELD_NAMES.join(", ")
+            names.join(", ")
         )));
     }
     require_successful(&row)?;
-    let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
-    let encoded = encode_field(&state, row.seq, BlobKind::Deposit, &field, media).await?;
-    encoded.into_response(&format!("{}-deposit-{field}", row.id))
+    let media = negotiate::choose_field(format.as_deref(), &headers)?;
+    let encoded = encode_field(&state, row.seq, kind, &field, media).await?;
+    encoded.into_response(&format!("{}-{label}-{field}", row.id))
 }
 
 /// A stored field encoded in one media type, with the grid its headers describe.

@@ -124,6 +124,7 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(GET "/jobs/{jobId}/results" => results::results),
         route!(GET "/jobs/{jobId}/results/result" => results::result),
         route!(GET "/jobs/{jobId}/results/deposit" => downloads::deposit),
+        route!(GET "/jobs/{jobId}/results/peak" => downloads::peak),
         route!(GET "/jobs/{jobId}/timeseries" => results::timeseries),
         route!(GET "/jobs/{jobId}/snapshots" => downloads::snapshots),
         route!(GET "/jobs/{jobId}/snapshots/{index}/{field}" => downloads::snapshot_field),
@@ -143,10 +144,11 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
 
 /// Routes that choose among several media types themselves; every other one answers only
 /// JSON (406 to an `Accept` without it).
-const NEGOTIATED: [&str; 4] = [
+const NEGOTIATED: [&str; 5] = [
     "/openapi.yaml",
     "/jobs/{jobId}/timeseries",
     "/jobs/{jobId}/results/deposit",
+    "/jobs/{jobId}/results/peak",
     "/jobs/{jobId}/snapshots/{index}/{field}",
 ];
 

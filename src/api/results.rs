@@ -18,7 +18,7 @@ use super::jobs::{find, find_live};
 use super::negotiate::{self, CSV, JSON};
 use super::outputs::Output;
 use super::request::{Execution, Requested, ResponseMode, Transmission};
-use crate::run::{Sample, series_table};
+use crate::run::{PEAK_FIELD_NAMES, Sample, series_table};
 use crate::storage::{BlobKind, FIELD_NAMES, JobRow, JobStatus};
 
 /// Results exist only for successful jobs: 404 result-not-ready while queued or running,
@@ -199,7 +199,7 @@ async fn multipart(
 }
 
 /// The stored result groups with links to the time series, the snapshots and every field
-/// of the deposit in every media type.
+/// of the deposit and every peak field in every media type.
 async fn result_value(state: &AppState, row: &JobRow) -> Result<Value, ApiError> {
     let stored = state
         .db()
@@ -214,14 +214,16 @@ async fn result_value(state: &AppState, row: &JobRow) -> Result<Value, ApiError>
         json!({ "href": format!("/jobs/{id}/timeseries"), "rel": "related", "type": CSV, "title": "diagnostics time series (CSV)" }),
         json!({ "href": format!("/jobs/{id}/snapshots"), "rel": "related", "type": JSON, "title": "stored snapshots" }),
     ];
-    for field in FIELD_NAMES {
+    let deposit = FIELD_NAMES.map(|f| ("deposit", "final deposit", f));
+    let peak = PEAK_FIELD_NAMES.map(|f| ("peak", "peak", f));
+    for (route, what, field) in deposit.into_iter().chain(peak) {
         for media in negotiate::FIELD_TYPES {
             let f = negotiate::field_format(media).unwrap_or_default();
             links.push(json!({
-                "href": format!("/jobs/{id}/results/deposit?field={field}&f={f}"),
+                "href": format!("/jobs/{id}/results/{route}?field={field}&f={f}"),
                 "rel": "enclosure",
                 "type": media,
-                "title": format!("final deposit field {field}"),
+                "title": format!("{what} field {field}"),
             }));
         }
     }

@@ -1,6 +1,7 @@
 //! `chuteflow run SCENARIO.json --out DIR`: one scenario to completion, with a progress line
 //! on stderr, writing `result.json`, `timeseries.csv`, every snapshot field and the final
-//! deposit as `.npy` (little-endian f32, C order, shape [cells_y, cells_x]) and PNG pictures.
+//! deposit as `.npy` (little-endian f32, C order, shape [cells_y, cells_x]) and PNG pictures,
+//! and the peak fields as `peak_*.npy`.
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -9,9 +10,10 @@ use std::time::{Duration, Instant};
 use anyhow::Context as _;
 
 use crate::encodings::{self, encode_npy};
-use crate::run::{Advance, Progress, Run, series_table};
+use crate::run::{Advance, PeakReport, Progress, Run, series_table};
 use crate::scenario::{FieldError, parse_scenario};
 use crate::solver::Fields;
+use crate::solver::config::SolverConfig;
 
 /// `chuteflow run SCENARIO.json --out DIR [--threads N]`.
 #[derive(Debug, clap::Args)]
@@ -50,6 +52,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     bar.finish(&run.progress());
     let result = run.finish();
     write_fields(&args.out, "deposit_", &run.fields(), grain)?;
+    write_peaks(&args.out, &run.peaks(), run.solver().config())?;
     std::fs::write(
         args.out.join("result.json"),
         serde_json::to_string_pretty(&result)?,
@@ -68,6 +71,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         result.mass_balance.relative_error,
         args.out.display()
     );
+    Ok(())
+}
+
+/// Writes `peak_{h,speed,pressure,time_h,time_speed,time_pressure}.npy`.
+fn write_peaks(dir: &Path, peaks: &PeakReport, config: &SolverConfig) -> anyhow::Result<()> {
+    for (name, data) in &peaks.arrays {
+        let npy = encode_npy(data, config.cells_y, config.cells_x);
+        std::fs::write(dir.join(format!("peak_{name}.npy")), npy)?;
+    }
     Ok(())
 }
 

@@ -226,6 +226,7 @@ impl WorkerLoop {
             result_json: result.to_string(),
             series: done.series,
             deposit: done.deposit,
+            peaks: done.peaks,
             end_progress: done.progress,
         });
         self.patient("storing the results", || {

@@ -12,7 +12,7 @@ use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
 
 use super::writer::WriterMsg;
-use crate::run::{Advance, Progress, Run, RunResult, Sample};
+use crate::run::{Advance, PeakReport, Progress, Run, RunResult, Sample};
 use crate::scenario::Scenario;
 use crate::solver::Fields;
 
@@ -35,6 +35,7 @@ pub struct JobRun {
 pub struct Finished {
     pub result: RunResult,
     pub deposit: Fields,
+    pub peaks: PeakReport,
     pub series: Vec<Sample>,
     pub progress: Progress,
     /// Wall time the solver thread spent handing snapshots and checkpoints over (s).
@@ -156,6 +157,7 @@ fn run_inner(job: JobRun) -> Outcome {
     Outcome::Finished(Box::new(Finished {
         result: run.finish(),
         deposit: run.fields(),
+        peaks: run.peaks(),
         series: run.series().to_vec(),
         progress: run.progress(),
         handover_s: handover.as_secs_f64(),

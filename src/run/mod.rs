@@ -10,6 +10,7 @@ pub mod report;
 pub mod stepper;
 
 pub use report::{
-    InflowResult, MassBalance, Progress, RunResult, RunStats, Sample, Snapshot, series_table,
+    InflowResult, LoadResult, MassBalance, PEAK_FIELD_NAMES, PeakReport, Progress, RunResult,
+    RunStats, Sample, Snapshot, series_table,
 };
 pub use stepper::{Advance, Run, RunOf};

@@ -5,6 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::encodings::csv::{Cell, Table};
 use crate::solver::diagnostics::{DepositDiagnostics, FlowDiagnostics};
+use crate::solver::loads::ObstacleForce;
+use crate::solver::peaks::PeakFields;
 use crate::solver::{Fields, MassBudget};
 use crate::theory::Predictions;
 
@@ -59,7 +61,7 @@ pub struct RunStats {
 }
 
 /// One row of the diagnostics time series (sampled at the snapshot interval).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     pub time_s: f64,
     pub step: u64,
@@ -68,6 +70,31 @@ pub struct Sample {
     pub in_domain_m3: f64,
     pub inflow_m3: f64,
     pub outflow_m3: f64,
+    /// The force on each obstacle (N), scenario order (empty in series stored before loads).
+    #[serde(default)]
+    pub forces: Vec<ObstacleForce>,
+}
+
+/// `loads` group: what one obstacle carries (N) and how high the flow runs up its faces (m).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LoadResult {
+    /// The obstacle's index in the scenario.
+    pub index: usize,
+    /// The steady force: just before drainage starts, or at the end without drainage.
+    pub force_x_n: f64,
+    pub force_y_n: f64,
+    /// The largest downslope force over the run (every step), the cross-slope force then,
+    /// and when.
+    pub peak_force_x_n: f64,
+    pub peak_force_y_n: f64,
+    pub peak_force_time_s: f64,
+    /// The force the final deposit leaves on it; `null` without drainage.
+    pub deposit_force_x_n: Option<f64>,
+    pub deposit_force_y_n: Option<f64>,
+    /// The largest peak thickness in the cells beside its faces, and that cell's centre
+    /// ([x, y]); `null` while the flow has not reached it.
+    pub max_run_up_m: Option<f64>,
+    pub max_run_up_at_m: Option<[f64; 2]>,
 }
 
 /// The complete result of a run.
@@ -79,7 +106,56 @@ pub struct RunResult {
     pub deposit: DepositDiagnostics,
     pub theory: Predictions,
     pub mass_balance: MassBalance,
+    /// One entry per obstacle, in scenario order (absent in results stored before loads).
+    #[serde(default)]
+    pub loads: Vec<LoadResult>,
     pub run: RunStats,
+}
+
+/// Names of the peak fields, as stored and downloaded (`/jobs/{id}/results/peak?field=`).
+pub const PEAK_FIELD_NAMES: [&str; 6] = [
+    "h",
+    "speed",
+    "pressure",
+    "time_h",
+    "time_speed",
+    "time_pressure",
+];
+
+/// The peak fields of a run in SI units, row-major [cells_y][cells_x] f32, in
+/// [`PEAK_FIELD_NAMES`] order: thickness (m), speed (m/s), dynamic pressure ρ|u|² (Pa), and
+/// the time of each peak (s; the pressure peaks with the speed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeakReport {
+    pub arrays: Vec<(&'static str, Vec<f32>)>,
+}
+
+impl PeakReport {
+    /// From the solver's peak fields and the bulk density (kg/m³).
+    pub fn of(p: &PeakFields, bulk_density_kg_m3: f64) -> Self {
+        let rho = bulk_density_kg_m3 as f32;
+        let speed: Vec<f32> = p.speed_sq.iter().map(|s| s.sqrt()).collect();
+        let pressure = p.speed_sq.iter().map(|s| rho * s).collect();
+        let arrays = [
+            p.h.clone(),
+            speed,
+            pressure,
+            p.h_time.clone(),
+            p.speed_time.clone(),
+            p.speed_time.clone(),
+        ];
+        PeakReport {
+            arrays: PEAK_FIELD_NAMES.into_iter().zip(arrays).collect(),
+        }
+    }
+
+    /// The array named `name`.
+    pub fn get(&self, name: &str) -> Option<&[f32]> {
+        self.arrays
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, a)| &a[..])
+    }
 }
 
 /// A stored snapshot of the fields.
@@ -106,15 +182,29 @@ pub struct Progress {
 /// cells where a diagnostic does not apply. The one encoding of the offline command's
 /// `timeseries.csv` and the API's `text/csv` representation.
 pub fn series_table(series: &[Sample]) -> Table {
-    let mut table = Table::new(Sample::COLUMNS.iter().map(|c| c.to_string()).collect());
+    let obstacles = series.iter().map(|s| s.forces.len()).max().unwrap_or(0);
+    let force_columns =
+        (0..obstacles).flat_map(|k| [format!("force_x_n_{k}"), format!("force_y_n_{k}")]);
+    let columns = Sample::COLUMNS
+        .iter()
+        .map(|c| c.to_string())
+        .chain(force_columns);
+    let mut table = Table::new(columns.collect());
     for s in series {
-        table.push(s.cells());
+        let mut cells = s.cells();
+        for k in 0..obstacles {
+            let f = s.forces.get(k);
+            cells.push(f.map(|f| f.force_x_n).into());
+            cells.push(f.map(|f| f.force_y_n).into());
+        }
+        table.push(cells);
     }
     table
 }
 
 impl Sample {
-    /// Column names of the time series, in order.
+    /// Column names of the time series, in order; then `force_x_n_k`, `force_y_n_k` for each
+    /// obstacle k.
     pub const COLUMNS: [&'static str; 12] = [
         "time_s",
         "step",

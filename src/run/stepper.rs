@@ -7,9 +7,12 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint;
-use super::report::{InflowResult, Progress, RunResult, RunStats, Sample, Snapshot};
+use super::report::{
+    InflowResult, LoadResult, PeakReport, Progress, RunResult, RunStats, Sample, Snapshot,
+};
 use crate::scenario::Scenario;
 use crate::solver::diagnostics::{self, FlowDiagnostics};
+use crate::solver::loads::ObstacleForce;
 use crate::solver::{Fields, Real, Solver, SolverError, SolverState};
 use crate::theory;
 
@@ -31,6 +34,9 @@ struct RunnerState {
     next_snapshot_time_s: f64,
     series: Vec<Sample>,
     steady: Option<FlowDiagnostics>,
+    /// The forces on the obstacles when `steady` was taken.
+    #[serde(default)]
+    steady_forces: Vec<ObstacleForce>,
     steps_before: u64,
     wall_before_s: f64,
     finished: bool,
@@ -65,6 +71,7 @@ impl<R: Real> RunOf<R> {
             next_snapshot_time_s: 0.0,
             series: Vec::new(),
             steady: None,
+            steady_forces: Vec::new(),
             steps_before: 0,
             wall_before_s: 0.0,
             finished: false,
@@ -139,14 +146,15 @@ impl<R: Real> RunOf<R> {
                 && self.state.steady.is_none()
                 && t + 1e-12 >= start
             {
-                self.state.steady = Some(self.flow_diagnostics());
+                self.take_steady();
             }
             if t + 1e-12 >= self.end_time_s() || self.stop_now_static() {
                 return Ok(self.complete());
             }
             // Land exactly on the next event time.
             let mut next_event = self.state.next_snapshot_time_s.min(self.end_time_s());
-            if let (Some(start), None) = (self.scenario.schedule.drain_start_s, self.state.steady) {
+            if let (Some(start), None) = (self.scenario.schedule.drain_start_s, &self.state.steady)
+            {
                 next_event = next_event.min(start);
             }
             self.solver.step_until(next_event)?;
@@ -175,9 +183,16 @@ impl<R: Real> RunOf<R> {
         false
     }
 
+    /// The steady state: flow diagnostics and obstacle forces, just before drainage (or at the
+    /// end without drainage).
+    fn take_steady(&mut self) {
+        self.state.steady = Some(self.flow_diagnostics());
+        self.state.steady_forces = self.solver.forces().to_vec();
+    }
+
     fn complete(&mut self) -> Advance {
         if self.state.steady.is_none() {
-            self.state.steady = Some(self.flow_diagnostics());
+            self.take_steady();
         }
         // Make sure the final state is in the series.
         let t = self.solver.time_s();
@@ -203,6 +218,7 @@ impl<R: Real> RunOf<R> {
             in_domain_m3: b.in_domain_m3,
             inflow_m3: b.inflow_m3,
             outflow_m3: b.outflow_m3,
+            forces: self.solver.forces().to_vec(),
         }
     }
 
@@ -252,9 +268,46 @@ impl<R: Real> RunOf<R> {
         }
     }
 
+    /// The peak fields so far, in SI units.
+    pub fn peaks(&self) -> PeakReport {
+        let rho = self.solver.config().material.bulk_density_kg_m3;
+        PeakReport::of(self.solver.peaks(), rho)
+    }
+
     /// The final state's fields (the deposit at the end of a run).
     pub fn fields(&self) -> Fields {
         self.solver.fields()
+    }
+
+    /// The `loads` group: per obstacle, the steady, peak and deposit forces and the run-up.
+    fn loads(&self) -> Vec<LoadResult> {
+        let drained = self.scenario.schedule.drain_start_s.is_some();
+        let now = self.solver.forces();
+        let peaks = self.solver.peak_forces();
+        (0..peaks.len())
+            .map(|index| {
+                let steady = self
+                    .state
+                    .steady_forces
+                    .get(index)
+                    .copied()
+                    .unwrap_or_default();
+                let peak = peaks[index];
+                let run_up = self.solver.run_up(index);
+                LoadResult {
+                    index,
+                    force_x_n: steady.force_x_n,
+                    force_y_n: steady.force_y_n,
+                    peak_force_x_n: peak.force_x_n,
+                    peak_force_y_n: peak.force_y_n,
+                    peak_force_time_s: peak.time_s,
+                    deposit_force_x_n: drained.then(|| now[index].force_x_n),
+                    deposit_force_y_n: drained.then(|| now[index].force_y_n),
+                    max_run_up_m: run_up.map(|r| r.thickness_m),
+                    max_run_up_at_m: run_up.map(|r| r.at_m),
+                }
+            })
+            .collect()
     }
 
     /// Builds the result; call after [`Advance::Finished`].
@@ -271,10 +324,11 @@ impl<R: Real> RunOf<R> {
                 velocity_m_s: u0,
                 froude,
             },
-            steady: self.state.steady,
+            steady: self.state.steady.clone(),
             deposit: diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
             theory: theory::predict(&self.scenario.theory_input()),
             mass_balance: self.solver.mass_budget().into(),
+            loads: self.loads(),
             run: RunStats {
                 steps,
                 cells,

@@ -129,17 +129,31 @@ impl Grid {
 
     /// Solid mask, row-major [cells_y][cells_x]: true where a cell centre is inside any obstacle.
     pub fn solid_mask(&self, obstacles: &[Obstacle]) -> Vec<bool> {
-        let mut solid = vec![false; self.cells_x * self.cells_y];
+        self.obstacle_labels(obstacles)
+            .iter()
+            .map(|l| *l != NO_OBSTACLE)
+            .collect()
+    }
+
+    /// Which obstacle each cell belongs to, row-major [cells_y][cells_x]: the index of the
+    /// first obstacle (scenario order) containing the cell centre, or [`NO_OBSTACLE`].
+    pub fn obstacle_labels(&self, obstacles: &[Obstacle]) -> Vec<u32> {
+        let mut labels = vec![NO_OBSTACLE; self.cells_x * self.cells_y];
         for j in 0..self.cells_y {
             let y = self.y_center(j);
             for i in 0..self.cells_x {
                 let x = self.x_center(i);
-                solid[j * self.cells_x + i] = obstacles.iter().any(|o| o.contains(x, y));
+                if let Some(o) = obstacles.iter().position(|o| o.contains(x, y)) {
+                    labels[j * self.cells_x + i] = o as u32;
+                }
             }
         }
-        solid
+        labels
     }
 }
+
+/// The label of a fluid cell in [`Grid::obstacle_labels`].
+pub const NO_OBSTACLE: u32 = u32::MAX;
 
 #[cfg(test)]
 mod tests {

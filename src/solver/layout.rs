@@ -45,6 +45,12 @@ impl Layout {
         (j + GHOST) * self.stride + i + GHOST
     }
 
+    /// The interior cell (i, j) of padded index `k` (an interior index).
+    #[inline]
+    pub fn cell_of(&self, k: usize) -> (usize, usize) {
+        (k % self.stride - GHOST, k / self.stride - GHOST)
+    }
+
     /// Start of padded row `r`.
     #[inline]
     pub fn row_start(&self, r: usize) -> usize {

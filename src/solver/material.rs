@@ -29,6 +29,20 @@ pub struct Material {
     pub kappa: f64,
     /// Representative grain diameter (m); sets the "grain-free" threshold of the diagnostics.
     pub grain_diameter_m: f64,
+    /// Bulk density ρ of the flowing material (kg/m³), grains and pores: it turns the
+    /// depth-averaged momentum fluxes into forces (N) and pressures (Pa). It does not enter
+    /// the dynamics, which are per unit mass. Optional in a custom material
+    /// ([`DEFAULT_BULK_DENSITY_KG_M3`]).
+    #[serde(default = "default_bulk_density")]
+    pub bulk_density_kg_m3: f64,
+}
+
+/// Bulk density of a custom material that gives none (kg/m³): dry sand, as the masonry sand
+/// preset.
+pub const DEFAULT_BULK_DENSITY_KG_M3: f64 = 1600.0;
+
+fn default_bulk_density() -> f64 {
+    DEFAULT_BULK_DENSITY_KG_M3
 }
 
 impl Material {
@@ -43,6 +57,9 @@ impl Material {
         friction_length_m: 0.35e-3,
         kappa: 1.0,
         grain_diameter_m: 0.35e-3,
+        // Quartz grains (2650 kg/m³) at a solids volume fraction of about 0.6, the dense
+        // flowing packing (GDR MiDi 2004); dry sand is usually quoted at 1500–1700 kg/m³.
+        bulk_density_kg_m3: 1600.0,
     };
 
     /// Glass beads of diameter 125–160 µm (paper §2.1).
@@ -56,6 +73,8 @@ impl Material {
         friction_length_m: 0.2351e-3,
         kappa: 1.0,
         grain_diameter_m: 0.1425e-3,
+        // Soda-lime glass (2500 kg/m³) at a solids volume fraction of about 0.6.
+        bulk_density_kg_m3: 1500.0,
     };
 
     /// μ1 = tan ζ1.

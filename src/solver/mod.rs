@@ -6,7 +6,8 @@
 //! Files: `solver.rs` the public [`Solver`]; `ssp_rk2.rs` the SSP-RK2 stepper and its time
 //! step; `sweep.rs` one stage as a parallel sweep over row chunks; `kernel/` the inner loops
 //! of a stage; `boundary.rs` the ghost cells; `layout.rs` the padded storage; `tiles.rs`
-//! static-tile skipping and the chunk plan; `team.rs` the threads.
+//! static-tile skipping and the chunk plan; `team.rs` the threads; `loads.rs` the forces on
+//! the obstacles and `peaks.rs` the peak fields, both taken after every step.
 
 mod boundary;
 pub mod config;
@@ -14,7 +15,9 @@ pub mod diagnostics;
 pub mod geometry;
 mod kernel;
 mod layout;
+pub mod loads;
 pub mod material;
+pub mod peaks;
 mod real;
 // The public face is `solver::Solver`; the file is named for what it holds.
 #[allow(clippy::module_inception)]
@@ -79,4 +82,7 @@ pub struct SolverState {
     pub time_s: f64,
     pub steps: u64,
     pub budget: MassBudget,
+    /// Per obstacle (absent in checkpoints made before loads existed).
+    #[serde(default)]
+    pub peak_forces: Vec<loads::PeakForce>,
 }

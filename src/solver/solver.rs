@@ -2,8 +2,11 @@
 //! the SSP-RK2 engine of `ssp_rk2.rs`), fields, budgets, diagnostics context and checkpoints.
 
 use super::config::{InitialState, SolverConfig};
-use super::diagnostics::{self, Context};
+use super::diagnostics::{Context, ObstacleFrame};
 use super::geometry::Grid;
+use super::geometry::NO_OBSTACLE;
+use super::loads::{ObstacleForce, PeakForce, RunUp, WallFaces};
+use super::peaks::PeakFields;
 use super::real::Real;
 use super::ssp_rk2::Engine;
 use super::{Fields, MassBudget, SolverError, SolverState};
@@ -14,6 +17,14 @@ pub struct Solver<R> {
     config: SolverConfig,
     solid: Vec<bool>,
     engine: Engine<R>,
+    wall_faces: WallFaces,
+    /// Per obstacle: the force after the last step, the largest so far, and scratch.
+    forces: Vec<ObstacleForce>,
+    peak_forces: Vec<PeakForce>,
+    force_scratch: Vec<[f64; 2]>,
+    peaks: PeakFields,
+    /// Where the diagnostics read each obstacle (fixed by the grid).
+    frames: Vec<Option<ObstacleFrame>>,
 }
 
 impl<R: Real> Solver<R> {
@@ -25,8 +36,15 @@ impl<R: Real> Solver<R> {
     /// A solver whose steps run on its own pool of `threads` threads.
     pub fn with_threads(config: &SolverConfig, threads: usize) -> Result<Self, SolverError> {
         check(config)?;
-        let solid = config.grid().solid_mask(&config.obstacles);
+        let grid = config.grid();
+        let labels = grid.obstacle_labels(&config.obstacles);
+        let solid: Vec<bool> = labels.iter().map(|l| *l != NO_OBSTACLE).collect();
         let mut engine = Engine::new(config, &solid, threads)?;
+        let obstacles = config.obstacles.len();
+        let wall_faces = WallFaces::new(&labels, engine.layout, grid.dx, grid.dy);
+        let frames = (0..obstacles)
+            .map(|o| ObstacleFrame::of(&grid, &labels, &config.obstacles, o))
+            .collect();
         let (nx, ny) = (config.cells_x, config.cells_y);
         let hp = config.numerics.precursor_thickness_m;
         // One `state_mut` for the whole fill: each call resets the static-tile plan.
@@ -54,7 +72,76 @@ impl<R: Real> Solver<R> {
             config: config.clone(),
             solid,
             engine,
+            wall_faces,
+            forces: vec![ObstacleForce::default(); obstacles],
+            peak_forces: vec![PeakForce::default(); obstacles],
+            force_scratch: vec![[0.0; 2]; obstacles],
+            peaks: PeakFields::new(config.cells_x, config.cells_y),
+            frames,
         })
+    }
+
+    /// After every step: the peak fields and the forces on the obstacles. Costs one pass over
+    /// the cells (the peaks) and one flux per obstacle face.
+    fn observe(&mut self) {
+        let e = &self.engine;
+        let t = e.time_s;
+        let [u, v] = e.velocities_of_state();
+        let grain = self.config.material.grain_diameter_m;
+        self.peaks.update(e.layout, [&e.state().h, u, v], grain, t);
+        let scratch = &mut self.force_scratch;
+        self.wall_faces
+            .forces(e.coeffs(), e.state(), &e.mask, e.layout, scratch);
+        let rho = self.config.material.bulk_density_kg_m3;
+        let observed = self.forces.iter_mut().zip(&mut self.peak_forces);
+        for ((force, peak), [fx, fy]) in observed.zip(scratch.iter()) {
+            *force = ObstacleForce {
+                force_x_n: rho * fx,
+                force_y_n: rho * fy,
+            };
+            if force.force_x_n > peak.force_x_n {
+                *peak = PeakForce {
+                    force_x_n: force.force_x_n,
+                    force_y_n: force.force_y_n,
+                    time_s: t,
+                };
+            }
+        }
+    }
+
+    /// The force on each obstacle after the last step (N), in scenario order; zero before
+    /// the first step.
+    pub fn forces(&self) -> &[ObstacleForce] {
+        &self.forces
+    }
+
+    /// The largest downslope force on each obstacle so far, in scenario order.
+    pub fn peak_forces(&self) -> &[PeakForce] {
+        &self.peak_forces
+    }
+
+    /// The peak fields so far (every step counted).
+    pub fn peaks(&self) -> &PeakFields {
+        &self.peaks
+    }
+
+    /// The thickest flow against obstacle `o`'s faces so far; `None` while no cell beside
+    /// them has held a grain diameter (the flow has not reached it).
+    pub fn run_up(&self, o: usize) -> Option<RunUp> {
+        let (layout, grid) = (self.engine.layout, self.engine.grid);
+        let grain = self.config.material.grain_diameter_m;
+        self.wall_faces
+            .fluid_cells(o, layout.stride)
+            .map(|k| {
+                let (i, j) = layout.cell_of(k);
+                (self.peaks.h[j * layout.nx + i] as f64, i, j)
+            })
+            .filter(|(h, _, _)| *h >= grain)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(h, i, j)| RunUp {
+                thickness_m: h,
+                at_m: [grid.x_center(i), grid.y_center(j)],
+            })
     }
 
     pub fn config(&self) -> &SolverConfig {
@@ -63,12 +150,14 @@ impl<R: Real> Solver<R> {
 
     /// One SSP-RK2 step. Returns dt (s).
     pub fn step(&mut self) -> Result<f64, SolverError> {
-        self.engine.step(f64::INFINITY)
+        self.step_until(f64::INFINITY)
     }
 
     /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
     pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
-        self.engine.step(t_target)
+        let dt = self.engine.step(t_target)?;
+        self.observe();
+        Ok(dt)
     }
 
     /// Turns static-tile skipping on or off. It is on by default (with the static-face
@@ -192,17 +281,19 @@ impl<R: Real> Solver<R> {
         let h0 = c.inflow_thickness_m;
         Context {
             grid: self.grid(),
-            obstacle: diagnostics::first_rectangle(&c.obstacles),
+            frames: self.frames.clone(),
             grain_diameter_m: c.material.grain_diameter_m,
             inflow_thickness_m: h0,
             precursor_thickness_m: c.numerics.precursor_thickness_m,
             h_stop_m: c.material.h_stop(zeta),
             shock_thickness_m: (froude > 1.0)
                 .then(|| 0.5 * h0 * ((1.0 + 8.0 * froude * froude).sqrt() - 1.0)),
+            drains: c.drainage.is_some(),
         }
     }
 
-    /// Checkpoint: metadata and the interior fields h, hu, hv as little-endian f64.
+    /// Checkpoint: metadata, the interior fields h, hu, hv as little-endian f64, then the
+    /// peak fields ([`PeakFields::to_bytes`]).
     pub fn save(&self) -> (SolverState, Vec<u8>) {
         let layout = self.engine.layout;
         let mut bytes = Vec::with_capacity(layout.nx * layout.ny * 24);
@@ -214,22 +305,27 @@ impl<R: Real> Solver<R> {
                 }
             }
         }
+        bytes.extend_from_slice(&self.peaks.to_bytes());
         let state = SolverState {
             time_s: self.engine.time_s,
             steps: self.engine.steps,
             budget: self.engine.budget,
+            peak_forces: self.peak_forces.clone(),
         };
         (state, bytes)
     }
 
-    /// Restores a checkpoint made by [`Solver::save`] on the same configuration.
+    /// Restores a checkpoint made by [`Solver::save`] on the same configuration. A checkpoint
+    /// from before the peak fields (state only) restores them as zero.
     pub fn restore(&mut self, state: &SolverState, bytes: &[u8]) -> Result<(), SolverError> {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
-        if bytes.len() != nx * ny * 24 {
+        let total = bytes.len();
+        let (bytes, peaks) = bytes.split_at(total.min(nx * ny * 24));
+        if bytes.len() != nx * ny * 24 || !(peaks.is_empty() || self.peaks.read_bytes(peaks)) {
             return Err(SolverError::Config(format!(
-                "checkpoint holds {} bytes, expected {} for {nx} x {ny} cells",
-                bytes.len(),
-                nx * ny * 24
+                "checkpoint holds {total} bytes, expected {} (or {}, with peak fields) for {nx} x {ny} cells",
+                nx * ny * 24,
+                nx * ny * 40
             )));
         }
         let mut values = bytes
@@ -247,6 +343,9 @@ impl<R: Real> Solver<R> {
         self.engine.time_s = state.time_s;
         self.engine.steps = state.steps;
         self.engine.budget = state.budget;
+        if state.peak_forces.len() == self.peak_forces.len() {
+            self.peak_forces.clone_from(&state.peak_forces);
+        }
         Ok(())
     }
 }

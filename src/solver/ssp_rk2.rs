@@ -172,6 +172,17 @@ impl<R: Real> Engine<R> {
         &self.a
     }
 
+    /// The desingularised velocities (u, v) of the current state, padded; valid after a
+    /// step (the second stage writes them).
+    pub fn velocities_of_state(&self) -> [&[R]; 2] {
+        [&self.vel[0][0], &self.vel[0][1]]
+    }
+
+    /// The scheme's constants (the per-stage step fields unset).
+    pub fn coeffs(&self) -> &Coeffs<R> {
+        &self.base
+    }
+
     /// The current state, to be overwritten (initial conditions, checkpoint restore).
     pub fn state_mut(&mut self) -> &mut State<R> {
         self.interior_maxima = None;

@@ -13,7 +13,7 @@ use super::compress::{compress, decompress};
 use super::jobs::Lease;
 use super::{Db, StorageError, now, write_tx};
 use crate::encodings;
-use crate::run::{Sample, Snapshot};
+use crate::run::{PeakReport, Sample, Snapshot};
 use crate::solver::Fields;
 
 /// Blobs larger than this (bytes) are compressed at rest.
@@ -27,6 +27,8 @@ pub const FIELD_NAMES: [&str; 4] = ["h", "u", "v", "static"];
 pub enum BlobKind {
     Snapshot(i64),
     Deposit,
+    /// The peak fields of a finished run ([`crate::run::PEAK_FIELD_NAMES`]).
+    Peak,
     Solid,
 }
 
@@ -35,6 +37,7 @@ impl BlobKind {
         match self {
             BlobKind::Snapshot(i) => ("snapshot", i),
             BlobKind::Deposit => ("deposit", 0),
+            BlobKind::Peak => ("peak", 0),
             BlobKind::Solid => ("solid", 0),
         }
     }
@@ -115,16 +118,25 @@ pub struct PackedFields {
 impl PackedFields {
     /// Encodes and compresses (CPU work: call it off the async threads).
     pub fn pack(f: &Fields) -> PackedFields {
-        let (rows, cols) = (f.cells_y, f.cells_x);
         let arrays: [&[f32]; 4] = [&f.h, &f.u, &f.v, &f.static_mask];
-        let fields = FIELD_NAMES
-            .iter()
-            .zip(arrays)
+        Self::pack_arrays(FIELD_NAMES.iter().copied().zip(arrays), f)
+    }
+
+    /// The peak fields of a run, with the solid mask of its final `fields`.
+    pub fn pack_peaks(peaks: &PeakReport, f: &Fields) -> PackedFields {
+        let arrays = peaks.arrays.iter().map(|(name, a)| (*name, &a[..]));
+        Self::pack_arrays(arrays, f)
+    }
+
+    fn pack_arrays<'a>(
+        arrays: impl Iterator<Item = (&'static str, &'a [f32])>,
+        f: &Fields,
+    ) -> PackedFields {
+        let (rows, cols) = (f.cells_y, f.cells_x);
+        let fields = arrays
             .map(|(name, data)| {
-                (
-                    *name,
-                    FieldBlob::pack(encodings::encode_raw_le(data), rows, cols),
-                )
+                let raw = encodings::encode_raw_le(data);
+                (name, FieldBlob::pack(raw, rows, cols))
             })
             .collect();
         let mask = f.solid.iter().map(|s| u8::from(*s)).collect();

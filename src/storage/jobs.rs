@@ -10,7 +10,7 @@ use super::StorageError;
 use super::blobs::{self, BlobKind, PackedFields};
 use super::executions;
 use super::{Db, now, stamp};
-use crate::run::{Progress, Sample};
+use crate::run::{PeakReport, Progress, Sample};
 use crate::solver::Fields;
 
 /// OGC API – Processes job status.
@@ -152,6 +152,7 @@ pub struct Completion {
     pub result_json: String,
     pub series: Vec<Sample>,
     pub deposit: Fields,
+    pub peaks: PeakReport,
     pub end_progress: Progress,
 }
 
@@ -394,8 +395,14 @@ impl Db {
         let seq = lease.seq;
         let samples = blobs::sample_rows(&c.series)?;
         let packing = c.clone();
-        let deposit =
-            tokio::task::spawn_blocking(move || PackedFields::pack(&packing.deposit)).await?;
+        let (deposit, peaks) = tokio::task::spawn_blocking(move || {
+            let deposit = PackedFields::pack(&packing.deposit);
+            (
+                deposit,
+                PackedFields::pack_peaks(&packing.peaks, &packing.deposit),
+            )
+        })
+        .await?;
         let mut tx = super::write_tx(&self.pool).await?;
         lease.check(&mut tx).await?;
         let t = now();
@@ -416,6 +423,7 @@ impl Db {
         .await?;
         blobs::replace_samples(&mut tx, seq, &samples).await?;
         deposit.write(&mut tx, seq, BlobKind::Deposit).await?;
+        peaks.write(&mut tx, seq, BlobKind::Peak).await?;
         blobs::delete_checkpoint(&mut tx, seq).await?;
         tx.commit().await?;
         Ok(())

@@ -97,7 +97,7 @@ const fn m(column: &'static str, path: &'static [&'static str]) -> Metric {
 }
 
 /// The metric columns, in table order. Ratios follow their pair (simulated / theory).
-const METRICS: [Metric; 16] = [
+const METRICS: [Metric; 19] = [
     m("froude", &["inflow", "froude"]),
     m("inflow_thickness_m", &["inflow", "thickness_m"]),
     m("dead_zone_length_m", &["steady", "dead_zone_length_m"]),
@@ -117,6 +117,10 @@ const METRICS: [Metric; 16] = [
     ),
     m("corner_thickness_m", &["steady", "corner_thickness_m"]),
     m("max_thickness_m", &["steady", "max_thickness_m"]),
+    // The first obstacle's loads (the top-level diagnostics are the first obstacle's too).
+    m("force_x_n", &["loads", "0", "force_x_n"]),
+    m("peak_force_x_n", &["loads", "0", "peak_force_x_n"]),
+    m("max_run_up_m", &["loads", "0", "max_run_up_m"]),
     m("deposit_pile_length_m", &["deposit", "pile_length_m"]),
     m("deposit_vacuum_length_m", &["deposit", "vacuum_length_m"]),
     m(
@@ -226,8 +230,14 @@ pub fn results_table(parameters: &[String], members: &[MemberResult]) -> Table {
     table
 }
 
+/// The number at `path` in a result document; array elements are named by their index.
 fn number_at(doc: &Value, path: &[&str]) -> Option<f64> {
-    path.iter().try_fold(doc, |v, k| v.get(k))?.as_f64()
+    path.iter()
+        .try_fold(doc, |v, k| match v {
+            Value::Array(items) => items.get(k.parse::<usize>().ok()?),
+            _ => v.get(k),
+        })?
+        .as_f64()
 }
 
 fn value_cell(v: Option<&Value>) -> Cell {

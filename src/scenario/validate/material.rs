@@ -102,7 +102,7 @@ const ANGLE_WHY: &str =
 /// - d in [1 µm, 1 cm]: a dry, cohesionless granular material, from fine powders (below,
 ///   cohesion dominates) to gravel (above, a laboratory chute holds too few grains across
 ///   the flow for a continuum model).
-pub const MATERIAL_BOUNDS: [MaterialBound; 9] = [
+pub const MATERIAL_BOUNDS: [MaterialBound; 10] = [
     angle("zeta1_deg", |m| m.zeta1_deg),
     angle("zeta2_deg", |m| m.zeta2_deg),
     angle("zeta3_deg", |m| m.zeta3_deg),
@@ -143,6 +143,14 @@ pub const MATERIAL_BOUNDS: [MaterialBound; 9] = [
         " m",
         "a dry granular material, from powder to gravel",
         |m| m.grain_diameter_m,
+    ),
+    closed(
+        "bulk_density_kg_m3",
+        50.0,
+        5000.0,
+        " kg/m³",
+        "from fresh snow to dense rock debris",
+        |m| m.bulk_density_kg_m3,
     ),
 ];
 

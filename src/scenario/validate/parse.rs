@@ -226,6 +226,9 @@ fn overlay<T: Serialize + DeserializeOwned + Default>(
         .ok()
 }
 
+/// Custom-material fields that may be left out (they have defaults in [`Material`]).
+const OPTIONAL_MATERIAL_FIELDS: [&str; 1] = ["bulk_density_kg_m3"];
+
 fn material(value: &Value, errors: &mut Vec<FieldError>) -> Option<MaterialSpec> {
     let preset_names: Vec<&str> = PRESETS.iter().map(|p| p.0).collect();
     let what = format!(
@@ -286,6 +289,7 @@ fn material(value: &Value, errors: &mut Vec<FieldError>) -> Option<MaterialSpec>
     for name in &names {
         let ptr = format!("/material/{name}");
         match obj.get(*name) {
+            None if OPTIONAL_MATERIAL_FIELDS.contains(name) => {}
             None => errors.push(err(ptr, format!("missing custom material parameter (a custom material needs all of {}; or use {{\"preset\": …}})", quoted(&names)))),
             Some(v) => {
                 if let Err(e) = de::<f64>(v, &ptr) {

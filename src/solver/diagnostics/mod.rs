@@ -1,13 +1,19 @@
-//! What users come for, measured on the simulated fields: the static dead zone upstream of
-//! the first rectangular obstacle (§7), the grain-free vacuum behind it (§8), stagnation and
-//! corner thicknesses (figure 20c,e), the bow-shock standoff, and the final deposit.
+//! What users come for, measured on the simulated fields: for every obstacle, the static
+//! dead zone upstream of it (§7), the grain-free vacuum behind it (§8), stagnation and
+//! corner thicknesses (figure 20c,e), the bow-shock standoff, and the final deposit. Each
+//! obstacle is read on its centre line ([`ObstacleFrame`]); for the paper's block these are
+//! the paper's definitions.
+
+mod frame;
+
+pub use frame::ObstacleFrame;
 
 use serde::{Deserialize, Serialize};
 
 use super::Fields;
 use super::geometry::{Grid, Obstacle};
 
-/// The first rectangular obstacle of a scenario, which the diagnostics refer to.
+/// The first rectangular obstacle of a scenario, whose width the theory of §7 takes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rect {
     pub front_x_m: f64,
@@ -35,10 +41,11 @@ pub fn first_rectangle(obstacles: &[Obstacle]) -> Option<Rect> {
 }
 
 /// What the diagnostics need besides the fields.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Context {
     pub grid: Grid,
-    pub obstacle: Option<Rect>,
+    /// One frame per obstacle, in scenario order (`None`: it covers no cell).
+    pub frames: Vec<Option<ObstacleFrame>>,
     /// Grain-free threshold: one grain diameter (m), as in the paper's figures.
     pub grain_diameter_m: f64,
     /// Inflow thickness h0 (m): the reference for "disturbed" flow.
@@ -48,66 +55,73 @@ pub struct Context {
     pub h_stop_m: f64,
     /// Thickness behind the normal shock (7.14a) for supercritical inflow, else None.
     pub shock_thickness_m: Option<f64>,
+    /// Whether the run drains (the deposit's pile is defined only then).
+    pub drains: bool,
 }
 
-/// Diagnostics of the flowing state (`steady` group and the time series).
+/// The flow diagnostics of one obstacle (§§7–8, figure 20); all `None` until the flow has
+/// reached it.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ObstacleFlow {
+    pub index: usize,
+    pub dead_zone_length_m: Option<f64>,
+    /// `None` also when the vacuum does not close before the outflow (`vacuum_closed`).
+    pub vacuum_length_m: Option<f64>,
+    pub vacuum_closed: Option<bool>,
+    pub stagnation_thickness_m: Option<f64>,
+    pub corner_thickness_m: Option<f64>,
+    pub bow_shock_standoff_m: Option<f64>,
+}
+
+/// Diagnostics of the flowing state (`steady` group and the time series): the first
+/// obstacle's at the top level (as before several obstacles were measured), every
+/// obstacle's in `obstacles`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct FlowDiagnostics {
     pub dead_zone_length_m: Option<f64>,
     pub vacuum_length_m: Option<f64>,
+    #[serde(default)]
+    pub vacuum_closed: Option<bool>,
     pub stagnation_thickness_m: Option<f64>,
     pub corner_thickness_m: Option<f64>,
     pub bow_shock_standoff_m: Option<f64>,
     pub max_thickness_m: f64,
     /// Volume of static material (m³).
     pub static_volume_m3: f64,
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleFlow>,
 }
 
-/// Diagnostics of the final deposit (`deposit` group).
+/// The deposit diagnostics of one obstacle; `None` until the flow has reached it.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct ObstacleDeposit {
+    pub index: usize,
+    /// `None` without drainage (there is no deposit pile while the flow is fed).
+    pub pile_length_m: Option<f64>,
+    pub vacuum_length_m: Option<f64>,
+    pub vacuum_closed: Option<bool>,
+}
+
+/// Diagnostics of the final deposit (`deposit` group): the first obstacle's at the top
+/// level, every obstacle's in `obstacles`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct DepositDiagnostics {
     pub time_s: f64,
     pub pile_length_m: Option<f64>,
     pub vacuum_length_m: Option<f64>,
+    #[serde(default)]
+    pub vacuum_closed: Option<bool>,
     pub max_thickness_m: f64,
     pub far_field_thickness_m: Option<f64>,
     pub volume_m3: f64,
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleDeposit>,
 }
 
 /// Material moving slower than this (m/s) counts as static in the diagnostics; exactly
 /// static cells (zero momentum) are included. 1 mm/s is far below any flow speed here
 /// (u0 ≈ 0.15–0.35 m/s) and above the residual creep of the dead zone.
 pub const STATIC_SPEED_M_S: f64 = 1e-3;
-
-/// The centre-line row and the obstacle's columns on the grid.
-struct Layout {
-    row: usize,
-    /// First solid column (front face) and first column behind the rear face.
-    front_col: usize,
-    rear_col: usize,
-    /// Rows just outside the obstacle's sides (below and above).
-    side_rows: (Option<usize>, Option<usize>),
-}
-
-fn layout(ctx: &Context, fields: &Fields) -> Option<Layout> {
-    let r = ctx.obstacle?;
-    let g = &ctx.grid;
-    let row = g.row_at(r.center_y_m);
-    let nx = fields.cells_x;
-    let solid_row = &fields.solid[row * nx..(row + 1) * nx];
-    let start = g.column_at(r.front_x_m).saturating_sub(2);
-    let front_col = (start..nx).find(|&i| solid_row[i])?;
-    let rear_col = (front_col..nx).find(|&i| !solid_row[i]).unwrap_or(nx);
-    let col = front_col;
-    let below = (0..row).rev().find(|&j| !fields.solid[j * nx + col]);
-    let above = (row + 1..fields.cells_y).find(|&j| !fields.solid[j * nx + col]);
-    Some(Layout {
-        row,
-        front_col,
-        rear_col,
-        side_rows: (below, above),
-    })
-}
 
 fn speed(fields: &Fields, k: usize) -> f64 {
     (fields.u[k] as f64).hypot(fields.v[k] as f64)
@@ -117,10 +131,42 @@ fn is_static(fields: &Fields, k: usize) -> bool {
     fields.static_mask[k] == 1.0 || speed(fields, k) < STATIC_SPEED_M_S
 }
 
+/// The frames of the obstacles the flow has reached (a cell beside them holds a grain
+/// diameter), with their indices.
+fn reached<'a>(
+    fields: &'a Fields,
+    ctx: &'a Context,
+) -> impl Iterator<Item = (usize, &'a ObstacleFrame)> + 'a {
+    ctx.frames.iter().enumerate().filter_map(|(index, f)| {
+        let f = f.as_ref()?;
+        let wet = f
+            .touching
+            .iter()
+            .any(|&c| fields.h[c] as f64 >= ctx.grain_diameter_m);
+        wet.then_some((index, f))
+    })
+}
+
 /// Flow diagnostics of the current state (§§7–8, figure 20).
 pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
     let g = &ctx.grid;
-    let mut d = FlowDiagnostics {
+    let mut obstacles: Vec<ObstacleFlow> = (0..ctx.frames.len())
+        .map(|index| ObstacleFlow {
+            index,
+            ..ObstacleFlow::default()
+        })
+        .collect();
+    for (index, frame) in reached(fields, ctx) {
+        obstacle_flow(fields, ctx, frame, &mut obstacles[index]);
+    }
+    let first = obstacles.first().copied().unwrap_or_default();
+    FlowDiagnostics {
+        dead_zone_length_m: first.dead_zone_length_m,
+        vacuum_length_m: first.vacuum_length_m,
+        vacuum_closed: first.vacuum_closed,
+        stagnation_thickness_m: first.stagnation_thickness_m,
+        corner_thickness_m: first.corner_thickness_m,
+        bow_shock_standoff_m: first.bow_shock_standoff_m,
         max_thickness_m: fields.h.iter().fold(0.0f64, |m, h| m.max(*h as f64)),
         static_volume_m3: (0..fields.h.len())
             .filter(|&k| !fields.solid[k] && is_static(fields, k))
@@ -128,11 +174,13 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
             .sum::<f64>()
             * g.dx
             * g.dy,
-        ..FlowDiagnostics::default()
-    };
-    let Some(l) = layout(ctx, fields) else {
-        return d;
-    };
+        obstacles,
+    }
+}
+
+/// The diagnostics of one reached obstacle, on its centre line.
+fn obstacle_flow(fields: &Fields, ctx: &Context, l: &ObstacleFrame, d: &mut ObstacleFlow) {
+    let g = &ctx.grid;
     let nx = fields.cells_x;
     let at = |i: usize| l.row * nx + i;
     // Dead zone: static cells walking upstream from the front face, thicker than a grain and
@@ -161,12 +209,8 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
         d.dead_zone_length_m = Some(0.0);
         d.stagnation_thickness_m = Some(fields.h[at(l.front_col - 1)] as f64);
     }
-    // Corner run-up: just outside each upstream corner, in the front face's column.
-    let corners: Vec<f64> = [l.side_rows.0, l.side_rows.1]
-        .into_iter()
-        .flatten()
-        .map(|j| fields.h[j * nx + l.front_col] as f64)
-        .collect();
+    // Corner thickness: the block's corner cells, averaged over both sides.
+    let corners: Vec<f64> = l.corners.iter().map(|&c| fields.h[c] as f64).collect();
     if !corners.is_empty() && corners.iter().any(|h| *h > ctx.grain_diameter_m) {
         d.corner_thickness_m = Some(corners.iter().sum::<f64>() / corners.len() as f64);
     }
@@ -189,32 +233,40 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
             d.bow_shock_standoff_m = Some(front_x - x);
         }
     }
-    d.vacuum_length_m = vacuum_length(fields, ctx, &l);
-    d
+    (d.vacuum_length_m, d.vacuum_closed) = vacuum(fields, ctx, l);
 }
 
-/// Grain-free (h below one grain diameter) length on the centre line behind the rear face.
-fn vacuum_length(fields: &Fields, ctx: &Context, l: &Layout) -> Option<f64> {
+/// Grain-free (h below one grain diameter) length on the centre line behind the rear face,
+/// and whether it closes before the outflow: `(None, Some(false))` if not, `(None, None)`
+/// for an obstacle reaching the outflow.
+fn vacuum(fields: &Fields, ctx: &Context, l: &ObstacleFrame) -> (Option<f64>, Option<bool>) {
     let nx = fields.cells_x;
     if l.rear_col >= nx {
-        return None;
+        return (None, None);
     }
     let row = &fields.h[l.row * nx..(l.row + 1) * nx];
-    let end = (l.rear_col..nx)
-        .find(|&i| row[i] as f64 >= ctx.grain_diameter_m)
-        .unwrap_or(nx);
-    Some((end - l.rear_col) as f64 * ctx.grid.dx)
+    match (l.rear_col..nx).find(|&i| row[i] as f64 >= ctx.grain_diameter_m) {
+        Some(end) => (Some((end - l.rear_col) as f64 * ctx.grid.dx), Some(true)),
+        None => (None, Some(false)),
+    }
 }
 
-/// Median of the deposit thickness far from the obstacle, the inflow and the outflow:
-/// x in [0.25 L, 0.9 L] and, with an obstacle, |y − y_c| ≥ W/4.
+/// Median of the deposit thickness far from the obstacles, the inflow and the outflow:
+/// x in [0.25 L, 0.9 L] and, with obstacles, rows more than W/4 across the slope from the
+/// first one's centre line.
 fn far_field_thickness(fields: &Fields, ctx: &Context) -> Option<f64> {
     let g = &ctx.grid;
     let (nx, ny) = (fields.cells_x, fields.cells_y);
+    let centre = ctx
+        .frames
+        .iter()
+        .flatten()
+        .next()
+        .map(|f| g.y_center(f.row));
     let mut values: Vec<f64> = Vec::new();
     for j in 0..ny {
-        if let Some(r) = ctx.obstacle
-            && (g.y_center(j) - r.center_y_m).abs() < 0.25 * g.width_m
+        if let Some(y) = centre
+            && (g.y_center(j) - y).abs() < 0.25 * g.width_m
         {
             continue;
         }
@@ -237,24 +289,36 @@ fn far_field_thickness(fields: &Fields, ctx: &Context) -> Option<f64> {
 pub fn deposit(fields: &Fields, ctx: &Context, time_s: f64) -> DepositDiagnostics {
     let g = &ctx.grid;
     let far = far_field_thickness(fields, ctx);
-    let mut d = DepositDiagnostics {
+    let nx = fields.cells_x;
+    let mut obstacles: Vec<ObstacleDeposit> = (0..ctx.frames.len())
+        .map(|index| ObstacleDeposit {
+            index,
+            ..ObstacleDeposit::default()
+        })
+        .collect();
+    for (index, l) in reached(fields, ctx) {
+        let d = &mut obstacles[index];
+        if ctx.drains {
+            // The pile: thicker than the far-field deposit by more than a grain diameter.
+            let threshold = far.unwrap_or(0.0) + ctx.grain_diameter_m;
+            let row = &fields.h[l.row * nx..(l.row + 1) * nx];
+            let tip = (0..l.front_col)
+                .rev()
+                .take_while(|&i| row[i] as f64 > threshold)
+                .last();
+            d.pile_length_m = Some(tip.map_or(0.0, |t| (l.front_col - t) as f64 * g.dx));
+        }
+        (d.vacuum_length_m, d.vacuum_closed) = vacuum(fields, ctx, l);
+    }
+    let first = obstacles.first().copied().unwrap_or_default();
+    DepositDiagnostics {
         time_s,
+        pile_length_m: first.pile_length_m,
+        vacuum_length_m: first.vacuum_length_m,
+        vacuum_closed: first.vacuum_closed,
         max_thickness_m: fields.h.iter().fold(0.0f64, |m, h| m.max(*h as f64)),
         far_field_thickness_m: far,
         volume_m3: fields.h.iter().map(|h| *h as f64).sum::<f64>() * g.dx * g.dy,
-        ..DepositDiagnostics::default()
-    };
-    if let Some(l) = layout(ctx, fields) {
-        let nx = fields.cells_x;
-        // The pile: thicker than the far-field deposit by more than a grain diameter.
-        let threshold = far.unwrap_or(0.0) + ctx.grain_diameter_m;
-        let row = &fields.h[l.row * nx..(l.row + 1) * nx];
-        let tip = (0..l.front_col)
-            .rev()
-            .take_while(|&i| row[i] as f64 > threshold)
-            .last();
-        d.pile_length_m = Some(tip.map_or(0.0, |t| (l.front_col - t) as f64 * g.dx));
-        d.vacuum_length_m = vacuum_length(fields, ctx, &l);
+        obstacles,
     }
-    d
 }
