@@ -25,6 +25,8 @@ pub struct Solver<R> {
     peaks: PeakFields,
     /// Where the diagnostics read each obstacle (fixed by the grid).
     frames: Vec<Option<ObstacleFrame>>,
+    /// Whether steps update the peak fields and the forces (on; off only to measure them).
+    observing: bool,
 }
 
 impl<R: Real> Solver<R> {
@@ -78,6 +80,7 @@ impl<R: Real> Solver<R> {
             force_scratch: vec![[0.0; 2]; obstacles],
             peaks: PeakFields::new(config.cells_x, config.cells_y),
             frames,
+            observing: true,
         })
     }
 
@@ -107,6 +110,12 @@ impl<R: Real> Solver<R> {
                 };
             }
         }
+    }
+
+    /// Turns the after-step observers (peak fields, obstacle forces) on or off. On by
+    /// default; off leaves them as they were and serves only to measure their cost.
+    pub fn set_observing(&mut self, on: bool) {
+        self.observing = on;
     }
 
     /// The force on each obstacle after the last step (N), in scenario order; zero before
@@ -156,7 +165,9 @@ impl<R: Real> Solver<R> {
     /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
     pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
         let dt = self.engine.step(t_target)?;
-        self.observe();
+        if self.observing {
+            self.observe();
+        }
         Ok(dt)
     }
 

@@ -164,8 +164,9 @@ impl Api {
 }
 
 /// The groups of the `result` output.
-pub const RESULT_GROUPS: [&str; 6] = [
+pub const RESULT_GROUPS: [&str; 7] = [
     "inflow",
+    "loads",
     "deposit",
     "theory",
     "mass_balance",

@@ -7,6 +7,8 @@ use crate::solver::geometry::{Grid, NO_OBSTACLE, Obstacle};
 /// The cells the diagnostics of one obstacle read (row-major interior indices).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObstacleFrame {
+    /// The middle of the obstacle's extent across the slope (m).
+    pub centre_y_m: f64,
     /// The centre-line row: through the middle of the obstacle's extent across the slope
     /// (for the paper's block, its centre y), or the nearest row holding obstacle cells.
     pub row: usize,
@@ -66,6 +68,7 @@ impl ObstacleFrame {
             }
         }
         Some(ObstacleFrame {
+            centre_y_m: 0.5 * (y_min + y_max),
             row,
             front_col,
             rear_col,
