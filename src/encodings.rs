@@ -1,16 +1,28 @@
 //! Encodings of a 2-D f32 field for download and for the offline command:
-//! NPY 1.0 (`<f4`, C order, shape [cells_y, cells_x]), raw little-endian f32, and PNG
-//! pictures (colour-mapped, obstacle grey, grain-free purple as in the paper's figures),
-//! and tables as CSV ([`csv`]).
+//! NPY 1.0 (`<f4`, C order, shape [cells_y, cells_x]), raw little-endian f32, PNG pictures
+//! (one pixel a cell for programs, or a figure with axes, colour bar and title for readers:
+//! [`figure`]), the GIS formats ESRI ASCII grid ([`esri_ascii`]) and GeoTIFF ([`geotiff`]),
+//! NumPy `.npz` with coordinates ([`npz`]), and tables as CSV ([`csv`]).
 //!
 //! Fields are row-major `[rows = cells_y][cols = cells_x]`: element `j * cols + i` is the
 //! cell at column i (x increasing downslope) and row j (y increasing across the slope).
 
 pub mod csv;
+pub mod esri_ascii;
+pub mod figure;
+pub mod geotiff;
+mod grid;
+pub mod npz;
 pub mod plot;
 mod png_image;
+mod quantity;
 
-pub use png_image::{ColourScale, auto_scale, encode_png, encode_png_upscaled, encode_rgb};
+pub use grid::Grid;
+pub use png_image::{
+    ColourScale, auto_scale, encode_png, encode_png_upscaled, encode_png_with_text, encode_rgb,
+    encode_rgb_with_text,
+};
+pub use quantity::Quantity;
 
 /// Errors of decoding field blobs.
 #[derive(Debug, thiserror::Error)]
@@ -45,20 +57,34 @@ pub fn encode_npy(data: &[f32], rows: usize, cols: usize) -> Vec<u8> {
         rows * cols,
         "field length does not match its shape"
     );
+    let mut out = npy_header("<f4", &format!("({rows}, {cols})"), 4 * data.len());
+    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
+    out
+}
+
+/// NPY 1.0 bytes of a 1-D `<f8` array (the coordinate vectors of an `.npz`).
+pub fn encode_npy_f64(data: &[f64]) -> Vec<u8> {
+    let mut out = npy_header("<f8", &format!("({},)", data.len()), 8 * data.len());
+    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
+    out
+}
+
+/// Magic, version 1.0, header length and the padded header dict of an NPY file, in a
+/// buffer with room for `body_bytes` more.
+fn npy_header(descr: &str, shape: &str, body_bytes: usize) -> Vec<u8> {
     let mut header =
-        format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
+        format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     // 6 magic + 2 version + 2 length bytes precede the header; the header ends with '\n'.
     let unpadded = 10 + header.len() + 1;
     let padded = unpadded.div_ceil(64) * 64;
     header.extend(std::iter::repeat_n(' ', padded - unpadded));
     header.push('\n');
     let header_len = u16::try_from(header.len()).expect("NPY 1.0 header fits in 65535 bytes");
-    let mut out = Vec::with_capacity(padded + 4 * data.len());
+    let mut out = Vec::with_capacity(padded + body_bytes);
     out.extend_from_slice(NPY_MAGIC);
     out.extend_from_slice(&[1, 0]);
     out.extend_from_slice(&header_len.to_le_bytes());
     out.extend_from_slice(header.as_bytes());
-    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
     out
 }
 

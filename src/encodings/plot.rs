@@ -64,13 +64,13 @@ pub struct SmallMultiples {
 #[error("drawing the chart failed: {0}")]
 pub struct PlotError(String);
 
-fn failed<E: std::fmt::Display>(e: E) -> PlotError {
+pub(super) fn failed<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError(e.to_string())
 }
 
 const FONT: &[u8] = include_bytes!("fonts/DejaVuSans.ttf");
 
-fn register_font() {
+pub(super) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
@@ -281,22 +281,51 @@ impl SmallMultiples {
     }
 
     fn draw_bar<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (lo, hi) = (
-            f64::from(self.range.0),
-            f64::from(self.range.1.max(self.range.0 + 1e-9)),
-        );
+        ColourBar {
+            scale: self.scale,
+            range: self.range,
+            factor: 1.0,
+            label: &self.bar_label,
+            grain_free_band: true,
+            margins: (30, 40),
+        }
+        .draw(area)
+    }
+}
+
+/// A vertical colour bar with a value axis: the one drawing of the study figures and the
+/// field figures ([`super::figure`]).
+pub(super) struct ColourBar<'a> {
+    pub scale: ColourScale,
+    /// The values at the bar's foot and head (SI).
+    pub range: (f32, f32),
+    /// Axis values are SI values × `factor` (e.g. 1e-3 for kPa).
+    pub factor: f64,
+    /// The axis title, with units.
+    pub label: &'a str,
+    /// Paint the thickness scale's grain-free values at the foot of the bar.
+    pub grain_free_band: bool,
+    /// Space above and below the bar (pixels).
+    pub margins: (u32, u32),
+}
+
+impl ColourBar<'_> {
+    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        let (lo, hi) = (f64::from(self.range.0), f64::from(self.range.1));
+        let hi = hi.max(lo + 1e-9);
+        let k = self.factor;
         let mut chart = ChartBuilder::on(area)
-            .margin_top(30)
-            .margin_bottom(40)
+            .margin_top(self.margins.0)
+            .margin_bottom(self.margins.1)
             .margin_right(8)
-            .y_label_area_size(56)
-            .build_cartesian_2d(0.0..1.0, lo..hi)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..1.0, lo * k..hi * k)
             .map_err(failed)?;
         chart
             .configure_mesh()
             .disable_mesh()
             .disable_x_axis()
-            .y_desc(&self.bar_label)
+            .y_desc(self.label)
             .label_style(("sans-serif", 11))
             .draw()
             .map_err(failed)?;
@@ -305,19 +334,20 @@ impl SmallMultiples {
             .draw_series((0..steps).map(|s| {
                 let a = lo + (hi - lo) * s as f64 / steps as f64;
                 let b = lo + (hi - lo) * (s + 1) as f64 / steps as f64;
-                let [r, g, bl] = self.scale.colour((0.5 * (a + b)) as f32);
-                Rectangle::new([(0.0, a), (1.0, b)], RGBColor(r, g, bl).filled())
+                let [r, g, bl] = self.scale.ramp((0.5 * (a + b)) as f32);
+                Rectangle::new([(0.0, a * k), (1.0, b * k)], RGBColor(r, g, bl).filled())
             }))
             .map_err(failed)?;
         if let ColourScale::Thickness {
             grain_free_below_m, ..
         } = self.scale
+            && self.grain_free_band
         {
             let [r, g, b] = GRAIN_FREE;
             let top = f64::from(grain_free_below_m).max(lo + 0.02 * (hi - lo));
             chart
                 .draw_series([Rectangle::new(
-                    [(0.0, lo), (1.0, top)],
+                    [(0.0, lo * k), (1.0, top * k)],
                     RGBColor(r, g, b).filled(),
                 )])
                 .map_err(failed)?;

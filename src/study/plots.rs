@@ -204,7 +204,7 @@ pub fn deposit_panel(
 }
 
 /// The members' final thickness side by side on one colour scale (0 to the largest value),
-/// grain-free (thinner than a grain diameter `grain_m`) purple.
+/// grain-free (thinner than a grain diameter `grain_m`) light grey.
 pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMultiples {
     let max = panels
         .iter()
@@ -218,11 +218,12 @@ pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMult
         ),
         panels,
         scale: ColourScale::Thickness {
+            min_m: 0.0,
             max_m: max,
             grain_free_below_m: grain_m as f32,
         },
         range: (0.0, max),
-        bar_label: "thickness h (m); grain-free purple, obstacle grey".into(),
+        bar_label: "thickness h (m); grain-free light grey, obstacle grey".into(),
     }
 }
 
