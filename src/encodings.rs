@@ -72,8 +72,7 @@ pub fn encode_npy_f64(data: &[f64]) -> Vec<u8> {
 /// Magic, version 1.0, header length and the padded header dict of an NPY file, in a
 /// buffer with room for `body_bytes` more.
 fn npy_header(descr: &str, shape: &str, body_bytes: usize) -> Vec<u8> {
-    let mut header =
-        format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
+    let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     // 6 magic + 2 version + 2 length bytes precede the header; the header ends with '\n'.
     let unpadded = 10 + header.len() + 1;
     let padded = unpadded.div_ceil(64) * 64;

@@ -1,6 +1,7 @@
 //! Stored snapshots and field downloads: NPY (default), raw little-endian f32 with shape
-//! and grid headers, or a PNG picture, chosen by the `Accept` header or named by `?f=`
-//! (the links of the results do). Bodies stream in chunks.
+//! and grid headers, a PNG picture (a figure, or bare for programs: [`field_picture`]), an
+//! ESRI ASCII grid, a GeoTIFF or an `.npz` with coordinates, chosen by the `Accept` header
+//! or named by `?f=` (the links of the results do). Bodies stream in chunks.
 
 use std::convert::Infallible;
 
@@ -10,16 +11,17 @@ use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderValue, header};
 use axum::response::Response;
 use bytes::Bytes;
-use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::AppState;
 use super::error::ApiError;
 use super::extract::Query;
+use super::field_picture::{self, Picture};
+use super::field_query::{FieldQuery, PictureOptions, Style};
 use super::jobs::{find, find_live};
-use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
+use super::negotiate::{self, ASC, FIELD_TYPES, NPY, NPZ, PNG, RAW, TIFF};
 use super::results::require_successful;
-use crate::encodings;
+use crate::encodings::{self, Grid};
 use crate::scenario::Scenario;
 use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
 
@@ -64,17 +66,10 @@ pub async fn snapshots(
     Ok(Json(snapshot_list(&state, &row).await?))
 }
 
-/// `?f=npy|f32|png`: the media type, overriding `Accept` (for links that name one).
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FormatQuery {
-    f: Option<String>,
-}
-
 pub async fn snapshot_field(
     State(state): State<AppState>,
     Path((id, index, field)): Path<(String, String, String)>,
-    Query(q): Query<FormatQuery>,
+    Query(q): Query<FieldQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let row = find_live(&state, &id).await?;
@@ -85,39 +80,41 @@ pub async fn snapshot_field(
         ))
     };
     let index: i64 = index.parse().ok().filter(|i| *i >= 0).ok_or_else(missing)?;
+    if q.field.is_some() {
+        return Err(ApiError::BadRequest(
+            "field: a snapshot's field is named in the path".into(),
+        ));
+    }
+    let options = q.picture()?;
     if !FIELD_NAMES.contains(&field.as_str()) || !state.db().snapshot_exists(row.seq, index).await?
     {
         return Err(missing());
     }
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
-    let encoded = encode_field(&state, row.seq, BlobKind::Snapshot(index), &field, media).await?;
+    let kind = BlobKind::Snapshot(index);
+    let encoded = encode_field_with(&state, row.seq, kind, &field, media, options).await?;
     encoded.into_response(&format!("{}-snapshot{index}-{field}", row.id))
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DepositQuery {
-    field: Option<String>,
-    f: Option<String>,
 }
 
 pub async fn deposit(
     State(state): State<AppState>,
     Path(id): Path<String>,
-    Query(q): Query<DepositQuery>,
+    Query(q): Query<FieldQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let row = find(&state, &id).await?;
-    let field = q.field.unwrap_or_else(|| "h".into());
+    let field = q.field.clone().unwrap_or_else(|| "h".into());
     if !FIELD_NAMES.contains(&field.as_str()) {
         return Err(ApiError::BadRequest(format!(
             "field must be one of {}",
             FIELD_NAMES.join(", ")
         )));
     }
+    let options = q.picture()?;
     require_successful(&row)?;
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
-    let encoded = encode_field(&state, row.seq, BlobKind::Deposit, &field, media).await?;
+    let kind = BlobKind::Deposit;
+    let encoded = encode_field_with(&state, row.seq, kind, &field, media, options).await?;
     encoded.into_response(&format!("{}-deposit-{field}", row.id))
 }
 
@@ -125,20 +122,28 @@ pub async fn deposit(
 pub struct EncodedField {
     pub bytes: Bytes,
     pub media: &'static str,
-    rows: usize,
-    cols: usize,
-    /// Cell sizes and the centre of cell (0, 0), metres.
-    spacing: (f64, f64),
-    origin: (f64, f64),
+    grid: Grid,
 }
 
-/// Encodes a stored field as `media`.
+/// Encodes a stored field as `media` (a PNG as the default figure).
 pub async fn encode_field(
     state: &AppState,
     seq: i64,
     kind: BlobKind,
     field: &str,
     media: &'static str,
+) -> Result<EncodedField, ApiError> {
+    encode_field_with(state, seq, kind, field, media, PictureOptions::default()).await
+}
+
+/// Encodes a stored field as `media`, a PNG drawn as `options` say.
+async fn encode_field_with(
+    state: &AppState,
+    seq: i64,
+    kind: BlobKind,
+    field: &str,
+    media: &'static str,
+    options: PictureOptions,
 ) -> Result<EncodedField, ApiError> {
     let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
@@ -148,80 +153,147 @@ pub async fn encode_field(
         .await?
         .and_then(|s| serde_json::from_str(&s).ok())
         .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?;
-    let solid = if media == PNG {
-        db.field_blob(seq, BlobKind::Solid, "solid").await?
+    let d = &scenario.domain;
+    let grid = Grid::of_domain(
+        blob.rows as usize,
+        blob.cols as usize,
+        d.length_m,
+        d.width_m,
+    );
+    let field = field.to_string();
+    let bytes = if media == PNG {
+        field_picture::check_size(&grid, &options)?;
+        let picture = picture(state, seq, kind, field, blob, grid, &scenario, options).await?;
+        tokio::task::spawn_blocking(move || picture.encode())
+            .await
+            .map_err(anyhow::Error::from)??
     } else {
-        None
+        tokio::task::spawn_blocking(move || encode(blob, &field, &grid, media))
+            .await
+            .map_err(anyhow::Error::from)??
     };
-    let field_name = field.to_string();
-    let grain = scenario.material.material().grain_diameter_m;
-    let (rows, cols) = (blob.rows as usize, blob.cols as usize);
-    let bytes = tokio::task::spawn_blocking(move || encode(blob, solid, &field_name, media, grain))
-        .await
-        .map_err(anyhow::Error::from)??;
-    let dx = scenario.domain.length_m / cols as f64;
-    let dy = scenario.domain.width_m / rows as f64;
     Ok(EncodedField {
-        bytes,
+        bytes: Bytes::from(bytes),
         media,
-        rows,
-        cols,
-        spacing: (dx, dy),
-        origin: (0.5 * dx, -0.5 * scenario.domain.width_m + 0.5 * dy),
+        grid,
+    })
+}
+
+/// What a picture of `blob` needs from storage: the obstacles, the thickness (for the
+/// grain-free cells of a figure) and the time the field is of.
+#[allow(clippy::too_many_arguments)]
+async fn picture(
+    state: &AppState,
+    seq: i64,
+    kind: BlobKind,
+    field: String,
+    blob: FieldBlob,
+    grid: Grid,
+    scenario: &Scenario,
+    options: PictureOptions,
+) -> Result<Picture, ApiError> {
+    let db = state.db();
+    let solid = match db.field_blob(seq, BlobKind::Solid, "solid").await? {
+        Some(b) => b.into_mask()?,
+        None => Vec::new(),
+    };
+    let values = checked_values(blob, &grid)?;
+    let thickness = match (options.style, field.as_str()) {
+        (Style::Bare, _) => None,
+        (Style::Figure, "h") => Some(values.clone()),
+        (Style::Figure, _) => match db.field_blob(seq, kind, "h").await? {
+            Some(h) => Some(checked_values(h, &grid)?),
+            None => None,
+        },
+    };
+    let when = match kind {
+        BlobKind::Snapshot(index) => {
+            let time = db
+                .list_snapshots(seq)
+                .await?
+                .into_iter()
+                .find(|(i, _)| *i == index);
+            let t = time.map_or(String::new(), |(_, t)| format!(", t = {t:.2} s"));
+            format!("snapshot {index}{t}")
+        }
+        _ => {
+            let result: Option<serde_json::Value> = db
+                .job_result(seq)
+                .await?
+                .and_then(|r| serde_json::from_str(&r).ok());
+            let t = result.and_then(|r| r["deposit"]["time_s"].as_f64());
+            t.map_or("final deposit".into(), |t| {
+                format!("final deposit, t = {t:.2} s")
+            })
+        }
+    };
+    Ok(Picture {
+        field,
+        values,
+        grid,
+        solid,
+        thickness,
+        grain_diameter_m: scenario.material.material().grain_diameter_m,
+        when,
+        options,
     })
 }
 
 impl EncodedField {
-    /// The field as a streamed download named `name` (plus the media type's extension).
+    /// The field as a streamed download named `name` (plus the media type's extension); a
+    /// picture is shown in place (`inline`), other formats saved.
     pub fn into_response(self, name: &str) -> Result<Response, ApiError> {
         let extension = negotiate::field_format(self.media).unwrap_or("bin");
         let mut response = Response::new(stream(self.bytes));
         let h = response.headers_mut();
         let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
+        let disposition = if self.media == PNG {
+            "inline"
+        } else {
+            "attachment"
+        };
         h.insert(header::CONTENT_TYPE, HeaderValue::from_static(self.media));
         h.insert(
             header::CONTENT_DISPOSITION,
-            value(format!("attachment; filename=\"{name}.{extension}\""))?,
+            value(format!("{disposition}; filename=\"{name}.{extension}\""))?,
         );
-        h.insert(
-            "x-array-shape",
-            value(format!("{},{}", self.rows, self.cols))?,
-        );
+        let g = self.grid;
+        h.insert("x-array-shape", value(format!("{},{}", g.rows, g.cols))?);
         h.insert("x-array-dtype", HeaderValue::from_static("<f4"));
-        let ((dx, dy), (x0, y0)) = (self.spacing, self.origin);
-        h.insert("x-grid-spacing", value(format!("{dx},{dy}"))?);
+        h.insert("x-grid-spacing", value(format!("{},{}", g.dx, g.dy))?);
+        let (x0, y0) = (g.x_min + 0.5 * g.dx, g.y_min + 0.5 * g.dy);
         h.insert("x-grid-origin", value(format!("{x0},{y0}"))?);
         h.insert(header::VARY, HeaderValue::from_static("accept"));
         Ok(response)
     }
 }
 
-fn encode(
-    blob: FieldBlob,
-    solid: Option<FieldBlob>,
-    field: &str,
-    media: &str,
-    grain: f64,
-) -> anyhow::Result<Bytes> {
-    let (rows, cols) = (blob.rows as usize, blob.cols as usize);
+/// The blob's values, checked against the grid.
+fn checked_values(blob: FieldBlob, grid: &Grid) -> Result<Vec<f32>, ApiError> {
     let values = blob.into_f32()?;
-    anyhow::ensure!(
-        values.len() == rows * cols,
-        "stored field has {} values, expected {rows} × {cols}",
-        values.len()
-    );
-    Ok(Bytes::from(match media {
-        NPY => encodings::encode_npy(&values, rows, cols),
+    if values.len() != grid.rows * grid.cols {
+        return Err(ApiError::Internal(anyhow::anyhow!(
+            "stored field has {} values, expected {} × {}",
+            values.len(),
+            grid.rows,
+            grid.cols
+        )));
+    }
+    Ok(values)
+}
+
+/// A field in a data format (every one but PNG).
+fn encode(blob: FieldBlob, field: &str, grid: &Grid, media: &str) -> Result<Vec<u8>, ApiError> {
+    let values = checked_values(blob, grid)?;
+    let internal = |e: &dyn std::fmt::Display| ApiError::Internal(anyhow::anyhow!("{media}: {e}"));
+    Ok(match media {
+        NPY => encodings::encode_npy(&values, grid.rows, grid.cols),
         RAW => encodings::encode_raw_le(&values),
-        _ => {
-            let solid = match solid {
-                Some(b) => b.into_mask()?,
-                None => vec![false; values.len()],
-            };
-            let scale = encodings::auto_scale(field, &values, grain);
-            encodings::encode_png(&values, rows, cols, &solid, scale)
-        }
-    }))
+        ASC => encodings::esri_ascii::encode_esri_ascii(&values, grid),
+        TIFF => encodings::geotiff::encode_geotiff(&values, grid).map_err(|e| internal(&e))?,
+        NPZ => encodings::npz::encode_npz(field, &values, grid).map_err(|e| internal(&e))?,
+        other => return Err(internal(&format!("no encoder for {other}"))),
+    })
 }
 
 /// A body that streams `bytes` in [`CHUNK`]-sized pieces.

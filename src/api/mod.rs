@@ -10,6 +10,8 @@ mod downloads;
 mod error;
 mod execute;
 mod extract;
+mod field_picture;
+mod field_query;
 mod job_list;
 mod jobs;
 mod meta;

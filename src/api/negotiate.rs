@@ -9,9 +9,22 @@ use super::error::ApiError;
 pub const NPY: &str = "application/x-npy";
 pub const RAW: &str = "application/octet-stream";
 pub const PNG: &str = "image/png";
-pub const FIELD_TYPES: [&str; 3] = [NPY, RAW, PNG];
+/// ESRI ASCII grid: plain text, shown by a browser and read by GIS tools.
+pub const ASC: &str = "text/plain";
+/// GeoTIFF (OGC 19-008r4 media type).
+pub const TIFF: &str = "image/tiff; application=geotiff";
+/// NumPy `.npz`: a zip of `.npy` entries.
+pub const NPZ: &str = "application/zip";
+pub const FIELD_TYPES: [&str; 6] = [NPY, RAW, PNG, ASC, TIFF, NPZ];
 /// Short names of the field media types (the `f` query parameter and file extensions).
-const FIELD_FORMATS: [(&str, &str); 3] = [("npy", NPY), ("f32", RAW), ("png", PNG)];
+const FIELD_FORMATS: [(&str, &str); 6] = [
+    ("npy", NPY),
+    ("f32", RAW),
+    ("png", PNG),
+    ("asc", ASC),
+    ("tiff", TIFF),
+    ("npz", NPZ),
+];
 
 pub const JSON: &str = "application/json";
 pub const CSV: &str = "text/csv";
@@ -107,8 +120,10 @@ fn parse_range(element: &str) -> Option<(String, f32)> {
     Some((range, q))
 }
 
-/// How specifically `range` matches `media_type`: 2 exact, 1 `type/*`, 0 `*/*`.
+/// How specifically `range` matches `media_type` (its parameters aside: `image/tiff` asks
+/// for the GeoTIFF): 2 exact, 1 `type/*`, 0 `*/*`.
 fn specificity(range: &str, media_type: &str) -> Option<u8> {
+    let media_type = media_type.split(';').next().unwrap_or(media_type).trim();
     if range == media_type {
         return Some(2);
     }
@@ -146,6 +161,13 @@ mod tests {
             Some(RAW)
         );
         assert_eq!(preferred("text/csv", &[JSON, CSV]), Some(CSV));
+        assert_eq!(preferred("image/tiff", &FIELD_TYPES), Some(TIFF));
+        assert_eq!(
+            preferred("image/tiff; application=geotiff", &FIELD_TYPES),
+            Some(TIFF)
+        );
+        assert_eq!(preferred("text/plain", &FIELD_TYPES), Some(ASC));
+        assert_eq!(preferred("application/zip", &FIELD_TYPES), Some(NPZ));
     }
 
     #[test]

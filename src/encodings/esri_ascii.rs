@@ -20,7 +20,11 @@ pub const NODATA: f32 = -9999.0;
 /// If `data.len() != grid.rows * grid.cols`.
 pub fn encode_esri_ascii(data: &[f32], grid: &Grid) -> Vec<u8> {
     let (rows, cols) = (grid.rows, grid.cols);
-    assert_eq!(data.len(), rows * cols, "field length does not match its grid");
+    assert_eq!(
+        data.len(),
+        rows * cols,
+        "field length does not match its grid"
+    );
     // About 10 characters a value.
     let mut out = String::with_capacity(200 + 11 * data.len());
     let _ = writeln!(out, "ncols        {cols}");
@@ -90,7 +94,12 @@ impl EsriAsciiGrid {
             header.insert(key.to_ascii_lowercase(), value);
             lines.next();
         }
-        let get = |key: &'static str| header.get(key).copied().ok_or(EsriAsciiError::MissingKey(key));
+        let get = |key: &'static str| {
+            header
+                .get(key)
+                .copied()
+                .ok_or(EsriAsciiError::MissingKey(key))
+        };
         let (rows, cols) = (get("nrows")? as usize, get("ncols")? as usize);
         let (dx, dy) = match get("cellsize") {
             Ok(c) => (c, c),
@@ -106,7 +115,10 @@ impl EsriAsciiGrid {
         };
         let file_order = lines
             .flat_map(str::split_whitespace)
-            .map(|v| v.parse::<f32>().map_err(|_| EsriAsciiError::BadValue(v.to_string())))
+            .map(|v| {
+                v.parse::<f32>()
+                    .map_err(|_| EsriAsciiError::BadValue(v.to_string()))
+            })
             .collect::<Result<Vec<f32>, _>>()?;
         if file_order.len() != rows * cols {
             return Err(EsriAsciiError::Count {

@@ -21,19 +21,19 @@ pub const MAX_SIDE_PX: u32 = 4096;
 const DEFAULT_WIDTH_PX: f64 = 1100.0;
 
 // Layout (pixels).
-const TITLE_PX: u32 = 40;
-const TOP_PX: u32 = 12;
-const LEFT_PX: u32 = 80;
+pub(super) const TITLE_PX: u32 = 40;
+pub(super) const TOP_PX: u32 = 12;
+pub(super) const LEFT_PX: u32 = 80;
 const BOTTOM_PX: u32 = 52;
 const GAP_PX: u32 = 28;
 const BAR_PX: u32 = 112;
 const LEGEND_PX: u32 = 30;
 /// The colour bar is at least this tall, however thin the domain.
-const MIN_BODY_PX: u32 = 240;
+pub(super) const MIN_BODY_PX: u32 = 240;
 
-const OUTLINE: [u8; 3] = [20, 20, 20];
-const HATCH_INK: [u8; 3] = [175, 175, 175];
-const HATCH_PAPER: [u8; 3] = [238, 238, 238];
+pub(super) const OUTLINE: [u8; 3] = [20, 20, 20];
+pub(super) const HATCH_INK: [u8; 3] = [175, 175, 175];
+pub(super) const HATCH_PAPER: [u8; 3] = [238, 238, 238];
 
 /// The hatch of grain-free cells at pixel (x, y) of the figure: thin diagonal lines.
 fn hatch(x: i64, y: i64) -> [u8; 3] {
@@ -101,7 +101,9 @@ pub fn plot_size(grid: &Grid, cell: CellSize) -> Result<(u32, u32), SizeError> {
         }
         CellSize::Auto => {
             let longest = (grid.cols as f64).max(grid.rows as f64 * aspect);
-            let whole = (DEFAULT_WIDTH_PX / longest).floor().clamp(1.0, f64::from(MAX_CELL_PX));
+            let whole = (DEFAULT_WIDTH_PX / longest)
+                .floor()
+                .clamp(1.0, f64::from(MAX_CELL_PX));
             let wanted = size(whole);
             if fits(wanted) {
                 wanted
@@ -110,7 +112,10 @@ pub fn plot_size(grid: &Grid, cell: CellSize) -> Result<(u32, u32), SizeError> {
             }
         }
     };
-    Ok((w.min(u64::from(MAX_SIDE_PX)) as u32, h.min(u64::from(MAX_SIDE_PX)) as u32))
+    Ok((
+        w.min(u64::from(MAX_SIDE_PX)) as u32,
+        h.min(u64::from(MAX_SIDE_PX)) as u32,
+    ))
 }
 
 /// Checks the `scale` of a bare picture (one block of `scale` pixels a cell): one pixel a
@@ -119,8 +124,20 @@ pub fn check_bare_scale(grid: &Grid, scale: u32) -> Result<(), SizeError> {
     if scale == 1 {
         return Ok(());
     }
-    let square = Grid { dy: grid.dx, ..*grid };
+    let square = Grid {
+        dy: grid.dx,
+        ..*grid
+    };
     plot_size(&square, CellSize::Pixels(scale)).map(|_| ())
+}
+
+/// The size of a figure whose field is drawn `plot_px` pixels: margins for the title, the
+/// axes, the colour bar and the legend around it.
+pub fn figure_size((pw, ph): (u32, u32)) -> (u32, u32) {
+    (
+        LEFT_PX + pw + GAP_PX + BAR_PX,
+        TITLE_PX + TOP_PX + ph.max(MIN_BODY_PX) + BOTTOM_PX + LEGEND_PX,
+    )
 }
 
 /// A field drawn as a figure.
@@ -145,14 +162,14 @@ impl FieldFigure<'_> {
     /// The figure as PNG bytes with `text` as tEXt chunks.
     pub fn render_png(&self, text: &[(String, String)]) -> Result<Vec<u8>, PlotError> {
         let (rows, cols) = (self.grid.rows, self.grid.cols);
-        assert_eq!(self.values.len(), rows * cols, "field length does not match its grid");
-        register_font();
-        let (pw, ph) = self.plot_px;
-        let body = ph.max(MIN_BODY_PX);
-        let (width, height) = (
-            LEFT_PX + pw + GAP_PX + BAR_PX,
-            TITLE_PX + TOP_PX + body + BOTTOM_PX + LEGEND_PX,
+        assert_eq!(
+            self.values.len(),
+            rows * cols,
+            "field length does not match its grid"
         );
+        register_font();
+        let body = self.plot_px.1.max(MIN_BODY_PX);
+        let (width, height) = figure_size(self.plot_px);
         let mut rgb = vec![255u8; width as usize * height as usize * 3];
         let (plot, swatch) = {
             let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
@@ -183,7 +200,9 @@ impl FieldFigure<'_> {
         root.fill(&WHITE).map_err(failed)?;
         let (title, rest) = root.split_vertically(TITLE_PX);
         let font = TextStyle::from(("sans-serif", 20).into_font());
-        let (tw, _) = title.estimate_text_size(self.title, &font).map_err(failed)?;
+        let (tw, _) = title
+            .estimate_text_size(self.title, &font)
+            .map_err(failed)?;
         let left = (i64::from(root.dim_in_pixel().0) - i64::from(tw)).max(0) / 2;
         title
             .draw(&Text::new(self.title, (left as i32, 12), font))
@@ -238,38 +257,67 @@ impl FieldFigure<'_> {
         legend: &DrawingArea<DB, Shift>,
     ) -> Result<Option<(i64, i64, i64)>, PlotError> {
         const SIDE: i32 = 15;
-        let text = |s: &str, x: i32| Text::new(s.to_string(), (x, 7), ("sans-serif", 13));
         let mut x = LEFT_PX as i32;
         let (bx, by) = legend.get_base_pixel();
         let mut swatch = None;
         if self.grain_free.contains(&true) {
             legend
-                .draw(&Rectangle::new([(x - 1, 5), (x + SIDE, 6 + SIDE)], BLACK.mix(0.6)))
+                .draw(&Rectangle::new(
+                    [(x - 1, 5), (x + SIDE, 6 + SIDE)],
+                    BLACK.mix(0.6),
+                ))
                 .map_err(failed)?;
             swatch = Some((i64::from(bx + x), i64::from(by + 6), i64::from(SIDE)));
-            legend.draw(&text(self.grain_free_note, x + SIDE + 6)).map_err(failed)?;
-            x += SIDE + 6 + 7 * self.grain_free_note.len() as i32 + 24;
+            x += SIDE + 6;
+            x += self.legend_text(legend, self.grain_free_note, x)? + 28;
         }
         if self.solid.contains(&true) {
             let [r, g, b] = SOLID;
             legend
-                .draw(&Rectangle::new([(x, 6), (x + SIDE, 6 + SIDE)], RGBColor(r, g, b).filled()))
+                .draw(&Rectangle::new(
+                    [(x, 6), (x + SIDE, 6 + SIDE)],
+                    RGBColor(r, g, b).filled(),
+                ))
                 .map_err(failed)?;
             let [r, g, b] = OUTLINE;
             legend
-                .draw(&Rectangle::new([(x, 6), (x + SIDE, 6 + SIDE)], RGBColor(r, g, b).stroke_width(2)))
+                .draw(&Rectangle::new(
+                    [(x, 6), (x + SIDE, 6 + SIDE)],
+                    RGBColor(r, g, b).stroke_width(2),
+                ))
                 .map_err(failed)?;
-            legend.draw(&text("obstacle", x + SIDE + 6)).map_err(failed)?;
-            x += SIDE + 6 + 60 + 24;
+            x += SIDE + 6;
+            x += self.legend_text(legend, "obstacle", x)? + 28;
         }
         let g = &self.grid;
         let cells = if g.square_cells() {
             format!("{} × {} cells of {:.3} mm", g.cols, g.rows, 1e3 * g.dx)
         } else {
-            format!("{} × {} cells of {:.3} × {:.3} mm", g.cols, g.rows, 1e3 * g.dx, 1e3 * g.dy)
+            format!(
+                "{} × {} cells of {:.3} × {:.3} mm",
+                g.cols,
+                g.rows,
+                1e3 * g.dx,
+                1e3 * g.dy
+            )
         };
-        legend.draw(&text(&cells, x)).map_err(failed)?;
+        self.legend_text(legend, &cells, x)?;
         Ok(swatch)
+    }
+
+    /// Draws `s` at `x` of the legend row; returns its width.
+    fn legend_text<DB: DrawingBackend>(
+        &self,
+        legend: &DrawingArea<DB, Shift>,
+        s: &str,
+        x: i32,
+    ) -> Result<i32, PlotError> {
+        let style = TextStyle::from(("sans-serif", 13).into_font());
+        let (w, _) = legend.estimate_text_size(s, &style).map_err(failed)?;
+        legend
+            .draw(&Text::new(s.to_string(), (x, 7), style))
+            .map_err(failed)?;
+        Ok(w as i32)
     }
 
     /// Copies the field into the plotting area (x, y, w, h) of the figure `width` pixels
@@ -283,7 +331,9 @@ impl FieldFigure<'_> {
             .map(|px| (((px as f64 + 0.5) * cols as f64 / w as f64) as usize).min(cols - 1))
             .collect();
         let row_of: Vec<usize> = (0..h)
-            .map(|py| rows - 1 - (((py as f64 + 0.5) * rows as f64 / h as f64) as usize).min(rows - 1))
+            .map(|py| {
+                rows - 1 - (((py as f64 + 0.5) * rows as f64 / h as f64) as usize).min(rows - 1)
+            })
             .collect();
         let flag = |mask: &[bool], k: usize| mask.get(k).copied().unwrap_or(false);
         let solid_at = |px: i64, py: i64| {

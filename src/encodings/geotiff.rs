@@ -31,7 +31,11 @@ pub const CITATION: &str =
 /// If `data.len() != grid.rows * grid.cols`.
 pub fn encode_geotiff(data: &[f32], grid: &Grid) -> Result<Vec<u8>, tiff::TiffError> {
     let (rows, cols) = (grid.rows, grid.cols);
-    assert_eq!(data.len(), rows * cols, "field length does not match its grid");
+    assert_eq!(
+        data.len(),
+        rows * cols,
+        "field length does not match its grid"
+    );
     let north_up: Vec<f32> = (0..rows)
         .rev()
         .flat_map(|j| data[j * cols..(j + 1) * cols].iter().copied())

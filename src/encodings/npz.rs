@@ -16,7 +16,10 @@ use super::{Grid, encode_npy, encode_npy_f64};
 /// # Panics
 /// If `data.len() != grid.rows * grid.cols`, or `name` is `x` or `y`.
 pub fn encode_npz(name: &str, data: &[f32], grid: &Grid) -> zip::result::ZipResult<Vec<u8>> {
-    assert!(name != "x" && name != "y", "the field's name is taken by a coordinate");
+    assert!(
+        name != "x" && name != "y",
+        "the field's name is taken by a coordinate"
+    );
     let options = SimpleFileOptions::default().compression_method(CompressionMethod::Stored);
     let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
     for (entry, bytes) in [

@@ -326,7 +326,8 @@ impl ColourBar<'_> {
             .disable_mesh()
             .disable_x_axis()
             .y_desc(self.label)
-            .label_style(("sans-serif", 11))
+            .label_style(("sans-serif", 12))
+            .axis_desc_style(("sans-serif", 14))
             .draw()
             .map_err(failed)?;
         let steps = 64;

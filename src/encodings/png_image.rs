@@ -95,9 +95,7 @@ impl ColourScale {
                     MASK_OFF
                 }
             }
-            ColourScale::Sequential { min, max } => {
-                lerp_table(&VIRIDIS, fraction(value, min, max))
-            }
+            ColourScale::Sequential { min, max } => lerp_table(&VIRIDIS, fraction(value, min, max)),
         }
     }
 

@@ -28,12 +28,12 @@ impl Quantity {
     }
 
     /// The units to show values up to `max_abs` in, and the factor from SI to them:
-    /// pressures of 10 kPa and more are shown in kPa.
+    /// thicknesses below 0.1 m in mm, pressures of 10 kPa and more in kPa.
     pub fn display_units(&self, max_abs: f32) -> (&'static str, f64) {
-        if self.units == "Pa" && max_abs >= 1e4 {
-            ("kPa", 1e-3)
-        } else {
-            (self.units, 1.0)
+        match self.units {
+            "m" if max_abs < 0.1 => ("mm", 1e3),
+            "Pa" if max_abs >= 1e4 => ("kPa", 1e-3),
+            units => (units, 1.0),
         }
     }
 
