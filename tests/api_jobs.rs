@@ -185,19 +185,20 @@ async fn small_job_runs_to_successful_and_matches_the_solver() {
         "deposit static",
     );
 
-    let png = download(&app, &format!("/jobs/{id}/results/deposit"), "image/png")
-        .await
-        .bytes()
-        .await
-        .unwrap();
+    // The bare picture is one pixel a cell (the figure: tests/api_pictures.rs).
+    let png = download(
+        &app,
+        &format!("/jobs/{id}/results/deposit?style=bare"),
+        "image/png",
+    )
+    .await
+    .bytes()
+    .await
+    .unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
     let height = u32::from_be_bytes(png[20..24].try_into().unwrap());
-    assert_eq!(
-        (width as usize % cols, height as usize % rows),
-        (0, 0),
-        "{width}×{height}"
-    );
+    assert_eq!((width as usize, height as usize), (cols, rows));
 
     let r = app
         .client
