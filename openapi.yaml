@@ -368,6 +368,12 @@ paths:
               schema: { type: string, format: binary }
             image/png:
               schema: { type: string, format: binary }
+            text/plain:
+              schema: { type: string }
+            "image/tiff; application=geotiff":
+              schema: { type: string, format: binary }
+            application/zip:
+              schema: { type: string, format: binary }
             multipart/related:
               schema: { type: string, format: binary }
         "204":
@@ -409,6 +415,10 @@ paths:
           required: false
           schema: { $ref: "#/components/schemas/FieldName" }
         - $ref: "#/components/parameters/fieldFormat"
+        - $ref: "#/components/parameters/pictureStyle"
+        - $ref: "#/components/parameters/vmin"
+        - $ref: "#/components/parameters/vmax"
+        - $ref: "#/components/parameters/pictureScale"
       responses:
         "200": { $ref: "#/components/responses/Field" }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -466,6 +476,10 @@ paths:
       summary: A field of a stored snapshot
       parameters:
         - $ref: "#/components/parameters/fieldFormat"
+        - $ref: "#/components/parameters/pictureStyle"
+        - $ref: "#/components/parameters/vmin"
+        - $ref: "#/components/parameters/vmax"
+        - $ref: "#/components/parameters/pictureScale"
       responses:
         "200": { $ref: "#/components/responses/Field" }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -762,8 +776,32 @@ components:
       name: f
       in: query
       required: false
-      description: "The media type, overriding `Accept`: `npy` (application/x-npy), `f32` (application/octet-stream) or `png` (image/png)."
-      schema: { type: string, enum: [npy, f32, png] }
+      description: "The media type, overriding `Accept`: `npy` (application/x-npy), `f32` (application/octet-stream), `png` (image/png), `asc` (ESRI ASCII grid, text/plain), `tiff` (GeoTIFF, image/tiff; application=geotiff) or `npz` (NumPy .npz with x, y coordinates, application/zip)."
+      schema: { type: string, enum: [npy, f32, png, asc, tiff, npz] }
+    pictureStyle:
+      name: style
+      in: query
+      required: false
+      description: "PNG only: `figure` (the default: axes in metres, colour bar with units, title with the field and time, obstacle outline, grain-free cells hatched light grey) or `bare` (one pixel a cell, or `scale` × `scale`, for programs). Another value is 400."
+      schema: { type: string, enum: [figure, bare] }
+    vmin:
+      name: vmin
+      in: query
+      required: false
+      description: "PNG only: the value at the foot of the colour map (SI units of the field), so that pictures compare; default the field's own (0 for h, −max|u| for velocities). Must be finite and below vmax (the given or the automatic one), else 400. Written, with vmax, units and field, into the PNG's tEXt chunks. Ignored for the 0/1 static field."
+      schema: { type: number }
+    vmax:
+      name: vmax
+      in: query
+      required: false
+      description: "PNG only: the value at the head of the colour map; default the field's maximum (max|u| for velocities). Must be finite and above vmin, else 400."
+      schema: { type: number }
+    pictureScale:
+      name: scale
+      in: query
+      required: false
+      description: "PNG only: pixels a cell side, 1 to 16. The field's drawing may be at most 4096 pixels a side (a bare image at one pixel a cell always works); larger is 400. Default: a figure about 1100 pixels wide (downsampled for grids over 4096 cells long), a bare image one pixel a cell."
+      schema: { type: integer, minimum: 1, maximum: 16 }
   headers:
     ArrayShape:
       description: "`rows,cols` = `cells_y,cells_x`."
@@ -789,20 +827,36 @@ components:
     Field:
       description: |
         The field as NPY 1.0 (`<f4`, C order, shape [cells_y, cells_x]; the default), raw
-        little-endian float32 in the same order, or a colour-mapped PNG (obstacle grey,
-        grain-free purple), by the `Accept` header. Velocities u, v in m/s, thickness h in m,
-        static 1 where the material is at rest and 0 elsewhere.
+        little-endian float32 in the same order, a PNG (a figure by default, `style=bare` one
+        pixel a cell; obstacle grey, grain-free light grey), an ESRI ASCII grid (header
+        ncols, nrows, xllcorner, yllcorner, cellsize — `dx`/`dy` lines for non-square cells —,
+        NODATA_value; the row of largest y first; exact values), a GeoTIFF (float32, largest y
+        first, ModelPixelScale and ModelTiepoint in the local frame) or an .npz (the field
+        under its name with 1-D `x`, `y` cell centres), by the `Accept` header or `f`. The
+        local frame: x downslope from the inflow edge, y across from the centre line, metres
+        along the slope. Velocities u, v in m/s, thickness h in m, static 1 where the
+        material is at rest and 0 elsewhere.
       headers:
         X-Array-Shape: { $ref: "#/components/headers/ArrayShape" }
         X-Array-Dtype: { $ref: "#/components/headers/ArrayDtype" }
         X-Grid-Spacing: { $ref: "#/components/headers/GridSpacing" }
         X-Grid-Origin: { $ref: "#/components/headers/GridOrigin" }
+        Content-Disposition:
+          description: "`inline` for a PNG (a browser shows it), `attachment` otherwise; the file name ends in the format's short name (`.npy`, `.f32`, `.png`, `.asc`, `.tiff`, `.npz`)."
+          required: true
+          schema: { type: string }
       content:
         application/x-npy:
           schema: { type: string, format: binary }
         application/octet-stream:
           schema: { type: string, format: binary }
         image/png:
+          schema: { type: string, format: binary }
+        text/plain:
+          schema: { type: string }
+        "image/tiff; application=geotiff":
+          schema: { type: string, format: binary }
+        application/zip:
           schema: { type: string, format: binary }
     Problem:
       description: An error (RFC 9457 problem details).
@@ -1037,7 +1091,7 @@ components:
                   schema: { type: object }
             outputs:
               type: object
-              description: "`result` (JSON), `deposit` (the final thickness h: NPY, raw float32 or PNG) and `snapshots` (JSON)."
+              description: "`result` (JSON), `deposit` (the final thickness h: NPY, raw float32, PNG figure, ESRI ASCII grid, GeoTIFF or .npz) and `snapshots` (JSON)."
               additionalProperties:
                 type: object
                 required: [schema]
@@ -1345,7 +1399,7 @@ components:
           type: object
           additionalProperties: false
           properties:
-            mediaType: { type: string, enum: [application/x-npy, application/octet-stream, image/png] }
+            mediaType: { type: string, enum: [application/x-npy, application/octet-stream, image/png, text/plain, "image/tiff; application=geotiff", application/zip] }
             encoding: { type: string }
             schema: { oneOf: [{ type: string }, { type: object }] }
         transmissionMode: { $ref: "#/components/schemas/TransmissionMode" }
@@ -1387,7 +1441,7 @@ components:
               required: [mediaType, encoding, value]
               additionalProperties: false
               properties:
-                mediaType: { type: string, enum: [application/x-npy, application/octet-stream, image/png] }
+                mediaType: { type: string, enum: [application/x-npy, application/octet-stream, image/png, text/plain, "image/tiff; application=geotiff", application/zip] }
                 encoding: { type: string, enum: [base64] }
                 value: { type: string, format: byte }
             - $ref: "#/components/schemas/OutputLink"
