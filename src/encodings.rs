@@ -19,8 +19,7 @@ mod quantity;
 
 pub use grid::Grid;
 pub use png_image::{
-    ColourScale, auto_scale, encode_png, encode_png_upscaled, encode_png_with_text, encode_rgb,
-    encode_rgb_with_text,
+    ColourScale, auto_scale, encode_png, encode_png_with_text, encode_rgb, encode_rgb_with_text,
 };
 pub use quantity::Quantity;
 

@@ -5,6 +5,9 @@ import { getField, scenarios } from './api.js';
 import { FieldPanel, FIELD_INFO, deriveField, differenceField, autoRange, colourBarLabel } from './field_viewer.js';
 import { el, fmt } from './util.js';
 
+/** Factor from the dashboard's unit of a stored field to its SI unit (h is shown in mm). */
+const TO_SI = { h: 1e-3, u: 1, v: 1 };
+
 export class Comparison {
   constructor({ grainFreeBelow, describe }) {
     this.threshold = grainFreeBelow || 1e-4;
@@ -78,6 +81,12 @@ export class Comparison {
         quantity: kind === 'speed' ? '|u|' : kind, obstacles: s && s.obstacles, grainFreeNote: this.note,
         title: `Deposit ${kind} · ${this.describe(m)}`,
       });
+      // The server's PNG figure of the same field on this shared scale (vmin/vmax in SI).
+      const si = TO_SI[kind];
+      if (si && max > min) {
+        const href = `/jobs/${m.jobID}/results/deposit?field=${kind}&f=png&vmin=${min * si}&vmax=${max * si}`;
+        panel.element.append(el('a', { href, target: '_blank', class: 'png-link', text: 'PNG on this scale' }));
+      }
     });
     const a = Number(this.diffA.value);
     const b = Number(this.diffB.value);

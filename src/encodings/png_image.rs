@@ -201,22 +201,11 @@ pub fn encode_png(
     solid: &[bool],
     scale: ColourScale,
 ) -> Vec<u8> {
-    encode_png_upscaled(data, rows, cols, solid, scale, 1)
+    encode_png_with_text(data, rows, cols, solid, scale, 1, &[])
 }
 
-/// Like [`encode_png`], each cell drawn as an `upscale` × `upscale` block (`upscale` ≥ 1).
-pub fn encode_png_upscaled(
-    data: &[f32],
-    rows: usize,
-    cols: usize,
-    solid: &[bool],
-    scale: ColourScale,
-    upscale: usize,
-) -> Vec<u8> {
-    encode_png_with_text(data, rows, cols, solid, scale, upscale, &[])
-}
-
-/// Like [`encode_png_upscaled`], with `text` as tEXt chunks (keyword, text).
+/// Like [`encode_png`], each cell drawn as an `upscale` × `upscale` block (`upscale` ≥ 1),
+/// with `text` as tEXt chunks (keyword, text).
 pub fn encode_png_with_text(
     data: &[f32],
     rows: usize,

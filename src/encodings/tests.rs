@@ -137,7 +137,7 @@ fn png_has_grid_size_orientation_and_special_colours() {
     );
     assert_eq!(pixel(&rgb, w, 1, 1), scale.colour(5e-3));
     // Upscaled: every cell a 3 × 3 block.
-    let (w3, h3, rgb3) = decode_png(&encode_png_upscaled(&h, rows, cols, &solid, scale, 3));
+    let (w3, h3, rgb3) = decode_png(&encode_png_with_text(&h, rows, cols, &solid, scale, 3, &[]));
     assert_eq!((w3, h3), (18, 12));
     assert_eq!(pixel(&rgb3, w3, 7, 7), SOLID);
     assert_eq!(pixel(&rgb3, w3, 2, 2), GRAIN_FREE);
