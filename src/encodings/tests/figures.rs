@@ -112,9 +112,9 @@ fn figure_draws_field_outline_hatch_and_frame() {
     let count = |c: [u8; 3]| rgb.chunks(3).filter(|p| *p == c).count();
     assert!(count(HATCH_INK) + count(HATCH_PAPER) >= 40 * 80);
     assert_eq!(
-        count([68, 1, 84]) < 400,
-        true,
-        "no field pixel is viridis' foot"
+        count([68, 1, 84]),
+        0,
+        "no pixel is viridis' foot: grain-free is apart"
     );
     // Text and ticks outside the field.
     let ink = (0..h)
