@@ -17,7 +17,12 @@ info:
     server's `CHUTEFLOW_CALLBACK_HOSTS` only). The results are presented as it asked.
 
     Authentication: when the server runs with `CHUTEFLOW_TOKEN` set, creating and dismissing
-    jobs require `Authorization: Bearer <token>`; all reads stay open.
+    jobs require `Authorization: Bearer <token>`; all reads stay open. With
+    `CHUTEFLOW_TOKENS_FILE` (named clients with roles) every route but `/`, `/conformance`,
+    `/openapi.*`, `/health`, `/processes`, `/processes/{processId}` and the dashboard's files
+    and settings needs a client's token (401 without); jobs and studies record their `owner`;
+    a `reader` or `submitter` sees and dismisses only its own (others' are 404 no-such-job),
+    a `reader` may not create or dismiss (403), an `admin` sees and dismisses everything.
   license:
     name: MIT OR Apache-2.0
 servers:
@@ -197,6 +202,7 @@ paths:
               schema: { $ref: "#/components/schemas/StatusInfo" }
         "400": { $ref: "#/components/responses/BadRequest" }
         "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
         "404": { $ref: "#/components/responses/NoSuchProcess" }
         "413": { $ref: "#/components/responses/PayloadTooLarge" }
         "415": { $ref: "#/components/responses/UnsupportedMediaType" }
@@ -282,6 +288,11 @@ paths:
           description: Only jobs that ran at most this many seconds (as minDuration).
           required: false
           schema: { type: integer, minimum: 0, maximum: 4294967295 }
+        - name: owner
+          in: query
+          description: Only jobs of this client (a name of CHUTEFLOW_TOKENS_FILE). A non-admin client's list holds its own jobs only, whatever this says.
+          required: false
+          schema: { type: string, minLength: 1 }
         - $ref: "#/components/parameters/f"
         - name: limit
           in: query
@@ -333,6 +344,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/StatusInfo" }
         "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
         "404": { $ref: "#/components/responses/NoSuchJob" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/results:
@@ -504,6 +516,7 @@ paths:
               schema: { $ref: "#/components/schemas/StudyInfo" }
         "400": { $ref: "#/components/responses/BadRequest" }
         "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
         "413": { $ref: "#/components/responses/PayloadTooLarge" }
         "415": { $ref: "#/components/responses/UnsupportedMediaType" }
         "422": { $ref: "#/components/responses/InvalidStudy" }
@@ -578,6 +591,7 @@ paths:
             application/json:
               schema: { $ref: "#/components/schemas/StudyInfo" }
         "401": { $ref: "#/components/responses/Unauthorized" }
+        "403": { $ref: "#/components/responses/Forbidden" }
         "404": { $ref: "#/components/responses/NoSuchStudy" }
         default: { $ref: "#/components/responses/Problem" }
   /studies/{studyId}/results:
@@ -734,7 +748,9 @@ components:
     bearerAuth:
       type: http
       scheme: bearer
-      description: Required for POST execution and DELETE only when the server has CHUTEFLOW_TOKEN set.
+      description: |
+        Required for creating and dismissing when the server has CHUTEFLOW_TOKEN set; with
+        CHUTEFLOW_TOKENS_FILE required on every route but the open ones (a client's token).
   parameters:
     jobId:
       name: jobId
@@ -811,6 +827,11 @@ components:
           schema: { $ref: "#/components/schemas/Problem" }
     BadRequest:
       description: Malformed JSON or invalid query parameters.
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    Forbidden:
+      description: The client's role does not allow this (a `reader` creating or dismissing).
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
@@ -950,6 +971,7 @@ components:
         version: { type: string }
         studies: { type: boolean, description: Whether this server offers the studies API. }
         token_required: { type: boolean, description: Whether creating and dismissing need a bearer token. }
+        reads_need_token: { type: boolean, description: "Whether reading jobs and studies needs a bearer token too (CHUTEFLOW_TOKENS_FILE)." }
         limits:
           type: object
           required: [max_cells, max_snapshots, max_body_bytes, max_queued]
@@ -1072,6 +1094,7 @@ components:
         eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds to the end." }
         cell_steps_per_s: { type: number, nullable: true, description: "Solver throughput." }
         resumed_from_s: { type: number, nullable: true, description: "Simulated time of the checkpoint the job was last resumed from after a restart." }
+        owner: { type: string, nullable: true, description: "The client that submitted the job (its name in CHUTEFLOW_TOKENS_FILE); null when no named client did." }
         study:
           type: object
           nullable: true
@@ -1149,6 +1172,7 @@ components:
         name: { type: string }
         status: { $ref: "#/components/schemas/StudyStatus" }
         created: { type: string, format: date-time }
+        owner: { type: string, nullable: true, description: "The client that submitted the study (its members are that client's); null when no named client did." }
         progress: { type: integer, minimum: 0, maximum: 100 }
         eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds until every member has finished." }
         counts:

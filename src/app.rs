@@ -35,6 +35,8 @@ impl Application {
     /// starts the workers and binds the listener (port 0 picks a free port).
     pub async fn build(config: ServeArgs) -> anyhow::Result<Application> {
         config.validate()?;
+        // The tokens file is read (and refused, naming the line) before anything starts.
+        let access = crate::api::Access::from_config(&config)?;
         let db = Db::open(
             &config.database,
             config.db_connections,
@@ -72,7 +74,7 @@ impl Application {
             .await
             .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
-        let state = AppState::new(db.clone(), jobs.handle(), config)?;
+        let state = AppState::new(db.clone(), jobs.handle(), config, access)?;
         let stop = CancellationToken::new();
         let server = tokio::spawn(
             axum::serve(listener, router(state))

@@ -51,6 +51,10 @@ pub struct ServeArgs {
     /// Bearer token required to create and dismiss jobs (reads stay open). Unset: no auth.
     #[arg(long, env = "CHUTEFLOW_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
+    /// JSON file of named clients with tokens and roles (multi-user mode: every route but
+    /// the open ones needs a token; clients see only their own jobs). Not with `--token`.
+    #[arg(long, env = "CHUTEFLOW_TOKENS_FILE")]
+    pub tokens_file: Option<PathBuf>,
     /// Origins allowed by CORS, comma-separated, or `*` for any. Unset: no CORS headers.
     #[arg(long, env = "CHUTEFLOW_CORS_ORIGINS", value_delimiter = ',')]
     pub cors_origins: Vec<String>,
@@ -254,6 +258,7 @@ mod tests {
             assert_eq!(args.max_queued, 100);
             assert_eq!(args.checkpoint_interval_s, 30.0);
             assert!(args.token.is_none());
+            assert!(args.tokens_file.is_none());
             assert!(args.cors_origins.is_empty());
             assert!(args.callback_hosts.is_empty());
             assert!(args.threads_per_job() >= 1);

@@ -90,7 +90,7 @@ async fn every_error_is_problem_json_and_json_routes_negotiate() {
         "/jobs/%ff",
         &format!("/jobs/{id}/snapshots/%ff/h"),
         &format!("/jobs/{id}/snapshots/0/%ff"),
-        &format!("/jobs/%ff/results/deposit?field=%ff"),
+        "/jobs/%ff/results/deposit?field=%ff",
     ] {
         let r = api.get(path).await;
         assert!(r.status().is_client_error(), "{path}: {}", r.status());

@@ -19,6 +19,7 @@ use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::AppState;
+use super::auth::Caller;
 use super::error::ApiError;
 use super::extract::Query;
 use super::negotiate::{self, JSON};
@@ -189,6 +190,7 @@ pub async fn config(State(state): State<AppState>) -> Json<Value> {
         "version": env!("CARGO_PKG_VERSION"),
         "studies": studies_routed(),
         "token_required": state.access().token_required(),
+        "reads_need_token": state.access().reads_need_token(),
         "limits": {
             "max_cells": c.max_cells,
             "max_snapshots": c.max_snapshots,
@@ -212,6 +214,7 @@ pub struct ScenariosQuery {
 /// job; unknown ids are left out.
 pub async fn scenarios(
     State(state): State<AppState>,
+    caller: Caller,
     Query(q): Query<ScenariosQuery>,
 ) -> Result<Json<Value>, ApiError> {
     let ids: Vec<&str> = q
@@ -233,6 +236,9 @@ pub async fn scenarios(
         let Some(row) = state.db().job(&id).await? else {
             continue;
         };
+        if !caller.sees(row.owner.as_deref()) {
+            continue;
+        }
         let scenario = state
             .db()
             .job_scenario(row.seq)

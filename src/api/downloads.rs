@@ -14,6 +14,7 @@ use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::AppState;
+use super::auth::Caller;
 use super::error::ApiError;
 use super::extract::Query;
 use super::jobs::{find, find_live};
@@ -58,9 +59,10 @@ pub async fn snapshot_list(state: &AppState, row: &JobRow) -> Result<Value, ApiE
 
 pub async fn snapshots(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let row = find_live(&state, &id).await?;
+    let row = find_live(&state, &caller, &id).await?;
     Ok(Json(snapshot_list(&state, &row).await?))
 }
 
@@ -73,11 +75,12 @@ pub struct FormatQuery {
 
 pub async fn snapshot_field(
     State(state): State<AppState>,
+    caller: Caller,
     Path((id, index, field)): Path<(String, String, String)>,
     Query(q): Query<FormatQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find_live(&state, &id).await?;
+    let row = find_live(&state, &caller, &id).await?;
     let missing = || {
         ApiError::NotFound(format!(
             "job {} has no snapshot {index:?} with a field {field:?}",
@@ -103,11 +106,12 @@ pub struct DepositQuery {
 
 pub async fn deposit(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
     Query(q): Query<DepositQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     let field = q.field.unwrap_or_else(|| "h".into());
     if !FIELD_NAMES.contains(&field.as_str()) {
         return Err(ApiError::BadRequest(format!(

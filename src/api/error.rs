@@ -60,8 +60,11 @@ pub enum ApiError {
     NotAcceptable(String),
     #[error("the job queue is full ({0} jobs waiting); retry later")]
     QueueFull(usize),
-    #[error("a valid bearer token is required to create or dismiss jobs")]
+    #[error("a valid bearer token is required (Authorization: Bearer <token>)")]
     Unauthorized,
+    /// A known client whose role does not allow the request.
+    #[error("{0}")]
+    Forbidden(String),
     #[error("the database is unavailable: {0}")]
     Storage(#[from] StorageError),
     #[error("internal error: {0:#}")]
@@ -88,6 +91,7 @@ impl ApiError {
             ApiError::Storage(StorageError::Corrupt(_)) => StatusCode::INTERNAL_SERVER_ERROR,
             ApiError::QueueFull(_) | ApiError::Storage(_) => StatusCode::SERVICE_UNAVAILABLE,
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
+            ApiError::Forbidden(_) => StatusCode::FORBIDDEN,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }

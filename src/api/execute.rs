@@ -13,7 +13,7 @@ use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde_json::{Value, json};
 
-use super::auth::Authorized;
+use super::auth::Writer;
 use super::error::ApiError;
 use super::extract::{JsonBody, KnownProcess};
 use super::jobs::status_info;
@@ -29,7 +29,7 @@ const RESPOND_ASYNC: &str = "respond-async";
 
 pub async fn execute(
     State(state): State<AppState>,
-    _auth: Authorized,
+    Writer(caller): Writer,
     _process: KnownProcess,
     headers: HeaderMap,
     JsonBody(body): JsonBody,
@@ -46,6 +46,7 @@ pub async fn execute(
         end_time_s: scenario.schedule.end_time_s,
         execution_json: &execution_json,
         subscribed: execution.subscriber.is_some(),
+        owner: caller.owner(),
     };
     let max_queued = state.config().max_queued;
     let row = state

@@ -1,5 +1,5 @@
 //! `GET /jobs`: the OGC job list with its filters (`status`, `processID`, `type`, `datetime`,
-//! `minDuration`, `maxDuration`), `limit`, `f=json`, and cursor paging with `next` links
+//! `minDuration`, `maxDuration`, and this service's `owner`), `limit`, `f=json`, and cursor paging with `next` links
 //! that keep the filters.
 //!
 //! List parameters may be repeated (`status=a&status=b`) or comma-separated (`status=a,b`).
@@ -10,6 +10,7 @@ use chrono::{DateTime, Utc};
 use serde_json::{Value, json};
 
 use super::AppState;
+use super::auth::Caller;
 use super::error::ApiError;
 use super::extract::Query;
 use super::jobs::status_info;
@@ -52,6 +53,7 @@ impl ListQuery {
                 "limit",
                 "cursor",
                 "f",
+                "owner",
             ];
             if single.contains(&key.as_str()) && seen.contains(&key) {
                 return Err(bad(format!("{key} may be given once")));
@@ -66,6 +68,7 @@ impl ListQuery {
                     }
                 }
                 "processID" => q.filter.process_ids.extend(items(&key, &value)?),
+                "owner" => q.filter.owner = Some(value.clone()),
                 "type" => types.extend(items(&key, &value)?),
                 "datetime" => (q.filter.created_from, q.filter.created_to) = interval(&value)?,
                 "minDuration" => q.filter.min_duration_s = Some(seconds(&key, &value)?),
@@ -172,13 +175,23 @@ fn encode(value: &str) -> String {
         .collect()
 }
 
+/// The job list; a non-admin client's shows only its own jobs (`owner=` another name gives
+/// none).
 pub async fn list(
     State(state): State<AppState>,
+    caller: Caller,
     Query(pairs): Query<Vec<(String, String)>>,
 ) -> Result<Json<Value>, ApiError> {
-    let q = ListQuery::parse(pairs)?;
+    let mut q = ListQuery::parse(pairs)?;
+    let foreign = match (caller.scope(), &q.filter.owner) {
+        (Some(own), Some(asked)) => own != asked,
+        _ => false,
+    };
+    if let Some(own) = caller.scope() {
+        q.filter.owner = Some(own.to_string());
+    }
     // One more than asked tells whether a next page exists.
-    let mut rows = if q.known_type {
+    let mut rows = if q.known_type && !foreign {
         state
             .db()
             .list_jobs(&q.filter, q.cursor, q.limit + 1)

@@ -5,7 +5,7 @@ use axum::extract::{Path, State};
 use serde_json::{Value, json};
 
 use super::AppState;
-use super::auth::Authorized;
+use super::auth::{Caller, Writer};
 use super::error::ApiError;
 use super::extract::job_id;
 use crate::storage::{JobRow, JobStatus};
@@ -45,6 +45,7 @@ pub fn status_info(row: &JobRow) -> Value {
         "eta_s": row.eta_s,
         "cell_steps_per_s": row.cell_steps_per_s,
         "resumed_from_s": row.resumed_from_s,
+        "owner": row.owner,
         "study": row.study_id.as_ref().map(|s| json!({ "studyID": s, "index": row.study_index })),
         "links": links,
     });
@@ -56,15 +57,23 @@ pub fn status_info(row: &JobRow) -> Value {
     info
 }
 
-/// Looks a job up by its path id (404 no-such-job when unknown).
-pub async fn find(state: &AppState, raw_id: &str) -> Result<JobRow, ApiError> {
+/// Looks a job up by its path id for `caller` (404 no-such-job when unknown, or another
+/// client's).
+pub async fn find(state: &AppState, caller: &Caller, raw_id: &str) -> Result<JobRow, ApiError> {
     let id = job_id(raw_id)?;
-    state.db().job(&id).await?.ok_or(ApiError::NoSuchJob(id))
+    match state.db().job(&id).await? {
+        Some(row) if caller.sees(row.owner.as_deref()) => Ok(row),
+        _ => Err(ApiError::NoSuchJob(id)),
+    }
 }
 
 /// Looks up a job whose outputs may be read: dismissed jobs have none (404 no-such-job).
-pub async fn find_live(state: &AppState, raw_id: &str) -> Result<JobRow, ApiError> {
-    let row = find(state, raw_id).await?;
+pub async fn find_live(
+    state: &AppState,
+    caller: &Caller,
+    raw_id: &str,
+) -> Result<JobRow, ApiError> {
+    let row = find(state, caller, raw_id).await?;
     if row.status() == JobStatus::Dismissed {
         return Err(ApiError::Dismissed { id: row.id });
     }
@@ -73,17 +82,19 @@ pub async fn find_live(state: &AppState, raw_id: &str) -> Result<JobRow, ApiErro
 
 pub async fn status(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    Ok(Json(status_info(&find(&state, &id).await?)))
+    Ok(Json(status_info(&find(&state, &caller, &id).await?)))
 }
 
+/// Dismisses a job the caller sees (an admin any; a submitter its own).
 pub async fn dismiss(
     State(state): State<AppState>,
-    _auth: Authorized,
+    Writer(caller): Writer,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let id = job_id(&id)?;
+    let id = find(&state, &caller, &id).await?.id;
     let row = state
         .db()
         .dismiss_job(&id)

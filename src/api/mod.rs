@@ -21,6 +21,7 @@ mod request;
 mod results;
 mod studies;
 
+pub use auth::{Access, AccessError};
 pub use openapi::OPENAPI_YAML;
 
 use std::sync::Arc;
@@ -57,14 +58,20 @@ struct Inner {
 }
 
 impl AppState {
-    /// The handlers' state over a database and a worker pool; starts the callback notifier
-    /// (on the current tokio runtime).
-    pub(crate) fn new(db: Db, jobs: JobHandle, config: ServeArgs) -> anyhow::Result<AppState> {
+    /// The handlers' state over a database, a worker pool and the access settings (read
+    /// before the database is opened, [`Access::from_config`]); starts the callback
+    /// notifier (on the current tokio runtime).
+    pub(crate) fn new(
+        db: Db,
+        jobs: JobHandle,
+        config: ServeArgs,
+        access: Access,
+    ) -> anyhow::Result<AppState> {
         let openapi = openapi::Documents::new()?;
         let process_description = meta::process_description(&openapi.doc)?;
         let callbacks = callbacks::start(db.clone(), config.callback_hosts.clone())?;
         Ok(AppState(Arc::new(Inner {
-            access: auth::Access::from_config(&config)?,
+            access,
             db,
             jobs,
             threads_per_job: config.threads_per_job(),
@@ -141,6 +148,25 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
     ]
 }
 
+/// Routes open to anyone even with named clients (`CHUTEFLOW_TOKENS_FILE`): they show no
+/// client's data. Every other route needs a client's token then ([`auth::gate`]). Besides
+/// the landing page, conformance, health and the process description: the API definition
+/// in its other forms, the process list and the dashboard's static files and settings
+/// (which it needs to ask for a token at all).
+const OPEN_ROUTES: [&str; 11] = [
+    "/",
+    "/conformance",
+    "/openapi.yaml",
+    "/openapi.json",
+    "/openapi.html",
+    "/health",
+    "/processes",
+    "/processes/{processId}",
+    "/dashboard",
+    "/dashboard/{asset}",
+    "/dashboard/api/config",
+];
+
 /// Routes that choose among several media types themselves; every other one answers only
 /// JSON (406 to an `Accept` without it).
 const NEGOTIATED: [&str; 4] = [
@@ -166,6 +192,14 @@ pub(crate) fn router(state: AppState) -> Router {
             handler
         } else {
             handler.route_layer(axum::middleware::from_fn(extract::json_only))
+        };
+        let handler = if OPEN_ROUTES.contains(&path) {
+            handler
+        } else {
+            handler.route_layer(axum::middleware::from_fn_with_state(
+                state.clone(),
+                auth::gate,
+            ))
         };
         router = router.route(path, handler);
     }

@@ -7,6 +7,7 @@ use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 
 use super::AppState;
+use super::auth::Caller;
 use super::error::ApiError;
 use super::extract::Query;
 use super::negotiate;
@@ -30,11 +31,12 @@ pub struct PlotQuery {
 
 pub async fn plot(
     State(state): State<AppState>,
+    caller: Caller,
     Path((id, name)): Path<(String, String)>,
     Query(q): Query<PlotQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     let format = match q.format.as_deref() {
         Some("svg") => Format::Svg,
         Some("png") => Format::Png,

@@ -12,6 +12,7 @@ use base64::Engine;
 use serde_json::{Map, Value, json};
 
 use super::AppState;
+use super::auth::Caller;
 use super::downloads::{EncodedField, encode_field, snapshot_list};
 use super::error::ApiError;
 use super::jobs::{find, find_live};
@@ -48,9 +49,10 @@ pub fn require_successful(row: &JobRow) -> Result<(), ApiError> {
 
 pub async fn results(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     require_successful(&row)?;
     let execution: Execution = match state.db().execution(row.seq).await? {
         Some(stored) => serde_json::from_str(&stored).map_err(anyhow::Error::from)?,
@@ -82,9 +84,10 @@ pub async fn results(
 /// The `result` output: the result groups with links to every download.
 pub async fn result(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     require_successful(&row)?;
     Ok(Json(result_value(&state, &row).await?))
 }
@@ -231,10 +234,11 @@ async fn result_value(state: &AppState, row: &JobRow) -> Result<Value, ApiError>
 
 pub async fn timeseries(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find_live(&state, &id).await?;
+    let row = find_live(&state, &caller, &id).await?;
     let format = negotiate::choose(&headers, &[JSON, CSV])?;
     let samples: Vec<Value> = state
         .db()

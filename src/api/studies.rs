@@ -8,7 +8,7 @@ use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use super::auth::Authorized;
+use super::auth::{Caller, Writer};
 use super::error::ApiError;
 use super::extract::{JsonBody, Query, paging};
 use super::negotiate::{self, CSV, JSON};
@@ -41,7 +41,7 @@ async fn checked(state: &AppState, body: Value) -> Result<(Study, Value), ApiErr
 
 pub async fn create(
     State(state): State<AppState>,
-    _auth: Authorized,
+    Writer(caller): Writer,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
     let (study, body) = checked(&state, body).await?;
@@ -71,6 +71,7 @@ pub async fn create(
             search_json: search_json.as_deref(),
             process_id: PROCESS_ID,
             members,
+            owner: caller.owner(),
         })
         .await?;
     state.jobs().notify_queued();
@@ -100,16 +101,19 @@ pub async fn validate(
     })))
 }
 
-/// A study by its path id (404 when unknown).
-pub(super) async fn find(state: &AppState, raw: &str) -> Result<StudyRow, ApiError> {
+/// A study by its path id for `caller` (404 when unknown, or another client's).
+pub(super) async fn find(
+    state: &AppState,
+    caller: &Caller,
+    raw: &str,
+) -> Result<StudyRow, ApiError> {
     let id = uuid::Uuid::parse_str(raw)
         .map(|u| u.to_string())
         .map_err(|_| ApiError::NoSuchStudy(raw.to_string()))?;
-    state
-        .db()
-        .study(&id)
-        .await?
-        .ok_or(ApiError::NoSuchStudy(id))
+    match state.db().study(&id).await? {
+        Some(row) if caller.sees(row.owner.as_deref()) => Ok(row),
+        _ => Err(ApiError::NoSuchStudy(id)),
+    }
 }
 
 pub(super) fn parameters(row: &StudyRow) -> Vec<String> {
@@ -150,6 +154,7 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
         "name": row.name,
         "status": status,
         "created": row.created,
+        "owner": row.owner,
         "progress": progress.floor() as i64,
         "eta_s": eta_s(&members),
         "counts": counts,
@@ -211,18 +216,20 @@ fn seconds_between(a: &str, b: &str) -> f64 {
 
 pub async fn status(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     Ok(Json(study_info(&state, &row).await?))
 }
 
+/// Dismisses a study the caller sees (an admin any; a submitter its own) and its members.
 pub async fn dismiss(
     State(state): State<AppState>,
-    _auth: Authorized,
+    Writer(caller): Writer,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     let running = state
         .db()
         .dismiss_study(&row.id)
@@ -232,7 +239,7 @@ pub async fn dismiss(
         state.jobs().cancel(job);
     }
     tracing::info!(study = %row.id, "study dismissed");
-    let row = find(&state, &row.id).await?;
+    let row = find(&state, &caller, &row.id).await?;
     Ok(Json(study_info(&state, &row).await?))
 }
 
@@ -243,12 +250,15 @@ pub struct ListQuery {
     cursor: Option<String>,
 }
 
+/// The study list; a non-admin client's shows only its own studies.
 pub async fn list(
     State(state): State<AppState>,
+    caller: Caller,
     Query(q): Query<ListQuery>,
 ) -> Result<Json<Value>, ApiError> {
     let (limit, cursor) = paging(q.limit, q.cursor.as_deref())?;
-    let mut rows = state.db().list_studies(cursor, limit + 1).await?;
+    let scope = caller.scope();
+    let mut rows = state.db().list_studies(scope, cursor, limit + 1).await?;
     let more = rows.len() > limit as usize;
     rows.truncate(limit as usize);
     let mut studies = Vec::with_capacity(rows.len());
@@ -299,10 +309,11 @@ pub(super) async fn table(
 
 pub async fn results(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     let format = negotiate::choose(&headers, &[JSON, CSV])?;
     let table = table(&state, &row).await?;
     if format == CSV {

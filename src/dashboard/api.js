@@ -1,13 +1,19 @@
 // The service's HTTP API as the dashboard uses it: JSON reads, writes with the bearer token
 // (asked for once, kept in sessionStorage, retried after a 401), raw float32 fields with
-// their grid headers, and downloads that need an Accept header.
+// their grid headers, and downloads that need an Accept header. A stored token goes with
+// reads too (with CHUTEFLOW_TOKENS_FILE every read needs one; a 401 asks for it); a 403 (a
+// reader's token used to write) is reported as such.
 
 const TOKEN_KEY = 'chuteflow-token';
 
 /** A non-2xx answer: `status`, and the problem+json document when there is one. */
 export class ApiError extends Error {
   constructor(status, problem, url) {
-    super(problem && (problem.detail || problem.title) ? `${problem.detail || problem.title} (HTTP ${status})` : `HTTP ${status} for ${url}`);
+    const said = problem && (problem.detail || problem.title);
+    const text = status === 403
+      ? `Not allowed with this token (HTTP 403)${said ? `: ${said}` : ''}. Use a submitter's or admin's token.`
+      : said ? `${said} (HTTP ${status})` : `HTTP ${status} for ${url}`;
+    super(text);
     this.status = status;
     this.problem = problem || {};
     this.url = url;
@@ -22,10 +28,24 @@ async function problemOf(response) {
   return null;
 }
 
+/** A read, with the stored token if any; a 401 asks for the token once and retries. */
 async function request(url, options = {}) {
-  const response = await fetch(url, { cache: 'no-store', ...options });
-  if (!response.ok && response.status !== 304) throw new ApiError(response.status, await problemOf(response), url);
-  return response;
+  for (let attempt = 0; ; attempt += 1) {
+    const headers = { ...(options.headers || {}) };
+    const token = storedToken();
+    if (token) headers.Authorization = `Bearer ${token}`;
+    const response = await fetch(url, { cache: 'no-store', ...options, headers });
+    if (response.status === 401 && attempt === 0 && await askTokenOnce('This server requires a bearer token to read jobs (401).')) continue;
+    if (!response.ok && response.status !== 304) throw new ApiError(response.status, await problemOf(response), url);
+    return response;
+  }
+}
+
+let pendingAsk = null;
+/** One token dialog for the reads that answer 401 at the same time. */
+function askTokenOnce(reason) {
+  if (!pendingAsk) pendingAsk = askToken(reason).finally(() => { pendingAsk = null; });
+  return pendingAsk;
 }
 
 export async function getJSON(url) {

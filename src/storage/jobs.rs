@@ -53,7 +53,7 @@ macro_rules! status_columns {
     () => {
         "seq, id, process_id, status, message, created, started, finished, updated, progress, \
          simulated_time_s, end_time_s, step, eta_s, cell_steps_per_s, resumed_from_s, study_id, \
-         study_index"
+         study_index, owner"
     };
 }
 pub(super) use status_columns;
@@ -80,6 +80,8 @@ pub struct JobRow {
     /// The study this job is a member of, and its index there.
     pub study_id: Option<String>,
     pub study_index: Option<i64>,
+    /// The client that submitted the job (a name of the tokens file), if a named one did.
+    pub owner: Option<String>,
 }
 
 impl JobRow {
@@ -98,6 +100,8 @@ pub struct NewJob<'a> {
     pub end_time_s: f64,
     pub execution_json: &'a str,
     pub subscribed: bool,
+    /// The submitting client, if named.
+    pub owner: Option<&'a str>,
 }
 
 /// Which jobs a listing shows (OGC job-list parameters); empty lists and `None` filter
@@ -110,6 +114,8 @@ pub struct JobFilter {
     pub created_to: Option<DateTime<Utc>>,
     pub min_duration_s: Option<f64>,
     pub max_duration_s: Option<f64>,
+    /// Only the jobs of this owner (a client's own listing, or an admin's `owner=`).
+    pub owner: Option<String>,
 }
 
 /// A job claimed by a worker: its row, scenario JSON and the worker's lease on it.
@@ -171,8 +177,8 @@ impl Db {
         let t = now();
         let mut tx = super::write_tx(&self.pool).await?;
         let rows: Vec<JobRow> = sqlx::query_as(concat!(
-            "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s) \
-             SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5 \
+            "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s, owner) \
+             SELECT ?1, ?2, 'accepted', ?3, 'queued', ?4, ?4, ?5, ?7 \
              WHERE (SELECT COUNT(*) FROM jobs WHERE status = 'accepted' AND study_id IS NULL) < ?6 \
              RETURNING ",
             status_columns!()
@@ -183,6 +189,7 @@ impl Db {
         .bind(&t)
         .bind(job.end_time_s)
         .bind(max_queued as i64)
+        .bind(job.owner)
         .fetch_all(&mut *tx)
         .await?;
         let Some(row) = rows.into_iter().next() else {
@@ -232,7 +239,8 @@ impl Db {
               AND ((?5 IS NULL AND ?6 IS NULL) OR (started IS NOT NULL AND status <> 'accepted' \
                    AND (julianday(COALESCE(finished, ?7)) - julianday(started)) * 86400.0 \
                        BETWEEN COALESCE(?5, 0) AND COALESCE(?6, 1e300))) \
-              AND (?8 IS NULL OR seq < ?8) ORDER BY seq DESC LIMIT ?9"
+              AND (?8 IS NULL OR seq < ?8) AND (?10 IS NULL OR owner = ?10) \
+              ORDER BY seq DESC LIMIT ?9"
         ))
         .bind(statuses)
         .bind(process_ids)
@@ -243,6 +251,7 @@ impl Db {
         .bind(now())
         .bind(before_seq)
         .bind(i64::from(limit))
+        .bind(filter.owner.as_deref())
         .fetch_all(&self.pool)
         .await
         .map_err(StorageError::from)

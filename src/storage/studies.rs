@@ -23,6 +23,8 @@ pub struct StudyRow {
     pub dismissed: bool,
     /// The search and its state (JSON), for a search study.
     pub search: Option<String>,
+    /// The client that submitted the study (its members are that client's too), if named.
+    pub owner: Option<String>,
 }
 
 /// A member to insert.
@@ -44,6 +46,8 @@ pub struct NewStudy<'a> {
     pub search_json: Option<&'a str>,
     pub process_id: &'a str,
     pub members: Vec<NewMember>,
+    /// The submitting client, if named.
+    pub owner: Option<&'a str>,
 }
 
 /// A member's job with what the study tables need.
@@ -59,7 +63,7 @@ pub struct MemberRow {
 /// The columns of [`StudyRow`].
 macro_rules! study_columns {
     () => {
-        "seq, id, name, spec, parameters, created, dismissed, search"
+        "seq, id, name, spec, parameters, created, dismissed, search, owner"
     };
 }
 
@@ -70,8 +74,8 @@ impl Db {
         let mut tx = write_tx(&self.pool).await?;
         let t = now();
         let row: StudyRow = sqlx::query_as(concat!(
-            "INSERT INTO studies (id, name, spec, parameters, created, search) \
-             VALUES (?, ?, ?, ?, ?, ?) \
+            "INSERT INTO studies (id, name, spec, parameters, created, search, owner) \
+             VALUES (?, ?, ?, ?, ?, ?, ?) \
              RETURNING ",
             study_columns!()
         ))
@@ -81,6 +85,7 @@ impl Db {
         .bind(s.parameters_json)
         .bind(&t)
         .bind(s.search_json)
+        .bind(s.owner)
         .fetch_one(&mut *tx)
         .await?;
         for (index, m) in s.members.iter().enumerate() {
@@ -133,19 +138,23 @@ impl Db {
         Ok(true)
     }
 
-    /// Studies newest first, starting below the cursor `before_seq`; at most `limit`.
+    /// Studies newest first (only those of `owner` when given), starting below the cursor
+    /// `before_seq`; at most `limit`.
     pub async fn list_studies(
         &self,
+        owner: Option<&str>,
         before_seq: Option<i64>,
         limit: u32,
     ) -> Result<Vec<StudyRow>, StorageError> {
         Ok(sqlx::query_as(concat!(
             "SELECT ",
             study_columns!(),
-            " FROM studies WHERE (?1 IS NULL OR seq < ?1) ORDER BY seq DESC LIMIT ?2"
+            " FROM studies WHERE (?1 IS NULL OR seq < ?1) AND (?3 IS NULL OR owner = ?3) \
+             ORDER BY seq DESC LIMIT ?2"
         ))
         .bind(before_seq)
         .bind(i64::from(limit))
+        .bind(owner)
         .fetch_all(&self.pool)
         .await?)
     }
@@ -226,7 +235,8 @@ impl Db {
     }
 }
 
-/// Inserts member `index`: reusing a successful job with the same scenario, or queued.
+/// Inserts member `index` (owned by the study's owner): reusing a successful job with the
+/// same scenario, or queued.
 async fn insert_member(
     tx: &mut SqliteConnection,
     study_id: &str,
@@ -251,7 +261,8 @@ async fn insert_member(
     };
     let done = sqlx::query(
         "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s, \
-         study_id, study_index, study_values) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+         study_id, study_index, study_values, owner) \
+         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, (SELECT owner FROM studies WHERE id = ?9))",
     )
     .bind(&m.job_id)
     .bind(process_id)
