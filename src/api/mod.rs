@@ -19,6 +19,7 @@ mod outputs;
 mod plots;
 mod request;
 mod results;
+//STREAMED
 mod studies;
 
 pub use auth::{Access, AccessError};
@@ -169,11 +170,13 @@ const OPEN_ROUTES: [&str; 11] = [
 
 /// Routes that choose among several media types themselves; every other one answers only
 /// JSON (406 to an `Accept` without it).
-const NEGOTIATED: [&str; 4] = [
+const NEGOTIATED: [&str; 6] = [
     "/openapi.yaml",
     "/jobs/{jobId}/timeseries",
     "/jobs/{jobId}/results/deposit",
     "/jobs/{jobId}/snapshots/{index}/{field}",
+    "/studies/{studyId}/results",
+    "/studies/{studyId}/plots/{name}",
 ];
 
 /// `(METHOD, path)` of every route, for checking against the OpenAPI document.
