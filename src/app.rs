@@ -1,6 +1,8 @@
 //! Start-up and shut-down of the service: the database, the worker pool and the HTTP server
 //! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]).
 
+mod idle;
+
 use std::net::SocketAddr;
 use std::time::Duration;
 
@@ -74,12 +76,16 @@ impl Application {
             .await
             .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
+        let idle_timeout = config.idle_timeout();
         let state = AppState::new(db.clone(), jobs.handle(), config, access)?;
         let stop = CancellationToken::new();
         let server = tokio::spawn(
-            axum::serve(listener, router(state))
-                .with_graceful_shutdown(stop.clone().cancelled_owned())
-                .into_future(),
+            axum::serve(
+                idle::IdleListener::new(listener, idle_timeout),
+                router(state),
+            )
+            .with_graceful_shutdown(stop.clone().cancelled_owned())
+            .into_future(),
         );
         tracing::info!(workers, threads_per_job, "listening on http://{address}");
         Ok(Application {

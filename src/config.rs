@@ -76,6 +76,10 @@ pub struct ServeArgs {
     /// disk full) before it is paused and requeued with its last checkpoint.
     #[arg(long, env = "CHUTEFLOW_STORAGE_RETRY_S", default_value_t = 60.0)]
     pub storage_retry_s: f64,
+    /// Seconds a connection may make no progress (a client that stops reading a download,
+    /// a request sent in part, an idle keep-alive) before it is dropped.
+    #[arg(long, env = "CHUTEFLOW_IDLE_TIMEOUT_S", default_value_t = 60.0)]
+    pub idle_timeout_s: f64,
 }
 
 /// A setting that makes no sense, named by its variable and flag.
@@ -184,6 +188,12 @@ impl ServeArgs {
             86_400.0,
         )?;
         seconds("CHUTEFLOW_MAX_JOB_SECONDS", self.max_job_seconds, true, 1e9)?;
+        seconds(
+            "CHUTEFLOW_IDLE_TIMEOUT_S",
+            self.idle_timeout_s,
+            true,
+            86_400.0,
+        )?;
         let at_least_one = "must be at least 1";
         require(
             self.max_body_bytes >= 1,
@@ -238,6 +248,10 @@ impl ServeArgs {
 
     pub fn storage_retry(&self) -> Duration {
         Duration::from_secs_f64(self.storage_retry_s)
+    }
+
+    pub fn idle_timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.idle_timeout_s)
     }
 }
 

@@ -45,6 +45,15 @@ pub fn encode_npy(data: &[f32], rows: usize, cols: usize) -> Vec<u8> {
         rows * cols,
         "field length does not match its shape"
     );
+    let mut out = npy_header(rows, cols);
+    out.reserve(4 * data.len());
+    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
+    out
+}
+
+/// The NPY 1.0 preamble of a `rows` × `cols` `<f4` C-order array: what precedes its
+/// little-endian values (a streamed download sends it, then the stored bytes).
+pub fn npy_header(rows: usize, cols: usize) -> Vec<u8> {
     let mut header =
         format!("{{'descr': '<f4', 'fortran_order': False, 'shape': ({rows}, {cols}), }}");
     // 6 magic + 2 version + 2 length bytes precede the header; the header ends with '\n'.
@@ -53,12 +62,11 @@ pub fn encode_npy(data: &[f32], rows: usize, cols: usize) -> Vec<u8> {
     header.extend(std::iter::repeat_n(' ', padded - unpadded));
     header.push('\n');
     let header_len = u16::try_from(header.len()).expect("NPY 1.0 header fits in 65535 bytes");
-    let mut out = Vec::with_capacity(padded + 4 * data.len());
+    let mut out = Vec::with_capacity(padded);
     out.extend_from_slice(NPY_MAGIC);
     out.extend_from_slice(&[1, 0]);
     out.extend_from_slice(&header_len.to_le_bytes());
     out.extend_from_slice(header.as_bytes());
-    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
     out
 }
 

@@ -20,6 +20,7 @@ use super::extract::Query;
 use super::jobs::{find, find_live};
 use super::negotiate::{self, FIELD_TYPES, NPY, PNG, RAW};
 use super::results::require_successful;
+use super::streamed;
 use crate::encodings;
 use crate::scenario::Scenario;
 use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
@@ -93,8 +94,16 @@ pub async fn snapshot_field(
         return Err(missing());
     }
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
-    let encoded = encode_field(&state, row.seq, BlobKind::Snapshot(index), &field, media).await?;
-    encoded.into_response(&format!("{}-snapshot{index}-{field}", row.id))
+    let name = format!("{}-snapshot{index}-{field}", row.id);
+    streamed::download(
+        &state,
+        row.seq,
+        BlobKind::Snapshot(index),
+        &field,
+        media,
+        &name,
+    )
+    .await
 }
 
 #[derive(Debug, Deserialize)]
@@ -121,8 +130,8 @@ pub async fn deposit(
     }
     require_successful(&row)?;
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
-    let encoded = encode_field(&state, row.seq, BlobKind::Deposit, &field, media).await?;
-    encoded.into_response(&format!("{}-deposit-{field}", row.id))
+    let name = format!("{}-deposit-{field}", row.id);
+    streamed::download(&state, row.seq, BlobKind::Deposit, &field, media, &name).await
 }
 
 /// A stored field encoded in one media type, with the grid its headers describe.
@@ -147,11 +156,7 @@ pub async fn encode_field(
     let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
     let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
-    let scenario: Scenario = db
-        .job_scenario(seq)
-        .await?
-        .and_then(|s| serde_json::from_str(&s).ok())
-        .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?;
+    let scenario = streamed::stored_scenario(state, seq).await?;
     let solid = if media == PNG {
         db.field_blob(seq, BlobKind::Solid, "solid").await?
     } else {
@@ -163,23 +168,44 @@ pub async fn encode_field(
     let bytes = tokio::task::spawn_blocking(move || encode(blob, solid, &field_name, media, grain))
         .await
         .map_err(anyhow::Error::from)??;
-    let dx = scenario.domain.length_m / cols as f64;
-    let dy = scenario.domain.width_m / rows as f64;
     Ok(EncodedField {
         bytes,
-        media,
-        rows,
-        cols,
-        spacing: (dx, dy),
-        origin: (0.5 * dx, -0.5 * scenario.domain.width_m + 0.5 * dy),
+        ..EncodedField::described(media, rows, cols, &scenario)
     })
 }
 
 impl EncodedField {
+    /// A `rows` × `cols` field of `scenario` in `media`, without its bytes yet (for a body
+    /// that streams them).
+    pub(super) fn described(
+        media: &'static str,
+        rows: usize,
+        cols: usize,
+        scenario: &Scenario,
+    ) -> EncodedField {
+        let dx = scenario.domain.length_m / cols as f64;
+        let dy = scenario.domain.width_m / rows as f64;
+        EncodedField {
+            bytes: Bytes::new(),
+            media,
+            rows,
+            cols,
+            spacing: (dx, dy),
+            origin: (0.5 * dx, -0.5 * scenario.domain.width_m + 0.5 * dy),
+        }
+    }
+
     /// The field as a streamed download named `name` (plus the media type's extension).
     pub fn into_response(self, name: &str) -> Result<Response, ApiError> {
+        let body = stream(self.bytes.clone());
+        self.respond(body, name)
+    }
+
+    /// A download of `body` (this field's bytes however they come) with the field's
+    /// headers.
+    pub(super) fn respond(&self, body: Body, name: &str) -> Result<Response, ApiError> {
         let extension = negotiate::field_format(self.media).unwrap_or("bin");
-        let mut response = Response::new(stream(self.bytes));
+        let mut response = Response::new(body);
         let h = response.headers_mut();
         let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
         h.insert(header::CONTENT_TYPE, HeaderValue::from_static(self.media));

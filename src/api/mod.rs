@@ -19,7 +19,7 @@ mod outputs;
 mod plots;
 mod request;
 mod results;
-//STREAMED
+mod streamed;
 mod studies;
 
 pub use auth::{Access, AccessError};

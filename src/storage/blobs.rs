@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use sqlx::SqliteConnection;
 
+use super::chunks;
 use super::compress::{compress, decompress};
 use super::jobs::Lease;
 use super::{Db, StorageError, now, write_tx};
@@ -105,6 +106,14 @@ impl FieldBlob {
     }
 }
 
+/// A stored array's raw bytes (little-endian f32, or the mask's bytes) as a stream.
+pub struct FieldStream {
+    pub rows: i64,
+    pub cols: i64,
+    pub raw_len: u64,
+    pub bytes: futures_util::stream::BoxStream<'static, Result<bytes::Bytes, StorageError>>,
+}
+
 /// The fields of one state, packed for storage: (name, blob) in [`FIELD_NAMES`] order, and
 /// the solid mask.
 pub struct PackedFields {
@@ -153,6 +162,7 @@ impl PackedFields {
     }
 }
 
+/// Stores one array: in `blobs.data` when small, else in pieces ([`chunks`]).
 async fn put_blob(
     conn: &mut SqliteConnection,
     job_seq: i64,
@@ -161,9 +171,11 @@ async fn put_blob(
     blob: &FieldBlob,
 ) -> sqlx::Result<()> {
     let (kind, idx) = kind.key();
+    let pieces = chunks::put(conn, (job_seq, kind, idx, field), &blob.data).await?;
+    let data: &[u8] = if pieces > 0 { &[] } else { &blob.data };
     sqlx::query(
-        "INSERT OR REPLACE INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        "INSERT OR REPLACE INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data, chunks) \
+         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
     )
     .bind(job_seq)
     .bind(kind)
@@ -173,7 +185,8 @@ async fn put_blob(
     .bind(blob.cols)
     .bind(blob.compressed)
     .bind(blob.raw_len)
-    .bind(&blob.data[..])
+    .bind(data)
+    .bind(pieces)
     .execute(conn)
     .await?;
     Ok(())
@@ -251,6 +264,7 @@ pub(super) async fn delete_checkpoint(
 pub(super) async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
     for sql in [
         "DELETE FROM blobs WHERE job_seq = ?",
+        "DELETE FROM blob_chunks WHERE job_seq = ?",
         "DELETE FROM snapshots WHERE job_seq = ?",
         "DELETE FROM samples WHERE job_seq = ?",
         "DELETE FROM checkpoints WHERE job_seq = ?",
@@ -319,22 +333,81 @@ impl Db {
         Ok(())
     }
 
-    /// One stored array, if present.
+    /// One stored array's row: the blob (its bytes when in one row) and its number of
+    /// pieces.
+    async fn blob_row(
+        &self,
+        job_seq: i64,
+        kind: BlobKind,
+        field: &str,
+    ) -> Result<Option<(FieldBlob, i64)>, StorageError> {
+        let (kind, idx) = kind.key();
+        let row: Option<(i64, i64, bool, i64, Vec<u8>, i64)> = sqlx::query_as(
+            "SELECT rows, cols, compressed, raw_len, data, chunks FROM blobs \
+             WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?",
+        )
+        .bind(job_seq)
+        .bind(kind)
+        .bind(idx)
+        .bind(field)
+        .fetch_optional(&self.pool)
+        .await?;
+        Ok(row.map(|(rows, cols, compressed, raw_len, data, pieces)| {
+            let blob = FieldBlob {
+                rows,
+                cols,
+                compressed,
+                raw_len,
+                data,
+            };
+            (blob, pieces)
+        }))
+    }
+
+    /// One stored array, whole, if present.
     pub async fn field_blob(
         &self,
         job_seq: i64,
         kind: BlobKind,
         field: &str,
     ) -> Result<Option<FieldBlob>, StorageError> {
-        let (kind, idx) = kind.key();
-        sqlx::query_as("SELECT rows, cols, compressed, raw_len, data FROM blobs WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?")
-            .bind(job_seq)
-            .bind(kind)
-            .bind(idx)
-            .bind(field)
-            .fetch_optional(&self.pool)
-            .await
-            .map_err(StorageError::from)
+        let Some((mut blob, pieces)) = self.blob_row(job_seq, kind, field).await? else {
+            return Ok(None);
+        };
+        if pieces > 0 {
+            let (k, idx) = kind.key();
+            blob.data = chunks::joined(&self.pool, (job_seq, k, idx, field), pieces).await?;
+        }
+        Ok(Some(blob))
+    }
+
+    /// One stored array's raw bytes as a stream of pieces, if present: read from the
+    /// database and decompressed a piece at a time (a download's memory stays small
+    /// whatever the field's size and however slowly it is read).
+    pub async fn field_stream(
+        &self,
+        job_seq: i64,
+        kind: BlobKind,
+        field: &str,
+    ) -> Result<Option<FieldStream>, StorageError> {
+        let Some((blob, pieces)) = self.blob_row(job_seq, kind, field).await? else {
+            return Ok(None);
+        };
+        let (k, idx) = kind.key();
+        let source = match pieces {
+            0 => chunks::Source::Whole(blob.data),
+            n => chunks::Source::Pieces {
+                pool: self.pool.clone(),
+                key: (job_seq, k, idx, field.to_string()),
+                n,
+            },
+        };
+        Ok(Some(FieldStream {
+            rows: blob.rows,
+            cols: blob.cols,
+            raw_len: blob.raw_len as u64,
+            bytes: chunks::decoded(source, blob.compressed, blob.raw_len as u64),
+        }))
     }
 
     /// Stored snapshots of a job: (index, simulated time), in index order.

@@ -9,9 +9,11 @@
 //! [`jobs`] holds the job rows and their state changes, [`blobs`] the field arrays
 //! (snapshots, deposit, solid mask), the time-series samples and the checkpoints, [`studies`]
 //! the studies and their members, [`executions`] the execute requests and their callback
-//! bookkeeping, [`compress`] the zlib encoding of large blobs at rest.
+//! bookkeeping, [`compress`] the zlib encoding of large blobs at rest, [`chunks`] the pieces
+//! large blobs are stored and streamed in.
 
 mod blobs;
+mod chunks;
 mod compress;
 mod executions;
 mod jobs;

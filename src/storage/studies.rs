@@ -293,8 +293,10 @@ async fn insert_member(
     .execute(&mut *tx)
     .await?;
     for copy in [
-        "INSERT INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data) \
-         SELECT ?1, kind, idx, field, rows, cols, compressed, raw_len, data FROM blobs WHERE job_seq = ?2",
+        "INSERT INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data, chunks) \
+         SELECT ?1, kind, idx, field, rows, cols, compressed, raw_len, data, chunks FROM blobs WHERE job_seq = ?2",
+        "INSERT INTO blob_chunks (job_seq, kind, idx, field, chunk, data) \
+         SELECT ?1, kind, idx, field, chunk, data FROM blob_chunks WHERE job_seq = ?2",
         "INSERT INTO snapshots (job_seq, idx, time_s) SELECT ?1, idx, time_s FROM snapshots WHERE job_seq = ?2",
         "INSERT INTO samples (job_seq, idx, data) SELECT ?1, idx, data FROM samples WHERE job_seq = ?2",
     ] {
