@@ -1,6 +1,8 @@
 //! Start-up and shut-down of the service: the database, the worker pool and the HTTP server
 //! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]).
 
+mod idle;
+
 use std::net::SocketAddr;
 use std::time::Duration;
 
@@ -35,6 +37,8 @@ impl Application {
     /// starts the workers and binds the listener (port 0 picks a free port).
     pub async fn build(config: ServeArgs) -> anyhow::Result<Application> {
         config.validate()?;
+        // The tokens file is read (and refused, naming the line) before anything starts.
+        let access = crate::api::Access::from_config(&config)?;
         let db = Db::open(
             &config.database,
             config.db_connections,
@@ -74,12 +78,16 @@ impl Application {
             .await
             .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
-        let state = AppState::new(db.clone(), jobs.handle(), config)?;
+        let idle_timeout = config.idle_timeout();
+        let state = AppState::new(db.clone(), jobs.handle(), config, access)?;
         let stop = CancellationToken::new();
         let server = tokio::spawn(
-            axum::serve(listener, router(state))
-                .with_graceful_shutdown(stop.clone().cancelled_owned())
-                .into_future(),
+            axum::serve(
+                idle::IdleListener::new(listener, idle_timeout),
+                router(state),
+            )
+            .with_graceful_shutdown(stop.clone().cancelled_owned())
+            .into_future(),
         );
         tracing::info!(
             workers,

@@ -76,6 +76,10 @@ pub struct ServeArgs {
     /// Bearer token required to create and dismiss jobs (reads stay open). Unset: no auth.
     #[arg(long, env = "CHUTEFLOW_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
+    /// JSON file of named clients with tokens and roles (multi-user mode: every route but
+    /// the open ones needs a token; clients see only their own jobs). Not with `--token`.
+    #[arg(long, env = "CHUTEFLOW_TOKENS_FILE")]
+    pub tokens_file: Option<PathBuf>,
     /// Origins allowed by CORS, comma-separated, or `*` for any. Unset: no CORS headers.
     #[arg(long, env = "CHUTEFLOW_CORS_ORIGINS", value_delimiter = ',')]
     pub cors_origins: Vec<String>,
@@ -99,6 +103,10 @@ pub struct ServeArgs {
     pub storage_retry_s: f64,
     #[command(flatten)]
     pub cpu: CpuArgs,
+    /// Seconds a connection may make no progress (a client that stops reading a download,
+    /// a request sent in part, an idle keep-alive) before it is dropped.
+    #[arg(long, env = "CHUTEFLOW_IDLE_TIMEOUT_S", default_value_t = 60.0)]
+    pub idle_timeout_s: f64,
 }
 
 /// A setting that makes no sense, named by its variable and flag.
@@ -215,6 +223,12 @@ impl ServeArgs {
             86_400.0,
         )?;
         seconds("CHUTEFLOW_MAX_JOB_SECONDS", self.max_job_seconds, true, 1e9)?;
+        seconds(
+            "CHUTEFLOW_IDLE_TIMEOUT_S",
+            self.idle_timeout_s,
+            true,
+            86_400.0,
+        )?;
         let at_least_one = "must be at least 1";
         require(
             self.max_body_bytes >= 1,
@@ -270,6 +284,10 @@ impl ServeArgs {
     pub fn storage_retry(&self) -> Duration {
         Duration::from_secs_f64(self.storage_retry_s)
     }
+
+    pub fn idle_timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.idle_timeout_s)
+    }
 }
 
 #[cfg(test)]
@@ -289,6 +307,7 @@ mod tests {
             assert_eq!(args.max_queued, 100);
             assert_eq!(args.checkpoint_interval_s, 30.0);
             assert!(args.token.is_none());
+            assert!(args.tokens_file.is_none());
             assert!(args.cors_origins.is_empty());
             assert!(args.callback_hosts.is_empty());
             assert!(args.threads_per_job() >= 1);

@@ -68,6 +68,12 @@ pub fn encode_npy_f64(data: &[f64]) -> Vec<u8> {
     out
 }
 
+/// The NPY 1.0 preamble of a `rows` × `cols` `<f4` C-order array: what precedes its
+/// little-endian values (a streamed download sends it, then the stored bytes).
+pub fn npy_f32_preamble(rows: usize, cols: usize) -> Vec<u8> {
+    npy_header("<f4", &format!("({rows}, {cols})"), 0)
+}
+
 /// Magic, version 1.0, header length and the padded header dict of an NPY file, in a
 /// buffer with room for `body_bytes` more.
 fn npy_header(descr: &str, shape: &str, body_bytes: usize) -> Vec<u8> {

@@ -14,6 +14,7 @@ use bytes::Bytes;
 use serde_json::{Value, json};
 
 use super::AppState;
+use super::auth::Caller;
 use super::error::ApiError;
 use super::extract::Query;
 use super::field_picture::{self, Picture};
@@ -21,6 +22,7 @@ use super::field_query::{FieldQuery, PictureOptions, Style};
 use super::jobs::{find, find_live};
 use super::negotiate::{self, ASC, FIELD_TYPES, NPY, NPZ, PNG, RAW, TIFF};
 use super::results::require_successful;
+use super::streamed;
 use crate::encodings::{self, Grid};
 use crate::run::PEAK_FIELD_NAMES;
 use crate::scenario::Scenario;
@@ -61,19 +63,21 @@ pub async fn snapshot_list(state: &AppState, row: &JobRow) -> Result<Value, ApiE
 
 pub async fn snapshots(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    let row = find_live(&state, &id).await?;
+    let row = find_live(&state, &caller, &id).await?;
     Ok(Json(snapshot_list(&state, &row).await?))
 }
 
 pub async fn snapshot_field(
     State(state): State<AppState>,
+    caller: Caller,
     Path((id, index, field)): Path<(String, String, String)>,
     Query(q): Query<FieldQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find_live(&state, &id).await?;
+    let row = find_live(&state, &caller, &id).await?;
     let missing = || {
         ApiError::NotFound(format!(
             "job {} has no snapshot {index:?} with a field {field:?}",
@@ -92,41 +96,44 @@ pub async fn snapshot_field(
         return Err(missing());
     }
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
+    let name = format!("{}-snapshot{index}-{field}", row.id);
     let kind = BlobKind::Snapshot(index);
-    let encoded = encode_field_with(&state, row.seq, kind, &field, media, options).await?;
-    encoded.into_response(&format!("{}-snapshot{index}-{field}", row.id))
+    deliver(&state, (row.seq, kind, &field), media, options, &name).await
 }
 
 pub async fn deposit(
     state: State<AppState>,
+    caller: Caller,
     id: Path<String>,
     Query(q): Query<FieldQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let names = (BlobKind::Deposit, "deposit", &FIELD_NAMES[..]);
-    result_field(state, id, names, q, headers).await
+    result_field(state, caller, id, names, q, headers).await
 }
 
 /// `GET /jobs/{jobId}/results/peak?field=h|speed|pressure|time_h|time_speed|time_pressure`.
 pub async fn peak(
     state: State<AppState>,
+    caller: Caller,
     id: Path<String>,
     Query(q): Query<FieldQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let names = (BlobKind::Peak, "peak", &PEAK_FIELD_NAMES[..]);
-    result_field(state, id, names, q, headers).await
+    result_field(state, caller, id, names, q, headers).await
 }
 
 /// One field of a successful job's stored `kind` (whose fields are `names`), as asked.
 async fn result_field(
     State(state): State<AppState>,
+    caller: Caller,
     Path(id): Path<String>,
     (kind, label, names): (BlobKind, &str, &[&str]),
     q: FieldQuery,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
-    let row = find(&state, &id).await?;
+    let row = find(&state, &caller, &id).await?;
     let field = q.field.clone().unwrap_or_else(|| "h".into());
     if !names.contains(&field.as_str()) {
         return Err(ApiError::BadRequest(format!(
@@ -137,8 +144,25 @@ async fn result_field(
     let options = q.picture()?;
     require_successful(&row)?;
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
-    let encoded = encode_field_with(&state, row.seq, kind, &field, media, options).await?;
-    encoded.into_response(&format!("{}-{label}-{field}", row.id))
+    let name = format!("{}-{label}-{field}", row.id);
+    deliver(&state, (row.seq, kind, &field), media, options, &name).await
+}
+
+/// The download of a stored field: NPY and raw f32 streamed from storage as it decodes them
+/// ([`streamed::download`]), the other formats encoded whole (a picture's colour scale and
+/// the GIS formats need every value).
+async fn deliver(
+    state: &AppState,
+    (seq, kind, field): (i64, BlobKind, &str),
+    media: &'static str,
+    options: PictureOptions,
+    name: &str,
+) -> Result<Response, ApiError> {
+    if media == NPY || media == RAW {
+        return streamed::download(state, seq, kind, field, media, name).await;
+    }
+    let encoded = encode_field_with(state, seq, kind, field, media, options).await?;
+    encoded.into_response(name)
 }
 
 /// A stored field encoded in one media type, with the grid its headers describe.
@@ -171,11 +195,7 @@ async fn encode_field_with(
     let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
     let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
-    let scenario: Scenario = db
-        .job_scenario(seq)
-        .await?
-        .and_then(|s| serde_json::from_str(&s).ok())
-        .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?;
+    let scenario = streamed::stored_scenario(state, seq).await?;
     let d = &scenario.domain;
     let grid = Grid::of_domain(
         blob.rows as usize,
@@ -266,8 +286,30 @@ impl EncodedField {
     /// The field as a streamed download named `name` (plus the media type's extension); a
     /// picture is shown in place (`inline`), other formats saved.
     pub fn into_response(self, name: &str) -> Result<Response, ApiError> {
+        let body = stream(self.bytes.clone());
+        self.respond(body, name)
+    }
+
+    /// A `rows` × `cols` field of `scenario` in `media`, without its bytes (for a body that
+    /// streams them).
+    pub(super) fn described(
+        media: &'static str,
+        rows: usize,
+        cols: usize,
+        scenario: &Scenario,
+    ) -> EncodedField {
+        let d = &scenario.domain;
+        EncodedField {
+            bytes: Bytes::new(),
+            media,
+            grid: Grid::of_domain(rows, cols, d.length_m, d.width_m),
+        }
+    }
+
+    /// A download of `body` (this field's bytes however they come) with the field's headers.
+    pub(super) fn respond(&self, body: Body, name: &str) -> Result<Response, ApiError> {
         let extension = negotiate::field_format(self.media).unwrap_or("bin");
-        let mut response = Response::new(stream(self.bytes));
+        let mut response = Response::new(body);
         let h = response.headers_mut();
         let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
         let disposition = if self.media == PNG {
