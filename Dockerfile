@@ -12,17 +12,18 @@ FROM rust:1-bookworm AS builder
 WORKDIR /src
 
 # Dependencies in their own layer, rebuilt only when Cargo.toml or Cargo.lock change: build
-# them against stub sources (the manifest names a bench, so it needs a file too).
+# them against stub sources (the manifest names its benches, so they need files too).
 COPY Cargo.toml Cargo.lock ./
 RUN mkdir -p src benches \
     && echo 'fn main() {}' > src/main.rs \
     && touch src/lib.rs \
-    && echo 'fn main() {}' > benches/solver_step.rs \
+    && for b in solver_step field_png; do echo 'fn main() {}' > benches/$b.rs; done \
     && cargo build --release --locked --bin chuteflow \
     && rm -rf src benches
 
 # The crate itself. COPY keeps the context's modification times, which can be older than the
 # stub build: touch the roots so that cargo rebuilds the crate.
+COPY build.rs ./
 COPY src src
 COPY benches benches
 COPY migrations migrations
