@@ -250,6 +250,13 @@ def test_job(driver, args, screens, expected_statuses):
             if not ok_cell:
                 problems.append(f"{group}.{key}: {cell.text!r} / {cell.get_attribute('data-value')} vs {expected}")
     check("every result group shows the API's numbers", cells >= 20 and not problems, problems or f"{cells} cells")
+    loads = doc.get("loads") or []
+    shown = driver.find_elements(By.CSS_SELECTOR, "#loads-card tr[data-obstacle]")
+    values = [r.find_element(By.CSS_SELECTOR, "td.num").get_attribute("data-value") for r in shown]
+    expected = [l.get("force_x_n") for l in loads]
+    check("the loads card shows each obstacle's steady force",
+          len(shown) == len(loads) and all(same_number(v, e) for v, e in zip(values, expected)),
+          f"{values} vs {expected}")
 
     # Another field and a typed colour range.
     Select(driver.find_element(By.CSS_SELECTOR, '.field-viewer select[aria-label="field"]')).select_by_value("u")

@@ -27,11 +27,17 @@ async fn a_finished_job_reports_loads_run_up_and_peak_fields() {
     let (fx, peak) = (num(load, "force_x_n"), num(load, "peak_force_x_n"));
     assert!(fx > 0.0 && peak >= fx, "steady {fx} N, peak {peak} N");
     assert!(num(load, "force_y_n").abs() < 0.05 * fx, "{load}");
-    assert!(load["deposit_force_x_n"].is_null(), "no drainage, no deposit force");
+    assert!(
+        load["deposit_force_x_n"].is_null(),
+        "no drainage, no deposit force"
+    );
     let run_up = num(load, "max_run_up_m");
     assert!(run_up > num(&result["inflow"], "thickness_m"), "{load}");
     let at = load["max_run_up_at_m"].as_array().unwrap();
-    assert!(num(&at[0], "") < 0.2, "run-up upstream of the block's rear: {at:?}");
+    assert!(
+        num(&at[0], "") < 0.2,
+        "run-up upstream of the block's rear: {at:?}"
+    );
     assert!(result["steady"]["obstacles"].as_array().unwrap().len() == 1);
 
     // The time series carries the force; its last sample is the steady force.
@@ -46,7 +52,10 @@ async fn a_finished_job_reports_loads_run_up_and_peak_fields() {
         .await
         .unwrap();
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
-    let col = header.iter().position(|c| *c == "force_x_n_0").expect("force column");
+    let col = header
+        .iter()
+        .position(|c| *c == "force_x_n_0")
+        .expect("force column");
     let last: Vec<&str> = csv.lines().last().unwrap().split(',').collect();
     let last_fx: f64 = last[col].parse().unwrap();
     assert!((last_fx - fx).abs() <= 1e-9 * fx, "{last_fx} vs {fx}");
@@ -70,16 +79,30 @@ async fn a_finished_job_reports_loads_run_up_and_peak_fields() {
     let rho = 1600.0f32;
     for k in 0..speed.len() {
         let expected = rho * speed[k] * speed[k];
-        assert!((pressure[k] - expected).abs() <= 1e-5 * expected.max(1e-3), "cell {k}");
+        assert!(
+            (pressure[k] - expected).abs() <= 1e-5 * expected.max(1e-3),
+            "cell {k}"
+        );
     }
-    assert!(speed.iter().any(|s| *s > 0.2), "the inflow speed shows in the peak speed");
+    assert!(
+        speed.iter().any(|s| *s > 0.2),
+        "the inflow speed shows in the peak speed"
+    );
     let (times, ..) = field("time_h").await;
     assert!(times.iter().all(|t| (0.0..=1.5 + 1e-6).contains(t)));
 
-    let r = app.get(&format!("/jobs/{id}/results/peak?field=depth")).await;
+    let r = app
+        .get(&format!("/jobs/{id}/results/peak?field=depth"))
+        .await;
     assert_eq!(r.status(), 400);
     let problem: Value = r.json().await.unwrap();
-    assert!(problem["detail"].as_str().unwrap().contains("time_pressure"), "{problem}");
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .contains("time_pressure"),
+        "{problem}"
+    );
     app.stop().await;
 }
 

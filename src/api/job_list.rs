@@ -68,6 +68,9 @@ impl ListQuery {
                     }
                 }
                 "processID" => q.filter.process_ids.extend(items(&key, &value)?),
+                "owner" if value.is_empty() => {
+                    return Err(bad("owner: a client's name, not empty".into()));
+                }
                 "owner" => q.filter.owner = Some(value.clone()),
                 "type" => types.extend(items(&key, &value)?),
                 "datetime" => (q.filter.created_from, q.filter.created_to) = interval(&value)?,

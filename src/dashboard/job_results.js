@@ -77,13 +77,15 @@ const GROUPS = [
   ['run', 'Run'],
 ];
 
-/** Every result group as a key–value table in the API's SI units. */
+/** Every result group as a key–value table in the API's SI units (its scalar members: the
+ * per-obstacle lists repeat the first obstacle's top-level values), then the loads. */
 export function resultGroups(result) {
   const wrap = el('div', { class: 'plots', id: 'result-groups' });
   for (const [group, title] of GROUPS) {
     const values = result[group];
     if (!values || typeof values !== 'object') continue;
-    const rows = Object.entries(values).map(([key, value]) => {
+    const scalars = Object.entries(values).filter(([, value]) => value === null || typeof value !== 'object');
+    const rows = scalars.map(([key, value]) => {
       const [name, unit] = keyAndUnit(key);
       return el('tr', { 'data-key': key }, el('td', { text: name }),
         el('td', { class: 'num', 'data-value': value === null ? 'null' : String(value), text: typeof value === 'boolean' ? String(value) : fmt(value) }),
@@ -91,5 +93,17 @@ export function resultGroups(result) {
     });
     wrap.append(el('div', { class: 'plot-card', 'data-group': group }, el('h3', { text: title }), el('table', { class: 'kv' }, el('tbody', {}, rows))));
   }
+  if (Array.isArray(result.loads) && result.loads.length) wrap.append(loadsCard(result.loads));
   return wrap;
+}
+
+/** The loads group: one row per obstacle (N, m, s). */
+function loadsCard(loads) {
+  const columns = [['force_x_n', 'F_x steady (N)'], ['peak_force_x_n', 'peak F_x (N)'], ['peak_force_time_s', 'at (s)'],
+    ['deposit_force_x_n', 'deposit F_x (N)'], ['max_run_up_m', 'max run-up (m)']];
+  const head = el('tr', {}, el('th', { text: 'obstacle' }), ...columns.map(([, label]) => el('th', { text: label })));
+  const rows = loads.map((l) => el('tr', { 'data-obstacle': String(l.index) }, el('td', { text: String(l.index) }),
+    ...columns.map(([key]) => el('td', { class: 'num', 'data-value': l[key] === null ? 'null' : String(l[key]), text: fmt(l[key]) }))));
+  return el('div', { class: 'plot-card', id: 'loads-card' }, el('h3', { text: 'Loads on the obstacles' }),
+    el('table', { class: 'kv' }, el('thead', {}, head), el('tbody', {}, rows)));
 }
