@@ -164,9 +164,9 @@ impl Api {
 }
 
 /// The groups of the `result` output.
-pub const RESULT_GROUPS: [&str; 7] = [
+/// (`loads`, a list with one entry per obstacle, is checked in `api_loads.rs`.)
+pub const RESULT_GROUPS: [&str; 6] = [
     "inflow",
-    "loads",
     "deposit",
     "theory",
     "mass_balance",
