@@ -69,7 +69,7 @@ impl ListQuery {
                 }
                 "processID" => q.filter.process_ids.extend(items(&key, &value)?),
                 "owner" if value.is_empty() => {
-                    return Err(bad("owner: a client's name, not empty".into()));
+                    return Err(bad("owner: a client's name, not empty"));
                 }
                 "owner" => q.filter.owner = Some(value.clone()),
                 "type" => types.extend(items(&key, &value)?),
