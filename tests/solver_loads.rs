@@ -67,21 +67,49 @@ fn centred_symmetric_obstacles_feel_no_cross_slope_force() {
 /// the thickness exactly (the same f64 → f32 conversion), the speed to 1e-6 relative (the
 /// solver's velocity pass and `fields()` desingularise by the same formula in a different
 /// order of operations). Also checked: the times are those of the steps where the maxima
-/// occurred.
+/// occurred. On 1 and 2 threads (the second stage's chunks take the maxima of their own
+/// rows), with static-tile skipping on (skipped cells keep a state already counted).
 #[test]
 fn peak_fields_are_the_maxima_over_every_step() {
+    for threads in [1, 2] {
+        peak_fields_match_the_oracle(threads);
+    }
+}
+
+/// The oracle's peak thickness with the current state taken in.
+fn h_max_after(s: &Solver<f64>, h_max: &[f32]) -> Vec<f32> {
+    let f = s.fields();
+    h_max.iter().zip(&f.h).map(|(a, b)| a.max(*b)).collect()
+}
+
+fn peak_fields_match_the_oracle(threads: usize) {
     let mut cfg = three_obstacles();
     cfg.cells_x = 60;
     cfg.cells_y = 24;
     cfg.length_m = 0.6;
     cfg.width_m = 0.24;
-    let mut s = Solver::<f64>::new(&cfg).unwrap();
+    let mut s = Solver::<f64>::with_threads(&cfg, threads).unwrap();
     let grain = cfg.material.grain_diameter_m as f32;
     let n = cfg.cells_x * cfg.cells_y;
     let (mut h_max, mut h_time) = (vec![0f32; n], vec![0f32; n]);
     let mut speed_max = vec![0f32; n];
+    // The initial state counts (at t = 0), then every state after a step.
+    let mut first = true;
     while s.time_s() < 1.2 {
-        s.step().unwrap();
+        if !first {
+            s.step().unwrap();
+        }
+        first = false;
+        if [7, 8].contains(&s.steps()) {
+            // The peaks are read after a step whose state the sweep has not counted yet
+            // (one of 7 and 8) as well as after one it has.
+            assert_eq!(
+                s.peaks().h,
+                h_max_after(&s, &h_max),
+                "after step {}",
+                s.steps()
+            );
+        }
         let f = s.fields();
         let t = s.time_s() as f32;
         for k in 0..n {

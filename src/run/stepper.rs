@@ -277,7 +277,7 @@ impl<R: Real> RunOf<R> {
     /// The peak fields so far, in SI units.
     pub fn peaks(&self) -> PeakReport {
         let rho = self.solver.config().material.bulk_density_kg_m3;
-        PeakReport::of(self.solver.peaks(), rho)
+        PeakReport::of(&self.solver.peaks(), rho)
     }
 
     /// The final state's fields (the deposit at the end of a run).

@@ -8,7 +8,8 @@
 //! sweep compiled per CPU level and the run-time choice among them; `kernel/` the inner loops
 //! of a stage; `boundary.rs` the ghost cells; `layout.rs` the padded storage; `tiles.rs`
 //! static-tile skipping and the chunk plan; `team.rs` the threads; `loads.rs` the forces on
-//! the obstacles and `peaks.rs` the peak fields, both taken after every step.
+//! the obstacles (after every step) and `peaks.rs` the peak fields (inside every step's
+//! second stage).
 
 mod boundary;
 pub mod config;

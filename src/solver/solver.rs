@@ -1,6 +1,8 @@
 //! The public face of the solver, [`Solver`]: set-up from a [`SolverConfig`], stepping (by
 //! the SSP-RK2 engine of `ssp_rk2.rs`), fields, budgets, diagnostics context and checkpoints.
 
+use std::borrow::Cow;
+
 use super::config::{InitialState, SolverConfig};
 use super::cpu::{CpuLevel, CpuLevelError};
 use super::diagnostics::{Context, ObstacleFrame};
@@ -23,7 +25,6 @@ pub struct Solver<R> {
     forces: Vec<ObstacleForce>,
     peak_forces: Vec<PeakForce>,
     force_scratch: Vec<[f64; 2]>,
-    peaks: PeakFields,
     /// Where the diagnostics read each obstacle (fixed by the grid).
     frames: Vec<Option<ObstacleFrame>>,
     /// Whether steps update the peak fields and the forces (on; off only to measure them).
@@ -79,20 +80,16 @@ impl<R: Real> Solver<R> {
             forces: vec![ObstacleForce::default(); obstacles],
             peak_forces: vec![PeakForce::default(); obstacles],
             force_scratch: vec![[0.0; 2]; obstacles],
-            peaks: PeakFields::new(config.cells_x, config.cells_y),
             frames,
             observing: true,
         })
     }
 
-    /// After every step: the peak fields and the forces on the obstacles. Costs one pass over
-    /// the cells (the peaks) and one flux per obstacle face.
+    /// After every step: the forces on the obstacles (one flux per obstacle face). The peak
+    /// fields are taken inside the step's second stage.
     fn observe(&mut self) {
         let e = &self.engine;
         let t = e.time_s;
-        let [u, v] = e.velocities_of_state();
-        let grain = self.config.material.grain_diameter_m;
-        self.peaks.update(e.layout, [&e.state().h, u, v], grain, t);
         let scratch = &mut self.force_scratch;
         self.wall_faces
             .forces(e.coeffs(), e.state(), &e.mask, e.layout, scratch);
@@ -117,6 +114,7 @@ impl<R: Real> Solver<R> {
     /// default; off leaves them as they were and serves only to measure their cost.
     pub fn set_observing(&mut self, on: bool) {
         self.observing = on;
+        self.engine.track_peaks = on;
     }
 
     /// The force on each obstacle after the last step (N), in scenario order; zero before
@@ -130,9 +128,9 @@ impl<R: Real> Solver<R> {
         &self.peak_forces
     }
 
-    /// The peak fields so far (every step counted).
-    pub fn peaks(&self) -> &PeakFields {
-        &self.peaks
+    /// The peak fields so far (every state counted, the current one included).
+    pub fn peaks(&self) -> Cow<'_, PeakFields> {
+        self.engine.peaks()
     }
 
     /// The thickest flow against obstacle `o`'s faces so far; `None` while no cell beside
@@ -140,11 +138,12 @@ impl<R: Real> Solver<R> {
     pub fn run_up(&self, o: usize) -> Option<RunUp> {
         let (layout, grid) = (self.engine.layout, self.engine.grid);
         let grain = self.config.material.grain_diameter_m;
+        let peaks = self.peaks();
         self.wall_faces
             .fluid_cells(o, layout.stride)
             .map(|k| {
                 let (i, j) = layout.cell_of(k);
-                (self.peaks.h[j * layout.nx + i] as f64, i, j)
+                (peaks.h[j * layout.nx + i] as f64, i, j)
             })
             .filter(|(h, _, _)| *h >= grain)
             .max_by(|a, b| a.0.total_cmp(&b.0))
@@ -328,7 +327,7 @@ impl<R: Real> Solver<R> {
                 }
             }
         }
-        bytes.extend_from_slice(&self.peaks.to_bytes());
+        bytes.extend_from_slice(&self.peaks().to_bytes());
         let state = SolverState {
             time_s: self.engine.time_s,
             steps: self.engine.steps,
@@ -344,7 +343,7 @@ impl<R: Real> Solver<R> {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
         let total = bytes.len();
         let (bytes, peaks) = bytes.split_at(total.min(nx * ny * 24));
-        if bytes.len() != nx * ny * 24 || !(peaks.is_empty() || self.peaks.read_bytes(peaks)) {
+        if bytes.len() != nx * ny * 24 || !(peaks.is_empty() || self.engine.read_peaks(peaks)) {
             return Err(SolverError::Config(format!(
                 "checkpoint holds {total} bytes, expected {} (or {}, with peak fields) for {nx} x {ny} cells",
                 nx * ny * 24,

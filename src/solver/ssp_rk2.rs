@@ -6,6 +6,7 @@
 //! (`sweep.rs`) that writes the new state and its velocities; only the ghost cells'
 //! velocities are computed separately, after the boundaries are filled.
 
+use std::borrow::Cow;
 use std::sync::{Mutex, PoisonError};
 
 use super::boundary::Boundaries;
@@ -15,6 +16,7 @@ use super::geometry::Grid;
 use super::kernel::{self, Coeffs, FrictionCoeffs};
 use super::layout::{GHOST, Layout, State};
 use super::material::GRAVITY;
+use super::peaks::{PeakFields, SharedPeaks};
 use super::real::Real;
 use super::sweep::{Scratch, SharedOutput, StageSums, View};
 use super::team::Team;
@@ -63,6 +65,13 @@ pub(crate) struct Engine<R> {
     pub steps: u64,
     pub last_dt: f64,
     pub budget: MassBudget,
+    /// The peak fields, which second stages update while `track_peaks` is on (see
+    /// `peaks.rs`); `peaks_pending`: the state `a` has not been counted in them.
+    peaks: PeakFields,
+    pub track_peaks: bool,
+    peaks_pending: bool,
+    /// The thinnest flow whose speed counts in the peak speed (m): one grain diameter.
+    peak_speed_h_min: f64,
 }
 
 impl<R: Real> Engine<R> {
@@ -158,7 +167,31 @@ impl<R: Real> Engine<R> {
             steps: 0,
             last_dt: 0.0,
             budget: MassBudget::default(),
+            peaks: PeakFields::new(nx, ny),
+            track_peaks: true,
+            peaks_pending: true,
+            peak_speed_h_min: cfg.material.grain_diameter_m,
         })
+    }
+
+    /// The peak fields with the current state counted.
+    pub fn peaks(&self) -> Cow<'_, PeakFields> {
+        // Velocities of `a` are valid only after a step (`interior_maxima` set by stage 2).
+        if !self.peaks_pending || self.interior_maxima.is_none() {
+            return Cow::Borrowed(&self.peaks);
+        }
+        let mut peaks = self.peaks.clone();
+        for j in 0..self.layout.ny {
+            let row = self.layout.interior_row(j);
+            let state = [&self.a.h, &self.vel[0][0], &self.vel[0][1]].map(|x| &x[row.clone()]);
+            peaks.with_state_row(j, state, self.time_s, self.peak_speed_h_min);
+        }
+        Cow::Owned(peaks)
+    }
+
+    /// Restores the peak fields of a checkpoint; false if the length is wrong.
+    pub fn read_peaks(&mut self, bytes: &[u8]) -> bool {
+        self.peaks.read_bytes(bytes)
     }
 
     /// In-domain volume (m³), f64 sum over fluid cells.
@@ -176,12 +209,6 @@ impl<R: Real> Engine<R> {
         &self.a
     }
 
-    /// The desingularised velocities (u, v) of the current state, padded; valid after a
-    /// step (the second stage writes them).
-    pub fn velocities_of_state(&self) -> [&[R]; 2] {
-        [&self.vel[0][0], &self.vel[0][1]]
-    }
-
     /// The scheme's constants (the per-stage step fields unset).
     pub fn coeffs(&self) -> &Coeffs<R> {
         &self.base
@@ -192,6 +219,7 @@ impl<R: Real> Engine<R> {
         self.interior_maxima = None;
         self.tiles.invalidate();
         self.last_step_start_s = f64::NEG_INFINITY;
+        self.peaks_pending = true;
         &mut self.a
     }
 
@@ -323,12 +351,12 @@ impl<R: Real> Engine<R> {
         c.dt = R::of(dt);
         c.dt_over_dx = R::of(dt / self.grid.dx);
         c.dt_over_dy = R::of(dt / self.grid.dy);
-        let s1 = self.stage::<false>(&c)?;
+        let s1 = self.stage::<false>(&c, [t, t + dt])?;
         self.bounds.fill(&mut self.b, self.layout, t + dt);
         self.velocities::<false>(true, true);
         // From here on `a` is overwritten: its velocities and maxima come from stage 2.
         self.interior_maxima = None;
-        let s2 = self.stage::<true>(&c)?;
+        let s2 = self.stage::<true>(&c, [t, t + dt])?;
         let skipped = self.tiles.skipped_maxima();
         self.interior_maxima = Some([0, 1, 2].map(|k| s2.maxima[k].max(skipped[k])));
         // SSP-RK2: boundary fluxes and clamps of the two stages count half each.
@@ -345,8 +373,14 @@ impl<R: Real> Engine<R> {
     }
 
     /// One Euler stage: from `a` into `b` (stage 1) or from `b` into `a`, averaged (stage 2),
-    /// with the new state's velocities, over this step's chunks.
-    fn stage<const SECOND_STAGE: bool>(&mut self, c: &Coeffs<R>) -> Result<StageSums, SolverError> {
+    /// with the new state's velocities, over this step's chunks; the second stage of every
+    /// other step also takes the peak fields' maxima with the old and the new state, those of
+    /// the step's start and end times `[t, t + dt]` (s).
+    fn stage<const SECOND_STAGE: bool>(
+        &mut self,
+        c: &Coeffs<R>,
+        [t_start_s, t_end_s]: [f64; 2],
+    ) -> Result<StageSums, SolverError> {
         let (input, output) = if SECOND_STAGE {
             (&self.b, &mut self.a)
         } else {
@@ -369,7 +403,15 @@ impl<R: Real> Engine<R> {
             layout: self.layout,
         };
         let [out_u, out_v] = vel_out;
-        let out = SharedOutput::new(&mut output.h, &mut output.m, &mut output.n, out_u, out_v);
+        // Every other step counts both its old and its new state (`peaks.rs`).
+        let (track, pending) = (SECOND_STAGE && self.track_peaks, self.peaks_pending);
+        let times = [pending.then_some(t_start_s), pending.then_some(t_end_s)];
+        let peaks = track.then(|| SharedPeaks::new(&mut self.peaks, times, self.peak_speed_h_min));
+        if track {
+            self.peaks_pending = !pending;
+        }
+        let out = SharedOutput::new(&mut output.h, &mut output.m, &mut output.n, out_u, out_v)
+            .with_peaks(peaks);
         let (tiles, scratch, level) = (&self.tiles, &self.scratch, self.level);
         let chunks = tiles.chunks();
         let run = |member: usize, k: usize| {

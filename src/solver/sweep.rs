@@ -9,6 +9,7 @@ use std::marker::PhantomData;
 
 use super::kernel::{self, Coeffs, FaceVelocities, Faces, Line, RowOutput, RowUpdate};
 use super::layout::{GHOST, Layout, State};
+use super::peaks::SharedPeaks;
 use super::real::Real;
 use super::tiles::{StaticTiles, TILE_H, TILE_W};
 
@@ -83,8 +84,10 @@ pub(crate) struct View<'a, R> {
 }
 
 /// The stage's output arrays (padded, all of the same length), shared by the chunks of a
-/// parallel sweep: each chunk writes only its own rectangle of cells.
+/// parallel sweep: each chunk writes only its own rectangle of cells. In a second stage, also
+/// the peak fields, which each chunk updates from the rows it has written.
 pub(crate) struct SharedOutput<'a, R> {
+    peaks: Option<SharedPeaks<'a>>,
     h: *mut R,
     m: *mut R,
     n: *mut R,
@@ -116,6 +119,7 @@ impl<'a, R> SharedOutput<'a, R> {
                 .all(|&l| l == len)
         );
         SharedOutput {
+            peaks: None,
             h: h.as_mut_ptr(),
             m: m.as_mut_ptr(),
             n: n.as_mut_ptr(),
@@ -124,6 +128,11 @@ impl<'a, R> SharedOutput<'a, R> {
             len,
             borrow: PhantomData,
         }
+    }
+
+    /// Also updates the peak fields (read only by second-stage sweeps).
+    pub fn with_peaks(self, peaks: Option<SharedPeaks<'a>>) -> Self {
+        SharedOutput { peaks, ..self }
     }
 
     /// The five output slices of cells `start .. start + len`.
@@ -299,12 +308,18 @@ impl<R: Real> View<'_, R> {
             };
             // SAFETY: this chunk's cells of row j (the caller's contract).
             let [h, m, n, u, v] = unsafe { out.cells(self.row(j + GHOST) + GHOST, nx) };
+            let peaks = out.peaks.as_ref().filter(|_| SECOND_STAGE);
+            if let Some((p, t)) = peaks.and_then(|p| Some((p, p.times_s[0]?))) {
+                // The old state Uⁿ of the row, before the average overwrites it.
+                // SAFETY: this chunk's cells of row j, as above.
+                unsafe { p.take_row(j, self.x0, [&*h, &*u, &*v], t) };
+            }
             let row_out = RowOutput {
-                h,
+                h: &mut *h,
                 m,
                 n,
-                u,
-                v,
+                u: &mut *u,
+                v: &mut *v,
                 clamp,
                 speed: speed.each_mut().map(|x| &mut x[..]),
                 activity,
@@ -314,6 +329,10 @@ impl<R: Real> View<'_, R> {
             } else {
                 kernel::update_row::<R, SECOND_STAGE, false>(c, &upd, row_out)
             };
+            if let Some((p, t)) = peaks.and_then(|p| Some((p, p.times_s[1]?))) {
+                // SAFETY: this chunk's cells of row j, as above.
+                unsafe { p.take_row(j, self.x0, [&*h, &*u, &*v], t) };
+            }
             self.mark_active_tiles(tiles, j, &activity[..nx]);
             sums.clamp += row.clamp.f64();
             sums.checksum += row.checksum.f64();
