@@ -1694,7 +1694,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: 0.0001, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5 }
+      default: { cfl: 0.25, max_time_step_s: 0.0001, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, convergence_levels: 1 }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -1713,6 +1713,17 @@ components:
           description: Time-step cap (s) from the start of drainage on, while the deposit forms (its thickness converges at first order in dt; 3e-4 s keeps it within 1 % of the dt -> 0 limit on the paper's case); null = none.
         precursor_thickness_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.0001, description: "Precursor layer thickness (m), thinner than the inflow." }
         limiter_theta: { type: number, minimum: 1, maximum: 2, default: 1.5, description: "θ of the generalised minmod limiter." }
+        convergence_levels:
+          type: integer
+          minimum: 1
+          maximum: 3
+          default: 1
+          description: >-
+            Grids for the grid-convergence estimate: 1 = this grid only; 2 or 3 also run the
+            scenario on grids coarser by 2 (and 4), cells_x / 2^k × cells_y / 2^k, and report
+            the `convergence` result group. cells_x and cells_y must then be multiples of 2
+            (4) with at least 4 cells on the coarsest grid, and the obstacles must be seen
+            on it. The coarse runs are added to the cost estimate and the job-time limit.
     InflowState:
       type: object
       required: [thickness_m, velocity_m_s, froude]
@@ -1738,14 +1749,33 @@ components:
         vacuum_length_m: { type: number, nullable: true }
     CostEstimate:
       type: object
-      required: [cells, time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, estimated_seconds]
+      description: >-
+        The estimated wall time on this server: the scenario's own grid (cells, time step,
+        steps) and, with numerics.convergence_levels > 1, its coarse grids.
+      required: [cells, time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
       properties:
         cells: { type: integer }
         time_step_s: { type: number }
         estimated_steps: { type: number }
         solver_threads: { type: integer }
         throughput_cell_steps_per_s: { type: number }
+        setup_seconds: { type: number, description: "Rasterising the obstacles (s)." }
+        estimated_seconds: { type: number, description: "Set-up and solving, the coarse convergence grids included (s)." }
+        convergence_seconds: { type: number, description: "The coarse convergence grids' part of estimated_seconds (0 without them)." }
+        convergence_levels:
+          type: array
+          description: The coarse grids, coarser by 2 then 4 (empty with convergence_levels 1).
+          items: { $ref: "#/components/schemas/LevelCost" }
+    LevelCost:
+      type: object
+      required: [cells_x, cells_y, time_step_s, estimated_steps, estimated_seconds, relative_cost]
+      properties:
+        cells_x: { type: integer }
+        cells_y: { type: integer }
+        time_step_s: { type: number, description: "The grid's own time step: a cap that binds on both grids keeps it equal to the fine grid's." }
+        estimated_steps: { type: number }
         estimated_seconds: { type: number }
+        relative_cost: { type: number, description: "Cell-steps over the fine grid's: 1/8 (1/64) when CFL-limited, 1/4 (1/16) under a binding cap." }
     ValidationReport:
       type: object
       required: [valid, scenario, inflow, theory, cost]
@@ -1816,6 +1846,8 @@ components:
               type: number
               description: Share of the cell-steps skipped because their tile was exactly at rest (the skipping changes no result).
             threads: { type: integer }
+        convergence:
+          $ref: "#/components/schemas/Convergence"
         storage:
           type: object
           description: What storing snapshots and checkpoints cost the last attempt of the run.
@@ -1832,6 +1864,61 @@ components:
           description: The job, its time series and snapshots, and every field of the deposit in every media type (`?field=&f=`).
           allOf:
             - $ref: "#/components/schemas/Links"
+    Convergence:
+      type: object
+      description: >-
+        The grid-convergence estimate (absent with numerics.convergence_levels 1): the
+        scenario also solved on grids coarser by 2 (and 4), and for four results their value
+        on each grid, the observed order, the Richardson-extrapolated value and Roache's grid
+        convergence index (GCI) of the fine value (Celik et al. 2008, J. Fluids Eng. 130).
+      required: [refinement_ratio, levels, metrics]
+      properties:
+        refinement_ratio: { type: number, enum: [2], description: "Cell-size ratio of successive grids." }
+        levels:
+          type: array
+          description: The grids, the scenario's own first.
+          minItems: 2
+          maxItems: 3
+          items:
+            type: object
+            required: [cells_x, cells_y, dx_m, dy_m, steps, wall_time_s]
+            properties:
+              cells_x: { type: integer }
+              cells_y: { type: integer }
+              dx_m: { type: number }
+              dy_m: { type: number }
+              steps: { type: integer }
+              wall_time_s: { type: number }
+        metrics:
+          type: object
+          required: [dead_zone_length_m, vacuum_length_m, stagnation_thickness_m, far_field_thickness_m]
+          properties:
+            dead_zone_length_m: { $ref: "#/components/schemas/MetricConvergence" }
+            vacuum_length_m: { $ref: "#/components/schemas/MetricConvergence" }
+            stagnation_thickness_m: { $ref: "#/components/schemas/MetricConvergence" }
+            far_field_thickness_m: { $ref: "#/components/schemas/MetricConvergence" }
+    MetricConvergence:
+      type: object
+      description: >-
+        One result (named as in the steady and deposit groups) on every grid. With three grids
+        p = ln((f3 − f2)/(f2 − f1))/ln 2, f_ext = f1 + (f1 − f2)/(2^p − 1) and
+        GCI = 1.25 |(f1 − f2)/f1|/(2^p − 1); with two grids p = 2 (the formal order) and the
+        safety factor is 3. The fine value's band is f1 ± GCI·|f1|.
+      required: [values, observed_order, order, extrapolated, gci_fine, safety_factor, status, reason]
+      properties:
+        values:
+          type: array
+          description: The value on each grid, finest first; null where it is undefined.
+          items: { type: number, nullable: true }
+        observed_order: { type: number, nullable: true, description: "Observed on three grids with monotone convergence; null otherwise." }
+        order: { type: number, nullable: true, description: "The order used: observed, or 2 with two grids." }
+        extrapolated: { type: number, nullable: true, description: "Richardson-extrapolated value." }
+        gci_fine: { type: number, nullable: true, description: "Grid convergence index of the fine value, relative (0.05 = 5 %)." }
+        safety_factor: { type: number, description: "1.25 with three grids, 3 with two." }
+        status:
+          type: string
+          enum: [monotone, assumed_order, oscillatory, divergent, converged, indeterminate, missing]
+        reason: { type: string, nullable: true, description: "Why order, extrapolated or gci_fine are null, or what was assumed." }
     ObstacleLoad:
       type: object
       description: >-

@@ -11,7 +11,8 @@ use super::negotiate::{FIELD_TYPES, JSON, field_format};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Output {
-    /// The result groups (inflow, steady, deposit, theory, mass_balance, run, storage).
+    /// The result groups (inflow, steady, deposit, theory, mass_balance, loads, run, storage,
+    /// and convergence with `numerics.convergence_levels` > 1).
     Result,
     /// The final deposit thickness h.
     Deposit,
@@ -52,8 +53,9 @@ impl Output {
     pub fn title(self) -> &'static str {
         match self {
             Output::Result => {
-                "result groups: inflow, steady, deposit, theory, mass_balance, run, storage, \
-                 with links to every field download"
+                "result groups: inflow, steady, deposit, theory, mass_balance, loads, run, storage \
+                 (and convergence with numerics.convergence_levels > 1), with links to every field \
+                 download"
             }
             Output::Deposit => "final deposit thickness h (m), float32 [cells_y, cells_x]",
             Output::Snapshots => "stored snapshots, with links to their fields h, u, v, static",

@@ -4,6 +4,7 @@
 //! and the peak fields as `peak_*.npy`.
 
 use std::io::{IsTerminal, Write};
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -11,10 +12,10 @@ use anyhow::Context as _;
 
 use crate::config::CpuArgs;
 use crate::encodings::{self, encode_npy};
-use crate::run::{Advance, PeakReport, Progress, Run, series_table};
+use crate::run::{Advance, PeakReport, Progress, Run, RunResult, attach_convergence, series_table};
 use crate::scenario::{FieldError, parse_scenario};
-use crate::solver::Fields;
 use crate::solver::config::SolverConfig;
+use crate::solver::{CpuLevel, Fields};
 
 /// `chuteflow run SCENARIO.json --out DIR [--threads N]`.
 #[derive(Debug, clap::Args)]
@@ -55,7 +56,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         }
     }
     bar.finish(&run.progress());
-    let result = run.finish();
+    let result = result_with_convergence(&run, threads, level, &mut bar)?;
     write_fields(&args.out, "deposit_", &run.fields(), grain)?;
     write_peaks(&args.out, &run.peaks(), run.solver().config())?;
     std::fs::write(
@@ -77,6 +78,32 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         args.out.display()
     );
     Ok(())
+}
+
+/// The finished run's result with the `convergence` group of `numerics.convergence_levels`:
+/// its coarse grids are run here, with their progress on `bar`.
+pub(super) fn result_with_convergence(
+    run: &Run,
+    threads: usize,
+    level: CpuLevel,
+    bar: &mut ProgressLine,
+) -> anyhow::Result<RunResult> {
+    let mut result = run.finish();
+    let scenario = run.scenario();
+    let levels = scenario.numerics.convergence_levels;
+    let prefix = bar.prefix.clone();
+    let mut last = None;
+    attach_convergence(scenario, &mut result, threads, level, |k, p| {
+        bar.prefix = format!("{prefix}convergence grid {}/{levels}  ", k + 1);
+        bar.show(p);
+        last = Some(*p);
+        ControlFlow::Continue(())
+    })?;
+    if let Some(p) = last {
+        bar.finish(&p);
+    }
+    bar.prefix = prefix;
+    Ok(result)
 }
 
 /// Writes `peak_{h,speed,pressure,time_h,time_speed,time_pressure}.npy`.

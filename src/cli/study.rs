@@ -9,7 +9,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use serde_json::Value;
 
-use super::run::{ProgressLine, invalid, read_json, threads_or_all, write_fields};
+use super::run::{
+    ProgressLine, invalid, read_json, result_with_convergence, threads_or_all, write_fields,
+};
 use crate::config::CpuArgs;
 use crate::encodings::plot::Format;
 use crate::run::{Advance, Run};
@@ -89,7 +91,8 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
             bar.show(&run.progress());
         }
         bar.finish(&run.progress());
-        let result = serde_json::to_value(run.finish())?;
+        let result =
+            serde_json::to_value(result_with_convergence(&run, threads, level, &mut bar)?)?;
         let fields = run.fields();
         grain = member.scenario.material.material().grain_diameter_m;
         write_fields(&dir, "deposit_", &fields, grain)?;

@@ -3,6 +3,7 @@
 //! writer through a bounded channel. A panic anywhere in the solver is caught and becomes
 //! a failed job.
 
+use std::ops::ControlFlow;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -12,8 +13,12 @@ use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
 
 use super::writer::WriterMsg;
-use crate::run::{Advance, PeakReport, Progress, Run, RunResult, Sample};
+use crate::run::{
+    Advance, LevelError, PeakReport, Progress, Run, RunResult, Sample, attach_convergence,
+    overall_progress,
+};
 use crate::scenario::Scenario;
+use crate::scenario::plan::CostEstimate;
 use crate::solver::{CpuLevel, Fields};
 
 /// Progress is written at most this often.
@@ -85,6 +90,8 @@ fn run_inner(job: JobRun) -> Outcome {
         let time_s = job.checkpoint.as_ref().map_or(0.0, |c| c.0);
         return Outcome::Interrupted { time_s };
     }
+    // Each grid's share of the job, for progress (one grid: the run's own progress).
+    let shares = CostEstimate::of(&job.scenario, job.threads).level_shares();
     let (mut run, resumed_from_s) = match start(&job) {
         Ok(r) => r,
         Err(e) => return Outcome::Failed(e),
@@ -93,7 +100,7 @@ fn run_inner(job: JobRun) -> Outcome {
         .tx
         .blocking_send(WriterMsg::Started {
             resumed_from_s,
-            progress: run.progress(),
+            progress: overall_progress(&shares, 0, run.progress()),
         })
         .is_err()
     {
@@ -108,15 +115,7 @@ fn run_inner(job: JobRun) -> Outcome {
             return Outcome::Cancelled;
         }
         if job.shutdown.is_cancelled() {
-            let time_s = run.progress().time_s;
-            let msg = WriterMsg::Checkpoint {
-                time_s,
-                bytes: run.checkpoint(),
-            };
-            if job.tx.blocking_send(msg).is_err() {
-                return Outcome::Failed(WRITER_GONE.into());
-            }
-            return Outcome::Interrupted { time_s };
+            return interrupt(&job, &run);
         }
         match run.advance() {
             Err(e) => return Outcome::Failed(e.to_string()),
@@ -140,7 +139,8 @@ fn run_inner(job: JobRun) -> Outcome {
         if last_progress.elapsed() >= PROGRESS_INTERVAL {
             last_progress = Instant::now();
             // Progress is best-effort: skip it if the writer is busy.
-            let _ = job.tx.try_send(WriterMsg::Progress(run.progress()));
+            let progress = overall_progress(&shares, 0, run.progress());
+            let _ = job.tx.try_send(WriterMsg::Progress(progress));
         }
         if last_checkpoint.elapsed() >= job.checkpoint_interval {
             let t = Instant::now();
@@ -155,8 +155,15 @@ fn run_inner(job: JobRun) -> Outcome {
             last_checkpoint = Instant::now();
         }
     }
+    let mut result = run.finish();
+    match coarse_levels(&job, &run, &mut result, &shares) {
+        Ok(()) => {}
+        Err(LevelError::Stopped) if job.cancel.load(Ordering::SeqCst) => return Outcome::Cancelled,
+        Err(LevelError::Stopped) => return interrupt(&job, &run),
+        Err(e) => return Outcome::Failed(e.to_string()),
+    }
     Outcome::Finished(Box::new(Finished {
-        result: run.finish(),
+        result,
         deposit: run.fields(),
         peaks: run.peaks(),
         series: run.series().to_vec(),
@@ -164,6 +171,66 @@ fn run_inner(job: JobRun) -> Outcome {
         handover_s: handover.as_secs_f64(),
         wall_s: started.elapsed().as_secs_f64(),
     }))
+}
+
+/// Hands the writer a checkpoint of `run` for a shutdown and ends the attempt.
+fn interrupt(job: &JobRun, run: &Run) -> Outcome {
+    let time_s = run.progress().time_s;
+    let msg = WriterMsg::Checkpoint {
+        time_s,
+        bytes: run.checkpoint(),
+    };
+    if job.tx.blocking_send(msg).is_err() {
+        return Outcome::Failed(WRITER_GONE.into());
+    }
+    Outcome::Interrupted { time_s }
+}
+
+/// Runs the coarse grids of `numerics.convergence_levels` after the finished fine `run` and
+/// attaches the `convergence` group to its `result`; stops on cancellation or shutdown (a
+/// shutdown checkpoints the finished fine run, so the next attempt runs only these again).
+/// Progress keeps the fine run's time and step and names the grid in its message.
+fn coarse_levels(
+    job: &JobRun,
+    run: &Run,
+    result: &mut RunResult,
+    shares: &[f64],
+) -> Result<(), LevelError> {
+    let fine = run.progress();
+    let levels = job.scenario.numerics.convergence_levels;
+    let mut last_progress: Option<Instant> = None;
+    attach_convergence(
+        &job.scenario,
+        result,
+        job.threads,
+        job.cpu_level,
+        |level, p| {
+            if job.cancel.load(Ordering::SeqCst) || job.shutdown.is_cancelled() {
+                return ControlFlow::Break(());
+            }
+            if last_progress.is_none_or(|t| t.elapsed() >= PROGRESS_INTERVAL) {
+                last_progress = Some(Instant::now());
+                let grid = job.scenario.coarsened(level as u32).domain;
+                let progress = Progress {
+                    time_s: fine.time_s,
+                    end_time_s: fine.end_time_s,
+                    step: fine.step,
+                    ..overall_progress(shares, level, *p)
+                };
+                let message = format!(
+                    "running: convergence grid {} of {levels} ({} × {} cells), t = {:.3} s of {:.3} s",
+                    level + 1,
+                    grid.cells_x,
+                    grid.cells_y,
+                    p.time_s,
+                    p.end_time_s
+                );
+                // Best-effort, like every progress report.
+                let _ = job.tx.try_send(WriterMsg::Noted { progress, message });
+            }
+            ControlFlow::Continue(())
+        },
+    )
 }
 
 /// Sets the run up at the job's CPU level: resumes from the checkpoint when there is a

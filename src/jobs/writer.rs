@@ -28,6 +28,11 @@ pub enum WriterMsg {
         progress: Progress,
     },
     Progress(Progress),
+    /// Progress with its own status message (e.g. which convergence grid is running).
+    Noted {
+        progress: Progress,
+        message: String,
+    },
     Snapshot {
         snapshot: Box<Snapshot>,
         samples_start: usize,
@@ -92,6 +97,9 @@ impl Writer {
                     self.progress(&progress).await;
                 }
                 WriterMsg::Progress(p) => self.progress(&p).await,
+                WriterMsg::Noted { progress, message } => {
+                    self.record_progress(&progress, &message).await
+                }
                 WriterMsg::Snapshot {
                     snapshot,
                     samples_start,
@@ -126,7 +134,12 @@ impl Writer {
     /// Records progress, best effort: a failed write is logged and skipped.
     async fn progress(&self, p: &Progress) {
         let message = format!("running: t = {:.3} s of {:.3} s", p.time_s, p.end_time_s);
-        match self.db.record_progress(&self.lease, p, &message).await {
+        self.record_progress(p, &message).await
+    }
+
+    /// Records progress with `message`, best effort.
+    async fn record_progress(&self, p: &Progress, message: &str) {
+        match self.db.record_progress(&self.lease, p, message).await {
             Ok(true) => {}
             // Dismissed, or claimed again: the solver stops.
             Ok(false) => self.cancel.store(true, Ordering::SeqCst),

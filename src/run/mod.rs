@@ -3,12 +3,17 @@
 //! Pure: the caller does all I/O. It calls [`Run::advance`] repeatedly; each call runs a
 //! bounded number of steps, so the caller can report progress and cancel between calls.
 //! [`stepper`] holds the state machine, [`report`] what a run reports (results, the time
-//! series, progress), [`checkpoint`] the byte format that lets a run resume.
+//! series, progress), [`checkpoint`] the byte format that lets a run resume. [`levels`]
+//! runs the coarse grids of `numerics.convergence_levels` and [`convergence`] turns every
+//! grid's values into an observed order, an extrapolated value and a GCI.
 
 pub mod checkpoint;
+pub mod convergence;
+pub mod levels;
 pub mod report;
 pub mod stepper;
 
+pub use levels::{Convergence, LevelError, attach_convergence, overall_progress};
 pub use report::{
     InflowResult, LoadResult, MassBalance, PEAK_FIELD_NAMES, PeakReport, Progress, RunResult,
     RunStats, Sample, Snapshot, series_table,

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::levels::Convergence;
 use crate::encodings::csv::{Cell, Table};
 use crate::solver::diagnostics::{DepositDiagnostics, FlowDiagnostics};
 use crate::solver::loads::ObstacleForce;
@@ -110,6 +111,9 @@ pub struct RunResult {
     #[serde(default)]
     pub loads: Vec<LoadResult>,
     pub run: RunStats,
+    /// The grid-convergence estimate of `numerics.convergence_levels` 2 or 3; absent with 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convergence: Option<Convergence>,
 }
 
 /// Names of the peak fields, as stored and downloaded (`/jobs/{id}/results/peak?field=`).

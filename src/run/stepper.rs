@@ -355,6 +355,7 @@ impl<R: Real> RunOf<R> {
                 },
                 threads: self.threads,
             },
+            convergence: None,
         }
     }
 }

@@ -112,6 +112,10 @@ pub struct NumericsSpec {
     pub deposit_max_time_step_s: Option<f64>,
     pub precursor_thickness_m: f64,
     pub limiter_theta: f64,
+    /// Grids the scenario is solved on for its grid-convergence estimate: 1 = this grid
+    /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
+    /// result group. Absent in scenarios stored before it: they mean 1.
+    pub convergence_levels: u32,
 }
 
 impl Default for Scenario {
@@ -170,6 +174,7 @@ impl Default for NumericsSpec {
             deposit_max_time_step_s: n.deposit_max_time_step_s,
             precursor_thickness_m: n.precursor_thickness_m,
             limiter_theta: n.limiter_theta,
+            convergence_levels: 1,
         }
     }
 }
@@ -211,6 +216,25 @@ impl Scenario {
     /// Number of grid cells.
     pub fn cells(&self) -> usize {
         self.domain.cells_x * self.domain.cells_y
+    }
+
+    /// The same scenario on the grid coarser by 2^`k` in each direction (`cells_x / 2^k` ×
+    /// `cells_y / 2^k`, integer division: validation requires exact division), as a plain
+    /// single-grid run (`convergence_levels` 1). Level 0 is the scenario's own grid.
+    pub fn coarsened(&self, k: u32) -> Scenario {
+        let mut s = self.clone();
+        s.domain.cells_x >>= k;
+        s.domain.cells_y >>= k;
+        s.numerics.convergence_levels = 1;
+        s
+    }
+
+    /// The grids of the convergence study, finest first: the scenario's own and, for
+    /// `convergence_levels` = 2 or 3, the coarser ones (each a single-grid scenario).
+    pub fn convergence_grids(&self) -> Vec<Scenario> {
+        (0..self.numerics.convergence_levels.max(1))
+            .map(|k| self.coarsened(k))
+            .collect()
     }
 
     /// The solver configuration for this scenario (assumes it passed validation).

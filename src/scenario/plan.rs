@@ -59,8 +59,9 @@ impl TimeSteps {
     }
 }
 
-/// What a scenario costs on a server with `solver_threads` threads per job.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// What a scenario costs on a server with `solver_threads` threads per job: its own grid
+/// (the top-level members) plus, with `numerics.convergence_levels` > 1, the coarse grids.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CostEstimate {
     pub cells: usize,
     pub time_step_s: f64,
@@ -69,27 +70,95 @@ pub struct CostEstimate {
     pub throughput_cell_steps_per_s: f64,
     /// Rasterising the obstacles at the start (cells × obstacle edges).
     pub setup_seconds: f64,
-    /// Set-up and solving.
+    /// Set-up and solving, the coarse convergence levels included.
     pub estimated_seconds: f64,
+    /// The coarse convergence levels' share of `estimated_seconds` (0 without them).
+    pub convergence_seconds: f64,
+    /// The coarse grids, coarser by 2 then 4 (empty with `convergence_levels` 1).
+    pub convergence_levels: Vec<LevelCost>,
 }
 
-impl CostEstimate {
-    /// Steps to `end_time_s` at the pre-drainage step, seconds from the benchmark throughput.
-    pub fn of(s: &Scenario, solver_threads: usize) -> CostEstimate {
+/// What one grid of a scenario costs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LevelCost {
+    pub cells_x: usize,
+    pub cells_y: usize,
+    /// The grid's own pre-drainage time step: a time-step cap that binds on both grids keeps
+    /// it equal to the fine grid's (the level then costs 1/4, not 1/8, of the fine run).
+    pub time_step_s: f64,
+    pub estimated_steps: f64,
+    /// Set-up and solving on this grid.
+    pub estimated_seconds: f64,
+    /// Its cell-steps over the fine grid's.
+    pub relative_cost: f64,
+}
+
+impl LevelCost {
+    /// Steps to `end_time_s` at the grid's pre-drainage step, seconds from `throughput`.
+    fn of(s: &Scenario, throughput: f64) -> LevelCost {
         let dt = TimeSteps::of(s).dt_s;
         // Finite even for degenerate inputs (JSON has no infinity).
         let steps = (s.schedule.end_time_s / dt).ceil().min(f64::MAX);
-        let throughput = THROUGHPUT_PER_THREAD * solver_threads as f64;
-        let cells = s.cells();
-        let setup = cells as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S;
-        CostEstimate {
-            cells,
+        let setup = s.cells() as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S;
+        LevelCost {
+            cells_x: s.domain.cells_x,
+            cells_y: s.domain.cells_y,
             time_step_s: dt,
             estimated_steps: steps,
+            estimated_seconds: (setup + s.cells() as f64 * steps / throughput).min(f64::MAX),
+            relative_cost: 1.0,
+        }
+    }
+
+    fn cell_steps(&self) -> f64 {
+        (self.cells_x * self.cells_y) as f64 * self.estimated_steps
+    }
+}
+
+impl CostEstimate {
+    /// Every grid's steps to `end_time_s` at its pre-drainage step, seconds from the
+    /// benchmark throughput.
+    pub fn of(s: &Scenario, solver_threads: usize) -> CostEstimate {
+        let throughput = THROUGHPUT_PER_THREAD * solver_threads as f64;
+        let grids = s.convergence_grids();
+        let fine = LevelCost::of(&grids[0], throughput);
+        let coarse: Vec<LevelCost> = grids[1..]
+            .iter()
+            .map(|g| {
+                let level = LevelCost::of(g, throughput);
+                LevelCost {
+                    relative_cost: level.cell_steps() / fine.cell_steps(),
+                    ..level
+                }
+            })
+            .collect();
+        let convergence_seconds: f64 = coarse.iter().map(|l| l.estimated_seconds).sum();
+        let cells = s.cells();
+        CostEstimate {
+            cells,
+            time_step_s: fine.time_step_s,
+            estimated_steps: fine.estimated_steps,
             solver_threads,
             throughput_cell_steps_per_s: throughput,
-            setup_seconds: setup,
-            estimated_seconds: (setup + cells as f64 * steps / throughput).min(f64::MAX),
+            setup_seconds: cells as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S,
+            estimated_seconds: (fine.estimated_seconds + convergence_seconds).min(f64::MAX),
+            convergence_seconds,
+            convergence_levels: coarse,
+        }
+    }
+
+    /// Each grid's share of the estimated wall time, finest first (sums to 1): how far a
+    /// job is along when one grid is done.
+    pub fn level_shares(&self) -> Vec<f64> {
+        let fine = self.estimated_seconds - self.convergence_seconds;
+        let seconds: Vec<f64> = std::iter::once(fine)
+            .chain(self.convergence_levels.iter().map(|l| l.estimated_seconds))
+            .collect();
+        let total: f64 = seconds.iter().sum();
+        if total > 0.0 && total.is_finite() {
+            seconds.iter().map(|x| x / total).collect()
+        } else {
+            vec![1.0 / seconds.len() as f64; seconds.len()]
         }
     }
 }
@@ -172,8 +241,17 @@ impl Limits {
         if e.estimated_seconds <= self.max_job_seconds {
             return problems;
         }
+        let coarse = if e.convergence_levels.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ", {:.3e} s of it on the {} coarse convergence grid(s)",
+                e.convergence_seconds,
+                e.convergence_levels.len()
+            )
+        };
         let over = format!(
-            "the run is estimated at {:.3e} s of wall time ({:.3e} steps of {:.3e} s on {} cells, {} solver thread(s)), more than this server's limit of {} s (CHUTEFLOW_MAX_JOB_SECONDS)",
+            "the run is estimated at {:.3e} s of wall time ({:.3e} steps of {:.3e} s on {} cells, {} solver thread(s){coarse}), more than this server's limit of {} s (CHUTEFLOW_MAX_JOB_SECONDS)",
             e.estimated_seconds,
             e.estimated_steps,
             e.time_step_s,
@@ -186,6 +264,12 @@ impl Limits {
             "/schedule/end_time_s",
             format!("{over}: simulate a shorter time"),
         ));
+        if !e.convergence_levels.is_empty() {
+            problems.push(problem(
+                "/numerics/convergence_levels",
+                format!("{over}: use fewer convergence levels"),
+            ));
+        }
         let cap = s.numerics.max_time_step_s;
         if cap.is_some_and(|cap| cap <= e.time_step_s) {
             problems.push(problem(
@@ -287,15 +371,4 @@ fn step_count_problem(s: &Scenario) -> Option<FieldError> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn paper_case_estimate() {
-        let e = CostEstimate::of(&Scenario::default(), 2);
-        // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
-        assert_eq!(e.estimated_steps, 600_000.0);
-        let secs = e.estimated_seconds - e.setup_seconds;
-        assert!((secs - 432_000.0 * 6e5 / 1.2e8).abs() < 1e-6, "{secs}");
-    }
-}
+mod tests;

@@ -8,6 +8,7 @@
 //! obstacle placement on the domain) are skipped while that section is itself invalid, so
 //! one mistake is reported once.
 
+mod levels;
 mod material;
 mod parse;
 mod polygon;
@@ -18,6 +19,7 @@ use serde::Serialize;
 use super::Scenario;
 use crate::solver::geometry::{Grid, Obstacle};
 
+pub use levels::{MAX_LEVELS, MIN_CELLS_PER_AXIS, MIN_LEVELS};
 pub use material::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG, MaterialBound};
 
 /// One invalid field: RFC 6901 JSON pointer (e.g. `/domain/cells_x`) and a reason.
@@ -177,6 +179,7 @@ impl Checker {
         self.obstacles_on_grid(s, obstacles);
         self.schedule(s);
         self.numerics(s);
+        self.convergence_levels(s, obstacles);
     }
 
     fn name(&mut self, name: &str) {

@@ -1,0 +1,222 @@
+//! The coarse grids of `numerics.convergence_levels`: running them after the scenario's own
+//! grid, and the `convergence` result group built from every grid's result.
+//!
+//! Each coarse grid is the scenario with `cells_x / 2^k` × `cells_y / 2^k` cells
+//! ([`Scenario::coarsened`]), run by the same [`Run`] as a job of that scenario would be, so
+//! its values are exactly those of a separate single-grid job. Coarse runs are cheap (a
+//! quarter of the fine run's cell-steps at most), so they are not checkpointed: a job
+//! interrupted while they run resumes its finished fine run from the checkpoint and runs
+//! them again.
+
+use std::ops::ControlFlow;
+
+use serde::{Deserialize, Serialize};
+
+use super::convergence::{MetricConvergence, REFINEMENT_RATIO};
+use super::report::{Progress, RunResult};
+use super::stepper::{Advance, Run};
+use crate::scenario::Scenario;
+use crate::solver::{CpuLevel, CpuLevelError, SolverError};
+
+/// One grid of a convergence study.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LevelResult {
+    pub cells_x: usize,
+    pub cells_y: usize,
+    /// Cell size along x and y (m).
+    pub dx_m: f64,
+    pub dy_m: f64,
+    pub steps: u64,
+    /// Wall time of this grid's run (s; the fine grid's includes time before a resume).
+    pub wall_time_s: f64,
+}
+
+/// The four quantities whose grid uncertainty is reported, named as in the `steady` and
+/// `deposit` groups they come from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ConvergenceMetrics {
+    /// `steady.dead_zone_length_m`.
+    pub dead_zone_length_m: MetricConvergence,
+    /// `steady.vacuum_length_m`.
+    pub vacuum_length_m: MetricConvergence,
+    /// `steady.stagnation_thickness_m`.
+    pub stagnation_thickness_m: MetricConvergence,
+    /// `deposit.far_field_thickness_m`.
+    pub far_field_thickness_m: MetricConvergence,
+}
+
+/// The `convergence` result group.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Convergence {
+    /// Cell-size ratio of successive grids (2).
+    pub refinement_ratio: f64,
+    /// The grids, finest (the scenario's own) first.
+    pub levels: Vec<LevelResult>,
+    pub metrics: ConvergenceMetrics,
+}
+
+/// The four quantities of one grid's result, in [`ConvergenceMetrics`] order.
+fn quantities(r: &RunResult) -> [Option<f64>; 4] {
+    let steady = r.steady.as_ref();
+    [
+        steady.and_then(|s| s.dead_zone_length_m),
+        steady.and_then(|s| s.vacuum_length_m),
+        steady.and_then(|s| s.stagnation_thickness_m),
+        r.deposit.far_field_thickness_m,
+    ]
+}
+
+impl Convergence {
+    /// The group from the results of `scenario`'s grids, finest first (2 or 3 of them).
+    pub fn of(scenario: &Scenario, results: &[&RunResult]) -> Convergence {
+        let grids = scenario.convergence_grids();
+        let levels = grids
+            .iter()
+            .zip(results)
+            .map(|(g, r)| LevelResult {
+                cells_x: g.domain.cells_x,
+                cells_y: g.domain.cells_y,
+                dx_m: g.domain.length_m / g.domain.cells_x as f64,
+                dy_m: g.domain.width_m / g.domain.cells_y as f64,
+                steps: r.run.steps,
+                wall_time_s: r.run.wall_time_s,
+            })
+            .collect();
+        let per_grid: Vec<[Option<f64>; 4]> = results.iter().map(|r| quantities(r)).collect();
+        let metric = |q: usize| {
+            let values: Vec<Option<f64>> = per_grid.iter().map(|v| v[q]).collect();
+            MetricConvergence::assess(&values)
+        };
+        Convergence {
+            refinement_ratio: REFINEMENT_RATIO,
+            levels,
+            metrics: ConvergenceMetrics {
+                dead_zone_length_m: metric(0),
+                vacuum_length_m: metric(1),
+                stagnation_thickness_m: metric(2),
+                far_field_thickness_m: metric(3),
+            },
+        }
+    }
+}
+
+/// Why the coarse grids did not all run to their end.
+#[derive(Debug, thiserror::Error)]
+pub enum LevelError {
+    /// The caller asked to stop (cancellation or shutdown).
+    #[error("stopped")]
+    Stopped,
+    #[error("convergence grid {level} ({cells_x} × {cells_y} cells): {source}")]
+    Solver {
+        level: usize,
+        cells_x: usize,
+        cells_y: usize,
+        source: SolverError,
+    },
+    #[error(transparent)]
+    CpuLevel(#[from] CpuLevelError),
+}
+
+/// Runs the coarse grids of `scenario` (none with `convergence_levels` 1) to their ends,
+/// calling `tick(level, progress)` between [`Run::advance`] calls (level 1 is the grid
+/// coarser by 2); `tick` breaks to stop. Their results, coarser last.
+pub fn run_coarse(
+    scenario: &Scenario,
+    threads: usize,
+    cpu_level: CpuLevel,
+    mut tick: impl FnMut(usize, &Progress) -> ControlFlow<()>,
+) -> Result<Vec<RunResult>, LevelError> {
+    let mut results = Vec::new();
+    for (level, grid) in scenario.convergence_grids().iter().enumerate().skip(1) {
+        let solver = |source| LevelError::Solver {
+            level,
+            cells_x: grid.domain.cells_x,
+            cells_y: grid.domain.cells_y,
+            source,
+        };
+        let mut run = Run::new(grid, threads).map_err(solver)?;
+        run.set_cpu_level(cpu_level)?;
+        loop {
+            if tick(level, &run.progress()).is_break() {
+                return Err(LevelError::Stopped);
+            }
+            if let Advance::Finished = run.advance().map_err(solver)? {
+                break;
+            }
+        }
+        results.push(run.finish());
+    }
+    Ok(results)
+}
+
+/// Runs the coarse grids and attaches the `convergence` group to the fine grid's result
+/// (nothing with `convergence_levels` 1). The one path of the service and the commands.
+pub fn attach_convergence(
+    scenario: &Scenario,
+    fine: &mut RunResult,
+    threads: usize,
+    cpu_level: CpuLevel,
+    tick: impl FnMut(usize, &Progress) -> ControlFlow<()>,
+) -> Result<(), LevelError> {
+    if scenario.numerics.convergence_levels <= 1 {
+        return Ok(());
+    }
+    let coarse = run_coarse(scenario, threads, cpu_level, tick)?;
+    let all: Vec<&RunResult> = std::iter::once(&*fine).chain(&coarse).collect();
+    fine.convergence = Some(Convergence::of(scenario, &all));
+    Ok(())
+}
+
+/// The progress of a whole job from that of its grid `level`: each grid weighs its share of
+/// the estimated cost (`shares`, finest first, from
+/// [`CostEstimate::level_shares`](crate::scenario::plan::CostEstimate::level_shares)); the
+/// ETA scales the grid's own to the work left on every grid.
+pub fn overall_progress(shares: &[f64], level: usize, p: Progress) -> Progress {
+    if shares.len() <= 1 {
+        return p;
+    }
+    let here = shares[level];
+    let fraction = (p.percent / 100.0).clamp(0.0, 1.0);
+    let done = shares[..level].iter().sum::<f64>() + here * fraction;
+    let left_here = here * (1.0 - fraction);
+    Progress {
+        percent: (100.0 * done).clamp(0.0, 100.0),
+        eta_s: p
+            .eta_s
+            .filter(|_| left_here > 0.0)
+            .map(|eta| eta * (1.0 - done).max(0.0) / left_here),
+        ..p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn progress(percent: f64, eta_s: Option<f64>) -> Progress {
+        Progress {
+            time_s: 0.0,
+            end_time_s: 1.0,
+            step: 0,
+            percent,
+            cell_steps_per_s: 1.0,
+            eta_s,
+        }
+    }
+
+    #[test]
+    fn overall_progress_weighs_each_grid_by_its_share() {
+        let shares = [0.8, 0.15, 0.05];
+        let p = overall_progress(&shares, 0, progress(50.0, Some(10.0)));
+        assert!((p.percent - 40.0).abs() < 1e-12);
+        // 0.4 of the fine share is left in 10 s; 0.6 of all work is left: 15 s.
+        assert!((p.eta_s.unwrap() - 15.0).abs() < 1e-9, "{p:?}");
+        let p = overall_progress(&shares, 2, progress(100.0, Some(0.0)));
+        assert!(
+            (p.percent - 100.0).abs() < 1e-9 && p.eta_s.is_none(),
+            "{p:?}"
+        );
+        let alone = progress(30.0, Some(3.0));
+        assert_eq!(overall_progress(&[1.0], 0, alone), alone);
+    }
+}

@@ -1,0 +1,88 @@
+//! The cost estimate and the limits.
+
+use super::*;
+
+#[test]
+fn paper_case_estimate() {
+    let e = CostEstimate::of(&Scenario::default(), 2);
+    // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
+    assert_eq!(e.estimated_steps, 600_000.0);
+    let secs = e.estimated_seconds - e.setup_seconds;
+    assert!((secs - 432_000.0 * 6e5 / 1.2e8).abs() < 1e-6, "{secs}");
+    assert!(e.convergence_levels.is_empty() && e.convergence_seconds == 0.0);
+    assert_eq!(e.level_shares(), vec![1.0]);
+}
+
+/// The paper's case with three levels: the 1e-4 s cap binds on every grid (the CFL step
+/// of the coarsest, 6.67 mm cells, is still larger), so each coarse level takes the fine
+/// run's steps on a quarter of the cells: 1/4 and 1/16, not 1/8 and 1/64.
+#[test]
+fn capped_coarse_levels_cost_a_quarter() {
+    let mut s = Scenario::default();
+    s.numerics.convergence_levels = 3;
+    let e = CostEstimate::of(&s, 2);
+    let fine = CostEstimate::of(&Scenario::default(), 2);
+    let [half, quarter] = e.convergence_levels[..] else {
+        panic!("{e:?}")
+    };
+    assert_eq!((half.cells_x, half.cells_y), (600, 180));
+    assert_eq!((quarter.cells_x, quarter.cells_y), (300, 90));
+    assert_eq!(half.estimated_steps, 600_000.0);
+    assert_eq!(quarter.estimated_steps, 600_000.0);
+    assert!((half.relative_cost - 0.25).abs() < 1e-12, "{half:?}");
+    assert!(
+        (quarter.relative_cost - 0.0625).abs() < 1e-12,
+        "{quarter:?}"
+    );
+    let extra = e.estimated_seconds - fine.estimated_seconds;
+    assert!((extra - e.convergence_seconds).abs() < 1e-9 * e.estimated_seconds);
+    assert!(
+        (e.convergence_seconds / (fine.estimated_seconds - fine.setup_seconds) - 0.3125).abs()
+            < 1e-3
+    );
+    let shares = e.level_shares();
+    assert!(
+        (shares.iter().sum::<f64>() - 1.0).abs() < 1e-12,
+        "{shares:?}"
+    );
+}
+
+/// CFL-limited (no cap): the coarse step doubles with the cell size, so the levels cost
+/// 1/8 and 1/64 of the fine run (up to the rounding of the step counts).
+#[test]
+fn cfl_limited_coarse_levels_cost_an_eighth() {
+    let mut s = Scenario::default();
+    s.numerics.max_time_step_s = None;
+    s.numerics.convergence_levels = 3;
+    let e = CostEstimate::of(&s, 2);
+    let [half, quarter] = e.convergence_levels[..] else {
+        panic!("{e:?}")
+    };
+    assert!((half.time_step_s / e.time_step_s - 2.0).abs() < 1e-12);
+    assert!((half.relative_cost - 1.0 / 8.0).abs() < 1e-4, "{half:?}");
+    assert!(
+        (quarter.relative_cost - 1.0 / 64.0).abs() < 1e-4,
+        "{quarter:?}"
+    );
+}
+
+/// The job-time limit counts the coarse levels: a run that fits alone is refused with
+/// them, and the problem names convergence_levels.
+#[test]
+fn job_limit_counts_the_coarse_levels() {
+    let mut s = Scenario::default();
+    let fine = CostEstimate::of(&s, 2).estimated_seconds;
+    let limits = Limits {
+        max_cells: usize::MAX,
+        max_snapshots: usize::MAX,
+        max_job_seconds: fine * 1.1,
+        solver_threads: 2,
+    };
+    assert!(limits.problems(&s).is_empty());
+    s.numerics.convergence_levels = 2;
+    let pointers: Vec<String> = limits.problems(&s).into_iter().map(|p| p.pointer).collect();
+    assert!(
+        pointers.contains(&"/numerics/convergence_levels".to_string()),
+        "{pointers:?}"
+    );
+}
