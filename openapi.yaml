@@ -1752,11 +1752,12 @@ components:
       description: >-
         The estimated wall time on this server: the scenario's own grid (cells, time step,
         steps) and, with numerics.convergence_levels > 1, its coarse grids.
-      required: [cells, time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
+      required: [cells, time_step_s, deposit_time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
       properties:
         cells: { type: integer }
-        time_step_s: { type: number }
-        estimated_steps: { type: number }
+        time_step_s: { type: number, description: "The step before drainage (s)." }
+        deposit_time_step_s: { type: number, description: "The step from the drainage start on (s), under deposit_max_time_step_s." }
+        estimated_steps: { type: number, description: "Steps to end_time_s: the fed phase at time_step_s, the deposit phase at deposit_time_step_s." }
         solver_threads: { type: integer }
         throughput_cell_steps_per_s: { type: number }
         setup_seconds: { type: number, description: "Rasterising the obstacles (s)." }
@@ -1768,11 +1769,12 @@ components:
           items: { $ref: "#/components/schemas/LevelCost" }
     LevelCost:
       type: object
-      required: [cells_x, cells_y, time_step_s, estimated_steps, estimated_seconds, relative_cost]
+      required: [cells_x, cells_y, time_step_s, deposit_time_step_s, estimated_steps, estimated_seconds, relative_cost]
       properties:
         cells_x: { type: integer }
         cells_y: { type: integer }
         time_step_s: { type: number, description: "The grid's own time step: a cap that binds on both grids keeps it equal to the fine grid's." }
+        deposit_time_step_s: { type: number, description: "The grid's own step from the drainage start on." }
         estimated_steps: { type: number }
         estimated_seconds: { type: number }
         relative_cost: { type: number, description: "Cell-steps over the fine grid's: 1/8 (1/64) when CFL-limited, 1/4 (1/16) under a binding cap." }

@@ -192,6 +192,39 @@ pub fn overall_progress(shares: &[f64], level: usize, p: Progress) -> Progress {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::parse_scenario;
+
+    /// A server restart while the coarse grids run resumes the finished fine run from its
+    /// checkpoint and runs them again: the group comes out the same.
+    #[test]
+    fn a_resumed_finished_run_gives_the_same_group() {
+        let s = parse_scenario(&serde_json::json!({
+            "domain": { "length_m": 0.6, "width_m": 0.2, "cells_x": 64, "cells_y": 32 },
+            "obstacles": [{ "type": "rectangle", "front_x_m": 0.2, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08 }],
+            "schedule": { "end_time_s": 0.6, "drain_start_s": 0.4, "snapshot_interval_s": 0.3 },
+            "numerics": { "max_time_step_s": null, "convergence_levels": 3 }
+        }))
+        .unwrap();
+        let mut run = Run::new(&s, 1).unwrap();
+        while !matches!(run.advance().unwrap(), Advance::Finished) {}
+        let group = |run: &Run| {
+            let mut result = run.finish();
+            let go = |_, _: &Progress| ControlFlow::Continue(());
+            attach_convergence(&s, &mut result, 1, CpuLevel::Generic, go).unwrap();
+            let mut group = result.convergence.expect("three levels: a group");
+            group.levels.iter_mut().for_each(|l| l.wall_time_s = 0.0);
+            group
+        };
+        let first = group(&run);
+        let resumed = Run::resume(&s, 1, &run.checkpoint()).unwrap();
+        assert_eq!(group(&resumed), first);
+        assert_eq!(first.levels.len(), 3);
+        assert_eq!((first.levels[2].cells_x, first.levels[2].cells_y), (16, 8));
+        let stop = |_, _: &Progress| ControlFlow::Break(());
+        let mut result = run.finish();
+        let stopped = attach_convergence(&s, &mut result, 1, CpuLevel::Generic, stop);
+        assert!(matches!(stopped, Err(LevelError::Stopped)) && result.convergence.is_none());
+    }
 
     fn progress(percent: f64, eta_s: Option<f64>) -> Progress {
         Progress {

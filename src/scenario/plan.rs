@@ -57,6 +57,13 @@ impl TimeSteps {
             deposit_dt_s: limits.step_s([cap, s.numerics.deposit_max_time_step_s]),
         }
     }
+
+    /// Steps to `end_time_s`: the pre-drainage step until the drainage starts, the deposit
+    /// step from then on (where a deposit cap binds, it sets the deposit phase's cost).
+    pub fn steps_to_end(&self, s: &Scenario) -> f64 {
+        let deposit = deposit_phase_s(s);
+        (s.schedule.end_time_s - deposit) / self.dt_s + deposit / self.deposit_dt_s
+    }
 }
 
 /// What a scenario costs on a server with `solver_threads` threads per job: its own grid
@@ -64,7 +71,10 @@ impl TimeSteps {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CostEstimate {
     pub cells: usize,
+    /// The step before drainage (s).
     pub time_step_s: f64,
+    /// The step from the drainage start on (s), under `deposit_max_time_step_s`.
+    pub deposit_time_step_s: f64,
     pub estimated_steps: f64,
     pub solver_threads: usize,
     pub throughput_cell_steps_per_s: f64,
@@ -86,6 +96,8 @@ pub struct LevelCost {
     /// The grid's own pre-drainage time step: a time-step cap that binds on both grids keeps
     /// it equal to the fine grid's (the level then costs 1/4, not 1/8, of the fine run).
     pub time_step_s: f64,
+    /// The grid's own step from the drainage start on (the deposit cap binds the same way).
+    pub deposit_time_step_s: f64,
     pub estimated_steps: f64,
     /// Set-up and solving on this grid.
     pub estimated_seconds: f64,
@@ -94,16 +106,18 @@ pub struct LevelCost {
 }
 
 impl LevelCost {
-    /// Steps to `end_time_s` at the grid's pre-drainage step, seconds from `throughput`.
+    /// Steps to `end_time_s` at the grid's own steps ([`TimeSteps::steps_to_end`]), seconds
+    /// from `throughput`.
     fn of(s: &Scenario, throughput: f64) -> LevelCost {
-        let dt = TimeSteps::of(s).dt_s;
+        let dt = TimeSteps::of(s);
         // Finite even for degenerate inputs (JSON has no infinity).
-        let steps = (s.schedule.end_time_s / dt).ceil().min(f64::MAX);
+        let steps = dt.steps_to_end(s).ceil().min(f64::MAX);
         let setup = s.cells() as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S;
         LevelCost {
             cells_x: s.domain.cells_x,
             cells_y: s.domain.cells_y,
-            time_step_s: dt,
+            time_step_s: dt.dt_s,
+            deposit_time_step_s: dt.deposit_dt_s,
             estimated_steps: steps,
             estimated_seconds: (setup + s.cells() as f64 * steps / throughput).min(f64::MAX),
             relative_cost: 1.0,
@@ -116,8 +130,8 @@ impl LevelCost {
 }
 
 impl CostEstimate {
-    /// Every grid's steps to `end_time_s` at its pre-drainage step, seconds from the
-    /// benchmark throughput.
+    /// Every grid's steps to `end_time_s` at its own steps, seconds from the benchmark
+    /// throughput.
     pub fn of(s: &Scenario, solver_threads: usize) -> CostEstimate {
         let throughput = THROUGHPUT_PER_THREAD * solver_threads as f64;
         let grids = s.convergence_grids();
@@ -137,6 +151,7 @@ impl CostEstimate {
         CostEstimate {
             cells,
             time_step_s: fine.time_step_s,
+            deposit_time_step_s: fine.deposit_time_step_s,
             estimated_steps: fine.estimated_steps,
             solver_threads,
             throughput_cell_steps_per_s: throughput,
@@ -277,6 +292,17 @@ impl Limits {
                 format!("{over}: this cap sets the time step; use a larger cap or null"),
             ));
         }
+        let deposit_cap = s.numerics.deposit_max_time_step_s;
+        if deposit_phase_s(s) > 0.0
+            && deposit_cap.is_some_and(|cap| cap <= e.deposit_time_step_s && cap < e.time_step_s)
+        {
+            problems.push(problem(
+                "/numerics/deposit_max_time_step_s",
+                format!(
+                    "{over}: this cap sets the time step after the drainage start; use a larger cap or null"
+                ),
+            ));
+        }
         problems
     }
 }
@@ -341,8 +367,7 @@ fn cap_problem(s: &Scenario) -> Option<FieldError> {
 /// a run that would need more than [`MAX_STEPS`] steps is refused rather than left running.
 fn step_count_problem(s: &Scenario) -> Option<FieldError> {
     let dt = TimeSteps::of(s);
-    let deposit = deposit_phase_s(s);
-    let steps = (s.schedule.end_time_s - deposit) / dt.dt_s + deposit / dt.deposit_dt_s;
+    let steps = dt.steps_to_end(s);
     if !(steps.is_nan() || steps > MAX_STEPS) {
         return None;
     }

@@ -47,12 +47,13 @@ fn capped_coarse_levels_cost_a_quarter() {
     );
 }
 
-/// CFL-limited (no cap): the coarse step doubles with the cell size, so the levels cost
-/// 1/8 and 1/64 of the fine run (up to the rounding of the step counts).
+/// CFL-limited (no cap at all): the coarse step doubles with the cell size, so the levels
+/// cost 1/8 and 1/64 of the fine run (up to the rounding of the step counts).
 #[test]
 fn cfl_limited_coarse_levels_cost_an_eighth() {
     let mut s = Scenario::default();
     s.numerics.max_time_step_s = None;
+    s.numerics.deposit_max_time_step_s = None;
     s.numerics.convergence_levels = 3;
     let e = CostEstimate::of(&s, 2);
     let [half, quarter] = e.convergence_levels[..] else {
@@ -84,5 +85,33 @@ fn job_limit_counts_the_coarse_levels() {
     assert!(
         pointers.contains(&"/numerics/convergence_levels".to_string()),
         "{pointers:?}"
+    );
+}
+
+/// CFL-limited before drainage, the default deposit cap (3e-4 s) after it: the cap binds on
+/// both grids (the paper grid's CFL step is above it), so the deposit phase costs a coarse
+/// grid a quarter of the fine grid's and the fed phase an eighth: in between overall.
+#[test]
+fn a_binding_deposit_cap_counts_at_its_own_step() {
+    let mut s = Scenario::default();
+    s.numerics.max_time_step_s = None;
+    s.numerics.convergence_levels = 2;
+    let e = CostEstimate::of(&s, 2);
+    assert_eq!(e.deposit_time_step_s, 3e-4);
+    assert!(e.time_step_s > 3e-4, "{e:?}");
+    // 45 s fed at the CFL step, 15 s of deposit at the cap.
+    assert_eq!(
+        e.estimated_steps,
+        (45.0 / e.time_step_s + 15.0 / 3e-4).ceil()
+    );
+    let half = e.convergence_levels[0];
+    assert_eq!(half.deposit_time_step_s, 3e-4);
+    assert_eq!(
+        half.estimated_steps,
+        (45.0 / half.time_step_s + 15.0 / 3e-4).ceil()
+    );
+    assert!(
+        half.relative_cost > 0.125 + 0.01 && half.relative_cost < 0.25,
+        "{half:?}"
     );
 }
