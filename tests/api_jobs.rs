@@ -93,20 +93,7 @@ async fn small_job_runs_to_successful_and_matches_the_solver() {
         .collect();
     assert!(times.windows(2).all(|w| w[0] < w[1]), "{times:?}");
     assert!((times.last().unwrap() - 0.5).abs() < 1e-9);
-    let r = app
-        .client
-        .get(app.url(&format!("/jobs/{id}/timeseries")))
-        .header("accept", "text/csv")
-        .send()
-        .await
-        .unwrap();
-    assert!(
-        r.headers()["content-type"]
-            .to_str()
-            .unwrap()
-            .starts_with("text/csv")
-    );
-    let csv = r.text().await.unwrap();
+    let csv = app.get_csv(&format!("/jobs/{id}/timeseries")).await;
     let lines: Vec<&str> = csv.lines().collect();
     assert!(lines[0].starts_with("time_s,step,"), "{}", lines[0]);
     assert!(lines[0].contains("dead_zone_length_m"));

@@ -41,16 +41,7 @@ async fn a_finished_job_reports_loads_run_up_and_peak_fields() {
     assert!(result["steady"]["obstacles"].as_array().unwrap().len() == 1);
 
     // The time series carries the force; its last sample is the steady force.
-    let csv = app
-        .client
-        .get(app.url(&format!("/jobs/{id}/timeseries")))
-        .header("accept", "text/csv")
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let csv = app.get_csv(&format!("/jobs/{id}/timeseries")).await;
     let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
     let col = header
         .iter()

@@ -23,17 +23,6 @@ fn grid_study() -> Value {
     })
 }
 
-async fn post(api: &Api, path: &str, body: &Value) -> (u16, Value) {
-    let r = api
-        .client
-        .post(api.url(path))
-        .json(body)
-        .send()
-        .await
-        .expect("POST");
-    (r.status().as_u16(), r.json().await.expect("JSON"))
-}
-
 /// Polls the study until its status is `want`.
 async fn wait_study(api: &Api, id: &str, want: &str) -> Value {
     let start = std::time::Instant::now();
@@ -61,7 +50,7 @@ fn column(table: &Value, name: &str) -> usize {
 async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     let (_dir, db) = temp_db();
     let app = spawn(config(&db)).await;
-    let (code, created) = post(&app, "/studies", &grid_study()).await;
+    let (code, created) = app.post_json("/studies", &grid_study()).await;
     assert_eq!(code, 201, "{created}");
     let id = created["studyID"].as_str().unwrap().to_string();
     assert_eq!(created["members"].as_array().unwrap().len(), 4);
@@ -120,16 +109,7 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         }
     }
     // The same table as CSV: a header and one line per member.
-    let csv = app
-        .client
-        .get(app.url(&format!("/studies/{id}/results")))
-        .header("accept", "text/csv")
-        .send()
-        .await
-        .unwrap()
-        .text()
-        .await
-        .unwrap();
+    let csv = app.get_csv(&format!("/studies/{id}/results")).await;
     assert_eq!(csv.lines().count(), 5);
     assert!(
         csv.starts_with("index,jobID,status,/slope_deg,/obstacles/0/width_m,"),
@@ -157,7 +137,7 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     assert_eq!(r.status(), 404);
 
     // Resubmitting costs nothing: every member reuses a finished job's results at once.
-    let (code, again) = post(&app, "/studies", &grid_study()).await;
+    let (code, again) = app.post_json("/studies", &grid_study()).await;
     assert_eq!(code, 201, "{again}");
     assert_eq!(again["status"], "successful", "{again}");
     assert!(
@@ -189,7 +169,7 @@ async fn invalid_axes_are_named_by_pointers_into_the_study() {
     let mut bad = grid_study();
     bad["vary"][0]["values"] = json!([34.0, 89.0]);
     bad["vary"][1]["pointer"] = json!("/obstacles/0/widht_m");
-    let (code, body) = post(&app, "/studies", &bad).await;
+    let (code, body) = app.post_json("/studies", &bad).await;
     assert_eq!(code, 422, "{body}");
     let pointers: Vec<&str> = body["errors"]
         .as_array()
@@ -200,7 +180,7 @@ async fn invalid_axes_are_named_by_pointers_into_the_study() {
     assert_eq!(pointers, ["/vary/1/pointer"], "{body}");
 
     bad["vary"][1]["pointer"] = json!("/obstacles/0/width_m");
-    let (code, body) = post(&app, "/studies", &bad).await;
+    let (code, body) = app.post_json("/studies", &bad).await;
     assert_eq!(code, 422, "{body}");
     let errors = body["errors"].as_array().unwrap();
     assert_eq!(errors.len(), 1, "{body}");
@@ -227,7 +207,7 @@ async fn invalid_axes_are_named_by_pointers_into_the_study() {
             "/extra",
         ),
     ] {
-        let (code, resp) = post(&app, "/studies/validate", &body).await;
+        let (code, resp) = app.post_json("/studies/validate", &body).await;
         assert_eq!(code, 422, "{resp}");
         let found: Vec<&str> = resp["errors"]
             .as_array()
@@ -252,7 +232,7 @@ async fn dismissing_a_study_dismisses_its_members_and_single_jobs_are_not_starve
     base["schedule"]["end_time_s"] = json!(2.0);
     base["schedule"]["snapshot_interval_s"] = json!(1.0);
     let study = json!({"name": "long", "base": base, "vary": [{"pointer": "/slope_deg", "values": [33.0, 33.5, 34.0, 34.5, 35.0, 35.5]}]});
-    let (code, created) = post(&app, "/studies", &study).await;
+    let (code, created) = app.post_json("/studies", &study).await;
     assert_eq!(code, 201, "{created}");
     let id = created["studyID"].as_str().unwrap().to_string();
     let single = app.submit_ok(&small_scenario()).await;

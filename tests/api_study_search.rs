@@ -34,17 +34,6 @@ fn search_study(target: Value, tolerance: f64) -> Value {
     })
 }
 
-async fn post(api: &Api, path: &str, body: &Value) -> (u16, Value) {
-    let r = api
-        .client
-        .post(api.url(path))
-        .json(body)
-        .send()
-        .await
-        .expect("POST");
-    (r.status().as_u16(), r.json().await.expect("JSON"))
-}
-
 /// Polls the study until its search is done; the status document then.
 async fn wait_search(api: &Api, id: &str) -> Value {
     let start = std::time::Instant::now();
@@ -73,7 +62,9 @@ async fn search_finds_the_width_where_the_theory_vacuum_length_reaches_a_thresho
     let threshold = theory_vacuum_length(0.08) * (exact / 0.08f64).powi(2);
     let tolerance = 0.005;
     let target = json!({"metric": "theory_vacuum_length_m", "at_least": threshold});
-    let (code, created) = post(&app, "/studies", &search_study(target.clone(), tolerance)).await;
+    let (code, created) = app
+        .post_json("/studies", &search_study(target.clone(), tolerance))
+        .await;
     assert_eq!(code, 201, "{created}");
     let id = created["studyID"].as_str().unwrap().to_string();
     assert_eq!(created["parameters"], json!([WIDTH]));
@@ -138,7 +129,9 @@ async fn search_finds_the_width_where_the_theory_vacuum_length_reaches_a_thresho
         (threshold * 100.0, false, Value::Null, json!([0.12, null])),
     ] {
         let target = json!({"metric": "theory_vacuum_length_m", "at_least": at_least});
-        let (code, created) = post(&app, "/studies", &search_study(target, tolerance)).await;
+        let (code, created) = app
+            .post_json("/studies", &search_study(target, tolerance))
+            .await;
         assert_eq!(code, 201, "{created}");
         let done = wait_search(&app, created["studyID"].as_str().unwrap()).await;
         assert_eq!(done["status"], "successful", "{done}");
@@ -190,7 +183,7 @@ async fn bad_searches_are_named_by_pointers_into_the_search() {
         ),
         (with_vary, "/search"),
     ] {
-        let (code, resp) = post(&app, "/studies", &body).await;
+        let (code, resp) = app.post_json("/studies", &body).await;
         assert_eq!(code, 422, "{resp}");
         let found: Vec<&str> = resp["errors"]
             .as_array()

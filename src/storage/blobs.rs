@@ -1,4 +1,4 @@
-//! Field arrays, time-series samples and checkpoints of jobs.
+//! Field arrays and time-series samples of jobs (checkpoints: `checkpoints.rs`).
 //!
 //! Fields are stored as raw little-endian f32 arrays (the solid mask as one byte per cell),
 //! zlib-compressed at rest when larger than [`COMPRESS_ABOVE`] bytes ([`super::compress`]).
@@ -259,18 +259,6 @@ pub(super) async fn replace_samples(
     put_samples(conn, job_seq, 0, samples).await
 }
 
-/// Deletes a job's checkpoint.
-pub(super) async fn delete_checkpoint(
-    conn: &mut SqliteConnection,
-    job_seq: i64,
-) -> sqlx::Result<()> {
-    sqlx::query("DELETE FROM checkpoints WHERE job_seq = ?")
-        .bind(job_seq)
-        .execute(conn)
-        .await?;
-    Ok(())
-}
-
 /// Deletes everything stored for a job besides its row: blobs, snapshots, samples and
 /// checkpoint.
 pub(super) async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
@@ -450,46 +438,5 @@ impl Db {
                 .fetch_all(&self.pool)
                 .await?;
         Ok(rows.into_iter().map(|(s,)| s).collect())
-    }
-
-    /// Stores the latest checkpoint of a job (replacing the previous one), compressed.
-    /// Returns the time spent compressing (s, on the blocking pool).
-    pub async fn store_checkpoint(
-        &self,
-        lease: &Lease,
-        time_s: f64,
-        bytes: bytes::Bytes,
-    ) -> Result<f64, StorageError> {
-        let t = Instant::now();
-        let packed = tokio::task::spawn_blocking(move || compress(&bytes)).await?;
-        let encode_s = t.elapsed().as_secs_f64();
-        let mut tx = write_tx(&self.pool).await?;
-        lease.check(&mut tx).await?;
-        sqlx::query(
-            "INSERT OR REPLACE INTO checkpoints (job_seq, time_s, created, data) VALUES (?, ?, ?, ?)",
-        )
-        .bind(lease.seq)
-        .bind(time_s)
-        .bind(now())
-        .bind(packed)
-        .execute(&mut *tx)
-        .await?;
-        tx.commit().await?;
-        Ok(encode_s)
-    }
-
-    /// The latest checkpoint of a job: (simulated time, checkpoint bytes as stored by
-    /// [`Db::store_checkpoint`], decompressed).
-    pub async fn checkpoint(&self, job_seq: i64) -> Result<Option<(f64, Vec<u8>)>, StorageError> {
-        let row: Option<(f64, Vec<u8>)> =
-            sqlx::query_as("SELECT time_s, data FROM checkpoints WHERE job_seq = ?")
-                .bind(job_seq)
-                .fetch_optional(&self.pool)
-                .await?;
-        let Some((time_s, packed)) = row else {
-            return Ok(None);
-        };
-        let bytes = tokio::task::spawn_blocking(move || decompress(&packed)).await??;
-        Ok(Some((time_s, bytes)))
     }
 }

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::StorageError;
 use super::blobs::{self, BlobKind, PackedFields};
+use super::checkpoints;
 use super::executions;
 use super::{Db, now, stamp};
 use crate::run::{PeakReport, Progress, Sample};
@@ -389,7 +390,7 @@ impl Db {
             .bind(lease.seq)
             .execute(&mut *tx)
             .await?;
-        blobs::delete_checkpoint(&mut tx, lease.seq).await?;
+        checkpoints::delete_checkpoint(&mut tx, lease.seq).await?;
         tx.commit().await.map_err(StorageError::from)
     }
 
@@ -433,7 +434,7 @@ impl Db {
         blobs::replace_samples(&mut tx, seq, &samples).await?;
         deposit.write(&mut tx, seq, BlobKind::Deposit).await?;
         peaks.write(&mut tx, seq, BlobKind::Peak).await?;
-        blobs::delete_checkpoint(&mut tx, seq).await?;
+        checkpoints::delete_checkpoint(&mut tx, seq).await?;
         tx.commit().await?;
         Ok(())
     }

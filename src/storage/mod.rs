@@ -13,6 +13,7 @@
 //! large blobs are stored and streamed in.
 
 mod blobs;
+mod checkpoints;
 mod chunks;
 mod compress;
 mod executions;

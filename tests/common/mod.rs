@@ -93,6 +93,34 @@ impl Api {
         (status, r.json().await.expect("JSON body"))
     }
 
+    /// POSTs a JSON body; returns status and the JSON answer.
+    pub async fn post_json(&self, path: &str, body: &Value) -> (u16, Value) {
+        let r = self
+            .client
+            .post(self.url(path))
+            .json(body)
+            .send()
+            .await
+            .expect("POST");
+        (r.status().as_u16(), r.json().await.expect("JSON body"))
+    }
+
+    /// GETs `path` as CSV (`Accept: text/csv`); the body, after checking the status and
+    /// the content type.
+    pub async fn get_csv(&self, path: &str) -> String {
+        let r = self
+            .client
+            .get(self.url(path))
+            .header("accept", "text/csv")
+            .send()
+            .await
+            .expect("GET");
+        assert_eq!(r.status().as_u16(), 200, "GET {path} as CSV");
+        let kind = r.headers()["content-type"].to_str().unwrap().to_owned();
+        assert!(kind.starts_with("text/csv"), "GET {path}: {kind}");
+        r.text().await.expect("CSV body")
+    }
+
     /// POSTs `{"inputs": scenario}` for execution; returns status and body.
     pub async fn submit(&self, scenario: &Value) -> (u16, Value) {
         let r = self
