@@ -1694,7 +1694,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: 0.0001, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, convergence_levels: 1 }
+      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, convergence_levels: 1 }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -1702,8 +1702,8 @@ components:
           exclusiveMinimum: true
           minimum: 0
           nullable: true
-          default: 0.0001
-          description: Time-step cap (s); null = CFL-limited only.
+          default: null
+          description: Time-step cap (s); null (the default) = CFL-limited only. The paper's set-up is 0.0001.
         deposit_max_time_step_s:
           type: number
           exclusiveMinimum: true

@@ -6,7 +6,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::config::CpuArgs;
-use crate::scenario::{InitialSpec, Scenario};
+use crate::scenario::{InitialSpec, PAPER_MAX_TIME_STEP_S, Scenario};
 use crate::solver::{CpuLevel, Solver};
 
 /// `chuteflow bench [--cells-x 1200] [--cells-y 360] [--steps 200] [--threads 1,2] [--json]`.
@@ -53,6 +53,8 @@ pub fn bench_scenario(cells_x: usize, cells_y: usize) -> Scenario {
     s.domain.cells_x = cells_x;
     s.domain.cells_y = cells_y;
     s.initial = InitialSpec::UniformFlow;
+    // The paper's step, as every throughput figure in docs/performance.md was measured.
+    s.numerics.max_time_step_s = Some(PAPER_MAX_TIME_STEP_S);
     s
 }
 

@@ -94,6 +94,7 @@ export function resultGroups(result) {
     wrap.append(el('div', { class: 'plot-card', 'data-group': group }, el('h3', { text: title }), el('table', { class: 'kv' }, el('tbody', {}, rows))));
   }
   if (Array.isArray(result.loads) && result.loads.length) wrap.append(loadsCard(result.loads));
+  if (result.convergence && result.convergence.metrics) wrap.append(convergenceCard(result.convergence));
   return wrap;
 }
 
@@ -105,5 +106,26 @@ function loadsCard(loads) {
   const rows = loads.map((l) => el('tr', { 'data-obstacle': String(l.index) }, el('td', { text: String(l.index) }),
     ...columns.map(([key]) => el('td', { class: 'num', 'data-value': l[key] === null ? 'null' : String(l[key]), text: fmt(l[key]) }))));
   return el('div', { class: 'plot-card', id: 'loads-card' }, el('h3', { text: 'Loads on the obstacles' }),
+    el('table', { class: 'kv' }, el('thead', {}, head), el('tbody', {}, rows)));
+}
+
+/** The convergence group (numerics.convergence_levels 2 or 3): per quantity its value on each
+ * grid (finest first), the observed order, the Richardson-extrapolated value and the GCI. */
+function convergenceCard(conv) {
+  const levels = conv.levels || [];
+  const head = el('tr', {}, el('th', { text: 'quantity' }),
+    ...levels.map((l) => el('th', { class: 'num', text: `${l.cells_x} × ${l.cells_y}` })),
+    ...['order', 'extrapolated', 'GCI', 'status'].map((h) => el('th', { text: h })));
+  const rows = Object.entries(conv.metrics).map(([key, m]) => {
+    const [name, unit] = keyAndUnit(key);
+    const gci = Number.isFinite(m.gci_fine) ? `${(100 * m.gci_fine).toFixed(1)} %` : '—';
+    return el('tr', { 'data-key': key, title: m.reason || '' }, el('td', { text: `${name} (${unit})` }),
+      ...m.values.map((v) => el('td', { class: 'num', text: fmt(v) })),
+      el('td', { class: 'num', text: fmt(m.order) }), el('td', { class: 'num', text: fmt(m.extrapolated) }),
+      el('td', { class: 'num', 'data-value': m.gci_fine === null ? 'null' : String(m.gci_fine), text: gci }),
+      el('td', { class: 'muted', text: m.status }));
+  });
+  return el('div', { class: 'plot-card', id: 'convergence-card' },
+    el('h3', { text: 'Grid convergence (finest grid first; GCI: Roache, safety factor ' + (Object.values(conv.metrics)[0] || {}).safety_factor + ')' }),
     el('table', { class: 'kv' }, el('thead', {}, head), el('tbody', {}, rows)));
 }

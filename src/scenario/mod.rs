@@ -106,7 +106,9 @@ pub enum InitialSpec {
 #[serde(default, deny_unknown_fields)]
 pub struct NumericsSpec {
     pub cfl: f64,
-    /// Time-step cap (s); `null` = CFL-limited only.
+    /// Time-step cap (s); `null` (the default) = CFL-limited only. The paper's 1e-4 s
+    /// ([`PAPER_MAX_TIME_STEP_S`]) changes no steady metric by more than ≈ 1 % here
+    /// (`docs/validation.md`, "The default time step") at several times the cost.
     pub max_time_step_s: Option<f64>,
     /// Time-step cap (s) from the start of drainage on (the deposit forms); `null` = none.
     pub deposit_max_time_step_s: Option<f64>,
@@ -165,12 +167,19 @@ impl Default for ScheduleSpec {
     }
 }
 
+/// The paper's time-step cap (s), needed against creep in its scheme; one setting away
+/// (`numerics.max_time_step_s`) for runs that reproduce its set-up.
+pub const PAPER_MAX_TIME_STEP_S: f64 = 1e-4;
+
 impl Default for NumericsSpec {
+    /// The solver's defaults, but CFL-limited steps: the static balance is exact here, so
+    /// the paper's cap is not needed (issue 13; the solver's own `Numerics` keeps the paper's
+    /// set-up, which its tests against the paper use).
     fn default() -> Self {
         let n = Numerics::default();
         NumericsSpec {
             cfl: n.cfl,
-            max_time_step_s: n.max_time_step_s,
+            max_time_step_s: None,
             deposit_max_time_step_s: n.deposit_max_time_step_s,
             precursor_thickness_m: n.precursor_thickness_m,
             limiter_theta: n.limiter_theta,

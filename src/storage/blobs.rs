@@ -12,7 +12,7 @@ use sqlx::SqliteConnection;
 use super::chunks;
 use super::compress::{compress, decompress};
 use super::jobs::Lease;
-use super::{Db, StorageError, now, write_tx};
+use super::{Db, StorageError, write_tx};
 use crate::encodings;
 use crate::run::{PeakReport, Sample, Snapshot};
 use crate::solver::Fields;

@@ -1,10 +1,18 @@
 //! The cost estimate and the limits.
 
 use super::*;
+use crate::scenario::PAPER_MAX_TIME_STEP_S;
+
+/// The paper's supercritical case with the paper's time-step cap.
+fn paper() -> Scenario {
+    let mut s = Scenario::default();
+    s.numerics.max_time_step_s = Some(PAPER_MAX_TIME_STEP_S);
+    s
+}
 
 #[test]
 fn paper_case_estimate() {
-    let e = CostEstimate::of(&Scenario::default(), 2);
+    let e = CostEstimate::of(&paper(), 2);
     // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
     assert_eq!(e.estimated_steps, 600_000.0);
     let secs = e.estimated_seconds - e.setup_seconds;
@@ -18,10 +26,10 @@ fn paper_case_estimate() {
 /// run's steps on a quarter of the cells: 1/4 and 1/16, not 1/8 and 1/64.
 #[test]
 fn capped_coarse_levels_cost_a_quarter() {
-    let mut s = Scenario::default();
+    let mut s = paper();
     s.numerics.convergence_levels = 3;
     let e = CostEstimate::of(&s, 2);
-    let fine = CostEstimate::of(&Scenario::default(), 2);
+    let fine = CostEstimate::of(&paper(), 2);
     let [half, quarter] = e.convergence_levels[..] else {
         panic!("{e:?}")
     };
@@ -51,7 +59,7 @@ fn capped_coarse_levels_cost_a_quarter() {
 /// cost 1/8 and 1/64 of the fine run (up to the rounding of the step counts).
 #[test]
 fn cfl_limited_coarse_levels_cost_an_eighth() {
-    let mut s = Scenario::default();
+    let mut s = paper();
     s.numerics.max_time_step_s = None;
     s.numerics.deposit_max_time_step_s = None;
     s.numerics.convergence_levels = 3;
@@ -71,7 +79,7 @@ fn cfl_limited_coarse_levels_cost_an_eighth() {
 /// them, and the problem names convergence_levels.
 #[test]
 fn job_limit_counts_the_coarse_levels() {
-    let mut s = Scenario::default();
+    let mut s = paper();
     let fine = CostEstimate::of(&s, 2).estimated_seconds;
     let limits = Limits {
         max_cells: usize::MAX,
@@ -93,7 +101,7 @@ fn job_limit_counts_the_coarse_levels() {
 /// grid a quarter of the fine grid's and the fed phase an eighth: in between overall.
 #[test]
 fn a_binding_deposit_cap_counts_at_its_own_step() {
-    let mut s = Scenario::default();
+    let mut s = paper();
     s.numerics.max_time_step_s = None;
     s.numerics.convergence_levels = 2;
     let e = CostEstimate::of(&s, 2);
