@@ -1791,7 +1791,8 @@ components:
       type: object
       required: [max_thickness_m, static_volume_m3]
       properties:
-        dead_zone_length_m: { type: number, nullable: true }
+        dead_zone_length_m: { type: number, nullable: true, description: "From the obstacle's front face to where the centre-line speed crosses 1 mm/s (m)." }
+        exactly_static_dead_zone_length_m: { type: number, nullable: true, description: "The dead zone's exactly static part (zero momentum) from the face, to the cell (m); shorter by the band creeping slower than 1 mm/s at the tip." }
         vacuum_length_m: { type: number, nullable: true }
         stagnation_thickness_m: { type: number, nullable: true }
         corner_thickness_m: { type: number, nullable: true }

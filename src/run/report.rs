@@ -209,10 +209,11 @@ pub fn series_table(series: &[Sample]) -> Table {
 impl Sample {
     /// Column names of the time series, in order; then `force_x_n_k`, `force_y_n_k` for each
     /// obstacle k.
-    pub const COLUMNS: [&'static str; 12] = [
+    pub const COLUMNS: [&'static str; 13] = [
         "time_s",
         "step",
         "dead_zone_length_m",
+        "exactly_static_dead_zone_length_m",
         "vacuum_length_m",
         "stagnation_thickness_m",
         "corner_thickness_m",
@@ -231,6 +232,7 @@ impl Sample {
             Cell::Number(self.time_s),
             Cell::Integer(self.step as i64),
             f.dead_zone_length_m.into(),
+            f.exactly_static_dead_zone_length_m.into(),
             f.vacuum_length_m.into(),
             f.stagnation_thickness_m.into(),
             f.corner_thickness_m.into(),

@@ -64,7 +64,13 @@ pub struct Context {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct ObstacleFlow {
     pub index: usize,
+    /// From the front face to where the centre-line speed crosses [`STATIC_SPEED_M_S`].
     pub dead_zone_length_m: Option<f64>,
+    /// The dead zone's exactly static part (zero momentum) from the face, to the cell (m).
+    /// Shorter than `dead_zone_length_m` by the band creeping slower than 1 mm/s at the tip,
+    /// which is the scheme's, not the model's (`docs/validation.md`, Findings).
+    #[serde(default)]
+    pub exactly_static_dead_zone_length_m: Option<f64>,
     /// `None` also when the vacuum does not close before the outflow (`vacuum_closed`).
     pub vacuum_length_m: Option<f64>,
     pub vacuum_closed: Option<bool>,
@@ -79,6 +85,8 @@ pub struct ObstacleFlow {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct FlowDiagnostics {
     pub dead_zone_length_m: Option<f64>,
+    #[serde(default)]
+    pub exactly_static_dead_zone_length_m: Option<f64>,
     pub vacuum_length_m: Option<f64>,
     #[serde(default)]
     pub vacuum_closed: Option<bool>,
@@ -162,6 +170,7 @@ pub fn flow(fields: &Fields, ctx: &Context) -> FlowDiagnostics {
     let first = obstacles.first().copied().unwrap_or_default();
     FlowDiagnostics {
         dead_zone_length_m: first.dead_zone_length_m,
+        exactly_static_dead_zone_length_m: first.exactly_static_dead_zone_length_m,
         vacuum_length_m: first.vacuum_length_m,
         vacuum_closed: first.vacuum_closed,
         stagnation_thickness_m: first.stagnation_thickness_m,
@@ -208,6 +217,15 @@ fn obstacle_flow(fields: &Fields, ctx: &Context, l: &ObstacleFrame, d: &mut Obst
         // Flow reaches the face: the stagnation point is on the face itself.
         d.dead_zone_length_m = Some(0.0);
         d.stagnation_thickness_m = Some(fields.h[at(l.front_col - 1)] as f64);
+    }
+    if d.dead_zone_length_m.is_some() {
+        let exact = (0..l.front_col)
+            .rev()
+            .take_while(|&i| {
+                fields.static_mask[at(i)] == 1.0 && fields.h[at(i)] as f64 > dead_zone_min
+            })
+            .count();
+        d.exactly_static_dead_zone_length_m = Some(exact as f64 * g.dx);
     }
     // Corner thickness: the block's corner cells, averaged over both sides.
     let corners: Vec<f64> = l.corners.iter().map(|&c| fields.h[c] as f64).collect();
