@@ -125,7 +125,7 @@ function convergenceCard(conv) {
       el('td', { class: 'num', 'data-value': m.gci_fine === null ? 'null' : String(m.gci_fine), text: gci }),
       el('td', { class: 'muted', text: m.status }));
   });
-  return el('div', { class: 'plot-card', id: 'convergence-card' },
+  return el('div', { class: 'plot-card wide', id: 'convergence-card' },
     el('h3', { text: 'Grid convergence (finest grid first; GCI: Roache, safety factor ' + (Object.values(conv.metrics)[0] || {}).safety_factor + ')' }),
     el('table', { class: 'kv' }, el('thead', {}, head), el('tbody', {}, rows)));
 }
