@@ -74,7 +74,10 @@ fn the_exactly_static_length_leaves_out_the_creeping_band() {
         );
         // The thresholded length is interpolated between cell centres, the exact one counts
         // whole cells to the face: it can be up to half a cell shorter.
-        assert!(length >= exact_m - 0.5 * dx, "{length} vs exactly static {exact_m}");
+        assert!(
+            length >= exact_m - 0.5 * dx,
+            "{length} vs exactly static {exact_m}"
+        );
         assert_eq!(
             d.obstacles[0].exactly_static_dead_zone_length_m,
             Some(exact_m)
