@@ -41,15 +41,11 @@ async fn result_of(app: &common::TestApp, id: &str) -> Value {
 }
 
 async fn dry_run(app: &common::TestApp, s: &Value) -> Value {
-    let r = app
-        .client
-        .post(app.url("/scenarios/validate"))
-        .json(&json!({ "inputs": s }))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
-    r.json().await.unwrap()
+    let (code, body) = app
+        .post_json("/scenarios/validate", &json!({ "inputs": s }))
+        .await;
+    assert_eq!(code, 200, "{body}");
+    body
 }
 
 fn num(v: &Value) -> f64 {

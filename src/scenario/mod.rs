@@ -107,8 +107,9 @@ pub enum InitialSpec {
 pub struct NumericsSpec {
     pub cfl: f64,
     /// Time-step cap (s); `null` (the default) = CFL-limited only. The paper's 1e-4 s
-    /// ([`PAPER_MAX_TIME_STEP_S`]) changes no steady metric by more than ≈ 1 % here
-    /// (`docs/validation.md`, "The default time step") at several times the cost.
+    /// ([`PAPER_MAX_TIME_STEP_S`]) moves the dead-zone, shock and deposit diagnostics by
+    /// < 0.9 % and the loads by 1–3 % here (`docs/validation.md`, "The default time step"),
+    /// at about six times the steps.
     pub max_time_step_s: Option<f64>,
     /// Time-step cap (s) from the start of drainage on (the deposit forms); `null` = none.
     pub deposit_max_time_step_s: Option<f64>,

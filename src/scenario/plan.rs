@@ -105,6 +105,11 @@ pub struct LevelCost {
     pub relative_cost: f64,
 }
 
+/// Rasterising the obstacles at the start of a run on `s`'s grid (cells × obstacle edges).
+fn setup_seconds(s: &Scenario) -> f64 {
+    s.cells() as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S
+}
+
 impl LevelCost {
     /// Steps to `end_time_s` at the grid's own steps ([`TimeSteps::steps_to_end`]), seconds
     /// from `throughput`.
@@ -112,7 +117,7 @@ impl LevelCost {
         let dt = TimeSteps::of(s);
         // Finite even for degenerate inputs (JSON has no infinity).
         let steps = dt.steps_to_end(s).ceil().min(f64::MAX);
-        let setup = s.cells() as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S;
+        let setup = setup_seconds(s);
         LevelCost {
             cells_x: s.domain.cells_x,
             cells_y: s.domain.cells_y,
@@ -155,7 +160,7 @@ impl CostEstimate {
             estimated_steps: fine.estimated_steps,
             solver_threads,
             throughput_cell_steps_per_s: throughput,
-            setup_seconds: cells as f64 * obstacle_edges(s) as f64 / RASTER_TESTS_PER_S,
+            setup_seconds: setup_seconds(s),
             estimated_seconds: (fine.estimated_seconds + convergence_seconds).min(f64::MAX),
             convergence_seconds,
             convergence_levels: coarse,
