@@ -1694,7 +1694,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, convergence_levels: 1 }
+      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, flux: kurganov_tadmor, convergence_levels: 1 }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -1713,6 +1713,16 @@ components:
           description: Time-step cap (s) from the start of drainage on, while the deposit forms (its thickness converges at first order in dt; 3e-4 s keeps it within 1 % of the dt -> 0 limit on the paper's case); null = none.
         precursor_thickness_m: { type: number, exclusiveMinimum: true, minimum: 0, default: 0.0001, description: "Precursor layer thickness (m), thinner than the inflow." }
         limiter_theta: { type: number, minimum: 1, maximum: 2, default: 1.5, description: "θ of the generalised minmod limiter." }
+        flux:
+          type: string
+          enum: [kurganov_tadmor, central_upwind, central_upwind_contact]
+          default: kurganov_tadmor
+          description: >-
+            The face flux: kurganov_tadmor (KT2000, the paper's); central_upwind (Kurganov,
+            Noelle & Petrova 2001: one-sided local speeds, less numerical diffusion where the
+            flow is fast); central_upwind_contact (central_upwind with the tangential momentum
+            carried by the mass flux from its upwind side, so shear layers such as a dead
+            zone's edge are not smeared). All keep static piles exactly at rest.
         convergence_levels:
           type: integer
           minimum: 1

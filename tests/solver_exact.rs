@@ -1,23 +1,31 @@
 //! The convective core against exact shallow-water solutions: the Ritter dam break (issue
 //! test 4) and a normal shock reflected from a wall (issue test 5, jump conditions 7.13/7.14).
 //! Gravity along the slope, friction and viscosity are switched off (`numerics.sources`,
-//! `numerics.viscosity`), leaving ∂t U + ∇·F(U) = 0 with g' = g cos ζ.
+//! `numerics.viscosity`), leaving ∂t U + ∇·F(U) = 0 with g' = g cos ζ. Each face flux of
+//! `numerics.flux` is checked; a shear layer (a contact) separates them.
 
 mod solver_common;
 
 use chuteflow::solver::Solver;
-use chuteflow::solver::config::{EndBoundary, InitialState, SolverConfig};
+use chuteflow::solver::config::{EndBoundary, FluxScheme, InitialState, SolverConfig};
 use chuteflow::solver::geometry::Obstacle;
 use solver_common::periodic_box;
 
 const ZETA_DEG: f64 = 35.0;
 
+const FLUXES: [FluxScheme; 3] = [
+    FluxScheme::KurganovTadmor,
+    FluxScheme::CentralUpwind,
+    FluxScheme::CentralUpwindContact,
+];
+
 fn g_normal() -> f64 {
     9.81 * ZETA_DEG.to_radians().cos()
 }
 
-/// A frictionless, inviscid 1-D channel (4 periodic rows) of `nx` cells over `length_m`.
-fn channel(nx: usize, length_m: f64, ends: EndBoundary) -> SolverConfig {
+/// A frictionless, inviscid 1-D channel (4 periodic rows) of `nx` cells over `length_m`,
+/// with the face flux `flux`.
+fn channel(nx: usize, length_m: f64, ends: EndBoundary, flux: FluxScheme) -> SolverConfig {
     let mut cfg = periodic_box(ZETA_DEG, nx, 4, 0.0, 0.0);
     cfg.length_m = length_m;
     cfg.width_m = 4.0 * length_m / nx as f64;
@@ -25,6 +33,7 @@ fn channel(nx: usize, length_m: f64, ends: EndBoundary) -> SolverConfig {
     cfg.numerics.sources = false;
     cfg.numerics.viscosity = false;
     cfg.numerics.max_time_step_s = None;
+    cfg.numerics.flux = flux;
     cfg
 }
 
@@ -42,9 +51,9 @@ fn ritter(x: f64, t: f64, x0: f64, h_l: f64) -> f64 {
 }
 
 /// L1 error of h (relative to h_l) at t = 1 s on `nx` cells.
-fn dam_break_error(nx: usize) -> f64 {
+fn dam_break_error(nx: usize, flux: FluxScheme) -> f64 {
     let (length, x0, h_l, t_end) = (2.0, 1.0, 0.01, 1.0);
-    let mut cfg = channel(nx, length, EndBoundary::Wall);
+    let mut cfg = channel(nx, length, EndBoundary::Wall, flux);
     let dx = length / nx as f64;
     let row: Vec<f64> = (0..nx)
         .map(|i| if (i as f64 + 0.5) * dx < x0 { h_l } else { 0.0 })
@@ -73,21 +82,36 @@ fn dam_break_error(nx: usize) -> f64 {
 
 /// Issue test 4: the L1 error falls under refinement (by ≥ 1.5× per doubling: the scheme is
 /// second order in smooth parts, first order at the kinks and the wet/dry front), and is below
-/// 0.5 % of the dam depth on the finest grid.
+/// 0.5 % of the dam depth on the finest grid, with every face flux. The central-upwind
+/// fluxes' one-sided speeds diffuse less at the wet/dry front, so their error is no larger
+/// than Kurganov–Tadmor's on any grid.
 #[test]
 fn dam_break_converges_to_ritter() {
-    let errors: Vec<f64> = [100, 200, 400, 800]
-        .iter()
-        .map(|&n| dam_break_error(n))
-        .collect();
-    eprintln!("Ritter L1 errors (100, 200, 400, 800 cells): {errors:?}");
-    for w in errors.windows(2) {
+    let errors = |flux| -> Vec<f64> {
+        [100, 200, 400, 800]
+            .iter()
+            .map(|&n| dam_break_error(n, flux))
+            .collect()
+    };
+    let kt = errors(FluxScheme::KurganovTadmor);
+    for flux in FLUXES {
+        let errors = errors(flux);
+        eprintln!("{flux:?}: Ritter L1 errors (100, 200, 400, 800 cells): {errors:?}");
+        for w in errors.windows(2) {
+            assert!(
+                w[0] / w[1] > 1.5,
+                "{flux:?}: errors {errors:?} must fall by 1.5x per refinement"
+            );
+        }
         assert!(
-            w[0] / w[1] > 1.5,
-            "errors {errors:?} must fall by 1.5x per refinement"
+            errors[3] < 5e-3,
+            "{flux:?}: finest-grid L1 error {:e}",
+            errors[3]
         );
+        for (e, e_kt) in errors.iter().zip(&kt) {
+            assert!(e <= e_kt, "{flux:?}: errors {errors:?} above KT's {kt:?}");
+        }
     }
-    assert!(errors[3] < 5e-3, "finest-grid L1 error {:e}", errors[3]);
 }
 
 /// Shock speed S (upstream, wall frame) and depth h1 of the shock reflected from a wall by a
@@ -113,11 +137,12 @@ fn reflected_shock(h0: f64, u0: f64) -> (f64, f64) {
     (s, h0 * (u0 + s) / s)
 }
 
-/// The stream of issue test 5 into a full-width wall, run to `t_end`: the solver, (h0, u0).
-fn stream_against_wall(t_end: f64) -> (Solver<f64>, f64, f64) {
+/// The stream of issue test 5 into a full-width wall, run to `t_end` with the face flux
+/// `flux`: the solver, (h0, u0).
+fn stream_against_wall(t_end: f64, flux: FluxScheme) -> (Solver<f64>, f64, f64) {
     let (h0, fr0) = (2.6e-3, 2.35);
     let u0 = fr0 * (g_normal() * h0).sqrt();
-    let mut cfg = channel(400, 1.0, EndBoundary::Open);
+    let mut cfg = channel(400, 1.0, EndBoundary::Open, flux);
     cfg.inflow_thickness_m = h0;
     cfg.inflow_velocity_m_s = u0;
     cfg.initial = InitialState::UniformFlow;
@@ -141,7 +166,7 @@ fn stream_against_wall(t_end: f64) -> (Solver<f64>, f64, f64) {
 /// dynamic part h u (u + a) of the wall flux; |u| < 2 % u0 by the test above).
 #[test]
 fn wall_force_is_the_hydrostatic_thrust_of_the_reflected_shock() {
-    let (s, h0, u0) = stream_against_wall(1.5);
+    let (s, h0, u0) = stream_against_wall(1.5, FluxScheme::KurganovTadmor);
     let (_, h1) = reflected_shock(h0, u0);
     let rho = s.config().material.bulk_density_kg_m3;
     let width = s.config().width_m;
@@ -167,12 +192,19 @@ fn wall_force_is_the_hydrostatic_thrust_of_the_reflected_shock() {
 }
 
 /// Issue test 5: a supercritical stream (Fr 2.35) into a wall — an obstacle across the whole
-/// width — makes a shock whose depth and speed match the jump conditions within 1 % and 2 %.
+/// width — makes a shock whose depth and speed match the jump conditions within 1 % and 2 %,
+/// with every face flux.
 #[test]
 fn normal_shock_against_a_wall_matches_jump_conditions() {
+    for flux in FLUXES {
+        reflected_shock_matches_jump_conditions(flux);
+    }
+}
+
+fn reflected_shock_matches_jump_conditions(flux: FluxScheme) {
     let (nx, length, wall_x) = (400, 1.0, 0.9);
     let t_end = 1.5;
-    let (s, h0, u0) = stream_against_wall(t_end);
+    let (s, h0, u0) = stream_against_wall(t_end, flux);
     let (speed, h1) = reflected_shock(h0, u0);
     let f = s.fields();
     let dx = length / nx as f64;
@@ -187,7 +219,7 @@ fn normal_shock_against_a_wall_matches_jump_conditions() {
         .map(|i| row[i] as f64)
         .collect();
     let h1_sim = plateau.iter().sum::<f64>() / plateau.len() as f64;
-    eprintln!("reflected shock: h1 {h1_sim:e} (exact {h1:e})");
+    eprintln!("{flux:?}: reflected shock: h1 {h1_sim:e} (exact {h1:e})");
     assert!(
         (h1_sim - h1).abs() / h1 < 0.01,
         "h1 simulated {h1_sim:e} vs exact {h1:e}"
@@ -201,7 +233,7 @@ fn normal_shock_against_a_wall_matches_jump_conditions() {
     let frac = (mid - row[i] as f64) / (row[i + 1] - row[i]) as f64;
     let x_sim = (i as f64 + 0.5 + frac) * dx;
     let speed_sim = (wall_x - x_sim) / t_end;
-    eprintln!("reflected shock: speed {speed_sim} m/s (exact {speed})");
+    eprintln!("{flux:?}: reflected shock: speed {speed_sim} m/s (exact {speed})");
     assert!(
         (speed_sim - speed).abs() / speed < 0.02,
         "shock speed {speed_sim} vs exact {speed}"
@@ -209,4 +241,50 @@ fn normal_shock_against_a_wall_matches_jump_conditions() {
     // Behind the shock the material is at rest against the wall.
     let near_wall = (wall_x / dx) as usize - 2;
     assert!((f.u[nx + near_wall] as f64).abs() < 0.02 * u0);
+}
+
+/// A stationary shear layer — uniform thickness, u = U on one half of the width and 0 on the
+/// other, v = 0 — is an exact steady solution (a contact). Kurganov–Tadmor and plain
+/// central-upwind diffuse it (their y-face flux of hu carries a (hu⁺ − hu⁻)/2 term at the
+/// gravity-wave speed); the contact-preserving flux moves hu only with the mass flux, which
+/// is zero here, so the layer stays exactly as it started.
+#[test]
+fn a_shear_layer_is_kept_sharp_only_by_the_contact_flux() {
+    let (nx, ny, h, speed) = (4, 32, 5e-3, 0.5);
+    let smeared = |flux: FluxScheme| -> f64 {
+        let mut cfg = channel(nx, 4.0 * 5e-3, EndBoundary::Periodic, flux);
+        cfg.cells_y = ny;
+        cfg.width_m = ny as f64 * 5e-3;
+        let u: Vec<f64> = (0..ny)
+            .flat_map(|j| [if (8..24).contains(&j) { speed } else { 0.0 }; 4])
+            .collect();
+        cfg.initial = InitialState::Fields {
+            h: vec![h; nx * ny],
+            v: vec![0.0; nx * ny],
+            u: u.clone(),
+        };
+        let mut s = Solver::<f64>::new(&cfg).unwrap();
+        s.run_steps(200).unwrap();
+        let f = s.fields();
+        // Largest change of u anywhere, relative to U.
+        f.u.iter()
+            .zip(&u)
+            .map(|(a, b)| (*a as f64 - b).abs() / speed)
+            .fold(0.0, f64::max)
+    };
+    for flux in FLUXES {
+        let change = smeared(flux);
+        eprintln!("{flux:?}: largest change of u in the shear layer {change:e} U");
+        if flux == FluxScheme::CentralUpwindContact {
+            assert!(
+                change < 1e-12,
+                "{flux:?} smeared the contact by {change:e} U"
+            );
+        } else {
+            assert!(
+                change > 1e-2,
+                "{flux:?} is expected to diffuse the contact ({change:e} U)"
+            );
+        }
+    }
 }

@@ -48,7 +48,7 @@ fn head_budget(f: &Fields, slope_deg: f64, dx: f64) -> (f64, f64, f64) {
     (head(start), head(start) + source, h(tip))
 }
 
-fn steady_state(slope_deg: f64, froude: f64, end_time_s: f64) -> (RunResult, Fields) {
+fn steady_state(slope_deg: f64, froude: f64, end_time_s: f64, flux: &str) -> (RunResult, Fields) {
     let json = serde_json::json!({
         "name": "coarse theory check",
         "slope_deg": slope_deg,
@@ -57,7 +57,7 @@ fn steady_state(slope_deg: f64, froude: f64, end_time_s: f64) -> (RunResult, Fie
         "obstacles": [{"type": "rectangle", "front_x_m": 0.5, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08}],
         "schedule": {"end_time_s": end_time_s, "drain_start_s": null, "snapshot_interval_s": end_time_s},
         "initial": {"type": "uniform_flow"},
-        "numerics": {"max_time_step_s": null}
+        "numerics": {"max_time_step_s": null, "flux": flux}
     });
     let scenario: Scenario = parse_scenario(&json).unwrap();
     assert_eq!(scenario.initial, InitialSpec::UniformFlow);
@@ -67,7 +67,7 @@ fn steady_state(slope_deg: f64, froude: f64, end_time_s: f64) -> (RunResult, Fie
 }
 
 fn check(slope_deg: f64, froude: f64, end_time_s: f64) {
-    let (r, fields) = steady_state(slope_deg, froude, end_time_s);
+    let (r, fields) = steady_state(slope_deg, froude, end_time_s, "kurganov_tadmor");
     let steady = r.steady.expect("steady diagnostics");
     let theory = r.theory;
     let length = steady.dead_zone_length_m.expect("a dead zone forms");
@@ -119,4 +119,32 @@ fn supercritical_dead_zone_matches_theory() {
 #[test]
 fn subcritical_dead_zone_matches_theory() {
     check(32.0, 0.77, 10.0);
+}
+
+/// Issue 13: at these coarse cells Kurganov–Tadmor's diffusion across the dead zone's edge
+/// (the shear layer between the pile and the flow around it) erodes the pile, and the dead
+/// zone comes out short. The contact-preserving central-upwind flux does not diffuse the
+/// shear wave: its dead zone is longer than KT's on the same grid, by more than the 10 % of
+/// KT's length (measured here +15.0 % and +15.6 %, the same as on the paper's plane: see
+/// docs/validation.md, "Face fluxes"), and within 12 % of (7.23).
+#[test]
+fn the_contact_flux_keeps_the_coarse_dead_zone_long() {
+    for (slope_deg, froude, end_time_s) in [(35.0, 2.35, 8.0), (32.0, 0.77, 10.0)] {
+        let length = |flux| {
+            let (r, _) = steady_state(slope_deg, froude, end_time_s, flux);
+            let theory = r.theory.dead_zone_length_m.unwrap();
+            (r.steady.unwrap().dead_zone_length_m.unwrap(), theory)
+        };
+        let (kt, theory) = length("kurganov_tadmor");
+        let (contact, _) = length("central_upwind_contact");
+        eprintln!(
+            "{slope_deg}°: dead zone KT {kt:.4} m, contact flux {contact:.4} m ({:+.1} %), (7.23) {theory:.4} m",
+            100.0 * (contact / kt - 1.0)
+        );
+        assert!(contact > 1.10 * kt, "contact flux {contact} m vs KT {kt} m");
+        assert!(
+            (contact / theory - 1.0).abs() < 0.12,
+            "contact flux {contact} m vs (7.23) {theory} m"
+        );
+    }
 }

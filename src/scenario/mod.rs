@@ -8,7 +8,9 @@ pub mod validate;
 
 use serde::{Deserialize, Serialize};
 
-use crate::solver::config::{Drainage, EndBoundary, InitialState, Numerics, SolverConfig};
+use crate::solver::config::{
+    Drainage, EndBoundary, FluxScheme, InitialState, Numerics, SolverConfig,
+};
 use crate::solver::diagnostics::first_rectangle;
 use crate::solver::geometry::Obstacle;
 use crate::solver::material::Material;
@@ -115,6 +117,8 @@ pub struct NumericsSpec {
     pub deposit_max_time_step_s: Option<f64>,
     pub precursor_thickness_m: f64,
     pub limiter_theta: f64,
+    /// The face flux (numerics notes §3.3); Kurganov–Tadmor, the paper's, by default.
+    pub flux: FluxScheme,
     /// Grids the scenario is solved on for its grid-convergence estimate: 1 = this grid
     /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
     /// result group. Absent in scenarios stored before it: they mean 1.
@@ -184,6 +188,7 @@ impl Default for NumericsSpec {
             deposit_max_time_step_s: n.deposit_max_time_step_s,
             precursor_thickness_m: n.precursor_thickness_m,
             limiter_theta: n.limiter_theta,
+            flux: n.flux,
             convergence_levels: 1,
         }
     }
@@ -276,6 +281,7 @@ impl Scenario {
                 deposit_max_time_step_s: self.numerics.deposit_max_time_step_s,
                 precursor_thickness_m: self.numerics.precursor_thickness_m,
                 limiter_theta: self.numerics.limiter_theta,
+                flux: self.numerics.flux,
                 ..Numerics::default()
             },
         }

@@ -108,6 +108,22 @@ impl StepLimits {
     }
 }
 
+/// The numerical flux through cell faces (numerics notes §3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FluxScheme {
+    /// Kurganov–Tadmor (2000), the paper's: one symmetric local speed max(|u| + c).
+    #[default]
+    KurganovTadmor,
+    /// Kurganov–Noelle–Petrova (2001) central-upwind: one-sided local speeds a⁺ ≥ 0 ≥ a⁻,
+    /// no numerical diffusion against the flow where it is supercritical.
+    CentralUpwind,
+    /// `CentralUpwind` for mass and normal momentum, the tangential momentum carried by the
+    /// mass flux from its upwind side (the HLLC treatment of the shear wave, Toro 2001 §10),
+    /// so shear layers such as a dead zone's edge see no numerical diffusion.
+    CentralUpwindContact,
+}
+
 /// Numerical parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Numerics {
@@ -127,6 +143,8 @@ pub struct Numerics {
     /// 1.5 (numerics notes §3.2): sharper shocks and dead zones than 1, and unlike 2 it
     /// converges cleanly at wet/dry fronts (Ritter test).
     pub limiter_theta: f64,
+    /// The face flux; Kurganov–Tadmor by default (the paper).
+    pub flux: FluxScheme,
     /// h_ε (m) of the velocity desingularisation u = 2 h m / (h² + max(h², h_ε²)).
     pub desingularisation_m: f64,
     /// Cells thinner than this (m) carry no momentum.
@@ -149,6 +167,7 @@ impl Default for Numerics {
             deposit_max_time_step_s: Some(3e-4),
             precursor_thickness_m: 1e-4,
             limiter_theta: 1.5,
+            flux: FluxScheme::KurganovTadmor,
             desingularisation_m: 1e-5,
             dry_thickness_m: 1e-6,
             viscosity: true,

@@ -47,6 +47,8 @@ pub struct Coeffs<R> {
     pub mass_dt_over_dy: f64,
     pub inv_dx: R,
     pub inv_dy: R,
+    /// The face flux.
+    pub flux: crate::solver::config::FluxScheme,
     /// Switch off the KT numerical diffusion at faces between two static cells.
     pub static_face_switch: bool,
     /// 1 with basal friction, 0 without (verification of the convective core only).

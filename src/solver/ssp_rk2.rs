@@ -108,6 +108,7 @@ impl<R: Real> Engine<R> {
                 0.0
             }),
             static_face_switch: cfg.numerics.static_face_switch,
+            flux: cfg.numerics.flux,
             friction_scale: R::of(if cfg.numerics.sources { 1.0 } else { 0.0 }),
             theta: R::of(cfg.numerics.limiter_theta),
             eps2: R::of(cfg.numerics.desingularisation_m.powi(2)),
@@ -219,9 +220,11 @@ impl<R: Real> Engine<R> {
         &self.base
     }
 
-    /// The current state, to be overwritten (initial conditions, checkpoint restore; set
-    /// the thickness with `State::set_thickness`, or zero `h_lo`).
+    /// The current state, to be overwritten (initial conditions, checkpoint restore). Its
+    /// thickness compensation `h_lo` is zeroed here, so a caller that writes `h` directly
+    /// keeps no stale compensation; `State::set_thickness` sets both parts.
     pub fn state_mut(&mut self) -> &mut State<R> {
+        self.a.h_lo.fill(R::ZERO);
         self.interior_maxima = None;
         self.tiles.invalidate();
         self.last_step_start_s = f64::NEG_INFINITY;

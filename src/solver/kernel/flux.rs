@@ -1,10 +1,19 @@
-//! Kurganov–Tadmor (2000) central fluxes through a row of faces (numerics notes §3.3),
-//! with desingularised face velocities (§3.4), mirror states at walls (§4) and the viscous
-//! stresses of (2.2) folded in (§3.6).
+//! Central fluxes through a row of faces (numerics notes §3.3): Kurganov–Tadmor (2000), or
+//! the central-upwind variant of Kurganov, Noelle & Petrova (2001) with one-sided local
+//! speeds, optionally with the tangential momentum upwinded by the mass flux (the HLLC
+//! treatment of the shear wave). Desingularised face velocities (§3.4), mirror states at
+//! walls (§4) and the viscous stresses of (2.2) folded in (§3.6).
 
 use super::Coeffs;
 use super::limiter::cell_slopes;
+use crate::solver::config::FluxScheme;
 use crate::solver::real::Real;
+
+/// `FluxScheme` as a const parameter of the face loop (one monomorphised loop per scheme,
+/// so the default Kurganov–Tadmor loop is exactly the one it always was).
+const KT: u8 = 0;
+const CU: u8 = 1;
+const CU_CONTACT: u8 = 2;
 
 /// The cells around a row of faces: two before (0), before (1), after (2) and two after (3)
 /// each face, along the reconstruction direction.
@@ -35,7 +44,7 @@ pub struct FaceVelocities<'a, R> {
     pub quarter_inv_spacing_along: R,
 }
 
-/// Kurganov–Tadmor (2000) central fluxes through a row of faces, from the limited linear
+/// Central fluxes (`c.flux`) through a row of faces, from the limited linear
 /// reconstruction of (h, n, t), desingularised face velocities, and mirror states at solid
 /// neighbours, less the viscous stresses. Writes the mass flux and the total (convective −
 /// viscous) normal- and tangential-momentum fluxes: the update takes their differences, so
@@ -49,16 +58,34 @@ pub fn face_fluxes<R: Real, const MASKED: bool>(
     out_n: &mut [R],
     out_t: &mut [R],
 ) {
-    if fc.slopes.is_some() {
-        face_loop::<R, MASKED, true>(c, fc, out_h, out_n, out_t);
-    } else {
-        face_loop::<R, MASKED, false>(c, fc, out_h, out_n, out_t);
+    match c.flux {
+        FluxScheme::KurganovTadmor => with_slopes::<R, MASKED, KT>(c, fc, out_h, out_n, out_t),
+        FluxScheme::CentralUpwind => with_slopes::<R, MASKED, CU>(c, fc, out_h, out_n, out_t),
+        FluxScheme::CentralUpwindContact => {
+            with_slopes::<R, MASKED, CU_CONTACT>(c, fc, out_h, out_n, out_t)
+        }
     }
 }
 
-/// `face_fluxes` with the slopes given (`GIVEN`) or computed in the loop.
 #[inline(always)]
-fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
+fn with_slopes<R: Real, const MASKED: bool, const FLUX: u8>(
+    c: &Coeffs<R>,
+    fc: &Faces<'_, R>,
+    out_h: &mut [R],
+    out_n: &mut [R],
+    out_t: &mut [R],
+) {
+    if fc.slopes.is_some() {
+        face_loop::<R, MASKED, true, FLUX>(c, fc, out_h, out_n, out_t);
+    } else {
+        face_loop::<R, MASKED, false, FLUX>(c, fc, out_h, out_n, out_t);
+    }
+}
+
+/// `face_fluxes` with the slopes given (`GIVEN`) or computed in the loop, for the scheme
+/// `FLUX`.
+#[inline(always)]
+fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool, const FLUX: u8>(
     c: &Coeffs<R>,
     fc: &Faces<'_, R>,
     out_h: &mut [R],
@@ -146,7 +173,7 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
         let (ul, vl, ur, vr) = (nl2 * wl, tl2 * wl, nr2 * wr, tr2 * wr);
         let (ql, qr) = (hl2 * ul, hr2 * ur);
         let (pl, pr) = (hl2 * vl, hr2 * vr);
-        let a = (ul.abs() + (g * hl2).sqrt()).max(ur.abs() + (g * hr2).sqrt());
+        let (cl, cr) = ((g * hl2).sqrt(), (g * hr2).sqrt());
         // Static-face switch (numerics notes §2.4b): no numerical diffusion between two cells
         // that are both exactly at rest, so a static pile does not creep through it.
         let rigid = c.static_face_switch
@@ -154,7 +181,6 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
             & (t1[f] == R::ZERO)
             & (n2[f] == R::ZERO)
             & (t2[f] == R::ZERO);
-        let a = R::select(rigid, R::ZERO, a);
         // Viscous stress ν h_f^{3/2} (D_nn, D_nt) from the cell velocities; none through a
         // face touching a solid cell (free-slip, stress-free walls).
         let hf = R::HALF * (h1[f] + h2[f]);
@@ -165,10 +191,39 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool>(
         let d_nn = (a2[f] - a1[f]) * inv_dn;
         let d_tn = (b2[f] - b1[f]) * inv_dn;
         let d_na = (ahead1[f] + ahead2[f] - behind1[f] - behind2[f]) * quarter_inv_da;
-        out_h[f] = R::HALF * (ql + qr - a * (hr2 - hl2));
-        out_n[f] = R::HALF
-            * (ql * ul + half_g * hl2 * hl2 + qr * ur + half_g * hr2 * hr2 - a * (qr - ql))
-            - k * d_nn;
-        out_t[f] = R::HALF * (ql * vl + qr * vr - a * (pr - pl)) - k * R::HALF * (d_na + d_tn);
+        let viscous_n = k * d_nn;
+        let viscous_t = k * R::HALF * (d_na + d_tn);
+        let (pressure_l, pressure_r) = (half_g * hl2 * hl2, half_g * hr2 * hr2);
+        if FLUX == KT {
+            let a = (ul.abs() + cl).max(ur.abs() + cr);
+            let a = R::select(rigid, R::ZERO, a);
+            out_h[f] = R::HALF * (ql + qr - a * (hr2 - hl2));
+            out_n[f] =
+                R::HALF * (ql * ul + pressure_l + qr * ur + pressure_r - a * (qr - ql)) - viscous_n;
+            out_t[f] = R::HALF * (ql * vl + qr * vr - a * (pr - pl)) - viscous_t;
+        } else {
+            // One-sided local speeds (KNP 2001): H = w⁻F(U⁻) + w⁺F(U⁺) + d (U⁺ − U⁻) with
+            // w⁻ = a⁺/(a⁺ − a⁻), w⁺ = −a⁻/(a⁺ − a⁻), d = a⁺a⁻/(a⁺ − a⁻); the central average
+            // where both speeds vanish (a rigid or dry face), as Kurganov–Tadmor there.
+            let a_plus = R::select(rigid, R::ZERO, (ul + cl).max(ur + cr).max(R::ZERO));
+            let a_minus = R::select(rigid, R::ZERO, (ul - cl).min(ur - cr).min(R::ZERO));
+            let spread = a_plus - a_minus;
+            let moving = spread > R::ZERO;
+            let inv = R::ONE / R::select(moving, spread, R::ONE);
+            let w_l = R::select(moving, a_plus * inv, R::HALF);
+            let w_r = R::select(moving, R::ZERO - a_minus * inv, R::HALF);
+            let d = a_plus * a_minus * inv;
+            let mass = w_l * ql + w_r * qr + d * (hr2 - hl2);
+            out_h[f] = mass;
+            out_n[f] = w_l * (ql * ul + pressure_l) + w_r * (qr * ur + pressure_r) + d * (qr - ql)
+                - viscous_n;
+            out_t[f] = if FLUX == CU_CONTACT {
+                // The tangential velocity is carried by the mass flux from its upwind side,
+                // so the shear wave (a contact) gets no numerical diffusion.
+                mass * R::select(mass >= R::ZERO, vl, vr) - viscous_t
+            } else {
+                w_l * (ql * vl) + w_r * (qr * vr) + d * (pr - pl) - viscous_t
+            };
+        }
     }
 }
