@@ -7,9 +7,10 @@ use serde::Serialize;
 
 use crate::config::CpuArgs;
 use crate::scenario::{InitialSpec, PAPER_MAX_TIME_STEP_S, Scenario};
+use crate::solver::config::FluxScheme;
 use crate::solver::{CpuLevel, Solver};
 
-/// `chuteflow bench [--cells-x 1200] [--cells-y 360] [--steps 200] [--threads 1,2] [--json]`.
+/// `chuteflow bench [--cells-x 1200] [--cells-y 360] [--steps 200] [--threads 1,2] [--flux F] [--json]`.
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
     /// Grid columns; a comma-separated list runs each (paired with --cells-y).
@@ -24,6 +25,9 @@ pub struct BenchArgs {
     /// Solver thread counts to measure.
     #[arg(long, value_delimiter = ',', default_value = "1,2")]
     pub threads: Vec<usize>,
+    /// Face flux (`numerics.flux`): kurganov_tadmor, central_upwind or central_upwind_contact.
+    #[arg(long, default_value = "kurganov_tadmor", value_parser = parse_flux)]
+    pub flux: FluxScheme,
     /// Print one JSON object per configuration.
     #[arg(long)]
     pub json: bool,
@@ -38,6 +42,7 @@ pub struct BenchResult {
     pub cells_y: usize,
     pub threads: usize,
     pub steps: u64,
+    pub flux: FluxScheme,
     /// The solver's CPU level (`x86-64-v4`, …).
     pub cpu_level: &'static str,
     pub cell_steps_per_s: f64,
@@ -64,9 +69,11 @@ pub fn measure(
     cells_y: usize,
     threads: usize,
     steps: u64,
+    flux: FluxScheme,
     level: CpuLevel,
 ) -> anyhow::Result<BenchResult> {
-    let cfg = bench_scenario(cells_x, cells_y).solver_config();
+    let mut cfg = bench_scenario(cells_x, cells_y).solver_config();
+    cfg.numerics.flux = flux;
     let mut solver = Solver::<f32>::with_threads(&cfg, threads)?;
     solver.set_cpu_level(level)?;
     // The kernel's throughput: no static tile is skipped (there would be few here anyway).
@@ -81,6 +88,7 @@ pub fn measure(
         cells_y,
         threads,
         steps,
+        flux,
         cpu_level: level.name(),
         cell_steps_per_s: cell_steps / secs,
         ns_per_cell_step: secs * 1e9 / cell_steps,
@@ -127,7 +135,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     }
     for (nx, ny) in pairs {
         for &threads in &args.threads {
-            let r = measure(nx, ny, threads, args.steps, level)?;
+            let r = measure(nx, ny, threads, args.steps, args.flux, level)?;
             if args.json {
                 println!("{}", serde_json::to_string(&r)?);
             } else {
@@ -145,6 +153,11 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// A face flux by its scenario name.
+fn parse_flux(name: &str) -> Result<FluxScheme, String> {
+    serde_json::from_value(serde_json::Value::String(name.into())).map_err(|e| e.to_string())
 }
 
 /// The CPU levels this machine supports, comma-separated.

@@ -38,6 +38,8 @@ export function summaryRows(s) {
   rows.push(['snapshots', `every ${fmt(sch.snapshot_interval_s)} s`]);
   rows.push(['initial state', (s.initial && s.initial.type || '—').replace(/_/g, ' ')]);
   rows.push(['time step', num.max_time_step_s === null ? `CFL ${fmt(num.cfl)}, no cap` : `CFL ${fmt(num.cfl)}, capped at ${fmt(num.max_time_step_s)} s`]);
+  const fluxNames = { kurganov_tadmor: 'Kurganov–Tadmor (the paper’s)', central_upwind: 'central-upwind', central_upwind_contact: 'central-upwind, contact-preserving' };
+  if (num.flux) rows.push(['face flux', fluxNames[num.flux] || num.flux]);
   return rows;
 }
 

@@ -97,7 +97,7 @@ const fn m(column: &'static str, path: &'static [&'static str]) -> Metric {
 }
 
 /// The metric columns, in table order. Ratios follow their pair (simulated / theory).
-const METRICS: [Metric; 19] = [
+const METRICS: [Metric; 20] = [
     m("froude", &["inflow", "froude"]),
     m("inflow_thickness_m", &["inflow", "thickness_m"]),
     m("dead_zone_length_m", &["steady", "dead_zone_length_m"]),
@@ -129,6 +129,10 @@ const METRICS: [Metric; 19] = [
     ),
     m("h_stop_m", &["theory", "h_stop_m"]),
     m(
+        "theory_drained_deposit_thickness_m",
+        &["theory", "drained_deposit_thickness_m"],
+    ),
+    m(
         "mass_balance_relative_error",
         &["mass_balance", "relative_error"],
     ),
@@ -136,7 +140,7 @@ const METRICS: [Metric; 19] = [
 ];
 
 /// (ratio column, numerator column, denominator column).
-const RATIOS: [(&str, &str, &str); 4] = [
+const RATIOS: [(&str, &str, &str); 5] = [
     (
         "dead_zone_ratio",
         "dead_zone_length_m",
@@ -152,6 +156,11 @@ const RATIOS: [(&str, &str, &str); 4] = [
         "deposit_far_field_ratio",
         "deposit_far_field_thickness_m",
         "h_stop_m",
+    ),
+    (
+        "deposit_drained_ratio",
+        "deposit_far_field_thickness_m",
+        "theory_drained_deposit_thickness_m",
     ),
 ];
 
