@@ -29,10 +29,15 @@ GRAIN_DIAMETER_M = 3.5e-4  # masonry sand (paper table 1)
 GRAVITY = 9.81
 
 
-def load(run_dir):
+def load(run_dir, deposit=False):
+    """(scenario, result, fields) of a run: its steady state, or with `deposit` its final
+    deposit (the `deposit_*.npy` fields)."""
     d = Path(run_dir)
     scenario = json.loads((d / "scenario.json").read_text())
     result = json.loads((d / "result.json").read_text())
+    if deposit:
+        fields = {k: np.load(d / f"deposit_{k}.npy") for k in ("h", "u", "v", "static")}
+        return scenario, result, fields
     snaps = sorted((d / "snapshots").glob("*_h.npy"))
     schedule = scenario["schedule"]
     steady = snaps[-1]
@@ -51,7 +56,7 @@ def block(scenario):
     return next(o for o in scenario["obstacles"] if o["type"] == "rectangle")
 
 
-def thickness_figure(prefix, runs):
+def thickness_figure(prefix, runs, what="Steady thickness"):
     fig, axes = plt.subplots(1, len(runs), figsize=(4.2 * len(runs) + 1.2, 4.4), squeeze=False)
     vmax = max(f["h"].max() for _, (_, _, f) in runs) * 1e3
     cmap = plt.get_cmap("viridis").copy()
@@ -76,13 +81,13 @@ def thickness_figure(prefix, runs):
         steady = result["steady"]
         dz = steady["dead_zone_length_m"]
         vac = steady["vacuum_length_m"]
-        ax.set_title(f"{label}\nL_dz {dz * 100:.2f} cm, vacuum {vac * 100:.1f} cm" if dz and vac
-                     else label, fontsize=9)
+        ax.set_title(f"{label}\nL_dz {dz * 100:.2f} cm, vacuum {vac * 100:.1f} cm"
+                     if dz and vac and what.startswith("Steady") else label, fontsize=9)
     axes[0][0].set_ylabel("y across (m)")
     bar = fig.colorbar(im, ax=axes[0].tolist(), extend="min", shrink=0.85)
     bar.set_label("thickness h (mm); light purple: grain-free (h < d)")
     s0 = runs[0][1][0]
-    fig.suptitle(f"Steady thickness, ζ = {s0['slope_deg']}°, Fr = {s0['inflow']['froude']}: "
+    fig.suptitle(f"{what}, ζ = {s0['slope_deg']}°, Fr = {s0['inflow']['froude']}: "
                  "contours every 1 mm, static region outlined white, block grey", fontsize=10)
     fig.savefig(f"{prefix}_thickness.png", dpi=130, bbox_inches="tight")
     plt.close(fig)
@@ -115,7 +120,7 @@ def centreline_figure(prefix, runs):
     axes[1].set_ylabel("|u| (m/s)")
     axes[2].set_ylabel("Fr")
     axes[2].set_xlabel("x − x_face (m), centre line ahead of the block")
-    axes[2].set_xlim(-0.15, 0.0)
+    axes[2].set_xlim(-max(0.15, 2.2 * theory["dead_zone_length_m"]), 0.0)
     axes[0].legend(fontsize=8)
     s0 = runs[0][1][0]
     fig.suptitle(f"Centre line, ζ = {s0['slope_deg']}°, Fr = {s0['inflow']['froude']}", fontsize=10)

@@ -132,7 +132,7 @@ def report(args):
             runs = [(f"{'KT' if fl == 'kurganov_tadmor' else 'contact CU'} {lv} mm",
                      flux_figures.load(run_dir(args.dir, case, lv, fl)))
                     for fl, lv in [("kurganov_tadmor", "3.33"), ("central_upwind_contact", "3.33"),
-                                   ("central_upwind_contact", "0.83")]
+                                   ("kurganov_tadmor", "0.83"), ("central_upwind_contact", "0.83")]
                     if steady(args.dir, case, lv, fl)]
             prefix = str(Path(args.img) / f"flux_{case}")
             flux_figures.thickness_figure(prefix, runs)
