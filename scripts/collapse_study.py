@@ -143,22 +143,28 @@ def compact(s):
     return "\n".join(lines)
 
 
-def member(args):
-    """Member k of a zip study as a scenario for `chuteflow run` (which also writes the time
-    series the steadiness check needs), optionally with a different end time or domain."""
-    s = json.loads(Path(args.study).read_text())
-    sc = json.loads(json.dumps(s["base"]))
-    for v in s["vary"]:
+def zip_member(study, k):
+    """Member k of the zip study `study` (parsed JSON): its base with every varied pointer
+    set to its k-th value."""
+    sc = json.loads(json.dumps(study["base"]))
+    for v in study["vary"]:
         parts = v["pointer"].strip("/").split("/")
         node = sc
         for p in parts[:-1]:
             node = node[int(p)] if isinstance(node, list) else node[p]
         last = parts[-1]
-        val = v["values"][args.k]
+        val = v["values"][k]
         if isinstance(node, list):
             node[int(last)] = val
         else:
             node[last] = val
+    return sc
+
+
+def member(args):
+    """Member k of a zip study as a scenario for `chuteflow run` (which also writes the time
+    series the steadiness check needs), optionally with a different end time or domain."""
+    sc = zip_member(json.loads(Path(args.study).read_text()), args.k)
     if args.end:
         sc["schedule"]["end_time_s"] = args.end
     if args.full_domain:

@@ -15,11 +15,13 @@ with disjoint --levels/--fluxes. `report` prints the markdown tables of docs/val
 matplotlib needed for those only).
 """
 import argparse
-import copy
 import json
 import math
 import subprocess
+from functools import lru_cache
 from pathlib import Path
+
+from collapse_study import zip_member
 
 ROOT = Path(__file__).resolve().parent.parent
 COLLAPSE = ROOT / "examples" / "studies" / "collapse.json"
@@ -36,19 +38,7 @@ QUANTITIES = [
 
 
 def scenario(case, level, flux):
-    study = json.loads(COLLAPSE.read_text())
-    doc = copy.deepcopy(study["base"])
-    k = CASES[case]
-    for v in study["vary"]:
-        parts = v["pointer"].strip("/").split("/")
-        d = doc
-        for p in parts[:-1]:
-            d = d[int(p)] if isinstance(d, list) else d[p]
-        last = parts[-1]
-        if isinstance(d, list):
-            d[int(last)] = v["values"][k]
-        else:
-            d[last] = v["values"][k]
+    doc = zip_member(json.loads(COLLAPSE.read_text()), CASES[case])
     dom = doc["domain"]
     dom["cells_x"] = round(dom["length_m"] * CELLS_PER_M[level])
     dom["cells_y"] = round(dom["width_m"] * CELLS_PER_M[level])
@@ -76,7 +66,9 @@ def run(args):
                 print(d, flush=True)
 
 
+@lru_cache(maxsize=None)
 def steady(out, case, level, flux):
+    """(steady, theory, run) groups of a run's result.json, or None if it has not run; read once."""
     p = run_dir(out, case, level, flux) / "result.json"
     if not p.exists():
         return None
