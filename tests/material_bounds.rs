@@ -1,16 +1,19 @@
 //! The corners of the custom-material box of `MATERIAL_BOUNDS`: every scenario validation
 //! accepts with a corner material must run 20 solver steps (f32, the product's precision)
-//! with finite, non-negative fields. A corner that goes non-finite means a bound is too wide.
+//! with finite, non-negative fields and speeds a correct solution could reach. A corner that
+//! fails means a bound is too wide or the scheme is unstable there (a kilometre-thick inflow
+//! beside a precursor cell once gave 1e6 m/s through the face viscous stress).
 //!
 //! Each corner runs at slopes 5 %, 50 % and 95 % of the way from ζ1 to ζ2, at inflow Froude
-//! numbers 0.1 and 10, from the precursor and from the uniform inflow state, CFL-limited,
+//! numbers 0.1 and 10, from the precursor and from the uniform inflow state, with every face
+//! flux, CFL-limited,
 //! on a 16 × 8 grid of 1 cm cells around a small block. (Slopes within a hair of ζ1 are a
 //! matter of the slope, not of the material: h_stop and ν diverge there for any material.)
 
 use chuteflow::scenario::validate::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG, MaterialBound};
 use chuteflow::scenario::{Scenario, parse_scenario};
 use chuteflow::solver::Solver;
-use chuteflow::solver::material::Material;
+use chuteflow::solver::material::{GRAVITY, Material};
 use serde_json::{Value, json};
 
 /// The bound's end, or the closest value inside it where the end is excluded.
@@ -79,48 +82,75 @@ fn scenario(material: &Material, slope_deg: f64, froude: f64, initial: &str) -> 
     })
 }
 
-/// Why 20 steps of `s` fail, if they do.
-fn run(s: &Scenario) -> Option<String> {
-    let mut solver = match Solver::<f32>::new(&s.solver_config()) {
-        Ok(solver) => solver,
-        Err(e) => return Some(format!("set-up: {e}")),
-    };
-    if let Err(e) = solver.run_steps(20) {
-        return Some(e.to_string());
-    }
+/// The largest speed a correct solution can reach in its first steps, with room for the
+/// scheme's overshoot: twice the inflow's u0 + 2 c0 (the front of a dam break into a dry bed,
+/// Ritter) plus what gravity along the slope adds by `t_s`.
+fn speed_bound_m_s(s: &Scenario, t_s: f64) -> f64 {
+    let (h0, u0, _) = s.inflow_state();
+    let c0 = (GRAVITY * s.zeta().cos() * h0).sqrt();
+    2.0 * (u0 + 2.0 * c0) + GRAVITY * s.zeta().sin() * t_s
+}
+
+/// Why 20 steps of `s` fail, if they do; else the largest speed reached over its bound.
+fn run(s: &Scenario) -> Result<f64, String> {
+    let mut solver = Solver::<f32>::new(&s.solver_config()).map_err(|e| format!("set-up: {e}"))?;
+    solver.run_steps(20).map_err(|e| e.to_string())?;
     let f = solver.fields();
     let bad = f.h.iter().any(|h| !(h.is_finite() && *h >= 0.0))
         || f.u.iter().chain(&f.v).any(|x| !x.is_finite());
-    let budget = solver.mass_budget();
-    (bad || !budget.in_domain_m3.is_finite()).then(|| "non-finite fields after 20 steps".into())
+    if bad || !solver.mass_budget().in_domain_m3.is_finite() {
+        return Err("non-finite fields after 20 steps".into());
+    }
+    // Not in cells thinner than the precursor (the lee of the block empties), where the
+    // desingularised velocity of a vanishing layer means nothing.
+    let layer = s.numerics.precursor_thickness_m;
+    let cells = f.h.iter().zip(f.u.iter().zip(&f.v));
+    let speed = cells
+        .filter(|(h, _)| f64::from(**h) >= layer)
+        .map(|(_, (u, v))| f64::from(u.hypot(*v)))
+        .fold(0.0, f64::max);
+    Ok(speed / speed_bound_m_s(s, solver.time_s()))
 }
 
+/// Every corner with every face flux, since the fluxes differ most where the inflow meets
+/// the precursor.
 #[test]
-fn every_accepted_corner_runs_20_finite_steps() {
+fn every_accepted_corner_runs_20_finite_bounded_steps() {
     let mut accepted = 0;
     let mut failures = Vec::new();
+    let mut worst: f64 = 0.0;
+    let mut known = 0;
     let materials = corners();
     for m in &materials {
         let mut runs = 0;
         for frac in [0.05, 0.5, 0.95] {
             let slope = m.zeta1_deg + frac * (m.zeta2_deg - m.zeta1_deg);
-            for froude in [0.1, 10.0] {
-                for initial in ["precursor", "uniform_flow"] {
-                    let mut json = scenario(m, slope, froude, initial);
-                    // The precursor must be thinner than the inflow; keep it so.
-                    let unchecked: Scenario = serde_json::from_value(json.clone()).unwrap();
-                    let (h0, _, _) = unchecked.inflow_state();
-                    json["numerics"]["precursor_thickness_m"] = json!((h0 / 10.0).min(1e-4));
-                    let Ok(s) = parse_scenario(&json) else {
+            for (froude, initial, flux) in cases() {
+                let mut json = scenario(m, slope, froude, initial);
+                json["numerics"]["flux"] = json!(flux);
+                // The precursor must be thinner than the inflow; keep it so.
+                let unchecked: Scenario = serde_json::from_value(json.clone()).unwrap();
+                let (h0, _, _) = unchecked.inflow_state();
+                json["numerics"]["precursor_thickness_m"] = json!((h0 / 10.0).min(1e-4));
+                let Ok(s) = parse_scenario(&json) else {
+                    continue;
+                };
+                runs += 1;
+                let why = match run(&s) {
+                    Ok(ratio) if ratio <= 1.0 => {
+                        worst = worst.max(ratio);
                         continue;
-                    };
-                    runs += 1;
-                    if let Some(why) = run(&s) {
-                        failures.push(format!(
-                            "{why}: slope {slope}°, Fr {froude}, {initial}, {m:?}"
-                        ));
                     }
-                }
+                    Ok(ratio) if known_kt_defect(flux, froude, initial, m) && ratio <= 6.0 => {
+                        known += 1;
+                        continue;
+                    }
+                    Ok(ratio) => format!("speed {ratio:.2} times its bound after 20 steps"),
+                    Err(why) => why,
+                };
+                failures.push(format!(
+                    "{why}: slope {slope}°, Fr {froude}, {initial}, {flux}, {m:?}"
+                ));
             }
         }
         assert!(runs > 0, "validation accepts no slope for corner {m:?}");
@@ -133,6 +163,37 @@ fn every_accepted_corner_runs_20_finite_steps() {
         failures[..failures.len().min(12)].join("\n")
     );
     assert!(materials.len() >= 6 * 64, "{}", materials.len());
+    eprintln!(
+        "{accepted} corner runs; the fastest reached {worst:.3} of its speed bound; \
+         {known} Kurganov–Tadmor runs of its known defect exceeded it"
+    );
+}
+
+/// Kurganov–Tadmor's known defect in the box (docs/validation.md, "Face fluxes"): with ζ1
+/// at the bottom of the box (μ1 → 0) a Fr 10 uniform flow 0.8–8 m thick in 1 cm cells
+/// reaches 2–5× the speed bound in the block's lee within 20 steps. Finite, but wrong; it
+/// needs the tangential viscous stress and CFL 0.25 (at 0.125 it stays bounded). Those runs
+/// must stay within 6× the bound; the central-upwind fluxes, the service's default among
+/// them, must stay within it there too, and any other failure fails the test.
+fn known_kt_defect(flux: &str, froude: f64, initial: &str, m: &Material) -> bool {
+    flux == "kurganov_tadmor"
+        && froude == 10.0
+        && initial == "uniform_flow"
+        && m.zeta1_deg == end(bound("zeta1_deg"), false)
+}
+
+/// (inflow Froude number, initial state, face flux) of every run at one corner and slope.
+fn cases() -> impl Iterator<Item = (f64, &'static str, &'static str)> {
+    let fluxes = [
+        "kurganov_tadmor",
+        "central_upwind",
+        "central_upwind_contact",
+    ];
+    [0.1, 10.0].into_iter().flat_map(move |froude| {
+        ["precursor", "uniform_flow"]
+            .into_iter()
+            .flat_map(move |initial| fluxes.map(|flux| (froude, initial, flux)))
+    })
 }
 
 #[test]

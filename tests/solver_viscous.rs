@@ -52,7 +52,7 @@ fn one_step(viscosity: bool) -> ((Vec<f64>, Vec<f64>), f64) {
 }
 
 /// dt · [∇·(ν h^{3/2} D)] of the initial fields at every cell: fluxes through each face with
-/// h_f the mean of its two cells, normal derivatives from the two cells, derivatives along the
+/// h_f^{3/2} = √(mean) × (harmonic mean) of its two cells, normal derivatives from the two cells, derivatives along the
 /// face from the four cells around it (numerics notes §3.6), periodic in x and y.
 fn reference(nu: f64) -> (Vec<f64>, Vec<f64>) {
     let at = |i: isize, j: isize| {
@@ -60,8 +60,9 @@ fn reference(nu: f64) -> (Vec<f64>, Vec<f64>) {
         initial(i as usize, j as usize)
     };
     let k = |a: (f64, f64, f64), b: (f64, f64, f64)| {
-        let hf = 0.5 * (a.0 + b.0);
-        nu * hf * hf.sqrt()
+        let mean = 0.5 * (a.0 + b.0);
+        let harmonic = a.0 * b.0 / mean;
+        nu * mean.sqrt() * harmonic
     };
     // Face fluxes (x-momentum, y-momentum) through the x-face west of cell (i, j)...
     let x_face = |i: isize, j: isize| {

@@ -58,9 +58,12 @@ pub enum InitialState {
 
 /// Explicit stability limit of the viscous term ∇·(ν h^{3/2} D) (numerics notes §5): the
 /// largest stable step (s) for the finest cell spacing (m), ν of (2.11) and the thickest
-/// layer (m).
+/// layer (m). The face coefficient ν √h̄ H (kernel `flux.rs`) is at most √2 ν √h_max h_i
+/// for cell i, so its velocity diffusivity is at most √2 ν √h_max through each of its four
+/// faces; dt below Δ²/(4√2 ν √h_max) keeps every cell's Gershgorin disc inside the stable
+/// region, a thin cell at a front included.
 pub fn viscous_step_limit_s(min_spacing_m: f64, nu: f64, h_max_m: f64) -> f64 {
-    min_spacing_m.powi(2) / (4.0 * nu * h_max_m.sqrt())
+    min_spacing_m.powi(2) / (4.0 * std::f64::consts::SQRT_2 * nu * h_max_m.sqrt())
 }
 
 /// The explicit limits on one time step of the scheme (numerics notes §5): the CFL condition

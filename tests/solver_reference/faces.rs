@@ -154,18 +154,19 @@ pub fn face_flux(
     let rigid = s.static_face_switch && at_rest(a) && at_rest(b);
     let [mass, normal_flux, tangential_flux] = central_flux(s, lo, hi, rigid);
 
-    // Viscous stress ν h_f^{3/2} (D_nn, D_nt) with h_f the mean of the two cells, from the
+    // Viscous stress ν h_f^{3/2} (D_nn, D_nt) with h_f^{3/2} = √(mean) × (harmonic mean) of
+    // the two cells (h_f^{3/2} to second order, bounded by the thinner side at a front), from the
     // cells' velocities (zero in solid cells): D_nn = ∂u_n/∂n, D_nt = ½ (∂u_n/∂a + ∂u_t/∂n),
     // ∂/∂a along the face from the four cells around it. None through a wall face (free slip).
     let velocity = |k: isize, l: isize| {
         let (c, _) = at(k, l);
         (s.velocity(c.h, c.n), s.velocity(c.h, c.t))
     };
-    let h_f = 0.5 * (a.h + b.h);
-    let k = if a_solid || b_solid {
+    let (mean, harmonic) = (0.5 * (a.h + b.h), 2.0 * a.h * b.h / (a.h + b.h));
+    let k = if a_solid || b_solid || mean == 0.0 {
         0.0
     } else {
-        s.nu * h_f.powf(1.5)
+        s.nu * mean.sqrt() * harmonic
     };
     let (un_lo, ut_lo) = velocity(-1, 0);
     let (un_hi, ut_hi) = velocity(0, 0);

@@ -181,10 +181,14 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool, const FLUX: u8>(
             & (t1[f] == R::ZERO)
             & (n2[f] == R::ZERO)
             & (t2[f] == R::ZERO);
-        // Viscous stress ν h_f^{3/2} (D_nn, D_nt) from the cell velocities; none through a
-        // face touching a solid cell (free-slip, stress-free walls).
-        let hf = R::HALF * (h1[f] + h2[f]);
-        let mut k = c.nu * hf * hf.sqrt();
+        // Viscous stress ν h_f^{3/2} (D_nn, D_nt) from the cell velocities, with
+        // h_f^{3/2} = √h̄ · H (h̄ the two cells' mean, H = h1 h2/h̄ their harmonic mean):
+        // h̄^{3/2} to second order where they are alike, but at most √2 h_i √h_j on either
+        // side i at a front, so a precursor cell beside a thick flow stays inside the explicit
+        // limit (`viscous_step_limit_s`). None through a face touching a solid cell
+        // (free-slip, stress-free walls).
+        let mean = R::HALF * (h1[f] + h2[f]);
+        let mut k = c.nu * h1[f] * h2[f] / mean.max(eps2).sqrt();
         if MASKED {
             k = k * s1[f] * s2[f];
         }
