@@ -1694,7 +1694,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, flux: central_upwind_contact, convergence_levels: 1 }
+      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, flux: kurganov_tadmor, convergence_levels: 1 }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -1716,14 +1716,15 @@ components:
         flux:
           type: string
           enum: [kurganov_tadmor, central_upwind, central_upwind_contact]
-          default: central_upwind_contact
+          default: kurganov_tadmor
           description: >-
-            The face flux: central_upwind_contact (the default: central-upwind with the
-            tangential momentum carried by the mass flux from its upwind side, so shear layers
-            such as a dead zone's edge are not smeared; at 3.33 mm cells the dead zone is
-            7–12 % short of the 0.83 mm value); kurganov_tadmor (KT2000, the paper's; 20–24 %
-            short at 3.33 mm); central_upwind (Kurganov, Noelle & Petrova 2001: one-sided local
-            speeds only). All keep static piles exactly at rest.
+            The face flux: kurganov_tadmor (KT2000, the paper's, the default);
+            central_upwind_contact (central-upwind with the tangential momentum carried by the
+            mass flux from its upwind side, so shear layers such as a dead zone's edge are not
+            smeared: at 3.33 mm cells the dead zone is 7–12 % short of the 0.83 mm value where
+            kurganov_tadmor is 20–24 % short, but its f32 and f64 runs disagree more, by
+            2.8 % on the stagnation thickness of a 4.2 mm-cell case); central_upwind (Kurganov, Noelle & Petrova 2001: one-sided local speeds
+            only). All keep static piles exactly at rest.
         convergence_levels:
           type: integer
           minimum: 1

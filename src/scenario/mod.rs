@@ -117,8 +117,7 @@ pub struct NumericsSpec {
     pub deposit_max_time_step_s: Option<f64>,
     pub precursor_thickness_m: f64,
     pub limiter_theta: f64,
-    /// The face flux (numerics notes §3.3); by default the contact-preserving central-upwind
-    /// one, `kurganov_tadmor` for the paper's.
+    /// The face flux (numerics notes §3.3); Kurganov–Tadmor, the paper's, by default.
     pub flux: FluxScheme,
     /// Grids the scenario is solved on for its grid-convergence estimate: 1 = this grid
     /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
@@ -178,12 +177,12 @@ impl Default for ScheduleSpec {
 pub const PAPER_MAX_TIME_STEP_S: f64 = 1e-4;
 
 impl Default for NumericsSpec {
-    /// The solver's defaults, but CFL-limited steps (the static balance is exact here, so
-    /// the paper's cap is not needed) and the contact-preserving central-upwind flux (at
-    /// 3.33 mm cells its dead zone is 7–12 % short of the 0.83 mm value where the paper's
-    /// Kurganov–Tadmor flux is 20–24 % short: docs/validation.md, "Face fluxes"). Issue 13;
-    /// the solver's own `Numerics` keeps the paper's set-up, which its tests against the
-    /// paper use, and `"flux": "kurganov_tadmor"` is one setting away.
+    /// The solver's defaults, but CFL-limited steps: the static balance is exact here, so
+    /// the paper's cap is not needed (issue 13; the solver's own `Numerics` keeps the paper's
+    /// set-up, which its tests against the paper use). The face flux stays the paper's
+    /// Kurganov–Tadmor: the contact-preserving one is more faithful at coarse cells, but its
+    /// f32 and f64 runs disagree beyond `tests/solver_precision.rs`'s 0.5 % (docs/validation.md,
+    /// "Face fluxes").
     fn default() -> Self {
         let n = Numerics::default();
         NumericsSpec {
@@ -192,7 +191,7 @@ impl Default for NumericsSpec {
             deposit_max_time_step_s: n.deposit_max_time_step_s,
             precursor_thickness_m: n.precursor_thickness_m,
             limiter_theta: n.limiter_theta,
-            flux: FluxScheme::CentralUpwindContact,
+            flux: n.flux,
             convergence_levels: 1,
         }
     }
