@@ -93,9 +93,14 @@ async fn disk_full_during_a_run_pauses_and_resumes() {
         done["resumed_from_s"].as_f64().is_some_and(|t| t > 0.0),
         "{done}"
     );
+    // Requeued and claimed again: a second "job started". (Its `accepted` spell between the
+    // two can be shorter than the 50 ms polls above, so the statuses seen may skip it.)
+    let starts = server.log_lines("job started");
+    let starts = starts.iter().filter(|l| l.contains(&id)).count();
     assert!(
-        seen.iter().any(|s| s == "accepted"),
-        "the job was requeued: {seen:?}"
+        starts >= 2,
+        "the job was not requeued and claimed again: {starts} starts, statuses {seen:?}\n{}",
+        server.log_text()
     );
     drop(server);
 }
