@@ -1723,8 +1723,9 @@ components:
             mass flux from its upwind side, so shear layers such as a dead zone's edge are not
             smeared: at 3.33 mm cells the dead zone is 7–12 % short of the 0.83 mm value where
             kurganov_tadmor is 20–24 % short, but its f32 and f64 runs disagree more, by
-            2.8 % on the stagnation thickness of a 4.2 mm-cell case); central_upwind (Kurganov, Noelle & Petrova 2001: one-sided local speeds
-            only). All keep static piles exactly at rest.
+            2.8 % on the stagnation thickness of a 4.2 mm-cell case); central_upwind
+            (Kurganov, Noelle & Petrova 2001: one-sided local speeds only). All keep static
+            piles exactly at rest.
         convergence_levels:
           type: integer
           minimum: 1

@@ -173,8 +173,8 @@ fn every_accepted_corner_runs_20_finite_bounded_steps() {
 /// at the bottom of the box (μ1 → 0) a Fr 10 uniform flow 0.8–8 m thick in 1 cm cells
 /// reaches 2–5× the speed bound in the block's lee within 20 steps. Finite, but wrong; it
 /// needs the tangential viscous stress and CFL 0.25 (at 0.125 it stays bounded). Those runs
-/// must stay within 6× the bound; the central-upwind fluxes, the service's default among
-/// them, must stay within it there too, and any other failure fails the test.
+/// must stay within 6× the bound; the central-upwind fluxes must stay within it there too,
+/// and any other failure fails the test.
 fn known_kt_defect(flux: &str, froude: f64, initial: &str, m: &Material) -> bool {
     flux == "kurganov_tadmor"
         && froude == 10.0

@@ -52,8 +52,9 @@ fn one_step(viscosity: bool) -> ((Vec<f64>, Vec<f64>), f64) {
 }
 
 /// dt · [∇·(ν h^{3/2} D)] of the initial fields at every cell: fluxes through each face with
-/// h_f^{3/2} = √(mean) × (harmonic mean) of its two cells, normal derivatives from the two cells, derivatives along the
-/// face from the four cells around it (numerics notes §3.6), periodic in x and y.
+/// h_f^{3/2} = √(mean) × (harmonic mean) of its two cells, normal derivatives from the two
+/// cells, derivatives along the face from the four cells around it (numerics notes §3.6),
+/// periodic in x and y.
 fn reference(nu: f64) -> (Vec<f64>, Vec<f64>) {
     let at = |i: isize, j: isize| {
         let (i, j) = (i.rem_euclid(NX as isize), j.rem_euclid(NY as isize));

@@ -155,8 +155,8 @@ pub fn face_flux(
     let [mass, normal_flux, tangential_flux] = central_flux(s, lo, hi, rigid);
 
     // Viscous stress ν h_f^{3/2} (D_nn, D_nt) with h_f^{3/2} = √(mean) × (harmonic mean) of
-    // the two cells (h_f^{3/2} to second order, bounded by the thinner side at a front), from the
-    // cells' velocities (zero in solid cells): D_nn = ∂u_n/∂n, D_nt = ½ (∂u_n/∂a + ∂u_t/∂n),
+    // the two cells (h_f^{3/2} to second order, bounded by the thinner side at a front), from
+    // the cells' velocities (zero in solid cells): D_nn = ∂u_n/∂n, D_nt = ½ (∂u_n/∂a + ∂u_t/∂n),
     // ∂/∂a along the face from the four cells around it. None through a wall face (free slip).
     let velocity = |k: isize, l: isize| {
         let (c, _) = at(k, l);
