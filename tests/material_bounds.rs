@@ -2,7 +2,8 @@
 //! accepts with a corner material must run 20 solver steps (f32, the product's precision)
 //! with finite, non-negative fields and speeds a correct solution could reach. A corner that
 //! fails means a bound is too wide or the scheme is unstable there (a kilometre-thick inflow
-//! beside a precursor cell once gave 1e6 m/s through the face viscous stress).
+//! beside a precursor cell once gave 1e6 m/s through the face viscous stress, and a face
+//! thickness near zero beside the block 4699 m/s through KT's diffusion speed).
 //!
 //! Each corner runs at slopes 5 %, 50 % and 95 % of the way from ζ1 to ζ2, at inflow Froude
 //! numbers 0.1 and 10, from the precursor and from the uniform inflow state, with every face
@@ -119,7 +120,6 @@ fn every_accepted_corner_runs_20_finite_bounded_steps() {
     let mut accepted = 0;
     let mut failures = Vec::new();
     let mut worst: f64 = 0.0;
-    let mut known = 0;
     let materials = corners();
     for m in &materials {
         let mut runs = 0;
@@ -141,10 +141,6 @@ fn every_accepted_corner_runs_20_finite_bounded_steps() {
                         worst = worst.max(ratio);
                         continue;
                     }
-                    Ok(ratio) if known_kt_defect(flux, froude, initial, m) && ratio <= 6.0 => {
-                        known += 1;
-                        continue;
-                    }
                     Ok(ratio) => format!("speed {ratio:.2} times its bound after 20 steps"),
                     Err(why) => why,
                 };
@@ -163,23 +159,7 @@ fn every_accepted_corner_runs_20_finite_bounded_steps() {
         failures[..failures.len().min(12)].join("\n")
     );
     assert!(materials.len() >= 6 * 64, "{}", materials.len());
-    eprintln!(
-        "{accepted} corner runs; the fastest reached {worst:.3} of its speed bound; \
-         {known} Kurganov–Tadmor runs of its known defect exceeded it"
-    );
-}
-
-/// Kurganov–Tadmor's known defect in the box (docs/validation.md, "Face fluxes"): with ζ1
-/// at the bottom of the box (μ1 → 0) a Fr 10 uniform flow 0.8–8 m thick in 1 cm cells
-/// reaches 2–5× the speed bound in the block's lee within 20 steps. Finite, but wrong; it
-/// needs the tangential viscous stress and CFL 0.25 (at 0.125 it stays bounded). Those runs
-/// must stay within 6× the bound; the central-upwind fluxes must stay within it there too,
-/// and any other failure fails the test.
-fn known_kt_defect(flux: &str, froude: f64, initial: &str, m: &Material) -> bool {
-    flux == "kurganov_tadmor"
-        && froude == 10.0
-        && initial == "uniform_flow"
-        && m.zeta1_deg == end(bound("zeta1_deg"), false)
+    eprintln!("{accepted} corner runs; the fastest reached {worst:.3} of its speed bound");
 }
 
 /// (inflow Froude number, initial state, face flux) of every run at one corner and slope.

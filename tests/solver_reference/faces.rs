@@ -91,11 +91,15 @@ fn face_states(theta: f64, cells: [Option<Local>; 4]) -> (Local, Local) {
 
 /// KT central flux [mass, normal momentum, tangential momentum] between the states `lo` and
 /// `hi`: ½ (F(lo) + F(hi)) − ½ a (U(hi) − U(lo)), a = max(|u| + √(g h cos ζ)) of the two
-/// sides, with u desingularised and the momenta recomputed as h·u (KP2007); a = 0 at a
-/// `rigid` face (both cells at rest: the static-face switch).
-fn central_flux(s: &Scheme, lo: Local, hi: Local, rigid: bool) -> [f64; 3] {
+/// sides, with u desingularised, each component bounded by `caps` (the larger of the two
+/// cells' speeds in it), and the momenta recomputed as h·u (KP2007); a = 0 at a `rigid` face
+/// (both cells at rest: the static-face switch).
+fn central_flux(s: &Scheme, lo: Local, hi: Local, rigid: bool, caps: (f64, f64)) -> [f64; 3] {
+    let bounded = |x: f64, cap: f64| x.clamp(-cap, cap);
     let (u_lo, v_lo) = (s.velocity(lo.h, lo.n), s.velocity(lo.h, lo.t));
     let (u_hi, v_hi) = (s.velocity(hi.h, hi.n), s.velocity(hi.h, hi.t));
+    let (u_lo, u_hi) = (bounded(u_lo, caps.0), bounded(u_hi, caps.0));
+    let (v_lo, v_hi) = (bounded(v_lo, caps.1), bounded(v_hi, caps.1));
     let (q_lo, q_hi) = (lo.h * u_lo, hi.h * u_hi);
     let (p_lo, p_hi) = (lo.h * v_lo, hi.h * v_hi);
     let speed = |u: f64, h: f64| u.abs() + (s.g_cos * h).sqrt();
@@ -152,7 +156,10 @@ pub fn face_flux(
     let ((a, a_solid), (b, b_solid)) = (at(-1, 0), at(0, 0));
     let at_rest = |c: Local| c.n == 0.0 && c.t == 0.0;
     let rigid = s.static_face_switch && at_rest(a) && at_rest(b);
-    let [mass, normal_flux, tangential_flux] = central_flux(s, lo, hi, rigid);
+    let speed_of = |c: Local| (s.velocity(c.h, c.n).abs(), s.velocity(c.h, c.t).abs());
+    let ((na, ta), (nb, tb)) = (speed_of(a), speed_of(b));
+    let [mass, normal_flux, tangential_flux] =
+        central_flux(s, lo, hi, rigid, (na.max(nb), ta.max(tb)));
 
     // Viscous stress ν h_f^{3/2} (D_nn, D_nt) with h_f^{3/2} = √(mean) × (harmonic mean) of
     // the two cells (h_f^{3/2} to second order, bounded by the thinner side at a front), from

@@ -171,6 +171,15 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool, const FLUX: u8>(
         let wl = hl2 * br * two_over;
         let wr = hr2 * bl * two_over;
         let (ul, vl, ur, vr) = (nl2 * wl, tl2 * wl, nr2 * wr, tr2 * wr);
+        // Face velocities within the two cells' speeds, component by component: where a
+        // limited slope takes a face thickness near zero but not its momentum (beside a wall,
+        // at a front), n/h would exceed every speed around it, and KT's diffusion speed
+        // a = |u| + c with it (a 0.06 m face of a 0.48 m cell beside a block: 4699 m/s from
+        // cells at 542 m/s). The bound is symmetric, so a wall's mirror state stays a mirror.
+        let (u_cap, v_cap) = (a1[f].abs().max(a2[f].abs()), b1[f].abs().max(b2[f].abs()));
+        let bounded = |x: R, cap: R| x.max(R::ZERO - cap).min(cap);
+        let (ul, ur) = (bounded(ul, u_cap), bounded(ur, u_cap));
+        let (vl, vr) = (bounded(vl, v_cap), bounded(vr, v_cap));
         let (ql, qr) = (hl2 * ul, hr2 * ur);
         let (pl, pr) = (hl2 * vl, hr2 * vr);
         let (cl, cr) = ((g * hl2).sqrt(), (g * hr2).sqrt());
