@@ -1,8 +1,9 @@
 //! Central fluxes through a row of faces (numerics notes §3.3): Kurganov–Tadmor (2000), or
 //! the central-upwind variant of Kurganov, Noelle & Petrova (2001) with one-sided local
 //! speeds, optionally with the tangential momentum upwinded by the mass flux (the HLLC
-//! treatment of the shear wave). Desingularised face velocities (§3.4), mirror states at
-//! walls (§4) and the viscous stresses of (2.2) folded in (§3.6).
+//! treatment of the shear wave). Desingularised face velocities (§3.4), bounded by the two
+//! cells' speeds, mirror states at walls (§4) and the viscous stresses of (2.2) folded in
+//! (§3.6).
 
 use super::Coeffs;
 use super::limiter::cell_slopes;
@@ -25,7 +26,8 @@ pub struct Faces<'a, R> {
     /// The limited slopes `[side][var]` of the cells before (1) and after (2) the faces if
     /// precomputed; `None` computes them here from rows 0–3.
     pub slopes: Option<[[&'a [R]; 3]; 2]>,
-    /// Cell velocities for the viscous stresses through the faces.
+    /// Cell velocities, for the viscous stresses through the faces and the bound on the face
+    /// velocities.
     pub viscous: FaceVelocities<'a, R>,
 }
 
@@ -33,7 +35,8 @@ pub struct Faces<'a, R> {
 /// ν h^{3/2} D·e through them (numerics notes §3.6), in face coordinates: the normal and
 /// tangential components of the cells on each side (0, 1), and the normal component of the
 /// cells one step further (`ahead`) and back (`behind`) along the faces on each side, whose
-/// four-cell average difference is the normal velocity's derivative along the faces.
+/// four-cell average difference is the normal velocity's derivative along the faces. The
+/// two cells' components also bound the face velocities.
 pub struct FaceVelocities<'a, R> {
     pub normal: [&'a [R]; 2],
     pub tangential: [&'a [R]; 2],
