@@ -156,27 +156,27 @@ pub fn face_flux(
     let ((a, a_solid), (b, b_solid)) = (at(-1, 0), at(0, 0));
     let at_rest = |c: Local| c.n == 0.0 && c.t == 0.0;
     let rigid = s.static_face_switch && at_rest(a) && at_rest(b);
-    let speed_of = |c: Local| (s.velocity(c.h, c.n).abs(), s.velocity(c.h, c.t).abs());
-    let ((na, ta), (nb, tb)) = (speed_of(a), speed_of(b));
-    let [mass, normal_flux, tangential_flux] =
-        central_flux(s, lo, hi, rigid, (na.max(nb), ta.max(tb)));
+    // The two cells' velocities (zero in solid cells): the bound on the face velocities and
+    // the viscous stress's normal derivatives.
+    let velocity = |k: isize, l: isize| {
+        let (c, _) = at(k, l);
+        (s.velocity(c.h, c.n), s.velocity(c.h, c.t))
+    };
+    let (un_lo, ut_lo) = velocity(-1, 0);
+    let (un_hi, ut_hi) = velocity(0, 0);
+    let caps = (un_lo.abs().max(un_hi.abs()), ut_lo.abs().max(ut_hi.abs()));
+    let [mass, normal_flux, tangential_flux] = central_flux(s, lo, hi, rigid, caps);
 
     // Viscous stress ν h_f^{3/2} (D_nn, D_nt) with h_f^{3/2} = √(mean) × (harmonic mean) of
     // the two cells (h_f^{3/2} to second order, bounded by the thinner side at a front), from
     // the cells' velocities (zero in solid cells): D_nn = ∂u_n/∂n, D_nt = ½ (∂u_n/∂a + ∂u_t/∂n),
     // ∂/∂a along the face from the four cells around it. None through a wall face (free slip).
-    let velocity = |k: isize, l: isize| {
-        let (c, _) = at(k, l);
-        (s.velocity(c.h, c.n), s.velocity(c.h, c.t))
-    };
     let (mean, harmonic) = (0.5 * (a.h + b.h), 2.0 * a.h * b.h / (a.h + b.h));
     let k = if a_solid || b_solid || mean == 0.0 {
         0.0
     } else {
         s.nu * mean.sqrt() * harmonic
     };
-    let (un_lo, ut_lo) = velocity(-1, 0);
-    let (un_hi, ut_hi) = velocity(0, 0);
     let dun_dn = (un_hi - un_lo) / d_across;
     let dut_dn = (ut_hi - ut_lo) / d_across;
     let dun_da = (velocity(-1, 1).0 + velocity(0, 1).0 - velocity(-1, -1).0 - velocity(0, -1).0)
