@@ -10,7 +10,7 @@
 use super::cpu::CpuLevel;
 use super::kernel::Coeffs;
 use super::real::Real;
-use super::sweep::{Scratch, SharedOutput, StageSums, View};
+use super::sweep::{MassFluxes, Scratch, SharedOutput, StageSums, View};
 use super::tiles::StaticTiles;
 
 impl<R: Real> View<'_, R> {
@@ -26,6 +26,7 @@ impl<R: Real> View<'_, R> {
         scr: &mut Scratch<R>,
         j0: usize,
         rows: usize,
+        mass: &mut MassFluxes<R>,
         out: &SharedOutput<'_, R>,
         tiles: &StaticTiles,
     ) -> StageSums {
@@ -34,17 +35,17 @@ impl<R: Real> View<'_, R> {
             match level {
                 #[cfg(target_arch = "x86_64")]
                 CpuLevel::X86_64V4 => {
-                    x86::v4::<R, SECOND_STAGE>(self, c, scr, j0, rows, out, tiles)
+                    x86::v4::<R, SECOND_STAGE>(self, c, scr, j0, rows, mass, out, tiles)
                 }
                 #[cfg(target_arch = "x86_64")]
                 CpuLevel::X86_64V3 => {
-                    x86::v3::<R, SECOND_STAGE>(self, c, scr, j0, rows, out, tiles)
+                    x86::v3::<R, SECOND_STAGE>(self, c, scr, j0, rows, mass, out, tiles)
                 }
                 #[cfg(target_arch = "x86_64")]
                 CpuLevel::X86_64V2 => {
-                    x86::v2::<R, SECOND_STAGE>(self, c, scr, j0, rows, out, tiles)
+                    x86::v2::<R, SECOND_STAGE>(self, c, scr, j0, rows, mass, out, tiles)
                 }
-                _ => self.chunk::<SECOND_STAGE>(c, scr, j0, rows, out, tiles),
+                _ => self.chunk::<SECOND_STAGE>(c, scr, j0, rows, mass, out, tiles),
             }
         }
     }
@@ -66,11 +67,12 @@ mod x86 {
                 scr: &mut Scratch<R>,
                 j0: usize,
                 rows: usize,
+                mass: &mut MassFluxes<R>,
                 out: &SharedOutput<'_, R>,
                 tiles: &StaticTiles,
             ) -> StageSums {
                 // SAFETY: forwarded from the caller (`chunk_at`).
-                unsafe { view.chunk::<SECOND_STAGE>(c, scr, j0, rows, out, tiles) }
+                unsafe { view.chunk::<SECOND_STAGE>(c, scr, j0, rows, mass, out, tiles) }
             }
         };
     }

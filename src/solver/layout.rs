@@ -85,10 +85,12 @@ impl Layout {
 /// Padded conserved fields h, hu, hv.
 ///
 /// The thickness is a compensated pair: the cell holds h + h_lo, with h the rounded value
-/// every flux and source reads and h_lo the remainder (zero in f64). The cell update adds its
-/// flux differences to the pair in f64, so the sum over cells telescopes and the volume is
-/// conserved to f64 round-off although h is f32 (an f32 thickness alone drops every change
-/// below half an ulp: a relative mass error of 1e-4 … 1e-3 per 10⁵ steps).
+/// every flux and source reads and h_lo the remainder (zero in f64). The second stage's cell
+/// update adds both stages' flux differences to the pair in f64, so the sum over cells
+/// telescopes and the volume is conserved to f64 round-off although h is f32 (an f32
+/// thickness alone drops every change below half an ulp: a relative mass error of 1e-4 …
+/// 1e-3 per 10⁵ steps). The first stage's state U¹ keeps h_lo zero: it only feeds the second
+/// stage's fluxes and friction.
 #[derive(Clone)]
 pub(crate) struct State<R> {
     pub h: Vec<R>,

@@ -1,6 +1,8 @@
 //! The SSP-RK2 (Heun) stepper: Euler stages E(U) = P_dt(U + dt L(U)) with the friction
 //! projection P_dt inside every stage, U¹ = E(Uⁿ), Uⁿ⁺¹ = ½ Uⁿ + ½ E(U¹) (numerics notes §0,
-//! §2.3), and the time step of §5.
+//! §2.3), and the time step of §5. The thickness, which friction does not touch, is updated as
+//! hⁿ⁺¹ = hⁿ + ½ dt (L₁ + L₂) from both stages' mass fluxes, the same without a positivity
+//! clamp: so its compensated f64 update (`kernel/update.rs`) runs once per step, not twice.
 //!
 //! Fields are stored as in [`Layout`]. A stage is one parallel sweep over row chunks
 //! (`sweep.rs`) that writes the new state and its velocities; only the ghost cells'
@@ -18,7 +20,7 @@ use super::layout::{GHOST, Layout, State};
 use super::material::GRAVITY;
 use super::peaks::{PeakFields, SharedPeaks};
 use super::real::Real;
-use super::sweep::{Scratch, SharedOutput, StageSums, View};
+use super::sweep::{MassFluxes, Scratch, SharedOutput, StageSums, View};
 use super::team::Team;
 use super::tiles::StaticTiles;
 use super::{MassBudget, SolverError};
@@ -47,6 +49,9 @@ pub(crate) struct Engine<R> {
     solid_rows: Vec<bool>,
     /// One scratch per team member (0: the calling thread).
     scratch: Vec<Mutex<Scratch<R>>>,
+    /// The first stage's mass fluxes, one per chunk of the step (the second stage's chunk k
+    /// is the first's; a member may sweep different chunks in the two stages).
+    mass_fluxes: Vec<Mutex<MassFluxes<R>>>,
     /// Static-tile skipping and this step's chunks.
     tiles: StaticTiles,
     /// Start time of the last step (s), −∞ when the state was set from outside.
@@ -149,6 +154,7 @@ impl<R: Real> Engine<R> {
             interior_maxima: None,
             mask,
             scratch: (0..threads).map(|_| Mutex::new(Scratch::new(nx))).collect(),
+            mass_fluxes: Vec::new(),
             tiles: StaticTiles::new(
                 nx,
                 ny,
@@ -362,7 +368,7 @@ impl<R: Real> Engine<R> {
         c.mass_dt_over_dy = dt / self.grid.dy;
         c.dt_over_dx = R::of(c.mass_dt_over_dx);
         c.dt_over_dy = R::of(c.mass_dt_over_dy);
-        let s1 = self.stage::<false>(&c, [t, t + dt])?;
+        self.stage::<false>(&c, [t, t + dt])?;
         self.bounds.fill(&mut self.b, self.layout, t + dt);
         self.velocities::<false>(true, true);
         // From here on `a` is overwritten: its velocities and maxima come from stage 2.
@@ -370,13 +376,14 @@ impl<R: Real> Engine<R> {
         let s2 = self.stage::<true>(&c, [t, t + dt])?;
         let skipped = self.tiles.skipped_maxima();
         self.interior_maxima = Some([0, 1, 2].map(|k| s2.maxima[k].max(skipped[k])));
-        // SSP-RK2: boundary fluxes and clamps of the two stages count half each.
+        // The step's thickness is hⁿ + ½ dt (L₁ + L₂): the ends' mass fluxes of the two stages,
+        // summed per face by the second, count half; the first stage's clamp only touches U¹.
         let area = self.grid.dx * self.grid.dy;
         if self.bounds.ends == EndBoundary::Open {
-            self.budget.inflow_m3 += 0.5 * dt * self.grid.dy * (s1.inflow + s2.inflow);
-            self.budget.outflow_m3 += 0.5 * dt * self.grid.dy * (s1.outflow + s2.outflow);
+            self.budget.inflow_m3 += 0.5 * dt * self.grid.dy * s2.inflow;
+            self.budget.outflow_m3 += 0.5 * dt * self.grid.dy * s2.outflow;
         }
-        self.budget.clamp_m3 += area * (0.5 * s1.clamp + 0.5 * s2.clamp);
+        self.budget.clamp_m3 += area * s2.clamp;
         self.time_s = t + dt;
         self.steps += 1;
         self.last_dt = dt;
@@ -422,8 +429,12 @@ impl<R: Real> Engine<R> {
             self.peaks_pending = !pending;
         }
         let out = SharedOutput::new(output, out_u, out_v).with_peaks(peaks);
+        let chunks = self.tiles.chunks();
+        if !SECOND_STAGE && self.mass_fluxes.len() < chunks.len() {
+            self.mass_fluxes.resize_with(chunks.len(), Default::default);
+        }
         let (tiles, scratch, level) = (&self.tiles, &self.scratch, self.level);
-        let chunks = tiles.chunks();
+        let mass_fluxes = &self.mass_fluxes;
         let run = |member: usize, k: usize| {
             let chunk = &chunks[k];
             let view = View {
@@ -434,10 +445,15 @@ impl<R: Real> Engine<R> {
             let mut scr = scratch[member]
                 .lock()
                 .unwrap_or_else(PoisonError::into_inner);
+            let mut mass = mass_fluxes[k]
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner);
             // SAFETY: the chunks of a plan are disjoint rectangles of cells (`Chunks`), each
             // swept once; `level` passed `CpuLevel::check` (`set_cpu_level`, `best`).
             unsafe {
-                view.chunk_at::<SECOND_STAGE>(level, c, &mut scr, chunk.j0, chunk.rows, &out, tiles)
+                view.chunk_at::<SECOND_STAGE>(
+                    level, c, &mut scr, chunk.j0, chunk.rows, &mut mass, &out, tiles,
+                )
             }
         };
         let sums = self

@@ -40,9 +40,41 @@ impl<R: Real> Scratch<R> {
     }
 }
 
-/// Sums a stage returns: boundary mass fluxes (per unit dy, already × dt), clamp volume
-/// (per unit cell area), a NaN-propagating checksum of the new momenta, and the new state's
-/// wave-speed maxima [max |u| + c, max |v| + c, max h] (second stage only).
+/// The first stage's mass fluxes through one chunk's faces, which its face loops write here
+/// directly; the second stage's update adds them face by face to its own and applies the sum
+/// to the step's compensated thickness (`kernel::update_row`). Per chunk, not per grid: a
+/// face on a chunk's edge is computed by both chunks beside it, and each keeps its own copy
+/// (the same numbers).
+#[derive(Default)]
+pub(crate) struct MassFluxes<R> {
+    /// x-faces, row by row: `nx + 1` per row.
+    x: Vec<R>,
+    /// y-faces, from the one below the chunk's first row up: `nx` per face row.
+    y: Vec<R>,
+}
+
+impl<R: Real> MassFluxes<R> {
+    /// Room for a chunk of `rows` × `nx` cells (allocates only to grow).
+    fn fit(&mut self, rows: usize, nx: usize) {
+        self.x.resize(rows * (nx + 1), R::ZERO);
+        self.y.resize((rows + 1) * nx, R::ZERO);
+    }
+}
+
+/// Where a face loop writes its mass fluxes: straight into the kept ones (`MassFluxes`) in the
+/// first stage, into scratch in the second.
+#[inline(always)]
+fn mass_row<'s, R, const SECOND_STAGE: bool>(
+    scratch: &'s mut [R],
+    kept: &'s mut [R],
+) -> &'s mut [R] {
+    if SECOND_STAGE { scratch } else { kept }
+}
+
+/// Sums a stage returns: boundary mass fluxes (per unit dy; both stages' summed, second
+/// stage only), clamp volume (per unit cell area), a NaN-propagating checksum of the new
+/// momenta, and the new state's wave-speed maxima [max |u| + c, max |v| + c, max h] (second
+/// stage only).
 #[derive(Default, Clone, Copy)]
 pub(crate) struct StageSums {
     pub inflow: f64,
@@ -157,7 +189,7 @@ impl<R: Real> View<'_, R> {
     /// y-fluxes (convective − viscous) through the face between padded rows `pr − 1` and
     /// `pr` (2 ..= ny + 2).
     #[inline(always)]
-    fn y_faces(&self, c: &Coeffs<R>, pr: usize, out: &mut [Vec<R>; 3]) {
+    fn y_faces(&self, c: &Coeffs<R>, pr: usize, out: [&mut [R]; 3]) {
         let nx = self.nx;
         let shifted = |r: usize, shift: isize| {
             let start = (self.row(r) + GHOST) as isize + shift;
@@ -181,7 +213,7 @@ impl<R: Real> View<'_, R> {
                 quarter_inv_spacing_along: R::of(0.25) * c.inv_dx,
             },
         };
-        let [oh, on, ot] = out.each_mut().map(|x| &mut x[..nx]);
+        let [oh, on, ot] = out.map(|x| &mut x[..nx]);
         if self.solid_rows[pr - 2..=pr + 1].iter().any(|s| *s) {
             kernel::face_fluxes::<R, true>(c, &faces, oh, on, ot);
         } else {
@@ -189,15 +221,9 @@ impl<R: Real> View<'_, R> {
         }
     }
 
-    /// x-fluxes (convective − viscous) of interior row j; returns the boundary mass fluxes.
+    /// x-fluxes (convective − viscous) of interior row j.
     #[inline(always)]
-    fn x_faces(
-        &self,
-        c: &Coeffs<R>,
-        j: usize,
-        sx: &mut [Vec<R>; 3],
-        fx: &mut [Vec<R>; 3],
-    ) -> (f64, f64) {
+    fn x_faces(&self, c: &Coeffs<R>, j: usize, sx: &mut [Vec<R>; 3], fx: [&mut [R]; 3]) {
         let nx = self.nx;
         let base = self.row(j + GHOST);
         // Face f lies between cells f−1 and f (padded columns f + 1 and f + 2).
@@ -239,23 +265,18 @@ impl<R: Real> View<'_, R> {
                 quarter_inv_spacing_along: R::of(0.25) * c.inv_dy,
             },
         };
-        let [fh, fm, fn_] = fx.each_mut().map(|x| &mut x[..nx + 1]);
+        let [fh, fm, fn_] = fx.map(|x| &mut x[..nx + 1]);
         if masked {
             kernel::face_fluxes::<R, true>(c, &faces, fh, fm, fn_);
         } else {
             kernel::face_fluxes::<R, false>(c, &faces, fh, fm, fn_);
         }
-        let inflow = if self.x0 == 0 { fh[0].f64() } else { 0.0 };
-        let outflow = if self.x0 + nx == self.layout.nx {
-            fh[nx].f64()
-        } else {
-            0.0
-        };
-        (inflow, outflow)
     }
 
     /// Processes `rows` interior rows from `j0` (columns `x0 .. x0 + nx`), writing into
-    /// `out`, and marks the tiles whose cells are not exactly static.
+    /// `out`, and marks the tiles whose cells are not exactly static. `mass` is this chunk's:
+    /// the first stage keeps its mass fluxes there, the second (same chunk, same step) adds
+    /// them to its own.
     ///
     /// # Safety
     /// No other thread may be writing or reading these cells of `out` meanwhile.
@@ -268,6 +289,7 @@ impl<R: Real> View<'_, R> {
         scr: &mut Scratch<R>,
         j0: usize,
         rows: usize,
+        mass: &mut MassFluxes<R>,
         out: &SharedOutput<'_, R>,
         tiles: &StaticTiles,
     ) -> StageSums {
@@ -285,25 +307,50 @@ impl<R: Real> View<'_, R> {
         let (mut gb, mut ga) = (&mut below[0], &mut above[0]);
         // Interior row j is padded row j + 2; the face below it lies between padded rows
         // j + 1 and j + 2, and the face above it serves as the next row's face below.
-        self.y_faces(c, j0 + 2, gb);
+        debug_assert!(!SECOND_STAGE || mass.x.len() == rows * (nx + 1));
+        mass.fit(rows, nx);
+        let MassFluxes {
+            x: kept_x,
+            y: kept_y,
+        } = mass;
+        let x_row = |r: usize| r * (nx + 1)..(r + 1) * (nx + 1);
+        let y_row = |f: usize| f * nx..(f + 1) * nx;
+        let [gh, gn, gt] = gb.each_mut();
+        let mass_out = mass_row::<R, SECOND_STAGE>(gh, &mut kept_y[y_row(0)]);
+        self.y_faces(c, j0 + 2, [mass_out, gn, gt]);
+        let (first_column, last_column) = (self.x0 == 0, self.x0 + nx == self.layout.nx);
         for r in 0..rows {
             let j = j0 + r;
-            self.y_faces(c, j + 3, ga);
-            let (fin, fout) = self.x_faces(c, j, sx, fx);
-            sums.inflow += fin;
-            sums.outflow += fout;
+            let [gh, gn, gt] = ga.each_mut();
+            let mass_out = mass_row::<R, SECOND_STAGE>(gh, &mut kept_y[y_row(r + 1)]);
+            self.y_faces(c, j + 3, [mass_out, gn, gt]);
+            let [fh, fm, fn_] = fx.each_mut();
+            let mass_out = mass_row::<R, SECOND_STAGE>(fh, &mut kept_x[x_row(r)]);
+            self.x_faces(c, j, sx, [mass_out, fm, fn_]);
+            let kept = [&kept_x[x_row(r)], &kept_y[y_row(r)], &kept_y[y_row(r + 1)]];
+            let [mass_x, mass_below, mass_above] = if SECOND_STAGE {
+                [&fx[0][..nx + 1], &gb[0][..nx], &ga[0][..nx]]
+            } else {
+                kept.map(|k| &k[..])
+            };
+            if SECOND_STAGE {
+                // The ends' mass fluxes as the update applies them: both stages' summed.
+                let end = |f: usize| (mass_x[f] + kept[0][f]).f64();
+                sums.inflow += if first_column { end(0) } else { 0.0 };
+                sums.outflow += if last_column { end(nx) } else { 0.0 };
+            }
             let cells = self.row(j + GHOST) + GHOST..self.row(j + GHOST) + GHOST + nx;
             let upd = RowUpdate {
                 h: &self.st.h[cells.clone()],
-                h_lo: &self.st.h_lo[cells.clone()],
                 m: &self.st.m[cells.clone()],
                 n: &self.st.n[cells.clone()],
                 u: &self.u[cells.clone()],
                 v: &self.v[cells.clone()],
                 s: self.solid_rows[j + GHOST].then(|| &self.s[cells]),
-                fx: [&fx[0], &fx[1], &fx[2]],
-                gy_below: [&gb[0], &gb[1], &gb[2]],
-                gy_above: [&ga[0], &ga[1], &ga[2]],
+                fx: [mass_x, &fx[1], &fx[2]],
+                gy_below: [mass_below, &gb[1], &gb[2]],
+                gy_above: [mass_above, &ga[1], &ga[2]],
+                first_stage_mass: SECOND_STAGE.then_some(kept),
             };
             // SAFETY: this chunk's cells of row j (the caller's contract).
             let [h, h_lo, m, n, u, v] = unsafe { out.cells(self.row(j + GHOST) + GHOST, nx) };

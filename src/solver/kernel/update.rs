@@ -2,9 +2,12 @@
 //! (numerics notes §2.3; friction law (2.5)–(2.8)), and the SSP-RK2 average in the second
 //! stage.
 //!
-//! The thickness is updated as the compensated pair h + h_lo (`layout::State`) in f64, from
-//! the same R face fluxes the neighbours see: a flux leaves one cell exactly as it enters the
-//! next, so the volume is conserved to f64 round-off with f32 fields.
+//! The thickness of the step's result is the compensated pair h + h_lo (`layout::State`),
+//! updated in f64 in the second stage as hⁿ + ½ dt (L₁ + L₂): the mass fluxes of both stages
+//! summed per face (`sweep::MassFluxes`), so a flux leaves one cell exactly as it enters the
+//! next and the volume is conserved to f64 round-off with f32 fields. Without clamps that is
+//! ½ (Uⁿ + E(U¹)), the SSP-RK2 average, exactly; the first stage's U¹ only feeds the second
+//! stage's fluxes and friction, and is updated in R.
 
 use super::Coeffs;
 use super::reduce::reduce_lanes;
@@ -13,9 +16,8 @@ use crate::solver::real::Real;
 
 /// Inputs of the cell update of one row.
 pub struct RowUpdate<'a, R> {
-    /// Stage-start state of the row's interior cells (thickness h + h_lo).
+    /// Stage-start state of the row's interior cells.
     pub h: &'a [R],
-    pub h_lo: &'a [R],
     pub m: &'a [R],
     pub n: &'a [R],
     /// Desingularised stage-start velocities of the row's interior cells.
@@ -29,6 +31,9 @@ pub struct RowUpdate<'a, R> {
     /// (normal), x-momentum.
     pub gy_below: [&'a [R]; 3],
     pub gy_above: [&'a [R]; 3],
+    /// Second stage: the first stage's mass fluxes through the row's x-faces and its y-faces
+    /// below and above (`sweep::MassFluxes`), which the thickness update adds to this stage's.
+    pub first_stage_mass: Option<[&'a [R]; 3]>,
 }
 
 /// Where the cell update of one row writes: the new state, its desingularised velocities
@@ -44,14 +49,16 @@ pub struct RowOutput<'a, R> {
     pub clamp: &'a mut [R],
     pub speed: [&'a mut [R]; 2],
     /// Per cell: zero iff the cell is exactly static through the stage (input and output
-    /// momenta zero, thickness unchanged); the sweep's static-tile bookkeeping reads it.
+    /// momenta zero, thickness unchanged: U¹ against Uⁿ in the first stage, the step's result
+    /// against Uⁿ in the second); the sweep's static-tile bookkeeping reads it.
     pub activity: &'a mut [R],
 }
 
 /// Sums and maxima of a row's update.
 #[derive(Debug, Clone, Copy)]
 pub struct RowSums<R> {
-    /// Volume per unit cell area added by the positivity clamp.
+    /// Volume per unit cell area added by the positivity clamp (of the step's result in the
+    /// second stage; of U¹, which the budget does not count, in the first).
     pub clamp: R,
     /// Σ (hu + hv) of the new state: not finite iff some momentum is not (NaN-propagating;
     /// a non-finite thickness shows in `clamp`).
@@ -124,9 +131,8 @@ fn update_row_slices<
     let (out_u, out_v) = (&mut out_u[..len], &mut out_v[..len]);
     let clamp = &mut clamp[..len];
     let (speed_x, speed_y) = (&mut speed_x[..len], &mut speed_y[..len]);
-    let (h, h_lo, m, n, u, v) = (
+    let (h, m, n, u, v) = (
         &r.h[..len],
-        &r.h_lo[..len],
         &r.m[..len],
         &r.n[..len],
         &r.u[..len],
@@ -136,22 +142,37 @@ fn update_row_slices<
     let [fh, fm, fn_] = r.fx.map(|x| &x[..len + 1]);
     let [gbh, gbn, gbt] = r.gy_below.map(|x| &x[..len]);
     let [gah, gan, gat] = r.gy_above.map(|x| &x[..len]);
+    let first = r.first_stage_mass.unwrap_or([&[]; 3]);
+    let [kx, kb, ka] =
+        [0, 1, 2].map(|k| &first[k][..(len + usize::from(k == 0)) * SECOND_STAGE as usize]);
     let fr = &c.friction;
     let (dt, lx, ly) = (c.dt, c.dt_over_dx, c.dt_over_dy);
-    let (mass_lx, mass_ly) = (c.mass_dt_over_dx, c.mass_dt_over_dy);
+    // ½ dt/dx, ½ dt/dy: the second stage applies the two stages' summed mass fluxes.
+    let (half_lx, half_ly) = (0.5 * c.mass_dt_over_dx, 0.5 * c.mass_dt_over_dy);
     let g_dt = c.g_normal * dt * c.friction_scale;
     let slope_dt = c.g_slope * dt;
     for i in 0..len {
         let (hs, ms, ns) = (h[i], m[i], n[i]);
-        // Mass: conservative flux difference, on the compensated thickness in f64 (the
-        // differences of two R fluxes are exact there).
-        let hs_wide = hs.f64() + h_lo[i].f64();
-        let h_raw = hs_wide
-            - mass_lx * (fh[i + 1].f64() - fh[i].f64())
-            - mass_ly * (gah[i].f64() - gbh[i].f64());
-        let h_new_wide = h_raw.max(0.0);
-        clamp[i] = R::of(h_new_wide - h_raw);
-        let h_new = R::of(h_new_wide);
+        // Mass: conservative flux difference. `h_step` is the step's result hⁿ⁺¹ (in f64, from
+        // the pair in `out`) in the second stage, and U¹ in the first; `h_new` is the Euler
+        // stage's thickness E(·) that friction acts on: 2 hⁿ⁺¹ − hⁿ = hⁿ + dt (L₁ + L₂) in the
+        // second stage.
+        let (h_step, h_before, h_new) = if SECOND_STAGE {
+            let h_old = out_h[i].f64() + out_h_lo[i].f64();
+            // Both stages' fluxes summed per face: the same sum in the cells on both sides.
+            let (f_in, f_out) = (fh[i] + kx[i], fh[i + 1] + kx[i + 1]);
+            let (g_in, g_out) = (gbh[i] + kb[i], gah[i] + ka[i]);
+            let h_raw =
+                h_old - half_lx * (f_out.f64() - f_in.f64()) - half_ly * (g_out.f64() - g_in.f64());
+            let h_step = h_raw.max(0.0);
+            clamp[i] = R::of(h_step - h_raw);
+            (h_step, h_old, R::of((h_raw + (h_raw - h_old)).max(0.0)))
+        } else {
+            let h_raw = hs - lx * (fh[i + 1] - fh[i]) - ly * (gah[i] - gbh[i]);
+            let h_new = h_raw.max(R::ZERO);
+            clamp[i] = h_new - h_raw;
+            (h_new.f64(), hs.f64(), h_new)
+        };
         // Momentum without friction: flux differences (viscous stresses included) and gravity.
         let mx = ms - lx * (fm[i + 1] - fm[i]) - ly * (gat[i] - gbt[i]) + slope_dt * hs;
         let my = ns - lx * (fn_[i + 1] - fn_[i]) - ly * (gan[i] - gbn[i]);
@@ -165,26 +186,27 @@ fn update_row_slices<
         let norm = (mx * mx + my * my).sqrt();
         let keep = (R::ONE - tau / norm.max(R::of(1e-30))).max(R::ZERO);
         let mut keep = R::select(h_new >= c.h_dry, keep, R::ZERO);
-        let mut h_out = h_new_wide;
+        let mut h_out = h_step;
         if MASKED {
             keep = keep * s[i];
             h_out = h_out * s[i].f64();
         }
         let (m_out, n_out) = (keep * mx, keep * my);
-        let dh = R::of((h_out - hs_wide).abs());
+        let dh = R::of((h_out - h_before).abs());
         activity[i] = dh + ms.abs() + ns.abs() + m_out.abs() + n_out.abs();
-        let (h_out, m_out, n_out) = if SECOND_STAGE {
-            (
-                0.5 * ((out_h[i].f64() + out_h_lo[i].f64()) + h_out),
-                R::HALF * (out_m[i] + m_out),
-                R::HALF * (out_n[i] + n_out),
-            )
+        let (m_out, n_out) = if SECOND_STAGE {
+            (R::HALF * (out_m[i] + m_out), R::HALF * (out_n[i] + n_out))
         } else {
-            (h_out, m_out, n_out)
+            (m_out, n_out)
         };
-        let (h_out, h_out_lo) = R::split(h_out);
+        let h_out = if SECOND_STAGE {
+            let (h_out, h_out_lo) = R::split(h_out);
+            out_h_lo[i] = h_out_lo;
+            h_out
+        } else {
+            R::of(h_out)
+        };
         out_h[i] = h_out;
-        out_h_lo[i] = h_out_lo;
         out_m[i] = m_out;
         out_n[i] = n_out;
         // Velocities of the stored (rounded) state: bitwise those a separate pass would give.
