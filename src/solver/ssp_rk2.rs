@@ -15,8 +15,8 @@ use super::boundary::Boundaries;
 use super::config::{EndBoundary, SolverConfig, StepLimits};
 use super::cpu::{CpuLevel, CpuLevelError};
 use super::geometry::Grid;
-use super::kernel::{self, Coeffs, FrictionCoeffs};
-use super::layout::{GHOST, Layout, State};
+use super::kernel::{Coeffs, FrictionCoeffs};
+use super::layout::{Layout, State};
 use super::material::GRAVITY;
 use super::peaks::{PeakFields, SharedPeaks};
 use super::real::Real;
@@ -24,6 +24,8 @@ use super::sweep::{MassFluxes, Scratch, SharedOutput, StageSums, View};
 use super::team::Team;
 use super::tiles::StaticTiles;
 use super::{MassBudget, SolverError};
+
+mod ghosts;
 
 /// Below this many cells a multi-thread solver uses one row chunk per thread.
 const SMALL_GRID_CELLS: usize = 200_000;
@@ -260,77 +262,11 @@ impl<R: Real> Engine<R> {
         self.tiles.skipped_cell_steps
     }
 
-    /// Velocities of state `b` (or `a`) and, with `MAXIMA`, the wave-speed maxima
-    /// [max |u| + c, max |v| + c, max h, checksum], over every padded cell (`ghosts_only =
-    /// false`: only when the state was set from outside) or only the ghost cells (the
-    /// interior came from the stage sweep).
-    fn velocities<const MAXIMA: bool>(&mut self, use_b: bool, ghosts_only: bool) -> [R; 4] {
-        let layout = self.layout;
-        let st = if use_b { &self.b } else { &self.a };
-        let c = self.base;
-        let [vel_u, vel_v] = &mut self.vel[usize::from(use_b)];
-        let [speed_x, speed_y] = &mut self.speed;
-        let combine =
-            |a: [R; 4], b: [R; 4]| [a[0].max(b[0]), a[1].max(b[1]), a[2].max(b[2]), a[3] + b[3]];
-        let mut span = |r: std::ops::Range<usize>| {
-            kernel::velocities::<R, MAXIMA>(
-                &c,
-                &st.h[r.clone()],
-                &st.m[r.clone()],
-                &st.n[r.clone()],
-                &mut vel_u[r.clone()],
-                &mut vel_v[r.clone()],
-                &mut speed_x[r.clone()],
-                &mut speed_y[r],
-            )
-        };
-        if !ghosts_only {
-            return span(0..st.h.len());
-        }
-        let rows = layout.ghost_rows().map(|r| layout.padded_row(r));
-        let mut acc = rows.fold([R::ZERO; 4], |acc, r| combine(acc, span(r)));
-        // The side ghosts, cell by cell: a vector call per two-cell span cost more than the
-        // work (2 % of a step at 1200 × 360, serial between the parallel sweeps).
-        let (nx, stride) = (layout.nx, layout.stride);
-        for r in layout.interior_rows() {
-            let b = layout.row_start(r);
-            for k in (b..b + GHOST).chain(b + GHOST + nx..b + stride) {
-                let (h, m, n) = (st.h[k], st.m[k], st.n[k]);
-                let (u, v) = kernel::cell_velocity(&c, h, m, n);
-                (vel_u[k], vel_v[k]) = (u, v);
-                let [sx, sy, h_max] = if MAXIMA {
-                    let [sx, sy] = kernel::wave_speeds(&c, h, u, v);
-                    [sx, sy, h]
-                } else {
-                    [R::ZERO; 3]
-                };
-                acc = combine(acc, [sx, sy, h_max, h + u + v]);
-            }
-        }
-        acc
-    }
-
     fn non_finite(&self) -> SolverError {
         SolverError::NonFinite {
             step: self.steps,
             time_s: self.time_s,
         }
-    }
-
-    /// Ghost cells of `a` at time t and their velocities; returns the wave-speed maxima of
-    /// `a` (ghosts and interior), recomputing everything when `a` was set from outside.
-    fn prepare(&mut self, t: f64) -> Result<[f64; 3], SolverError> {
-        self.bounds.fill(&mut self.a, self.layout, t);
-        let interior = self.interior_maxima;
-        let m = self.velocities::<true>(false, interior.is_some());
-        if !m[3].is_finite() {
-            return Err(self.non_finite());
-        }
-        let m = [m[0].f64(), m[1].f64(), m[2].f64()];
-        Ok(match interior {
-            Some(i) => [0, 1, 2].map(|k| m[k].max(i[k])),
-            None => m,
-        })
     }
 
     /// dt at time t from the CFL condition, the caps and the explicit viscous limit
