@@ -153,11 +153,11 @@ fn update_row_slices<
     let slope_dt = c.g_slope * dt;
     for i in 0..len {
         let (hs, ms, ns) = (h[i], m[i], n[i]);
-        // Mass: conservative flux difference. `h_step` is the step's result hⁿ⁺¹ (in f64, from
-        // the pair in `out`) in the second stage, and U¹ in the first; `h_new` is the Euler
-        // stage's thickness E(·) that friction acts on: 2 hⁿ⁺¹ − hⁿ = hⁿ + dt (L₁ + L₂) in the
-        // second stage.
-        let (h_step, h_before, h_new) = if SECOND_STAGE {
+        // Mass: conservative flux difference. In the second stage, `wide` = [hⁿ⁺¹, hⁿ] in f64
+        // (the step's result and the pair in `out`); `h_new` is the Euler stage's thickness
+        // E(·) that friction acts on: U¹ in the first stage, 2 hⁿ⁺¹ − hⁿ = hⁿ + dt (L₁ + L₂) in
+        // the second. The first stage stays in R.
+        let (h_new, wide) = if SECOND_STAGE {
             let h_old = out_h[i].f64() + out_h_lo[i].f64();
             // Both stages' fluxes summed per face: the same sum in the cells on both sides.
             let (f_in, f_out) = (fh[i] + kx[i], fh[i + 1] + kx[i + 1]);
@@ -166,12 +166,13 @@ fn update_row_slices<
                 h_old - half_lx * (f_out.f64() - f_in.f64()) - half_ly * (g_out.f64() - g_in.f64());
             let h_step = h_raw.max(0.0);
             clamp[i] = R::of(h_step - h_raw);
-            (h_step, h_old, R::of((h_raw + (h_raw - h_old)).max(0.0)))
+            let h_new = R::of((h_raw + (h_raw - h_old)).max(0.0));
+            (h_new, [h_step, h_old])
         } else {
             let h_raw = hs - lx * (fh[i + 1] - fh[i]) - ly * (gah[i] - gbh[i]);
             let h_new = h_raw.max(R::ZERO);
             clamp[i] = h_new - h_raw;
-            (h_new.f64(), hs.f64(), h_new)
+            (h_new, [0.0; 2])
         };
         // Momentum without friction: flux differences (viscous stresses included) and gravity.
         let mx = ms - lx * (fm[i + 1] - fm[i]) - ly * (gat[i] - gbt[i]) + slope_dt * hs;
@@ -186,25 +187,26 @@ fn update_row_slices<
         let norm = (mx * mx + my * my).sqrt();
         let keep = (R::ONE - tau / norm.max(R::of(1e-30))).max(R::ZERO);
         let mut keep = R::select(h_new >= c.h_dry, keep, R::ZERO);
-        let mut h_out = h_step;
         if MASKED {
             keep = keep * s[i];
-            h_out = h_out * s[i].f64();
         }
+        // The stored thickness (solid cells empty) and its change through the stage.
+        let (h_out, dh) = if SECOND_STAGE {
+            let [h_step, h_old] = wide;
+            let h_step = if MASKED { h_step * s[i].f64() } else { h_step };
+            let (h_out, h_out_lo) = R::split(h_step);
+            out_h_lo[i] = h_out_lo;
+            (h_out, R::of((h_step - h_old).abs()))
+        } else {
+            let h_out = if MASKED { h_new * s[i] } else { h_new };
+            (h_out, (h_out - hs).abs())
+        };
         let (m_out, n_out) = (keep * mx, keep * my);
-        let dh = R::of((h_out - h_before).abs());
         activity[i] = dh + ms.abs() + ns.abs() + m_out.abs() + n_out.abs();
         let (m_out, n_out) = if SECOND_STAGE {
             (R::HALF * (out_m[i] + m_out), R::HALF * (out_n[i] + n_out))
         } else {
             (m_out, n_out)
-        };
-        let h_out = if SECOND_STAGE {
-            let (h_out, h_out_lo) = R::split(h_out);
-            out_h_lo[i] = h_out_lo;
-            h_out
-        } else {
-            R::of(h_out)
         };
         out_h[i] = h_out;
         out_m[i] = m_out;
