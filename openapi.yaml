@@ -213,7 +213,7 @@ paths:
     post:
       tags: [processes]
       operationId: validateScenario
-      summary: Dry run; derived inflow, theory predictions and a cost estimate
+      summary: Dry run; derived inflow, theory predictions, resolution and a cost estimate
       requestBody:
         required: true
         content:
@@ -1797,13 +1797,35 @@ components:
         relative_cost: { type: number, description: "Cell-steps over the fine grid's: 1/8 (1/64) when CFL-limited, 1/4 (1/16) under a binding cap." }
     ValidationReport:
       type: object
-      required: [valid, scenario, inflow, theory, cost]
+      required: [valid, scenario, inflow, theory, resolution, cost]
       properties:
         valid: { type: boolean, enum: [true] }
         scenario: { $ref: "#/components/schemas/Scenario" }
         inflow: { $ref: "#/components/schemas/InflowState" }
         theory: { $ref: "#/components/schemas/Theory" }
+        resolution: { $ref: "#/components/schemas/Resolution" }
         cost: { $ref: "#/components/schemas/CostEstimate" }
+    Resolution:
+      type: object
+      description: >-
+        How finely the grid resolves the lengths the theory predicts. At 3.33 mm cells the
+        paper's supercritical dead zone spans 21 cells and comes out 12 % (central_upwind_contact)
+        to 22 % (kurganov_tadmor) short of the 0.83 mm value (docs/validation.md, "The cell size
+        at which the 5 % holds").
+      required: [cell_length_m, cell_width_m, dead_zone_cells, vacuum_cells, dead_zone_cells_for_5_percent]
+      properties:
+        cell_length_m: { type: number, description: "Cell size along the slope, Δx (m)." }
+        cell_width_m: { type: number, description: "Cell size across the slope, Δy (m)." }
+        dead_zone_cells: { type: number, nullable: true, description: "The dead-zone length (7.23) over Δx; null where the theory predicts none." }
+        vacuum_cells: { type: number, nullable: true, description: "The vacuum length (8.8) over Δx; null where the theory predicts none." }
+        dead_zone_cells_for_5_percent:
+          type: number
+          nullable: true
+          description: >-
+            Cells along the dead-zone length (7.23) with which the paper's two cases kept the dead-zone
+            length, vacuum length and stagnation thickness within 5 % of their 0.83 mm values, with the
+            scenario's flux: 50 for central_upwind_contact; null for kurganov_tadmor and central_upwind,
+            which were not there yet at 74 cells.
     FlowDiagnostics:
       type: object
       required: [max_thickness_m, static_volume_m3]
@@ -1838,6 +1860,10 @@ components:
             far_field_thickness_m: { type: number, nullable: true }
             volume_m3: { type: number }
         theory: { $ref: "#/components/schemas/Theory" }
+        resolution:
+          description: Cells along the theory's lengths; absent in results stored before it.
+          allOf:
+            - $ref: "#/components/schemas/Resolution"
         loads:
           type: array
           description: One entry per obstacle, in scenario order.

@@ -19,7 +19,7 @@ use super::extract::{JsonBody, KnownProcess};
 use super::jobs::status_info;
 use super::request;
 use super::{AppState, PROCESS_ID};
-use crate::scenario::plan::CostEstimate;
+use crate::scenario::plan::{CostEstimate, Resolution};
 use crate::storage::NewJob;
 use crate::theory;
 
@@ -92,6 +92,7 @@ pub async fn validate(
         "scenario": scenario,
         "inflow": { "thickness_m": h0, "velocity_m_s": u0, "froude": froude },
         "theory": predictions,
+        "resolution": Resolution::of(&scenario, &predictions),
         "cost": CostEstimate::of(&scenario, state.threads_per_job()),
     })))
 }

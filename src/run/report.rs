@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use super::levels::Convergence;
 use crate::encodings::csv::{Cell, Table};
+use crate::scenario::plan::Resolution;
 use crate::solver::diagnostics::{DepositDiagnostics, FlowDiagnostics};
 use crate::solver::loads::ObstacleForce;
 use crate::solver::peaks::PeakFields;
@@ -106,6 +107,9 @@ pub struct RunResult {
     pub steady: Option<FlowDiagnostics>,
     pub deposit: DepositDiagnostics,
     pub theory: Predictions,
+    /// Cells along the theory's lengths (absent in results stored before it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub resolution: Option<Resolution>,
     pub mass_balance: MassBalance,
     /// One entry per obstacle, in scenario order (absent in results stored before loads).
     #[serde(default)]

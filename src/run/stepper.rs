@@ -11,6 +11,7 @@ use super::report::{
     InflowResult, LoadResult, PeakReport, Progress, RunResult, RunStats, Sample, Snapshot,
 };
 use crate::scenario::Scenario;
+use crate::scenario::plan::Resolution;
 use crate::solver::diagnostics::{self, FlowDiagnostics};
 use crate::solver::loads::ObstacleForce;
 use crate::solver::{CpuLevel, CpuLevelError, Fields, Real, Solver, SolverError, SolverState};
@@ -324,6 +325,7 @@ impl<R: Real> RunOf<R> {
         let steps = self.solver.steps();
         let wall = self.wall_time_s();
         let cells = self.solver.cells();
+        let theory = theory::predict(&self.scenario.theory_input());
         RunResult {
             inflow: InflowResult {
                 thickness_m: h0,
@@ -332,7 +334,8 @@ impl<R: Real> RunOf<R> {
             },
             steady: self.state.steady.clone(),
             deposit: diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
-            theory: theory::predict(&self.scenario.theory_input()),
+            resolution: Some(Resolution::of(&self.scenario, &theory)),
+            theory,
             mass_balance: self.solver.mass_budget().into(),
             loads: self.loads(),
             run: RunStats {

@@ -1,0 +1,87 @@
+//! How finely a scenario's grid resolves what the theory predicts: cells along the dead-zone
+//! length (7.23) and the vacuum length (8.8), beside the count with which the paper's two
+//! cases came within 5 % of their 0.83 mm values (docs/validation.md, "The cell size at
+//! which the 5 % holds"). A quick coarse study then says, before it runs, that its dead
+//! zones will be short; `numerics.convergence_levels` measures by how much afterwards.
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::Scenario;
+use crate::solver::config::FluxScheme;
+use crate::theory::Predictions;
+
+/// Cells along L_deadzone (7.23) with which `central_upwind_contact` kept the dead-zone
+/// length, vacuum length and stagnation thickness of both paper cases within 5 % of their
+/// 0.83 mm values: the supercritical case was from 42 cells (1.67 mm), the subcritical from
+/// 50 (2.5 mm); at 37 it was 7 % short.
+pub const CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT: f64 = 50.0;
+
+/// The `resolution` group of a dry run and of a result.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Resolution {
+    /// Cell size along the slope, Δx (m).
+    pub cell_length_m: f64,
+    /// Cell size across the slope, Δy (m).
+    pub cell_width_m: f64,
+    /// L_deadzone (7.23) / Δx; `null` where the theory predicts no dead-zone length.
+    pub dead_zone_cells: Option<f64>,
+    /// x_v (8.8) / Δx; `null` where the theory predicts no vacuum.
+    pub vacuum_cells: Option<f64>,
+    /// Cells along L_deadzone with which the paper's cases were within 5 % of the 0.83 mm
+    /// values with this scenario's flux; `null` for `kurganov_tadmor` and `central_upwind`,
+    /// which were not there yet at 74 cells (the subcritical case at 1.67 mm: −5.3 %).
+    pub dead_zone_cells_for_5_percent: Option<f64>,
+}
+
+impl Resolution {
+    /// From the scenario's grid and flux and its theory predictions.
+    pub fn of(s: &Scenario, theory: &Predictions) -> Resolution {
+        let dx = s.domain.length_m / s.domain.cells_x as f64;
+        let dy = s.domain.width_m / s.domain.cells_y as f64;
+        Resolution {
+            cell_length_m: dx,
+            cell_width_m: dy,
+            dead_zone_cells: theory.dead_zone_length_m.map(|l| l / dx),
+            vacuum_cells: theory.vacuum_length_m.map(|l| l / dx),
+            dead_zone_cells_for_5_percent: match s.numerics.flux {
+                FluxScheme::CentralUpwindContact => Some(CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT),
+                FluxScheme::KurganovTadmor | FluxScheme::CentralUpwind => None,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::theory::predict;
+
+    /// The paper's supercritical case on the flux study's 3.33 mm grid: (7.23) is 7.05 cm,
+    /// so 21 cells, the count docs/validation.md tabulates.
+    #[test]
+    fn counts_cells_along_the_predicted_lengths() {
+        let mut s = Scenario::default();
+        s.domain.cells_x = (s.domain.length_m * 300.0).round() as usize;
+        s.domain.cells_y = (s.domain.width_m * 300.0).round() as usize;
+        let theory = predict(&s.theory_input());
+        let r = Resolution::of(&s, &theory);
+        assert!((r.cell_length_m - 1.0 / 300.0).abs() < 1e-12);
+        let cells = r.dead_zone_cells.unwrap();
+        assert!((cells - 21.1).abs() < 0.2, "{cells}");
+        let l = theory.vacuum_length_m.unwrap();
+        assert!((r.vacuum_cells.unwrap() - l * 300.0).abs() < 1e-9);
+        assert_eq!(r.dead_zone_cells_for_5_percent, None, "KT is the default");
+        s.numerics.flux = FluxScheme::CentralUpwindContact;
+        let r = Resolution::of(&s, &theory);
+        assert_eq!(r.dead_zone_cells_for_5_percent, Some(50.0));
+    }
+
+    /// Without an obstacle the theory has no lengths, so there is nothing to count.
+    #[test]
+    fn no_obstacle_no_counts() {
+        let mut s = Scenario::default();
+        s.obstacles.clear();
+        let r = Resolution::of(&s, &predict(&s.theory_input()));
+        assert_eq!((r.dead_zone_cells, r.vacuum_cells), (None, None));
+    }
+}
