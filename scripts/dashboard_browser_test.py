@@ -189,6 +189,10 @@ def test_job(driver, args, screens, expected_statuses):
     form.find_element(By.ID, "check-job").click()
     wait(driver, 15, "the dry run", lambda d: d.find_element(By.CSS_SELECTOR, "#form-result .ok-box"))
     ok("the dry run reports a valid scenario")
+    summary = driver.find_element(By.CSS_SELECTOR, "#form-result .ok-box").text
+    check("the dry run says how many cells resolve the dead zone",
+          "Resolution: the dead zone spans" in summary and "within 5 %" in summary, summary)
+    shot(driver, screens, "form-dry-run.png")
 
     form.find_element(By.ID, "submit-job").click()
     if args.token:

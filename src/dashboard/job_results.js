@@ -73,6 +73,7 @@ const GROUPS = [
   ['steady', 'Steady state (before drainage)'],
   ['deposit', 'Deposit'],
   ['theory', 'Theory (the paper)'],
+  ['resolution', 'Resolution (cells along the theory\'s lengths)'],
   ['mass_balance', 'Mass balance'],
   ['run', 'Run'],
 ];

@@ -160,6 +160,14 @@ export function validationSummary(report) {
     `Inflow: h0 = ${fmt(inflow.thickness_m * 1000)} mm, u0 = ${fmt(inflow.velocity_m_s)} m/s, Fr = ${fmt(inflow.froude)}.`,
     `Theory (steady): dead-zone length ${fmt(theory.dead_zone_length_m)} m, vacuum length ${fmt(theory.vacuum_length_m)} m, stagnation thickness ${fmt(theory.stagnation_thickness_m * 1000)} mm.`,
   ];
+  const res = report.resolution || {};
+  if (Number.isFinite(res.dead_zone_cells)) {
+    const needed = res.dead_zone_cells_for_5_percent;
+    const advice = Number.isFinite(needed)
+      ? (res.dead_zone_cells >= needed ? `at least the ${fmt(needed)} that kept the paper's cases within 5 % with this flux` : `fewer than the ${fmt(needed)} that kept the paper's cases within 5 % with this flux: expect it short`)
+      : 'with this flux the paper\'s cases were not within 5 % even at 74 cells (central_upwind_contact needs about 50)';
+    lines.push(`Resolution: the dead zone spans ${fmt(res.dead_zone_cells)} cells, ${advice}.`);
+  }
   if (cost.cells !== undefined) {
     lines.push(`Cost: ${fmt(cost.cells)} cells × ${fmt(cost.estimated_steps)} steps ≈ ${fmt(cost.estimated_seconds)} s on this server (${cost.solver_threads} solver thread${cost.solver_threads === 1 ? '' : 's'}).`);
   }
