@@ -644,7 +644,8 @@ paths:
       description: |
         One row per member: index, job id, status, the varied values (columns named by their
         pointers), the steady and deposit metrics beside the paper's predictions (7.16),
-        (7.23), (8.8) and the simulated/theory ratios, the wall time. JSON (columns + rows)
+        (7.23), (8.8) and the simulated/theory ratios, the (7.23) length in cells
+        (`dead_zone_cells`), the wall time. JSON (columns + rows)
         or CSV (`Accept: text/csv`).
       responses:
         "200":

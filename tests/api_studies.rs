@@ -94,6 +94,7 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
                 "theory_dead_zone_length_m",
                 ["theory", "dead_zone_length_m"],
             ),
+            ("dead_zone_cells", ["resolution", "dead_zone_cells"]),
             ("vacuum_length_m", ["steady", "vacuum_length_m"]),
             (
                 "deposit_far_field_thickness_m",

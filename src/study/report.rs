@@ -97,7 +97,7 @@ const fn m(column: &'static str, path: &'static [&'static str]) -> Metric {
 }
 
 /// The metric columns, in table order. Ratios follow their pair (simulated / theory).
-const METRICS: [Metric; 20] = [
+const METRICS: [Metric; 21] = [
     m("froude", &["inflow", "froude"]),
     m("inflow_thickness_m", &["inflow", "thickness_m"]),
     m("dead_zone_length_m", &["steady", "dead_zone_length_m"]),
@@ -105,6 +105,9 @@ const METRICS: [Metric; 20] = [
         "theory_dead_zone_length_m",
         &["theory", "dead_zone_length_m"],
     ),
+    // (7.23) in cells: which members resolve their dead zone (README, "Is the grid fine
+    // enough?").
+    m("dead_zone_cells", &["resolution", "dead_zone_cells"]),
     m("vacuum_length_m", &["steady", "vacuum_length_m"]),
     m("theory_vacuum_length_m", &["theory", "vacuum_length_m"]),
     m(
