@@ -165,7 +165,7 @@ export function validationSummary(report) {
     const needed = res.dead_zone_cells_for_5_percent;
     const advice = Number.isFinite(needed)
       ? (res.dead_zone_cells >= needed ? `at least the ${fmt(needed)} that kept the paper's cases within 5 % with this flux` : `fewer than the ${fmt(needed)} that kept the paper's cases within 5 % with this flux: expect it short`)
-      : 'with this flux the paper\'s cases were not within 5 % even at 74 cells (central_upwind_contact needs about 50)';
+      : 'no count kept the paper\'s cases within 5 % with this flux on the grids measured (README, "Is the grid fine enough?")';
     lines.push(`Resolution: the dead zone spans ${fmt(res.dead_zone_cells)} cells, ${advice}.`);
   }
   if (cost.cells !== undefined) {

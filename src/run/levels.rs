@@ -73,13 +73,16 @@ impl Convergence {
         let levels = grids
             .iter()
             .zip(results)
-            .map(|(g, r)| LevelResult {
-                cells_x: g.domain.cells_x,
-                cells_y: g.domain.cells_y,
-                dx_m: g.domain.length_m / g.domain.cells_x as f64,
-                dy_m: g.domain.width_m / g.domain.cells_y as f64,
-                steps: r.run.steps,
-                wall_time_s: r.run.wall_time_s,
+            .map(|(g, r)| {
+                let (dx_m, dy_m) = g.domain.cell_size_m();
+                LevelResult {
+                    cells_x: g.domain.cells_x,
+                    cells_y: g.domain.cells_y,
+                    dx_m,
+                    dy_m,
+                    steps: r.run.steps,
+                    wall_time_s: r.run.wall_time_s,
+                }
             })
             .collect();
         let per_grid: Vec<[Option<f64>; 4]> = results.iter().map(|r| quantities(r)).collect();

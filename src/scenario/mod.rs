@@ -149,6 +149,16 @@ impl Default for Scenario {
     }
 }
 
+impl DomainSpec {
+    /// The cell size (Δx along the slope, Δy across it), m.
+    pub fn cell_size_m(&self) -> (f64, f64) {
+        (
+            self.length_m / self.cells_x as f64,
+            self.width_m / self.cells_y as f64,
+        )
+    }
+}
+
 impl Default for DomainSpec {
     fn default() -> Self {
         DomainSpec {

@@ -49,8 +49,7 @@ impl TimeSteps {
     pub fn of(s: &Scenario) -> TimeSteps {
         let (h0, u0, _) = s.inflow_state();
         let wave = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
-        let dx = s.domain.length_m / s.domain.cells_x as f64;
-        let dy = s.domain.width_m / s.domain.cells_y as f64;
+        let (dx, dy) = s.domain.cell_size_m();
         let nu = s.material.material().nu(s.zeta());
         let limits = StepLimits::new(s.numerics.cfl, dx, dy, [wave, wave], nu, THICKENING * h0);
         let cap = s.numerics.max_time_step_s;

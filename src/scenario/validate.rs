@@ -338,11 +338,12 @@ impl Checker {
             .collect();
         let all_valid = !self.failed("obstacles");
         let d = &s.domain;
+        let (dx, dy) = d.cell_size_m();
         let grid = Grid {
             cells_x: d.cells_x,
             cells_y: d.cells_y,
-            dx: d.length_m / d.cells_x as f64,
-            dy: d.width_m / d.cells_y as f64,
+            dx,
+            dy,
             width_m: d.width_m,
         };
         let shapes: Vec<&Obstacle> = obstacles.iter().map(|(_, o)| o).collect();

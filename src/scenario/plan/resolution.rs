@@ -36,8 +36,7 @@ pub struct Resolution {
 impl Resolution {
     /// From the scenario's grid and flux and its theory predictions.
     pub fn of(s: &Scenario, theory: &Predictions) -> Resolution {
-        let dx = s.domain.length_m / s.domain.cells_x as f64;
-        let dy = s.domain.width_m / s.domain.cells_y as f64;
+        let (dx, dy) = s.domain.cell_size_m();
         Resolution {
             cell_length_m: dx,
             cell_width_m: dy,
