@@ -18,7 +18,7 @@ RUN mkdir -p src benches \
     && echo 'fn main() {}' > src/main.rs \
     && touch src/lib.rs \
     && for b in solver_step field_png; do echo 'fn main() {}' > benches/$b.rs; done \
-    && cargo build --release --locked --bin chuteflow \
+    && cargo build --profile dist --locked --bin chuteflow \
     && rm -rf src benches
 
 # The crate itself. COPY keeps the context's modification times, which can be older than the
@@ -30,9 +30,9 @@ COPY migrations migrations
 COPY examples examples
 COPY openapi.yaml README.md ./
 RUN touch src/main.rs src/lib.rs \
-    && cargo build --release --locked --bin chuteflow \
-    && cp target/release/chuteflow /chuteflow
-# The release profile keeps line tables for profiling (debug = 1): split them off into
+    && cargo build --profile dist --locked --bin chuteflow \
+    && cp target/dist/chuteflow /chuteflow
+# The dist profile keeps line tables for profiling (debug = "line-tables-only"): split them off into
 # /chuteflow.debug (it stays in this stage: `docker build --target builder` to get it) and
 # ship a stripped binary that names it.
 RUN objcopy --only-keep-debug /chuteflow /chuteflow.debug \
