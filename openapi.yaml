@@ -117,6 +117,46 @@ paths:
               schema: { $ref: "#/components/schemas/Health" }
         "503": { $ref: "#/components/responses/Unavailable" }
         default: { $ref: "#/components/responses/Problem" }
+  /workers:
+    get:
+      tags: [service]
+      operationId: getWorkers
+      summary: The live worker processes (heartbeat within three renewal periods)
+      description: >-
+        Every process that solves jobs on this store (chuteflow serve with workers, and
+        chuteflow worker on any machine) beats a heartbeat every CHUTEFLOW_LEASE_RENEW_S
+        seconds; those heard from within three periods are listed, oldest first.
+      responses:
+        "200":
+          description: The live workers.
+          content:
+            application/json:
+              schema: { $ref: "#/components/schemas/WorkerList" }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "503": { $ref: "#/components/responses/Unavailable" }
+        default: { $ref: "#/components/responses/Problem" }
+  /metrics:
+    get:
+      tags: [service]
+      operationId: getMetrics
+      summary: The fleet's metrics in the Prometheus text format
+      description: >-
+        Read from the shared store at each scrape (any API process answers for the whole
+        fleet): chuteflow_jobs{status}, chuteflow_queue_depth{group} (queued jobs per
+        fairness group, what an autoscaler scales the workers on), chuteflow_running_jobs,
+        chuteflow_live_workers, chuteflow_worker_heartbeat_age_seconds{worker}; and this
+        process's chuteflow_http_request_duration_seconds{method,route,status}. Readable like
+        the other reads (a token of any role with CHUTEFLOW_TOKENS_FILE).
+      responses:
+        "200":
+          description: The metrics.
+          content:
+            text/plain:
+              schema: { type: string }
+        "401": { $ref: "#/components/responses/Unauthorized" }
+        "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Unavailable" }
+        default: { $ref: "#/components/responses/Problem" }
   /processes:
     get:
       tags: [processes]
@@ -1089,13 +1129,21 @@ components:
           items: { type: string }
     Health:
       type: object
-      required: [status, version, queued_jobs, running_jobs, workers, solver_threads_per_job, cpu_level]
+      required: [status, version, backend, queued_jobs, running_jobs, workers, live_workers, solver_threads_per_job, cpu_level]
       properties:
         status: { type: string, enum: [ok] }
         version: { type: string }
+        backend:
+          type: string
+          enum: [sqlite, postgres]
+          description: The store (CHUTEFLOW_DATABASE); its address and password are never shown.
         queued_jobs: { type: integer, minimum: 0 }
         running_jobs: { type: integer, minimum: 0 }
-        workers: { type: integer, minimum: 1 }
+        workers: { type: integer, minimum: 0, description: "Jobs this process solves at once (0: an API-only process)." }
+        live_workers:
+          type: integer
+          minimum: 0
+          description: Worker processes (this one included when it solves) whose heartbeat is fresh (GET /workers).
         solver_threads_per_job: { type: integer, minimum: 1 }
         cpu_level:
           type: string
@@ -1103,6 +1151,28 @@ components:
           description: >-
             Instruction set the solver runs with: the highest this CPU supports, or the
             lower one forced by CHUTEFLOW_CPU_LEVEL. Results do not depend on it.
+    WorkerList:
+      type: object
+      required: [workers, links]
+      properties:
+        workers:
+          type: array
+          items: { $ref: "#/components/schemas/Worker" }
+        links: { $ref: "#/components/schemas/Links" }
+    Worker:
+      type: object
+      required: [id, host, pid, version, cpu_level, role, slots, jobs, heartbeat_age_s, uptime_s]
+      properties:
+        id: { type: string, description: "host/pid/nonce, unique across restarts." }
+        host: { type: string }
+        pid: { type: integer, minimum: 0 }
+        version: { type: string }
+        cpu_level: { type: string, enum: [generic, x86-64-v2, x86-64-v3, x86-64-v4] }
+        role: { type: string, enum: [serve, worker] }
+        slots: { type: integer, minimum: 0, description: "Jobs it solves at once." }
+        jobs: { type: integer, minimum: 0, description: "Jobs it held at its last heartbeat." }
+        heartbeat_age_s: { type: number, description: "Seconds since its last heartbeat." }
+        uptime_s: { type: number, description: "Seconds since it started." }
     ProcessSummary:
       type: object
       required: [id, version, jobControlOptions, links]
@@ -1186,6 +1256,14 @@ components:
         cell_steps_per_s: { type: number, nullable: true, description: "Solver throughput." }
         resumed_from_s: { type: number, nullable: true, description: "Simulated time of the checkpoint the job was last resumed from after a restart." }
         owner: { type: string, nullable: true, description: "The client that submitted the job (its name in CHUTEFLOW_TOKENS_FILE); null when no named client did." }
+        worker:
+          type: string
+          nullable: true
+          description: The worker (host/process id) of the latest attempt; null before one claimed the job.
+        attempts:
+          type: array
+          description: The worker of every attempt, in order (a job is attempted again after a restart, a shutdown, or when its worker was lost).
+          items: { type: string }
         study:
           type: object
           nullable: true

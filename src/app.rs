@@ -1,7 +1,10 @@
 //! Start-up and shut-down of the service: the database, the worker pool and the HTTP server
-//! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]).
+//! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]); and
+//! of a worker process without the HTTP server ([`worker::work_blocking`]).
 
 mod idle;
+mod store;
+pub mod worker;
 
 use std::net::SocketAddr;
 use std::time::Duration;
@@ -13,7 +16,7 @@ use tokio_util::sync::CancellationToken;
 
 use crate::api::{AppState, router};
 use crate::config::ServeArgs;
-use crate::jobs::{JobSystem, WorkerSettings};
+use crate::jobs::JobSystem;
 use crate::storage::Db;
 
 /// How long a shutdown waits for the workers to checkpoint and requeue their jobs.
@@ -39,47 +42,24 @@ impl Application {
         config.validate()?;
         // The tokens file is read (and refused, naming the line) before anything starts.
         let access = crate::api::Access::from_config(&config)?;
-        let db = Db::open(
-            &config.database,
-            config.db_connections,
-            config.db_busy_timeout(),
-        )
-        .await
-        .with_context(|| {
-            format!(
-                "opening the database {} (CHUTEFLOW_DATABASE, --database)",
-                config.database.display()
-            )
-        })?;
-        let requeued = db
-            .requeue_running("requeued after a server restart")
-            .await?;
-        if requeued > 0 {
-            tracing::info!(
-                requeued,
-                "jobs left running by a previous process were requeued"
-            );
-        }
-        let threads_per_job = config.threads_per_job();
-        let cpu_level = config.cpu.resolve()?;
+        let db = store::open(&config.store, &CancellationToken::new()).await?;
         let workers = config.workers;
-        let jobs = JobSystem::start(
-            db.clone(),
-            WorkerSettings {
-                workers: workers as usize,
-                threads_per_job,
-                cpu_level,
-                checkpoint_interval: config.checkpoint_interval(),
-                max_snapshots: config.max_snapshots,
-                storage_retry: config.storage_retry(),
-            },
-        );
+        let settings = config.work.worker_settings(workers)?;
+        let (threads_per_job, cpu_level) = (settings.threads_per_job, settings.cpu_level);
+        let me = crate::jobs::identity("serve", workers, cpu_level);
+        let jobs = JobSystem::start(db.clone(), settings, me, None);
         let listener = TcpListener::bind(&config.bind)
             .await
             .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
         let idle_timeout = config.idle_timeout();
-        let state = AppState::new(db.clone(), jobs.handle(), config, access)?;
+        let state = AppState::new(
+            db.clone(),
+            jobs.handle(),
+            config,
+            access,
+            (threads_per_job, cpu_level),
+        )?;
         let stop = CancellationToken::new();
         let server = tokio::spawn(
             axum::serve(
@@ -151,7 +131,7 @@ impl Application {
     }
 }
 
-async fn shutdown_signal() {
+pub(crate) async fn shutdown_signal() {
     let ctrl_c = async {
         if tokio::signal::ctrl_c().await.is_err() {
             std::future::pending::<()>().await;

@@ -1,4 +1,5 @@
-//! `chuteflow [serve]` runs the HTTP service; `chuteflow run` runs one scenario offline;
+//! `chuteflow [serve]` runs the HTTP service, `chuteflow worker` solver workers only;
+//! `chuteflow run` runs one scenario offline;
 //! `chuteflow bench` measures solver throughput.
 
 use clap::{Parser, Subcommand};
@@ -16,8 +17,10 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run the HTTP service (the default).
+    /// Run the HTTP service (the default), with solver workers unless `--workers 0`.
     Serve(chuteflow::config::ServeArgs),
+    /// Run solver workers only, on a database that API processes share (PostgreSQL).
+    Worker(chuteflow::config::WorkerArgs),
     /// Run one scenario to completion and write its outputs to a directory.
     Run(chuteflow::cli::RunArgs),
     /// Run a design study locally: its members, results table and plots, to a directory.
@@ -32,13 +35,23 @@ fn main() -> anyhow::Result<()> {
         Some(Command::Run(args)) => chuteflow::cli::run(args),
         Some(Command::Study(args)) => chuteflow::cli::study(args),
         Some(Command::Bench(args)) => chuteflow::cli::bench(args),
-        Some(Command::Serve(args)) => serve(args),
-        None => serve(chuteflow::config::ServeArgs::from_env()),
+        Some(Command::Serve(args)) => {
+            logging();
+            chuteflow::app::serve_blocking(args)
+        }
+        Some(Command::Worker(args)) => {
+            logging();
+            chuteflow::app::worker::work_blocking(args)
+        }
+        None => {
+            logging();
+            chuteflow::app::serve_blocking(chuteflow::config::ServeArgs::from_env())
+        }
     }
 }
 
-/// Logs to stderr (filter from `RUST_LOG`, default `info`), then serves until a signal.
-fn serve(args: chuteflow::config::ServeArgs) -> anyhow::Result<()> {
+/// Logs to stderr (filter from `RUST_LOG`, default `info`).
+fn logging() {
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
@@ -47,5 +60,4 @@ fn serve(args: chuteflow::config::ServeArgs) -> anyhow::Result<()> {
         .with_writer(std::io::stderr)
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .init();
-    chuteflow::app::serve_blocking(args)
 }

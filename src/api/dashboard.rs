@@ -193,7 +193,7 @@ pub async fn config(State(state): State<AppState>) -> Json<Value> {
         "reads_need_token": state.access().reads_need_token(),
         "limits": {
             "max_cells": c.max_cells,
-            "max_snapshots": c.max_snapshots,
+            "max_snapshots": c.work.max_snapshots,
             "max_body_bytes": c.max_body_bytes,
             "max_queued": c.max_queued,
         },

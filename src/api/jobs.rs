@@ -46,6 +46,8 @@ pub fn status_info(row: &JobRow) -> Value {
         "cell_steps_per_s": row.cell_steps_per_s,
         "resumed_from_s": row.resumed_from_s,
         "owner": row.owner,
+        "worker": row.worker,
+        "attempts": row.attempt_workers.as_deref().map_or_else(Vec::new, |w| w.split(", ").collect()),
         "study": row.study_id.as_ref().map(|s| json!({ "studyID": s, "index": row.study_index })),
         "links": links,
     });

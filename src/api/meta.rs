@@ -84,12 +84,18 @@ pub async fn conformance() -> Json<Value> {
 pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiError> {
     state.db().check()?;
     let (queued, running) = state.db().job_counts().await?;
+    let live = state
+        .db()
+        .live_workers(super::fleet::fresh_s(&state))
+        .await?;
     Ok(Json(json!({
         "status": "ok",
         "version": env!("CARGO_PKG_VERSION"),
+        "backend": state.db().backend(),
         "queued_jobs": queued,
         "running_jobs": running,
         "workers": state.config().workers,
+        "live_workers": live.len(),
         "solver_threads_per_job": state.threads_per_job(),
         "cpu_level": state.cpu_level().name(),
     })))

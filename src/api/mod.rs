@@ -12,9 +12,11 @@ mod execute;
 mod extract;
 mod field_picture;
 mod field_query;
+mod fleet;
 mod job_list;
 mod jobs;
 mod meta;
+mod metrics;
 mod negotiate;
 mod openapi;
 mod outputs;
@@ -43,7 +45,7 @@ use crate::solver::CpuLevel;
 use crate::storage::Db;
 
 /// The process this service offers.
-pub const PROCESS_ID: &str = "obstacle-flow";
+pub use crate::scenario::PROCESS_ID;
 
 /// State shared by the handlers.
 #[derive(Clone)]
@@ -59,6 +61,7 @@ struct Inner {
     cpu_level: CpuLevel,
     openapi: openapi::Documents,
     process_description: serde_json::Value,
+    metrics: metrics::Metrics,
     /// Stops the callback notifier when the last handle to the state is gone.
     _callbacks: DropGuard,
 }
@@ -72,6 +75,7 @@ impl AppState {
         jobs: JobHandle,
         config: ServeArgs,
         access: Access,
+        (threads_per_job, cpu_level): (usize, CpuLevel),
     ) -> anyhow::Result<AppState> {
         let openapi = openapi::Documents::new()?;
         let process_description = meta::process_description(&openapi.doc)?;
@@ -80,10 +84,11 @@ impl AppState {
             access,
             db,
             jobs,
-            threads_per_job: config.threads_per_job(),
-            cpu_level: config.cpu.resolve()?,
+            threads_per_job,
+            cpu_level,
             openapi,
             process_description,
+            metrics: metrics::Metrics::new()?,
             config,
             _callbacks: callbacks,
         })))
@@ -110,6 +115,9 @@ impl AppState {
     pub fn process_description(&self) -> &serde_json::Value {
         &self.0.process_description
     }
+    fn metrics(&self) -> &metrics::Metrics {
+        &self.0.metrics
+    }
     fn openapi(&self) -> &openapi::Documents {
         &self.0.openapi
     }
@@ -131,6 +139,8 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(GET "/openapi.json" => openapi::json),
         route!(GET "/openapi.html" => openapi::html),
         route!(GET "/health" => meta::health),
+        route!(GET "/workers" => fleet::list),
+        route!(GET "/metrics" => metrics::metrics),
         route!(GET "/processes" => meta::processes),
         route!(GET "/processes/{processId}" => meta::process),
         route!(POST "/processes/{processId}/execution" => execute::execute),
@@ -180,8 +190,9 @@ const OPEN_ROUTES: [&str; 11] = [
 
 /// Routes that choose among several media types themselves; every other one answers only
 /// JSON (406 to an `Accept` without it).
-const NEGOTIATED: [&str; 7] = [
+const NEGOTIATED: [&str; 8] = [
     "/openapi.yaml",
+    "/metrics",
     "/jobs/{jobId}/timeseries",
     "/jobs/{jobId}/results/deposit",
     "/jobs/{jobId}/results/peak",
@@ -221,6 +232,10 @@ pub(crate) fn router(state: AppState) -> Router {
     let body_limit = state.config().max_body_bytes;
     let router = router
         .fallback(meta::not_found)
+        .route_layer(axum::middleware::from_fn_with_state(
+            state.clone(),
+            metrics::observe,
+        ))
         .layer(axum::middleware::map_response(error::problemize))
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(TraceLayer::new_for_http().on_failure(

@@ -16,7 +16,7 @@ use serde_json::Value;
 
 use crate::encodings::plot::{Format, SmallMultiples};
 use crate::scenario::Scenario;
-use crate::storage::{BlobKind, StudyRow};
+use crate::storage::{BlobKind, JobStatus, StudyRow};
 use crate::study::plots;
 
 pub const SVG: &str = "image/svg+xml";
@@ -110,7 +110,7 @@ async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, Ap
     let db = state.db();
     for m in members
         .iter()
-        .filter(|m| m.job.status == "successful")
+        .filter(|m| m.job.status == JobStatus::Successful)
         .take(plots::MAX_DEPOSIT_PANELS)
     {
         let (Some(h), Some(solid), Some(scenario)) = (

@@ -13,7 +13,7 @@ use super::error::ApiError;
 use super::extract::{JsonBody, Query, paging};
 use super::negotiate::{self, CSV, JSON};
 use super::{AppState, PROCESS_ID};
-use crate::storage::{MemberRow, NewMember, NewStudy, StudyRow};
+use crate::storage::{JobStatus, MemberRow, NewMember, NewStudy, StudyRow};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
 use crate::study::search::Search;
 use crate::study::{Study, StudyLimits, expand};
@@ -184,7 +184,7 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
 fn eta_s(members: &[MemberRow]) -> Option<f64> {
     let walls: Vec<f64> = members
         .iter()
-        .filter(|m| m.job.status == "successful" && m.reused_from.is_none())
+        .filter(|m| m.job.status == JobStatus::Successful && m.reused_from.is_none())
         .filter_map(|m| {
             Some(seconds_between(
                 m.job.started.as_deref()?,
@@ -298,7 +298,7 @@ pub(super) async fn table(
         .map(|((m, v), r)| MemberResult {
             index: m.job.study_index.unwrap_or(0) as usize,
             job_id: &m.job.id,
-            status: &m.job.status,
+            status: m.job.status.as_str(),
             values: v,
             result: r.as_ref(),
             reused: m.reused_from.is_some(),

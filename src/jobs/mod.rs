@@ -1,23 +1,30 @@
 //! Job queue and solver workers.
 //!
-//! `CHUTEFLOW_WORKERS` async worker loops ([`queue`]) claim queued jobs from SQLite (FIFO,
-//! atomically) and run each on a dedicated OS thread ([`worker`]), never on the async
-//! runtime. The solver thread hands progress, snapshots and checkpoints to an async writer
-//! task ([`writer`]) through a bounded channel, so storing barely stalls the solver.
+//! Worker loops ([`queue`]) claim jobs from the store (fair between groups, atomically, under
+//! a lease: `storage::leases`) and run each on a dedicated OS thread ([`worker`]), never on
+//! the async runtime. The solver thread hands progress, snapshots and checkpoints to an async
+//! writer task ([`writer`]) through a bounded channel, so storing barely stalls the solver.
+//! The same loops run inside `chuteflow serve` and in `chuteflow worker` processes on other
+//! machines; [`fleet`] names this process and beats its heartbeat.
 //!
 //! Cancellation: `DELETE /jobs/{id}` marks the row dismissed and raises the job's cancel
-//! flag; the solver thread checks it between `Run::advance` calls (each ≤ 250 ms).
+//! flag in this process; a worker in another process learns it at its next progress write or
+//! lease renewal (each ≤ 1 s apart while solving), which fail once the job is no longer held.
+//! The solver thread checks the flag between `Run::advance` calls (each ≤ 250 ms).
 //! Shutdown: the [`JobSystem`]'s token stops the claim loops; running jobs checkpoint and
-//! go back to the queue, to be resumed by the next start.
+//! go back to the queue at once, to be resumed by any worker.
 
+mod fleet;
 mod queue;
 mod retry;
 mod search;
 mod worker;
 mod writer;
 
+pub use fleet::identity;
+
 use std::collections::HashMap;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
 
@@ -26,7 +33,7 @@ use tokio::task::JoinHandle;
 use tokio_util::sync::CancellationToken;
 
 use crate::solver::CpuLevel;
-use crate::storage::Db;
+use crate::storage::{Db, LeaseSettings, WorkerInfo};
 
 /// Settings of the workers.
 #[derive(Debug, Clone)]
@@ -41,6 +48,7 @@ pub struct WorkerSettings {
     /// How long a running job retries a storage write that fails for a passing reason
     /// (busy, locked, disk full) before it is paused and requeued.
     pub storage_retry: Duration,
+    pub leases: LeaseSettings,
 }
 
 /// Shared state of the worker pool. A poisoned lock is recovered, as in the solver: the map
@@ -51,6 +59,11 @@ pub(crate) struct Shared {
     wake: Notify,
     /// Cancel flags of running jobs, by job id.
     cancels: Mutex<HashMap<String, Arc<AtomicBool>>>,
+    /// Jobs claimed by this process, and jobs ended here (solved, failed or handed back).
+    claimed: AtomicU64,
+    ended: AtomicU64,
+    /// Most claims this process makes (`chuteflow worker --max-jobs`).
+    max_claims: Option<u64>,
 }
 
 impl Shared {
@@ -68,6 +81,30 @@ impl Shared {
             .lock()
             .unwrap_or_else(PoisonError::into_inner)
             .remove(id);
+        self.ended.fetch_add(1, Ordering::SeqCst);
+    }
+
+    /// Jobs running in this process now.
+    fn running(&self) -> usize {
+        self.cancels
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .len()
+    }
+
+    /// Reserves one claim of the `--max-jobs` budget; `false` once it is spent.
+    fn reserve_claim(&self) -> bool {
+        let n = self.claimed.fetch_add(1, Ordering::SeqCst);
+        if self.max_claims.is_some_and(|max| n >= max) {
+            self.claimed.fetch_sub(1, Ordering::SeqCst);
+            return false;
+        }
+        true
+    }
+
+    /// Gives back a reserved claim that found no job.
+    fn unreserve_claim(&self) {
+        self.claimed.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
@@ -79,14 +116,24 @@ pub struct JobSystem {
 }
 
 impl JobSystem {
-    /// Starts the worker loops.
-    pub fn start(db: Db, settings: WorkerSettings) -> JobSystem {
-        let shared = Arc::new(Shared::default());
+    /// Starts `settings.workers` worker loops (none: an API-only process) as `me`, its
+    /// heartbeat, and the search driver; at most `max_claims` jobs are claimed.
+    pub fn start(
+        db: Db,
+        settings: WorkerSettings,
+        me: WorkerInfo,
+        max_claims: Option<u64>,
+    ) -> JobSystem {
+        let shared = Arc::new(Shared {
+            max_claims,
+            ..Shared::default()
+        });
         let shutdown = CancellationToken::new();
-        let mut handles: Vec<_> = (0..settings.workers.max(1))
+        let mut handles: Vec<_> = (0..settings.workers)
             .map(|n| {
                 let w = queue::WorkerLoop {
                     number: n,
+                    name: format!("{}/{}", me.host, me.pid),
                     db: db.clone(),
                     settings: settings.clone(),
                     shared: shared.clone(),
@@ -95,6 +142,15 @@ impl JobSystem {
                 tokio::spawn(w.run())
             })
             .collect();
+        if settings.workers > 0 {
+            handles.push(tokio::spawn(fleet::beat(
+                db.clone(),
+                me,
+                settings.leases.renew,
+                shared.clone(),
+                shutdown.clone(),
+            )));
+        }
         // The one-parameter searches of studies queue their next members.
         handles.push(tokio::spawn(search::drive(
             db,
@@ -106,6 +162,21 @@ impl JobSystem {
             shutdown,
             handles,
         }
+    }
+
+    /// Jobs running in this process now, and jobs ended here so far.
+    pub fn activity(&self) -> (usize, u64) {
+        (
+            self.shared.running(),
+            self.shared.ended.load(Ordering::SeqCst),
+        )
+    }
+
+    /// Whether every claim `--max-jobs` allows was made and those jobs have ended.
+    pub fn budget_spent(&self) -> bool {
+        self.shared
+            .max_claims
+            .is_some_and(|max| self.shared.ended.load(Ordering::SeqCst) >= max)
     }
 
     /// A handle for the API: wakes workers and cancels jobs.

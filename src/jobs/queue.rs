@@ -17,18 +17,21 @@ use super::worker::{self, Finished, JobRun, Outcome};
 use super::writer::{StoreStats, Writer};
 use super::{Shared, WorkerSettings};
 use crate::scenario::Scenario;
-use crate::storage::{Claimed, Completion, Db, Lease, StorageError};
+use crate::storage::{Claimed, Completion, Db, Lease, LeaseSettings, StorageError};
 
 /// Messages in flight between a solver thread and its writer (each snapshot holds a copy
 /// of the fields, so keep this small).
 const CHANNEL_CAPACITY: usize = 2;
-/// How often an idle worker looks for work it was not told about (another process).
-const IDLE_POLL: Duration = Duration::from_secs(1);
+/// How often an idle worker looks for work it was not told about (queued through another
+/// process: the API on another machine). One claim query per idle worker and period.
+const IDLE_POLL: Duration = Duration::from_millis(250);
 /// Longest wait after a storage pause before claiming again.
 const PAUSE: Duration = Duration::from_secs(5);
 
 pub(crate) struct WorkerLoop {
     pub number: usize,
+    /// `host/pid`, written into the jobs it claims.
+    pub name: String,
     pub db: Db,
     pub settings: WorkerSettings,
     pub shared: Arc<Shared>,
@@ -53,7 +56,21 @@ impl WorkerLoop {
     pub async fn run(self) {
         tracing::debug!(worker = self.number, "worker started");
         while !self.shutdown.is_cancelled() {
-            let idle = match self.db.claim_next_job().await {
+            if !self.shared.reserve_claim() {
+                tracing::info!(
+                    worker = self.number,
+                    "claimed as many jobs as --max-jobs allows"
+                );
+                break;
+            }
+            let claim = self
+                .db
+                .claim_next_job(&self.name, &self.settings.leases)
+                .await;
+            if !matches!(claim, Ok(Some(_))) {
+                self.shared.unreserve_claim();
+            }
+            let idle = match claim {
                 Ok(Some(claimed)) => {
                     if self.run_job(claimed).await {
                         // A storage pause: let the fault pass before claiming again.
@@ -140,6 +157,18 @@ impl WorkerLoop {
     }
 
     async fn execute(&self, claimed: Claimed, cancel: Arc<AtomicBool>) -> Result<(), Stop> {
+        let renewal = tokio::spawn(renew(
+            self.db.clone(),
+            claimed.lease.clone(),
+            self.settings.leases,
+            cancel.clone(),
+        ));
+        let done = self.solve(claimed, cancel).await;
+        renewal.abort();
+        done
+    }
+
+    async fn solve(&self, claimed: Claimed, cancel: Arc<AtomicBool>) -> Result<(), Stop> {
         let (seq, lease) = (claimed.row.seq, &claimed.lease);
         let id = &claimed.row.id;
         let db = &self.db;
@@ -242,6 +271,30 @@ impl WorkerLoop {
             "job successful"
         );
         Ok(())
+    }
+}
+
+/// Renews `lease` every renewal period while its job runs; raises `cancel` once the lease no
+/// longer holds (dismissed on any process, or claimed by another worker after this one was
+/// paused past its lease), so the solver stops and writes nothing more.
+async fn renew(db: Db, lease: Lease, settings: LeaseSettings, cancel: Arc<AtomicBool>) {
+    let mut tick = tokio::time::interval(settings.renew);
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    tick.tick().await;
+    loop {
+        tick.tick().await;
+        match db.renew_lease(&lease, &settings).await {
+            Ok(true) => {}
+            Ok(false) => {
+                tracing::info!(
+                    seq = lease.seq,
+                    "the job's lease no longer holds: stopping it"
+                );
+                cancel.store(true, std::sync::atomic::Ordering::SeqCst);
+                return;
+            }
+            Err(e) => tracing::warn!(seq = lease.seq, error = %e, "renewing a lease failed"),
+        }
     }
 }
 

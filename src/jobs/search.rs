@@ -11,7 +11,7 @@ use tokio_util::sync::CancellationToken;
 
 use super::Shared;
 use crate::scenario::parse_scenario;
-use crate::storage::{Db, MemberRow, NewMember};
+use crate::storage::{Db, JobStatus, MemberRow, NewMember};
 use crate::study::report;
 use crate::study::search::{Search, scenario_at};
 
@@ -34,13 +34,10 @@ pub(crate) async fn drive(db: Db, shared: Arc<Shared>, shutdown: CancellationTok
 }
 
 async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
-    for (id, spec, search) in db.active_searches().await? {
-        let mut search: Search = serde_json::from_str(&search)?;
+    for (id, spec, previous) in db.active_searches().await? {
+        let mut search: Search = serde_json::from_str(&previous)?;
         let members = db.study_members(&id, true).await?;
-        if members
-            .iter()
-            .any(|m| matches!(m.job.status.as_str(), "accepted" | "running"))
-        {
+        if members.iter().any(|m| !m.job.status.is_final()) {
             continue;
         }
         let next = match evaluations(&search, &members) {
@@ -61,7 +58,7 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
         let queued = member.is_some();
         let state = serde_json::to_string(&search)?;
         if db
-            .advance_search(&id, crate::api::PROCESS_ID, &state, member)
+            .advance_search(&id, crate::scenario::PROCESS_ID, &previous, &state, member)
             .await?
         {
             if queued {
@@ -81,7 +78,7 @@ fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>
         .iter()
         .map(|m| {
             let index = m.job.study_index.unwrap_or(0);
-            if m.job.status != "successful" {
+            if m.job.status != JobStatus::Successful {
                 return Err(format!("member {index} ({}) is {}", m.job.id, m.job.status));
             }
             let x = m

@@ -6,6 +6,10 @@
 
 pub mod validate;
 
+/// The OGC process that runs a scenario (the service's one process; every job and study
+/// member belongs to it).
+pub const PROCESS_ID: &str = "obstacle-flow";
+
 use serde::{Deserialize, Serialize};
 
 use crate::solver::config::{

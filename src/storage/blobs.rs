@@ -7,12 +7,12 @@
 
 use std::time::Instant;
 
-use sqlx::SqliteConnection;
+use sqlx::AnyConnection;
 
 use super::chunks;
 use super::compress::{compress, decompress};
-use super::jobs::Lease;
-use super::{Db, StorageError, write_tx};
+use super::fence::Lease;
+use super::{Db, StorageError};
 use crate::encodings;
 use crate::run::{PeakReport, Sample, Snapshot};
 use crate::solver::Fields;
@@ -45,7 +45,7 @@ impl BlobKind {
 }
 
 /// One stored array.
-#[derive(Debug, Clone, PartialEq, sqlx::FromRow)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FieldBlob {
     pub rows: i64,
     pub cols: i64,
@@ -163,7 +163,7 @@ impl PackedFields {
     /// Writes the fields under `kind` and the job's solid mask.
     pub(super) async fn write(
         &self,
-        conn: &mut SqliteConnection,
+        conn: &mut AnyConnection,
         job_seq: i64,
         kind: BlobKind,
     ) -> sqlx::Result<()> {
@@ -176,7 +176,7 @@ impl PackedFields {
 
 /// Stores one array: in `blobs.data` when small, else in pieces ([`chunks`]).
 async fn put_blob(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     job_seq: i64,
     kind: BlobKind,
     field: &str,
@@ -186,8 +186,10 @@ async fn put_blob(
     let pieces = chunks::put(conn, (job_seq, kind, idx, field), &blob.data).await?;
     let data: &[u8] = if pieces > 0 { &[] } else { &blob.data };
     sqlx::query(
-        "INSERT OR REPLACE INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data, chunks) \
-         VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+        "INSERT INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data, chunks) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10) \
+         ON CONFLICT (job_seq, kind, idx, field) DO UPDATE SET rows = excluded.rows, cols = excluded.cols, \
+         compressed = excluded.compressed, raw_len = excluded.raw_len, data = excluded.data, chunks = excluded.chunks",
     )
     .bind(job_seq)
     .bind(kind)
@@ -195,7 +197,7 @@ async fn put_blob(
     .bind(field)
     .bind(blob.rows)
     .bind(blob.cols)
-    .bind(blob.compressed)
+    .bind(i64::from(blob.compressed))
     .bind(blob.raw_len)
     .bind(data)
     .bind(pieces)
@@ -206,17 +208,20 @@ async fn put_blob(
 
 /// Records snapshot `idx` (its fields are written with [`PackedFields::write`]).
 async fn put_snapshot(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     job_seq: i64,
     idx: i64,
     time_s: f64,
 ) -> sqlx::Result<()> {
-    sqlx::query("INSERT OR REPLACE INTO snapshots (job_seq, idx, time_s) VALUES (?, ?, ?)")
-        .bind(job_seq)
-        .bind(idx)
-        .bind(time_s)
-        .execute(conn)
-        .await?;
+    sqlx::query(
+        "INSERT INTO snapshots (job_seq, idx, time_s) VALUES ($1, $2, $3) \
+         ON CONFLICT (job_seq, idx) DO UPDATE SET time_s = excluded.time_s",
+    )
+    .bind(job_seq)
+    .bind(idx)
+    .bind(time_s)
+    .execute(conn)
+    .await?;
     Ok(())
 }
 
@@ -230,29 +235,32 @@ pub(super) fn sample_rows(samples: &[Sample]) -> Result<Vec<String>, StorageErro
 
 /// Writes time-series samples (JSON objects) starting at index `start`.
 async fn put_samples(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     job_seq: i64,
     start: usize,
     samples: &[String],
 ) -> sqlx::Result<()> {
     for (i, sample) in samples.iter().enumerate() {
-        sqlx::query("INSERT OR REPLACE INTO samples (job_seq, idx, data) VALUES (?, ?, ?)")
-            .bind(job_seq)
-            .bind((start + i) as i64)
-            .bind(sample)
-            .execute(&mut *conn)
-            .await?;
+        sqlx::query(
+            "INSERT INTO samples (job_seq, idx, data) VALUES ($1, $2, $3) \
+             ON CONFLICT (job_seq, idx) DO UPDATE SET data = excluded.data",
+        )
+        .bind(job_seq)
+        .bind((start + i) as i64)
+        .bind(sample)
+        .execute(&mut *conn)
+        .await?;
     }
     Ok(())
 }
 
 /// Replaces the whole time series of a job.
 pub(super) async fn replace_samples(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     job_seq: i64,
     samples: &[String],
 ) -> sqlx::Result<()> {
-    sqlx::query("DELETE FROM samples WHERE job_seq = ?")
+    sqlx::query("DELETE FROM samples WHERE job_seq = $1")
         .bind(job_seq)
         .execute(&mut *conn)
         .await?;
@@ -261,13 +269,13 @@ pub(super) async fn replace_samples(
 
 /// Deletes everything stored for a job besides its row: blobs, snapshots, samples and
 /// checkpoint.
-pub(super) async fn delete_job_data(conn: &mut SqliteConnection, job_seq: i64) -> sqlx::Result<()> {
+pub(super) async fn delete_job_data(conn: &mut AnyConnection, job_seq: i64) -> sqlx::Result<()> {
     for sql in [
-        "DELETE FROM blobs WHERE job_seq = ?",
-        "DELETE FROM blob_chunks WHERE job_seq = ?",
-        "DELETE FROM snapshots WHERE job_seq = ?",
-        "DELETE FROM samples WHERE job_seq = ?",
-        "DELETE FROM checkpoints WHERE job_seq = ?",
+        "DELETE FROM blobs WHERE job_seq = $1",
+        "DELETE FROM blob_chunks WHERE job_seq = $1",
+        "DELETE FROM snapshots WHERE job_seq = $1",
+        "DELETE FROM samples WHERE job_seq = $1",
+        "DELETE FROM checkpoints WHERE job_seq = $1",
     ] {
         sqlx::query(sql).bind(job_seq).execute(&mut *conn).await?;
     }
@@ -307,7 +315,7 @@ impl Db {
         let encode_s = t.elapsed().as_secs_f64();
         let t = Instant::now();
         let job_seq = lease.seq;
-        let mut tx = write_tx(&self.pool).await?;
+        let mut tx = self.write_tx().await?;
         lease.check(&mut tx).await?;
         if let Some(packed) = &packed {
             put_snapshot(&mut tx, job_seq, index, time_s).await?;
@@ -326,7 +334,7 @@ impl Db {
 
     /// Removes everything a job stored besides its row (a fresh start).
     pub async fn reset_job(&self, lease: &Lease) -> Result<(), StorageError> {
-        let mut tx = write_tx(&self.pool).await?;
+        let mut tx = self.write_tx().await?;
         lease.check(&mut tx).await?;
         delete_job_data(&mut tx, lease.seq).await?;
         tx.commit().await?;
@@ -342,9 +350,9 @@ impl Db {
         field: &str,
     ) -> Result<Option<(FieldBlob, i64)>, StorageError> {
         let (kind, idx) = kind.key();
-        let row: Option<(i64, i64, bool, i64, Vec<u8>, i64)> = sqlx::query_as(
+        let row: Option<(i64, i64, i64, i64, Vec<u8>, i64)> = sqlx::query_as(
             "SELECT rows, cols, compressed, raw_len, data, chunks FROM blobs \
-             WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?",
+             WHERE job_seq = $1 AND kind = $2 AND idx = $3 AND field = $4",
         )
         .bind(job_seq)
         .bind(kind)
@@ -356,7 +364,7 @@ impl Db {
             let blob = FieldBlob {
                 rows,
                 cols,
-                compressed,
+                compressed: compressed != 0,
                 raw_len,
                 data,
             };
@@ -412,7 +420,7 @@ impl Db {
 
     /// Stored snapshots of a job: (index, simulated time), in index order.
     pub async fn list_snapshots(&self, job_seq: i64) -> Result<Vec<(i64, f64)>, StorageError> {
-        sqlx::query_as("SELECT idx, time_s FROM snapshots WHERE job_seq = ? ORDER BY idx")
+        sqlx::query_as("SELECT idx, time_s FROM snapshots WHERE job_seq = $1 ORDER BY idx")
             .bind(job_seq)
             .fetch_all(&self.pool)
             .await
@@ -422,7 +430,7 @@ impl Db {
     /// Whether snapshot `idx` exists.
     pub async fn snapshot_exists(&self, job_seq: i64, idx: i64) -> Result<bool, StorageError> {
         let row: Option<(i64,)> =
-            sqlx::query_as("SELECT idx FROM snapshots WHERE job_seq = ? AND idx = ?")
+            sqlx::query_as("SELECT idx FROM snapshots WHERE job_seq = $1 AND idx = $2")
                 .bind(job_seq)
                 .bind(idx)
                 .fetch_optional(&self.pool)
@@ -433,7 +441,7 @@ impl Db {
     /// The time series of a job (JSON objects), in order.
     pub async fn samples(&self, job_seq: i64) -> Result<Vec<String>, StorageError> {
         let rows: Vec<(String,)> =
-            sqlx::query_as("SELECT data FROM samples WHERE job_seq = ? ORDER BY idx")
+            sqlx::query_as("SELECT data FROM samples WHERE job_seq = $1 ORDER BY idx")
                 .bind(job_seq)
                 .fetch_all(&self.pool)
                 .await?;

@@ -3,11 +3,11 @@
 
 use std::time::Instant;
 
-use sqlx::SqliteConnection;
+use sqlx::AnyConnection;
 
 use super::compress::{compress, decompress};
-use super::jobs::Lease;
-use super::{Db, StorageError, now, write_tx};
+use super::fence::Lease;
+use super::{Db, StorageError, now};
 
 impl Db {
     /// Stores the latest checkpoint of a job (replacing the previous one), compressed.
@@ -21,10 +21,12 @@ impl Db {
         let t = Instant::now();
         let packed = tokio::task::spawn_blocking(move || compress(&bytes)).await?;
         let encode_s = t.elapsed().as_secs_f64();
-        let mut tx = write_tx(&self.pool).await?;
+        let mut tx = self.write_tx().await?;
         lease.check(&mut tx).await?;
         sqlx::query(
-            "INSERT OR REPLACE INTO checkpoints (job_seq, time_s, created, data) VALUES (?, ?, ?, ?)",
+            "INSERT INTO checkpoints (job_seq, time_s, created, data) VALUES ($1, $2, $3, $4) \
+             ON CONFLICT (job_seq) DO UPDATE SET time_s = excluded.time_s, created = excluded.created, \
+             data = excluded.data",
         )
         .bind(lease.seq)
         .bind(time_s)
@@ -40,7 +42,7 @@ impl Db {
     /// [`Db::store_checkpoint`], decompressed).
     pub async fn checkpoint(&self, job_seq: i64) -> Result<Option<(f64, Vec<u8>)>, StorageError> {
         let row: Option<(f64, Vec<u8>)> =
-            sqlx::query_as("SELECT time_s, data FROM checkpoints WHERE job_seq = ?")
+            sqlx::query_as("SELECT time_s, data FROM checkpoints WHERE job_seq = $1")
                 .bind(job_seq)
                 .fetch_optional(&self.pool)
                 .await?;
@@ -53,11 +55,8 @@ impl Db {
 }
 
 /// Deletes a job's checkpoint.
-pub(super) async fn delete_checkpoint(
-    conn: &mut SqliteConnection,
-    job_seq: i64,
-) -> sqlx::Result<()> {
-    sqlx::query("DELETE FROM checkpoints WHERE job_seq = ?")
+pub(super) async fn delete_checkpoint(conn: &mut AnyConnection, job_seq: i64) -> sqlx::Result<()> {
+    sqlx::query("DELETE FROM checkpoints WHERE job_seq = $1")
         .bind(job_seq)
         .execute(conn)
         .await?;

@@ -7,7 +7,7 @@
 
 use bytes::Bytes;
 use futures_util::stream::{self, BoxStream, StreamExt};
-use sqlx::{SqliteConnection, SqlitePool};
+use sqlx::{AnyConnection, AnyPool};
 
 use super::StorageError;
 
@@ -22,25 +22,27 @@ pub type BlobKey<'a> = (i64, &'static str, i64, &'a str);
 /// Stores `data` as pieces of `key` (replacing any), returning how many; nothing and 0 when
 /// it fits one row.
 pub(super) async fn put(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     key: BlobKey<'_>,
     data: &[u8],
 ) -> sqlx::Result<i64> {
     let (job_seq, kind, idx, field) = key;
-    sqlx::query("DELETE FROM blob_chunks WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ?")
-        .bind(job_seq)
-        .bind(kind)
-        .bind(idx)
-        .bind(field)
-        .execute(&mut *conn)
-        .await?;
+    sqlx::query(
+        "DELETE FROM blob_chunks WHERE job_seq = $1 AND kind = $2 AND idx = $3 AND field = $4",
+    )
+    .bind(job_seq)
+    .bind(kind)
+    .bind(idx)
+    .bind(field)
+    .execute(&mut *conn)
+    .await?;
     if data.len() <= CHUNK_BYTES {
         return Ok(0);
     }
     let mut n = 0;
     for piece in data.chunks(CHUNK_BYTES) {
         sqlx::query(
-            "INSERT INTO blob_chunks (job_seq, kind, idx, field, chunk, data) VALUES (?, ?, ?, ?, ?, ?)",
+            "INSERT INTO blob_chunks (job_seq, kind, idx, field, chunk, data) VALUES ($1, $2, $3, $4, $5, $6)",
         )
         .bind(job_seq)
         .bind(kind)
@@ -56,10 +58,10 @@ pub(super) async fn put(
 }
 
 /// Piece `chunk` of blob `key`.
-async fn piece(pool: &SqlitePool, key: BlobKey<'_>, chunk: i64) -> Result<Vec<u8>, StorageError> {
+async fn piece(pool: &AnyPool, key: BlobKey<'_>, chunk: i64) -> Result<Vec<u8>, StorageError> {
     let (job_seq, kind, idx, field) = key;
     let row: Option<(Vec<u8>,)> = sqlx::query_as(
-        "SELECT data FROM blob_chunks WHERE job_seq = ? AND kind = ? AND idx = ? AND field = ? AND chunk = ?",
+        "SELECT data FROM blob_chunks WHERE job_seq = $1 AND kind = $2 AND idx = $3 AND field = $4 AND chunk = $5",
     )
     .bind(job_seq)
     .bind(kind)
@@ -70,14 +72,14 @@ async fn piece(pool: &SqlitePool, key: BlobKey<'_>, chunk: i64) -> Result<Vec<u8
     .await?;
     row.map(|(d,)| d).ok_or_else(|| {
         StorageError::Corrupt(format!(
-            "piece {chunk} of a blob is missing (removed while read?)"
+            "piece {chunk} of a blob is missing (removed while read$6)"
         ))
     })
 }
 
 /// All pieces of blob `key` joined (for the readers that need the whole blob).
 pub(super) async fn joined(
-    pool: &SqlitePool,
+    pool: &AnyPool,
     key: BlobKey<'_>,
     chunks: i64,
 ) -> Result<Vec<u8>, StorageError> {
@@ -94,7 +96,7 @@ pub(super) enum Source {
     Whole(Vec<u8>),
     /// `n` pieces of a blob, read one by one.
     Pieces {
-        pool: SqlitePool,
+        pool: AnyPool,
         key: (i64, &'static str, i64, String),
         n: i64,
     },

@@ -5,9 +5,9 @@
 //! row's `notified` status in SQL (`WHERE notified = ...`), so two pollers (or two server
 //! processes) never send the same callback twice.
 
-use sqlx::SqliteConnection;
+use sqlx::AnyConnection;
 
-use super::jobs::{JobRow, status_columns};
+use super::rows::{JobRow, status_columns};
 use super::{Db, StorageError};
 
 /// A job whose subscriber has not been told of its current status.
@@ -26,12 +26,12 @@ const FINAL: [&str; 3] = ["successful", "failed", "dismissed"];
 
 /// Stores a new job's execute request; `notify_from` is its status when it has a subscriber.
 pub(super) async fn insert(
-    conn: &mut SqliteConnection,
+    conn: &mut AnyConnection,
     job_seq: i64,
     request_json: &str,
     notify_from: Option<&str>,
 ) -> sqlx::Result<()> {
-    sqlx::query("INSERT INTO executions (job_seq, request, notified) VALUES (?, ?, ?)")
+    sqlx::query("INSERT INTO executions (job_seq, request, notified) VALUES ($1, $2, $3)")
         .bind(job_seq)
         .bind(request_json)
         .bind(notify_from)
@@ -45,7 +45,7 @@ impl Db {
     /// execute requests were stored have none).
     pub async fn execution(&self, job_seq: i64) -> Result<Option<String>, StorageError> {
         let row: Option<(String,)> =
-            sqlx::query_as("SELECT request FROM executions WHERE job_seq = ?")
+            sqlx::query_as("SELECT request FROM executions WHERE job_seq = $1")
                 .bind(job_seq)
                 .fetch_optional(&self.pool)
                 .await?;
@@ -75,7 +75,7 @@ impl Db {
     ) -> Result<bool, StorageError> {
         let next = (!FINAL.contains(&status)).then_some(status);
         let done =
-            sqlx::query("UPDATE executions SET notified = ? WHERE job_seq = ? AND notified = ?")
+            sqlx::query("UPDATE executions SET notified = $1 WHERE job_seq = $2 AND notified = $3")
                 .bind(next)
                 .bind(job_seq)
                 .bind(from)

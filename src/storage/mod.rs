@@ -4,8 +4,13 @@
 //! transactions, SQL or the at-rest encoding. That is the seam a second back end
 //! (PostgreSQL) fills in.
 //!
-//! Today's back end is one SQLite file in WAL mode (sqlx, runtime-checked queries only):
-//! readers (the API) never wait for the workers' writes, which are short transactions.
+//! Two back ends behind the same operations ([`open`]): one SQLite file in WAL mode, the
+//! embedded default (readers never wait for the workers' short write transactions; one
+//! server per file, held by an OS lock), and PostgreSQL (`postgres://…`), the store and queue
+//! that any number of API and worker processes share. Both go through sqlx's `Any` driver
+//! with runtime-checked queries, so one SQL text (`$N` parameters, which SQLite reads too)
+//! serves both; the few phrases that differ live in [`sql`]. [`leases`] holds claiming and
+//! the leases that fence a worker's writes, [`workers`] the live processes.
 //! [`jobs`] holds the job rows and their state changes, [`blobs`] the field arrays
 //! (snapshots, deposit, solid mask), the time-series samples and the checkpoints, [`studies`]
 //! the studies and their members, [`executions`] the execute requests and their callback
@@ -17,13 +22,29 @@ mod checkpoints;
 mod chunks;
 mod compress;
 mod executions;
+mod fence;
 mod jobs;
+mod leases;
+mod open;
+mod rows;
+mod sql;
+mod status;
 mod studies;
+#[cfg(test)]
+mod tests;
+mod workers;
 
 pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob};
 pub use executions::PendingNotification;
-pub use jobs::{Claimed, Completion, JobFilter, JobRow, JobStatus, Lease, NewJob};
+pub use fence::Lease;
+pub use jobs::{Completion, JobFilter, NewJob};
+pub use leases::{Claimed, LeaseSettings};
+pub use open::{DatabaseTarget, StoreSettings};
+pub use rows::JobRow;
+pub use sql::Backend;
+pub use status::JobStatus;
 pub use studies::{MemberRow, NewMember, NewStudy, StudyRow};
+pub use workers::WorkerInfo;
 
 /// What storage operations fail with.
 #[derive(Debug, thiserror::Error)]
@@ -37,9 +58,13 @@ pub enum StorageError {
     #[error("job {0} is no longer held by this worker (dismissed, or claimed again)")]
     Lost(i64),
     #[error(
-        "the database {0} is in use by another chuteflow server (it holds the lock file {0}.lock); stop that server or choose another CHUTEFLOW_DATABASE"
+        "the database {0} is in use by another chuteflow server (it holds an exclusive lock on that file, whatever name it was opened by); stop that server or choose another CHUTEFLOW_DATABASE"
     )]
     InUse(String),
+    #[error("{0}")]
+    Schema(String),
+    #[error("the database setting: {0}")]
+    Target(String),
     #[error("the database file {0} was deleted or replaced while the server runs; restart it")]
     Gone(String),
     #[error("the lock file {path}: {error}")]
@@ -53,6 +78,18 @@ pub enum StorageError {
 const SQLITE_BUSY: i64 = 5;
 const SQLITE_LOCKED: i64 = 6;
 const SQLITE_FULL: i64 = 13;
+/// PostgreSQL SQLSTATE classes and codes that pass: a lost or refused connection (08),
+/// serialization failure and deadlock (40001, 40P01), insufficient resources such as a full
+/// disk (53), the server shutting down or restarting (57P01-57P03), lock not available
+/// (55P03).
+fn postgres_transient(state: &str) -> bool {
+    state.starts_with("08")
+        || state.starts_with("53")
+        || matches!(
+            state,
+            "40001" | "40P01" | "55P03" | "57P01" | "57P02" | "57P03"
+        )
+}
 
 impl StorageError {
     /// Whether the operation may succeed if retried later: a busy or locked database, a
@@ -60,11 +97,15 @@ impl StorageError {
     /// failing the job.
     pub fn is_transient(&self) -> bool {
         match self {
-            StorageError::Database(sqlx::Error::Database(e)) => e
-                .code()
-                .and_then(|c| c.parse::<i64>().ok())
-                .is_some_and(|c| matches!(c & 0xff, SQLITE_BUSY | SQLITE_LOCKED | SQLITE_FULL)),
-            StorageError::Database(sqlx::Error::PoolTimedOut) => true,
+            StorageError::Database(sqlx::Error::Database(e)) => {
+                e.code().is_some_and(|c| match c.parse::<i64>() {
+                    Ok(c) => matches!(c & 0xff, SQLITE_BUSY | SQLITE_LOCKED | SQLITE_FULL),
+                    Err(_) => postgres_transient(&c),
+                })
+            }
+            StorageError::Database(
+                sqlx::Error::PoolTimedOut | sqlx::Error::Io(_) | sqlx::Error::Tls(_),
+            ) => true,
             _ => false,
         }
     }
@@ -75,120 +116,44 @@ impl StorageError {
     }
 }
 
-use std::path::Path;
-use std::str::FromStr;
 use std::sync::Arc;
-use std::time::Duration;
 
-use sqlx::SqlitePool;
-use sqlx::sqlite::{SqliteConnectOptions, SqliteJournalMode, SqlitePoolOptions, SqliteSynchronous};
+use sqlx::AnyPool;
 
 /// The service's database.
 #[derive(Debug, Clone)]
 pub struct Db {
-    pool: SqlitePool,
-    /// The exclusive OS lock on `<database>.lock`, held while this handle lives.
-    lock: Arc<std::fs::File>,
-    /// The database file and its identity (device, inode) when it was opened.
-    path: Arc<std::path::PathBuf>,
-    identity: (u64, u64),
-}
-
-/// The (device, inode) of a file.
-fn identity(path: &Path) -> std::io::Result<(u64, u64)> {
-    use std::os::unix::fs::MetadataExt;
-    let m = std::fs::metadata(path)?;
-    Ok((m.dev(), m.ino()))
-}
-
-/// Takes the exclusive OS file lock beside the database (`<database>.lock`, flock on Unix),
-/// so that two servers never run jobs on one database: the second refuses to start. The OS
-/// drops the lock when the process ends, however it ends.
-fn lock_beside(path: &Path) -> Result<std::fs::File, StorageError> {
-    let mut name = path.as_os_str().to_owned();
-    name.push(".lock");
-    let lock_path = std::path::PathBuf::from(name);
-    let file_error = |error| StorageError::LockFile {
-        path: lock_path.display().to_string(),
-        error,
-    };
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .truncate(false)
-        .write(true)
-        .open(&lock_path)
-        .map_err(file_error)?;
-    match file.try_lock() {
-        Ok(()) => Ok(file),
-        Err(std::fs::TryLockError::WouldBlock) => {
-            Err(StorageError::InUse(path.display().to_string()))
-        }
-        Err(std::fs::TryLockError::Error(e)) => Err(file_error(e)),
-    }
+    pool: AnyPool,
+    backend: Backend,
+    /// The SQLite file this handle holds locked, and its identity; `None` on PostgreSQL.
+    file: Option<Arc<open::LockedFile>>,
 }
 
 impl Db {
-    /// Opens (creating if missing) and migrates the database file. A connection waits up to
-    /// `busy_timeout` for another's write lock before the operation fails as transient.
-    pub async fn open(
-        path: &Path,
-        connections: u32,
-        busy_timeout: Duration,
-    ) -> Result<Db, StorageError> {
-        let lock = lock_beside(path)?;
-        let options = SqliteConnectOptions::from_str("sqlite:")?
-            .filename(path)
-            .create_if_missing(true)
-            .journal_mode(SqliteJournalMode::Wal)
-            .synchronous(SqliteSynchronous::Normal)
-            .foreign_keys(true)
-            .busy_timeout(busy_timeout);
-        // Only this first connection may create the file; the pool's may not, so a database
-        // deleted while the server runs fails loudly instead of coming back empty.
-        {
-            use sqlx::{ConnectOptions, Connection};
-            let mut first = options.clone().connect().await?;
-            sqlx::migrate!("./migrations").run(&mut first).await?;
-            first.close().await?;
-        }
-        let identity =
-            identity(path).map_err(|e| StorageError::Gone(format!("{} ({e})", path.display())))?;
-        let pool = SqlitePoolOptions::new()
-            .max_connections(connections.max(2))
-            .min_connections(1)
-            .acquire_timeout(Duration::from_secs(30))
-            .connect_with(options.create_if_missing(false))
-            .await?;
-        Ok(Db {
-            pool,
-            lock: Arc::new(lock),
-            path: Arc::new(path.to_path_buf()),
-            identity,
-        })
+    /// Which back end this is.
+    pub fn backend(&self) -> Backend {
+        self.backend
     }
 
-    /// Fails with [`StorageError::Gone`] when the database file is no longer the one opened
+    /// Fails with [`StorageError::Gone`] when the SQLite file is no longer the one opened
     /// (deleted or replaced): connections already open would go on with the old file.
     pub fn check(&self) -> Result<(), StorageError> {
-        match identity(&self.path) {
-            Ok(id) if id == self.identity => Ok(()),
-            _ => Err(StorageError::Gone(self.path.display().to_string())),
+        self.file.as_ref().map_or(Ok(()), |f| f.check())
+    }
+
+    /// Closes the pool (waits for connections to be returned) and releases the file lock,
+    /// so that a new server may open the database in this process.
+    pub async fn close(&self) {
+        self.pool.close().await;
+        if let Some(f) = &self.file {
+            f.unlock();
         }
     }
 
-    /// Closes the pool (waits for connections to be returned) and releases the lock, so
-    /// that a new server may open the database in this process.
-    pub async fn close(&self) {
-        self.pool.close().await;
-        let _ = self.lock.unlock();
+    /// Begins a write transaction ([`Backend::begin_write`]).
+    async fn write_tx(&self) -> sqlx::Result<sqlx::Transaction<'static, sqlx::Any>> {
+        self.pool.begin_with(self.backend.begin_write()).await
     }
-}
-
-/// Begins a write transaction. `BEGIN IMMEDIATE` takes the write lock up front, so a
-/// transaction that reads before it writes waits (busy timeout) for other writers instead of
-/// failing with SQLITE_BUSY when it upgrades its lock.
-async fn write_tx(pool: &SqlitePool) -> sqlx::Result<sqlx::Transaction<'static, sqlx::Sqlite>> {
-    pool.begin_with("BEGIN IMMEDIATE").await
 }
 
 /// Now as stored.

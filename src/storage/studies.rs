@@ -4,10 +4,12 @@
 //! (copied, so that dismissing one never touches the other).
 
 use serde::Serialize;
-use sqlx::SqliteConnection;
+use sqlx::AnyConnection;
 
-use super::jobs::{JobRow, dismiss_in};
-use super::{Db, StorageError, now, write_tx};
+use super::jobs::dismiss_in;
+use super::rows::JobRow;
+use super::status::Flag;
+use super::{Db, JobStatus, StorageError, now};
 
 /// A study's row.
 #[derive(Debug, Clone, PartialEq, sqlx::FromRow, Serialize)]
@@ -20,6 +22,7 @@ pub struct StudyRow {
     /// The varied pointers (JSON array).
     pub parameters: String,
     pub created: String,
+    #[sqlx(try_from = "Flag")]
     pub dismissed: bool,
     /// The search and its state (JSON), for a search study.
     pub search: Option<String>,
@@ -71,11 +74,11 @@ impl Db {
     /// Stores a study and all its members in one transaction: members with the scenario of
     /// a successful job reuse its results, the others are queued.
     pub async fn insert_study(&self, s: NewStudy<'_>) -> Result<StudyRow, StorageError> {
-        let mut tx = write_tx(&self.pool).await?;
+        let mut tx = self.write_tx().await?;
         let t = now();
         let row: StudyRow = sqlx::query_as(concat!(
             "INSERT INTO studies (id, name, spec, parameters, created, search, owner) \
-             VALUES (?, ?, ?, ?, ?, ?, ?) \
+             VALUES ($1, $2, $3, $4, $5, $6, $7) \
              RETURNING ",
             study_columns!()
         ))
@@ -98,36 +101,47 @@ impl Db {
     /// The searches still going on: (study id, study body, search JSON) of the search studies
     /// neither dismissed nor done.
     pub async fn active_searches(&self) -> Result<Vec<(String, String, String)>, StorageError> {
-        Ok(sqlx::query_as(
+        let searches: Vec<(String, String, String)> = sqlx::query_as(
             "SELECT id, spec, search FROM studies WHERE search IS NOT NULL AND dismissed = 0 \
-             AND NOT json_extract(search, '$.done') ORDER BY seq",
+             ORDER BY seq",
         )
         .fetch_all(&self.pool)
-        .await?)
+        .await?;
+        let done = |search: &str| {
+            serde_json::from_str::<serde_json::Value>(search)
+                .is_ok_and(|v| v["done"].as_bool() == Some(true))
+        };
+        Ok(searches.into_iter().filter(|(_, _, s)| !done(s)).collect())
     }
 
     /// Stores a search's new state and, when it goes on, its next member (queued, or reusing
     /// an identical finished job) after the study's last, in one transaction; nothing when
-    /// the study was dismissed meanwhile. Whether the state was stored.
+    /// the study was dismissed meanwhile or its state is no longer `previous_json` (another
+    /// process advanced it first: each finished member advances a search exactly once,
+    /// whichever process sees it). Whether the state was stored.
     pub async fn advance_search(
         &self,
         study_id: &str,
         process_id: &str,
+        previous_json: &str,
         search_json: &str,
         next: Option<NewMember>,
     ) -> Result<bool, StorageError> {
-        let mut tx = write_tx(&self.pool).await?;
-        let stored = sqlx::query("UPDATE studies SET search = ? WHERE id = ? AND dismissed = 0")
-            .bind(search_json)
-            .bind(study_id)
-            .execute(&mut *tx)
-            .await?;
+        let mut tx = self.write_tx().await?;
+        let stored = sqlx::query(
+            "UPDATE studies SET search = $1 WHERE id = $2 AND dismissed = 0 AND search = $3",
+        )
+        .bind(search_json)
+        .bind(study_id)
+        .bind(previous_json)
+        .execute(&mut *tx)
+        .await?;
         if stored.rows_affected() == 0 {
             return Ok(false);
         }
         if let Some(m) = next {
             let (index,): (i64,) = sqlx::query_as(
-                "SELECT COALESCE(MAX(study_index) + 1, 0) FROM jobs WHERE study_id = ?",
+                "SELECT COALESCE(MAX(study_index) + 1, 0) FROM jobs WHERE study_id = $1",
             )
             .bind(study_id)
             .fetch_one(&mut *tx)
@@ -149,8 +163,8 @@ impl Db {
         Ok(sqlx::query_as(concat!(
             "SELECT ",
             study_columns!(),
-            " FROM studies WHERE (?1 IS NULL OR seq < ?1) AND (?3 IS NULL OR owner = ?3) \
-             ORDER BY seq DESC LIMIT ?2"
+            " FROM studies WHERE ($1 IS NULL OR seq < $1) AND ($3 IS NULL OR owner = $3) \
+             ORDER BY seq DESC LIMIT $2"
         ))
         .bind(before_seq)
         .bind(i64::from(limit))
@@ -164,7 +178,7 @@ impl Db {
         Ok(sqlx::query_as(concat!(
             "SELECT ",
             study_columns!(),
-            " FROM studies WHERE id = ?"
+            " FROM studies WHERE id = $1"
         ))
         .bind(id)
         .fetch_optional(&self.pool)
@@ -180,15 +194,15 @@ impl Db {
     ) -> Result<Vec<MemberRow>, StorageError> {
         let jobs: Vec<JobRow> = sqlx::query_as(concat!(
             "SELECT ",
-            super::jobs::status_columns!(),
-            " FROM jobs WHERE study_id = ? ORDER BY study_index"
+            super::rows::status_columns!(),
+            " FROM jobs WHERE study_id = $1 ORDER BY study_index"
         ))
         .bind(study_id)
         .fetch_all(&self.pool)
         .await?;
         let extra: Vec<(Option<String>, Option<String>, Option<String>)> = sqlx::query_as(
-            "SELECT study_values, CASE WHEN ?2 THEN result END, reused_from FROM jobs \
-             WHERE study_id = ?1 ORDER BY study_index",
+            "SELECT study_values, CASE WHEN $2 THEN result END, reused_from FROM jobs \
+             WHERE study_id = $1 ORDER BY study_index",
         )
         .bind(study_id)
         .bind(with_results)
@@ -210,25 +224,25 @@ impl Db {
     /// ids of members that were running (their workers are to be told), or `None` for an
     /// unknown study.
     pub async fn dismiss_study(&self, id: &str) -> Result<Option<Vec<String>>, StorageError> {
-        let mut tx = write_tx(&self.pool).await?;
-        let found = sqlx::query("UPDATE studies SET dismissed = 1 WHERE id = ?")
+        let mut tx = self.write_tx().await?;
+        let found = sqlx::query("UPDATE studies SET dismissed = 1 WHERE id = $1")
             .bind(id)
             .execute(&mut *tx)
             .await?;
         if found.rows_affected() == 0 {
             return Ok(None);
         }
-        let members: Vec<(i64, String, String)> =
-            sqlx::query_as("SELECT seq, id, status FROM jobs WHERE study_id = ?")
+        let members: Vec<(i64, String, JobStatus)> =
+            sqlx::query_as("SELECT seq, id, status FROM jobs WHERE study_id = $1")
                 .bind(id)
                 .fetch_all(&mut *tx)
                 .await?;
         let mut running = Vec::new();
         for (seq, job_id, status) in members {
-            if status == "running" {
+            if status == JobStatus::Running {
                 running.push(job_id);
             }
-            dismiss_in(&mut tx, seq, &status).await?;
+            dismiss_in(&mut tx, seq, status).await?;
         }
         tx.commit().await?;
         Ok(Some(running))
@@ -238,7 +252,7 @@ impl Db {
 /// Inserts member `index` (owned by the study's owner): reusing a successful job with the
 /// same scenario, or queued.
 async fn insert_member(
-    tx: &mut SqliteConnection,
+    tx: &mut AnyConnection,
     study_id: &str,
     process_id: &str,
     index: usize,
@@ -246,7 +260,7 @@ async fn insert_member(
     t: &str,
 ) -> sqlx::Result<()> {
     let source: Option<(i64, String)> = sqlx::query_as(
-        "SELECT seq, id FROM jobs WHERE scenario = ? AND status = 'successful' \
+        "SELECT seq, id FROM jobs WHERE scenario = $1 AND status = 'successful' \
          ORDER BY seq DESC LIMIT 1",
     )
     .bind(&m.scenario_json)
@@ -259,10 +273,11 @@ async fn insert_member(
         ),
         None => ("accepted", "queued".to_string()),
     };
-    let done = sqlx::query(
+    let (seq,): (i64,) = sqlx::query_as(
         "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s, \
          study_id, study_index, study_values, owner) \
-         VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, (SELECT owner FROM studies WHERE id = ?9))",
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, (SELECT owner FROM studies WHERE id = $9)) \
+         RETURNING seq",
     )
     .bind(&m.job_id)
     .bind(process_id)
@@ -275,16 +290,15 @@ async fn insert_member(
     .bind(study_id)
     .bind(index as i64)
     .bind(&m.values_json)
-    .execute(&mut *tx)
+    .fetch_one(&mut *tx)
     .await?;
     let Some((from_seq, from_id)) = source else {
         return Ok(());
     };
-    let seq = done.last_insert_rowid();
     sqlx::query(
         "UPDATE jobs SET (result, started, finished, progress, simulated_time_s, step, eta_s, \
-         cell_steps_per_s, reused_from) = (SELECT result, ?1, ?1, 100, simulated_time_s, step, 0, \
-         cell_steps_per_s, ?2 FROM jobs WHERE seq = ?3) WHERE seq = ?4",
+         cell_steps_per_s, reused_from) = (SELECT result, $1, $1, 100, simulated_time_s, step, 0, \
+         cell_steps_per_s, $2 FROM jobs WHERE seq = $3) WHERE seq = $4",
     )
     .bind(t)
     .bind(&from_id)
@@ -294,11 +308,11 @@ async fn insert_member(
     .await?;
     for copy in [
         "INSERT INTO blobs (job_seq, kind, idx, field, rows, cols, compressed, raw_len, data, chunks) \
-         SELECT ?1, kind, idx, field, rows, cols, compressed, raw_len, data, chunks FROM blobs WHERE job_seq = ?2",
+         SELECT $1, kind, idx, field, rows, cols, compressed, raw_len, data, chunks FROM blobs WHERE job_seq = $2",
         "INSERT INTO blob_chunks (job_seq, kind, idx, field, chunk, data) \
-         SELECT ?1, kind, idx, field, chunk, data FROM blob_chunks WHERE job_seq = ?2",
-        "INSERT INTO snapshots (job_seq, idx, time_s) SELECT ?1, idx, time_s FROM snapshots WHERE job_seq = ?2",
-        "INSERT INTO samples (job_seq, idx, data) SELECT ?1, idx, data FROM samples WHERE job_seq = ?2",
+         SELECT $1, kind, idx, field, chunk, data FROM blob_chunks WHERE job_seq = $2",
+        "INSERT INTO snapshots (job_seq, idx, time_s) SELECT $1, idx, time_s FROM snapshots WHERE job_seq = $2",
+        "INSERT INTO samples (job_seq, idx, data) SELECT $1, idx, data FROM samples WHERE job_seq = $2",
     ] {
         sqlx::query(copy)
             .bind(seq)

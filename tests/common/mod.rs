@@ -16,20 +16,21 @@ use serde_json::{Value, json};
 pub fn config(db: &Path) -> ServeArgs {
     let mut c = ServeArgs::from_env();
     c.bind = "127.0.0.1:0".into();
-    c.database = db.to_path_buf();
+    c.store.database = db.display().to_string();
     c.workers = 1;
-    c.solver_threads = Some(1);
+    c.work.solver_threads = Some(1);
     c.token = None;
     c.cors_origins = Vec::new();
     c.callback_hosts = Vec::new();
     c.max_cells = 20_000;
     c.max_queued = 100;
-    c.max_snapshots = 200;
-    c.checkpoint_interval_s = 30.0;
+    c.work.max_snapshots = 200;
+    c.work.checkpoint_interval_s = 30.0;
     c
 }
 
 /// An HTTP client for a server at `base`.
+#[derive(Clone)]
 pub struct Api {
     pub base: String,
     pub client: reqwest::Client,
@@ -57,7 +58,7 @@ pub fn temp_db() -> (tempfile::TempDir, PathBuf) {
 }
 
 pub async fn spawn(config: ServeArgs) -> TestApp {
-    let db = config.database.clone();
+    let db = std::path::PathBuf::from(&config.store.database);
     let app = Application::build(config)
         .await
         .expect("application starts");
@@ -272,6 +273,21 @@ pub fn f32_le(bytes: &[u8]) -> Vec<f32> {
         .chunks_exact(4)
         .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
         .collect()
+}
+
+/// Asserts that job `id`'s deposit thickness equals an uninterrupted run of `scenario` on
+/// one thread to 1e-6 relative: a resumed run is the same sequence of f32 operations as an
+/// uninterrupted one (checkpoints hold the exact state; every CPU level gives the same bits).
+pub async fn assert_deposit_as_offline(api: &Api, id: &str, scenario: &Value, what: &str) {
+    let npy = api
+        .get(&format!("/jobs/{id}/results/deposit"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    let (h, _, _) = read_npy(&npy);
+    let (expected, _) = run_directly(scenario, 1);
+    assert_close(&h, &expected.h, 1e-6, what);
 }
 
 /// Asserts two fields agree to `rel` relative tolerance (exactly when `rel == 0`).

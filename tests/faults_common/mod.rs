@@ -49,30 +49,62 @@ pub fn command(db: &Path, env: &[(&str, &str)]) -> Command {
 
 /// Starts the binary and waits until it reports its address.
 pub fn start(db: &Path, env: &[(&str, &str)]) -> Server {
-    let mut child = command(db, env).spawn().expect("binary starts");
+    let mut server = spawn_logged(command(db, env), "listening on http://");
+    let address = server
+        .log_lines("listening on http://")
+        .first()
+        .and_then(|l| l.split("listening on http://").nth(1))
+        .and_then(|rest| rest.split_whitespace().next())
+        .map(str::to_string)
+        .expect("the address line");
+    server.base = format!("http://{address}");
+    server
+}
+
+/// Starts `chuteflow worker` on `database` (one job at a time, one solver thread; `env`
+/// adds or overrides settings) and waits until it says it started.
+pub fn start_worker(database: &str, env: &[(&str, &str)]) -> Server {
+    let mut c = command(Path::new(database), env);
+    c.env_remove("CHUTEFLOW_BIND")
+        .env_remove("CHUTEFLOW_WORKERS");
+    // `command` names the `serve` subcommand first: replace the arguments.
+    let mut worker = Command::new(c.get_program());
+    worker.arg("worker");
+    for (k, v) in c.get_envs() {
+        match v {
+            Some(v) => worker.env(k, v),
+            None => worker.env_remove(k),
+        };
+    }
+    worker
+        .stdin(Stdio::null())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    spawn_logged(worker, "worker started")
+}
+
+/// Spawns `cmd`, collects its log and waits (30 s at most) for a line with `ready`.
+fn spawn_logged(mut cmd: Command, ready: &str) -> Server {
+    let mut child = cmd.spawn().expect("binary starts");
     let stderr = child.stderr.take().unwrap();
     let log = Arc::new(Mutex::new(Vec::new()));
     let (tx, rx) = mpsc::channel();
     let lines = log.clone();
+    let ready = ready.to_string();
     std::thread::spawn(move || {
         for line in BufReader::new(stderr).lines().map_while(Result::ok) {
-            if let Some(rest) = line.split("listening on http://").nth(1) {
-                let _ = tx.send(
-                    rest.split_whitespace()
-                        .next()
-                        .unwrap_or_default()
-                        .to_string(),
-                );
-            }
+            let is_ready = line.contains(&ready);
             lines.lock().unwrap().push(line);
+            if is_ready {
+                let _ = tx.send(());
+            }
         }
     });
-    let address = rx
-        .recv_timeout(Duration::from_secs(30))
-        .unwrap_or_else(|_| panic!("server reports its address; log: {:?}", log.lock().unwrap()));
+    rx.recv_timeout(Duration::from_secs(30))
+        .unwrap_or_else(|_| panic!("the process is ready; log: {:?}", log.lock().unwrap()));
     Server {
         child,
-        base: format!("http://{address}"),
+        base: String::new(),
         log,
     }
 }
@@ -105,6 +137,16 @@ impl Server {
             std::thread::sleep(Duration::from_millis(20));
         }
         (None, t.elapsed())
+    }
+
+    /// The process id.
+    pub fn pid(&self) -> u32 {
+        self.child.id()
+    }
+
+    /// Whether the process has ended (reaping it), and how.
+    pub fn exited(&mut self) -> Option<ExitStatus> {
+        self.child.try_wait().unwrap()
     }
 
     /// The server's resident set size (kB, `VmRSS` of /proc/PID/status).
@@ -153,26 +195,22 @@ pub fn run_to_exit(db: &Path, env: &[(&str, &str)]) -> (Option<ExitStatus>, Stri
 }
 
 /// A small tmpfs mounted on a temporary directory (unmounted on drop), to make the disk
-/// full for real. `None` where mounting is not allowed (not root): the caller skips.
+/// full for real. Mounting needs root: the tests that use it are `#[ignore = "needs root"]`
+/// and run by `.ci/run` (as root); they fail, not skip, where the mount is refused.
 pub struct Tmpfs {
     pub dir: tempfile::TempDir,
 }
 
 impl Tmpfs {
-    pub fn mount(megabytes: u32) -> Option<Tmpfs> {
-        let dir = tempfile::tempdir().ok()?;
+    pub fn mount(megabytes: u32) -> Tmpfs {
+        let dir = tempfile::tempdir().expect("a temporary directory");
         let ok = Command::new("mount")
             .args(["-t", "tmpfs", "-o", &format!("size={megabytes}m"), "tmpfs"])
             .arg(dir.path())
-            .stderr(Stdio::null())
             .status()
-            .ok()?
-            .success();
-        if !ok {
-            eprintln!("skipped: cannot mount a tmpfs here (needs root)");
-            return None;
-        }
-        Some(Tmpfs { dir })
+            .is_ok_and(|s| s.success());
+        assert!(ok, "cannot mount a tmpfs here: this test needs root");
+        Tmpfs { dir }
     }
 
     pub fn path(&self, name: &str) -> PathBuf {

@@ -1,0 +1,22 @@
+//! The HTTP API and the offline commands against the real app or binary, each on a random loopback port with a temporary SQLite database.
+//!
+//! One test crate per layer of the house (each links the library once); each module was a
+//! test file of its own.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod callbacks;
+mod cli_study;
+mod convergence;
+mod fleet;
+mod jobs;
+mod loads;
+mod ogc;
+mod ogc_results;
+mod pictures;
+mod restart;
+mod service;
+mod spec;
+mod studies;
+mod study_search;
