@@ -1,6 +1,8 @@
 //! Start-up and shut-down of the service: the database, the worker pool and the HTTP server
 //! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]).
 
+mod early_errors;
+mod http;
 mod idle;
 
 use std::net::SocketAddr;
@@ -79,16 +81,19 @@ impl Application {
             .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
         let idle_timeout = config.idle_timeout();
+        let http_settings = http::Settings {
+            header_read_timeout: config.header_read_timeout(),
+            max_connections: config.max_connections,
+        };
         let state = AppState::new(db.clone(), jobs.handle(), config, access)?;
         let stop = CancellationToken::new();
-        let server = tokio::spawn(
-            axum::serve(
-                idle::IdleListener::new(listener, idle_timeout),
-                router(state),
-            )
-            .with_graceful_shutdown(stop.clone().cancelled_owned())
-            .into_future(),
-        );
+        let listener = idle::IdleListener::new(listener, idle_timeout);
+        let server = tokio::spawn(http::serve(
+            listener,
+            router(state),
+            http_settings,
+            stop.clone(),
+        ));
         tracing::info!(
             workers,
             threads_per_job,

@@ -107,6 +107,18 @@ pub struct ServeArgs {
     /// a request sent in part, an idle keep-alive) before it is dropped.
     #[arg(long, env = "CHUTEFLOW_IDLE_TIMEOUT_S", default_value_t = 60.0)]
     pub idle_timeout_s: f64,
+    // Hardening (issue 31): slow clients, open connections, whole-field encodings.
+    /// Seconds a client has to send a request's headers (the first request and each one
+    /// after it on a kept-alive connection), however slowly it sends; dropped after.
+    #[arg(long, env = "CHUTEFLOW_HEADER_READ_TIMEOUT_S", default_value_t = 10.0)]
+    pub header_read_timeout_s: f64,
+    /// Most open HTTP connections; one more is answered 503 (and closed) while at the cap.
+    #[arg(long, env = "CHUTEFLOW_MAX_CONNECTIONS", default_value_t = 1024)]
+    pub max_connections: usize,
+    /// Most downloads encoded whole at once (PNG pictures, `.npz`; ESRI ASCII grids of
+    /// distinct fields); one more gets 503 with Retry-After.
+    #[arg(long, env = "CHUTEFLOW_MAX_ENCODINGS", default_value_t = 2)]
+    pub max_encodings: usize,
 }
 
 /// A setting that makes no sense, named by its variable and flag.
@@ -229,6 +241,23 @@ impl ServeArgs {
             true,
             86_400.0,
         )?;
+        seconds(
+            "CHUTEFLOW_HEADER_READ_TIMEOUT_S",
+            self.header_read_timeout_s,
+            true,
+            3600.0,
+        )?;
+        for (var, n) in [
+            ("CHUTEFLOW_MAX_CONNECTIONS", self.max_connections),
+            ("CHUTEFLOW_MAX_ENCODINGS", self.max_encodings),
+        ] {
+            require(
+                (1..=1_000_000).contains(&n),
+                var,
+                "must be between 1 and 1000000",
+                n,
+            )?;
+        }
         let at_least_one = "must be at least 1";
         require(
             self.max_body_bytes >= 1,
@@ -287,6 +316,10 @@ impl ServeArgs {
 
     pub fn idle_timeout(&self) -> Duration {
         Duration::from_secs_f64(self.idle_timeout_s)
+    }
+
+    pub fn header_read_timeout(&self) -> Duration {
+        Duration::from_secs_f64(self.header_read_timeout_s)
     }
 }
 

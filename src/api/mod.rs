@@ -25,6 +25,7 @@ mod streamed;
 mod studies;
 
 pub use auth::{Access, AccessError};
+pub use error::{PROBLEM_JSON, problem};
 pub use openapi::OPENAPI_YAML;
 
 use std::sync::Arc;
