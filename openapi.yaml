@@ -397,6 +397,7 @@ paths:
               schema: { type: string }
         "404": { $ref: "#/components/responses/NotReady" }
         "409": { $ref: "#/components/responses/JobFailed" }
+        "503": { $ref: "#/components/responses/Busy" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/results/result:
     parameters:
@@ -436,6 +437,7 @@ paths:
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotReady" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Busy" }
         "409": { $ref: "#/components/responses/JobFailed" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/results/peak:
@@ -462,6 +464,7 @@ paths:
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotReady" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Busy" }
         "409": { $ref: "#/components/responses/JobFailed" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/timeseries:
@@ -523,6 +526,7 @@ paths:
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NoSuchJob" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Busy" }
         default: { $ref: "#/components/responses/Problem" }
 
   /studies:
@@ -991,6 +995,20 @@ components:
           schema: { $ref: "#/components/schemas/ValidationProblem" }
     QueueFull:
       description: CHUTEFLOW_MAX_QUEUED jobs are already waiting.
+      headers:
+        Retry-After:
+          description: Seconds to wait before retrying.
+          required: true
+          schema: { type: integer, minimum: 0 }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
+    Busy:
+      description: |
+        CHUTEFLOW_MAX_ENCODINGS fields are already held whole for downloads (PNG pictures,
+        `.npz`, ESRI ASCII grids of other fields, deposits in-line in results), being encoded
+        or sent (type `urn:chuteflow:problem:busy`). NPY, raw f32 and GeoTIFF stream and are
+        not limited.
       headers:
         Retry-After:
           description: Seconds to wait before retrying.

@@ -1,17 +1,19 @@
 #!/usr/bin/env python3
-"""Server memory under download load (issue 15.6).
+"""Server memory under download load (issues 15.6, 31.2).
 
 Starts a chuteflow binary on a temporary database, runs one job on a grid of
 --cols x --rows cells (a few steps), then opens --stalled connections that ask for the
-deposit field and never read, and --downloads concurrent clients that download it whole.
-Samples the server's VmRSS (/proc/PID/status) every 20 ms and prints the figures: RSS
-before, peak, after the downloads, and how many stalled connections the server dropped
-within --idle-timeout + 5 s.
+deposit field (cycling through --formats) and never read (4 KiB receive buffers), and
+--downloads concurrent clients per format that download it whole. Samples the server's
+VmRSS (/proc/PID/status) every 20 ms and GET /health's latency every 100 ms, and prints
+the figures: RSS before, peak, after the downloads and after the stalled clients are gone,
+the answers per format (complete downloads, 503 refusals of the whole-field encodings),
+and how many stalled connections the server dropped within --idle-timeout + 5 s.
 
-    scripts/download_memory.py --binary target/release/chuteflow            # 50 x 4M cells + 200 stalled
-    scripts/download_memory.py --binary old/chuteflow --stalled 0           # compare
+    scripts/download_memory.py --binary target/release/chuteflow       # 50 of each format + 200 stalled
+    scripts/download_memory.py --formats npy --stalled 200              # one format
 
-Standard library only.
+Loopback only, bounded loops, standard library only.
 """
 
 import argparse
@@ -24,6 +26,7 @@ import sys
 import tempfile
 import threading
 import time
+import urllib.error
 import urllib.request
 
 
@@ -65,18 +68,24 @@ def request(address, method, path, body=None):
         return json.load(r)
 
 
+FORMATS = ["npy", "f32", "asc", "tiff", "png", "npz"]
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--binary", default="target/release/chuteflow")
     ap.add_argument("--cols", type=int, default=2000)
     ap.add_argument("--rows", type=int, default=2000)
-    ap.add_argument("--downloads", type=int, default=50)
+    ap.add_argument("--formats", default=",".join(FORMATS))
+    ap.add_argument("--downloads", type=int, default=50, help="concurrent downloads per format")
     ap.add_argument("--stalled", type=int, default=200)
     ap.add_argument("--idle-timeout", type=float, default=10.0)
     a = ap.parse_args()
+    formats = [f for f in a.formats.split(",") if f]
 
     with tempfile.TemporaryDirectory() as tmp:
         proc, address = start(a.binary, os.path.join(tmp, "db.sqlite"), a.idle_timeout)
+        host, port = address.rsplit(":", 1)
         try:
             scenario = {
                 "name": "memory", "domain": {"length_m": 0.6, "width_m": 0.2, "cells_x": a.cols, "cells_y": a.rows},
@@ -88,44 +97,61 @@ def main():
             while (status := request(address, "GET", f"/jobs/{job}")["status"]) not in ("successful", "failed"):
                 time.sleep(0.5)
             assert status == "successful", status
-            path = f"/jobs/{job}/results/deposit?field=u"
-            expected = 4 * a.cols * a.rows
+            path = lambda f: f"/jobs/{job}/results/deposit?field=u&f={f}"
             time.sleep(1)
             before = rss_mb(proc.pid)
 
             peak = [before]
+            health = []
             sampling = [True]
 
             def sample():
+                k = 0
                 while sampling[0]:
                     peak[0] = max(peak[0], rss_mb(proc.pid))
+                    if k % 5 == 0:
+                        t = time.time()
+                        try:
+                            urllib.request.urlopen(f"http://{address}/health", timeout=30).read()
+                            health.append(time.time() - t)
+                        except OSError:
+                            pass
+                    k += 1
                     time.sleep(0.02)
             sampler = threading.Thread(target=sample)
             sampler.start()
 
             stalled = []
-            for _ in range(a.stalled):
-                s = socket.create_connection(address.split(":"))
-                s.sendall(f"GET {path} HTTP/1.1\r\nHost: {address}\r\nAccept: application/x-npy\r\n\r\n".encode())
+            for k in range(a.stalled):
+                s = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+                s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+                s.connect((host, int(port)))
+                s.sendall(f"GET {path(formats[k % len(formats)])} HTTP/1.1\r\nHost: {address}\r\n\r\n".encode())
                 stalled.append(s)
-            sizes = []
+            answers = {f: {"complete": 0, "503": 0, "other": 0} for f in formats}
+            lock = threading.Lock()
 
-            def download():
-                req = urllib.request.Request(f"http://{address}{path}", headers={"Accept": "application/x-npy"})
-                with urllib.request.urlopen(req, timeout=600) as r:
-                    n = 0
-                    while chunk := r.read(1 << 16):
-                        n += len(chunk)
-                    sizes.append(n)
+            def download(f):
+                try:
+                    with urllib.request.urlopen(f"http://{address}{path(f)}", timeout=600) as r:
+                        n = 0
+                        while chunk := r.read(1 << 16):
+                            n += len(chunk)
+                        outcome = "complete" if n > 0 else "other"
+                except urllib.error.HTTPError as e:
+                    outcome = "503" if e.code == 503 else "other"
+                except OSError:
+                    outcome = "other"
+                with lock:
+                    answers[f][outcome] += 1
             t0 = time.time()
-            clients = [threading.Thread(target=download) for _ in range(a.downloads)]
+            clients = [threading.Thread(target=download, args=(f,)) for f in formats for _ in range(a.downloads)]
             for c in clients:
                 c.start()
             for c in clients:
                 c.join()
             took = time.time() - t0
             after = rss_mb(proc.pid)
-            complete = sum(1 for n in sizes if n >= expected)
 
             # The stalled connections: closed by the server after the idle timeout?
             deadline = time.time() + a.idle_timeout + 5
@@ -141,13 +167,18 @@ def main():
                 except OSError:
                     closed += 1
                 s.close()
+            time.sleep(2)
+            left = rss_mb(proc.pid)
             sampling[0] = False
             sampler.join()
             print(json.dumps({
-                "binary": a.binary, "cells": a.cols * a.rows, "field_mb": expected / 2**20,
-                "downloads": a.downloads, "complete_downloads": complete, "download_s": round(took, 2),
+                "binary": a.binary, "cells": a.cols * a.rows, "field_mb": 4 * a.cols * a.rows / 2**20,
+                "downloads_per_format": a.downloads, "answers": answers, "download_s": round(took, 2),
                 "stalled": a.stalled, "stalled_closed_within_idle_timeout_plus_5s": closed,
-                "rss_before_mb": round(before, 1), "rss_peak_mb": round(peak[0], 1), "rss_after_mb": round(after, 1),
+                "health_max_ms": round(1000 * max(health, default=0), 1),
+                "health_median_ms": round(1000 * sorted(health)[len(health) // 2], 1) if health else None,
+                "rss_before_mb": round(before, 1), "rss_peak_mb": round(peak[0], 1),
+                "rss_after_downloads_mb": round(after, 1), "rss_after_all_left_mb": round(left, 1),
             }, indent=2))
         finally:
             proc.terminate()

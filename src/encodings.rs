@@ -11,6 +11,7 @@ pub mod csv;
 pub mod esri_ascii;
 pub mod figure;
 pub mod geotiff;
+pub mod geotiff_stream;
 mod grid;
 pub mod npz;
 pub mod plot;

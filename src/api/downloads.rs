@@ -12,6 +12,7 @@ use axum::http::{HeaderMap, HeaderValue, header};
 use axum::response::Response;
 use bytes::Bytes;
 use serde_json::{Value, json};
+use tokio::sync::OwnedSemaphorePermit;
 
 use super::AppState;
 use super::auth::Caller;
@@ -148,9 +149,10 @@ async fn result_field(
     deliver(&state, (row.seq, kind, &field), media, options, &name).await
 }
 
-/// The download of a stored field: NPY and raw f32 streamed from storage as it decodes them
-/// ([`streamed::download`]), the other formats encoded whole (a picture's colour scale and
-/// the GIS formats need every value).
+/// The download of a stored field: NPY, raw f32 and GeoTIFF streamed from storage as it
+/// decodes them ([`streamed::download`]), ESRI ASCII streamed from the field decoded once
+/// ([`streamed::ascii`]), PNG and `.npz` encoded whole (a picture's colour scale and the
+/// zip's CRC need every value), each holding a permit of [`super::whole_fields`] until sent.
 async fn deliver(
     state: &AppState,
     (seq, kind, field): (i64, BlobKind, &str),
@@ -158,18 +160,23 @@ async fn deliver(
     options: PictureOptions,
     name: &str,
 ) -> Result<Response, ApiError> {
-    if media == NPY || media == RAW {
+    if media == NPY || media == RAW || media == TIFF {
         return streamed::download(state, seq, kind, field, media, name).await;
+    }
+    if media == ASC {
+        return streamed::ascii(state, seq, kind, field, name).await;
     }
     let encoded = encode_field_with(state, seq, kind, field, media, options).await?;
     encoded.into_response(name)
 }
 
-/// A stored field encoded in one media type, with the grid its headers describe.
+/// A stored field encoded in one media type, with the grid its headers describe and the
+/// permit its memory holds ([`super::whole_fields`]).
 pub struct EncodedField {
     pub bytes: Bytes,
     pub media: &'static str,
     grid: Grid,
+    permit: Option<OwnedSemaphorePermit>,
 }
 
 /// Encodes a stored field as `media` (a PNG as the default figure).
@@ -183,7 +190,8 @@ pub async fn encode_field(
     encode_field_with(state, seq, kind, field, media, PictureOptions::default()).await
 }
 
-/// Encodes a stored field as `media`, a PNG drawn as `options` say.
+/// Encodes a stored field as `media`, a PNG drawn as `options` say, holding a permit of
+/// whole-field work (503 when none is free); decoding and encoding run off the runtime.
 async fn encode_field_with(
     state: &AppState,
     seq: i64,
@@ -194,9 +202,15 @@ async fn encode_field_with(
 ) -> Result<EncodedField, ApiError> {
     let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
-    let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
     let scenario = streamed::stored_scenario(state, seq).await?;
     let d = &scenario.domain;
+    if media == PNG {
+        // Refused before a permit is taken (the fields are on the scenario's grid).
+        let grid = Grid::of_domain(d.cells_y, d.cells_x, d.length_m, d.width_m);
+        field_picture::check_size(&grid, &options)?;
+    }
+    let permit = state.whole_fields().permit()?;
+    let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
     let grid = Grid::of_domain(
         blob.rows as usize,
         blob.cols as usize,
@@ -206,8 +220,8 @@ async fn encode_field_with(
     let field = field.to_string();
     let bytes = if media == PNG {
         field_picture::check_size(&grid, &options)?;
-        let picture = picture(state, seq, kind, field, blob, grid, &scenario, options).await?;
-        tokio::task::spawn_blocking(move || picture.encode())
+        let parts = picture(state, seq, kind, field, blob, grid, &scenario, options).await?;
+        tokio::task::spawn_blocking(move || parts.assemble()?.encode())
             .await
             .map_err(anyhow::Error::from)??
     } else {
@@ -219,7 +233,47 @@ async fn encode_field_with(
         bytes: Bytes::from(bytes),
         media,
         grid,
+        permit: Some(permit),
     })
+}
+
+/// What a picture needs, as stored: decoded off the runtime ([`PictureParts::assemble`]).
+struct PictureParts {
+    field: String,
+    blob: FieldBlob,
+    grid: Grid,
+    solid: Option<FieldBlob>,
+    /// The thickness of a figure of another field than `h`.
+    thickness: Option<FieldBlob>,
+    grain_diameter_m: f64,
+    when: String,
+    options: PictureOptions,
+}
+
+impl PictureParts {
+    fn assemble(self) -> Result<Picture, ApiError> {
+        let solid = match self.solid {
+            Some(b) => b.into_mask()?,
+            None => Vec::new(),
+        };
+        let values = checked_values(self.blob, &self.grid)?;
+        let thickness = match (self.options.style, self.field.as_str(), self.thickness) {
+            (Style::Bare, _, _) => None,
+            (Style::Figure, "h", _) => Some(values.clone()),
+            (Style::Figure, _, Some(h)) => Some(checked_values(h, &self.grid)?),
+            (Style::Figure, _, None) => None,
+        };
+        Ok(Picture {
+            field: self.field,
+            values,
+            grid: self.grid,
+            solid,
+            thickness,
+            grain_diameter_m: self.grain_diameter_m,
+            when: self.when,
+            options: self.options,
+        })
+    }
 }
 
 /// What a picture of `blob` needs from storage: the obstacles, the thickness (for the
@@ -234,20 +288,12 @@ async fn picture(
     grid: Grid,
     scenario: &Scenario,
     options: PictureOptions,
-) -> Result<Picture, ApiError> {
+) -> Result<PictureParts, ApiError> {
     let db = state.db();
-    let solid = match db.field_blob(seq, BlobKind::Solid, "solid").await? {
-        Some(b) => b.into_mask()?,
-        None => Vec::new(),
-    };
-    let values = checked_values(blob, &grid)?;
+    let solid = db.field_blob(seq, BlobKind::Solid, "solid").await?;
     let thickness = match (options.style, field.as_str()) {
-        (Style::Bare, _) => None,
-        (Style::Figure, "h") => Some(values.clone()),
-        (Style::Figure, _) => match db.field_blob(seq, kind, "h").await? {
-            Some(h) => Some(checked_values(h, &grid)?),
-            None => None,
-        },
+        (Style::Figure, f) if f != "h" => db.field_blob(seq, kind, "h").await?,
+        _ => None,
     };
     let when = match kind {
         BlobKind::Snapshot(index) => {
@@ -270,9 +316,9 @@ async fn picture(
             })
         }
     };
-    Ok(Picture {
+    Ok(PictureParts {
         field,
-        values,
+        blob,
         grid,
         solid,
         thickness,
@@ -285,8 +331,8 @@ async fn picture(
 impl EncodedField {
     /// The field as a streamed download named `name` (plus the media type's extension); a
     /// picture is shown in place (`inline`), other formats saved.
-    pub fn into_response(self, name: &str) -> Result<Response, ApiError> {
-        let body = stream(self.bytes.clone());
+    pub fn into_response(mut self, name: &str) -> Result<Response, ApiError> {
+        let body = stream(self.bytes.clone(), self.permit.take());
         self.respond(body, name)
     }
 
@@ -303,6 +349,7 @@ impl EncodedField {
             bytes: Bytes::new(),
             media,
             grid: Grid::of_domain(rows, cols, d.length_m, d.width_m),
+            permit: None,
         }
     }
 
@@ -361,11 +408,12 @@ fn encode(blob: FieldBlob, field: &str, grid: &Grid, media: &str) -> Result<Vec<
     })
 }
 
-/// A body that streams `bytes` in [`CHUNK`]-sized pieces.
-fn stream(bytes: Bytes) -> Body {
-    let chunks: Vec<Result<Bytes, Infallible>> = (0..bytes.len())
-        .step_by(CHUNK)
-        .map(|start| Ok(bytes.slice(start..(start + CHUNK).min(bytes.len()))))
-        .collect();
-    Body::from_stream(futures_util::stream::iter(chunks))
+/// A body that streams `bytes` in [`CHUNK`]-sized pieces, holding `permit` until it has
+/// been sent or dropped.
+fn stream(bytes: Bytes, permit: Option<OwnedSemaphorePermit>) -> Body {
+    let pieces = (0..bytes.len()).step_by(CHUNK).map(move |start| {
+        let _held = &permit;
+        Ok::<_, Infallible>(bytes.slice(start..(start + CHUNK).min(bytes.len())))
+    });
+    Body::from_stream(futures_util::stream::iter(pieces))
 }

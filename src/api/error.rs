@@ -20,9 +20,12 @@ pub const INVALID_STUDY: &str = "urn:chuteflow:problem:invalid-study";
 pub const INVALID_REQUEST: &str = "urn:chuteflow:problem:invalid-request";
 pub const JOB_FAILED: &str = "urn:chuteflow:problem:job-failed";
 pub const QUEUE_FULL: &str = "urn:chuteflow:problem:queue-full";
+pub const BUSY: &str = "urn:chuteflow:problem:busy";
 
 /// Seconds a client is asked to wait when the queue is full.
 pub const RETRY_AFTER_S: u32 = 30;
+/// Seconds a client is asked to wait when the whole-field encodings are all taken.
+pub const BUSY_RETRY_AFTER_S: u32 = 2;
 
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -60,6 +63,12 @@ pub enum ApiError {
     NotAcceptable(String),
     #[error("the job queue is full ({0} jobs waiting); retry later")]
     QueueFull(usize),
+    /// Every permit of whole-field work (`CHUTEFLOW_MAX_ENCODINGS`) is taken.
+    #[error(
+        "{0} whole-field downloads (PNG, npz, ESRI ASCII) are being encoded or sent \
+         (CHUTEFLOW_MAX_ENCODINGS); retry later, or download NPY, raw f32 or GeoTIFF, which stream"
+    )]
+    Busy(usize),
     #[error("a valid bearer token is required (Authorization: Bearer <token>)")]
     Unauthorized,
     /// A known client whose role does not allow the request.
@@ -89,7 +98,9 @@ impl ApiError {
             ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             ApiError::NotAcceptable(_) => StatusCode::NOT_ACCEPTABLE,
             ApiError::Storage(StorageError::Corrupt(_)) => StatusCode::INTERNAL_SERVER_ERROR,
-            ApiError::QueueFull(_) | ApiError::Storage(_) => StatusCode::SERVICE_UNAVAILABLE,
+            ApiError::QueueFull(_) | ApiError::Busy(_) | ApiError::Storage(_) => {
+                StatusCode::SERVICE_UNAVAILABLE
+            }
             ApiError::Unauthorized => StatusCode::UNAUTHORIZED,
             ApiError::Forbidden(_) => StatusCode::FORBIDDEN,
             ApiError::Internal(_) => StatusCode::INTERNAL_SERVER_ERROR,
@@ -106,6 +117,7 @@ impl ApiError {
             ApiError::InvalidStudy(_) => INVALID_STUDY,
             ApiError::InvalidRequest(_) => INVALID_REQUEST,
             ApiError::QueueFull(_) => QUEUE_FULL,
+            ApiError::Busy(_) => BUSY,
             _ => "about:blank",
         }
     }
@@ -147,7 +159,9 @@ impl IntoResponse for ApiError {
             ApiError::Storage(_) => {
                 tracing::warn!(error = %self, "request refused: storage unavailable")
             }
-            ApiError::QueueFull(_) => tracing::info!(error = %self, "request refused"),
+            ApiError::QueueFull(_) | ApiError::Busy(_) => {
+                tracing::info!(error = %self, "request refused")
+            }
             _ => tracing::debug!(error = %self, status = status.as_u16(), "request refused"),
         }
         let extra = match &self {
@@ -161,6 +175,9 @@ impl IntoResponse for ApiError {
         match self {
             ApiError::QueueFull(_) => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(RETRY_AFTER_S));
+            }
+            ApiError::Busy(_) => {
+                headers.insert(header::RETRY_AFTER, HeaderValue::from(BUSY_RETRY_AFTER_S));
             }
             ApiError::Storage(_) if status == StatusCode::SERVICE_UNAVAILABLE => {
                 headers.insert(header::RETRY_AFTER, HeaderValue::from(5));

@@ -23,6 +23,7 @@ mod request;
 mod results;
 mod streamed;
 mod studies;
+mod whole_fields;
 
 pub use auth::{Access, AccessError};
 pub use error::{PROBLEM_JSON, problem};
@@ -60,6 +61,8 @@ struct Inner {
     cpu_level: CpuLevel,
     openapi: openapi::Documents,
     process_description: serde_json::Value,
+    /// Permits of whole-field downloads (`CHUTEFLOW_MAX_ENCODINGS`).
+    whole_fields: whole_fields::WholeFields,
     /// Stops the callback notifier when the last handle to the state is gone.
     _callbacks: DropGuard,
 }
@@ -85,6 +88,7 @@ impl AppState {
             cpu_level: config.cpu.resolve()?,
             openapi,
             process_description,
+            whole_fields: whole_fields::WholeFields::new(config.max_encodings),
             config,
             _callbacks: callbacks,
         })))
@@ -110,6 +114,9 @@ impl AppState {
     }
     pub fn process_description(&self) -> &serde_json::Value {
         &self.0.process_description
+    }
+    fn whole_fields(&self) -> &whole_fields::WholeFields {
+        &self.0.whole_fields
     }
     fn openapi(&self) -> &openapi::Documents {
         &self.0.openapi

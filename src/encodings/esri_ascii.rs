@@ -19,16 +19,17 @@ pub const NODATA: f32 = -9999.0;
 /// # Panics
 /// If `data.len() != grid.rows * grid.cols`.
 pub fn encode_esri_ascii(data: &[f32], grid: &Grid) -> Vec<u8> {
-    let (rows, cols) = (grid.rows, grid.cols);
-    assert_eq!(
-        data.len(),
-        rows * cols,
-        "field length does not match its grid"
-    );
-    // About 10 characters a value.
-    let mut out = String::with_capacity(200 + 11 * data.len());
-    let _ = writeln!(out, "ncols        {cols}");
-    let _ = writeln!(out, "nrows        {rows}");
+    let mut out = esri_ascii_header(grid);
+    out.push_str(&esri_ascii_rows(data, grid, 0..grid.rows));
+    out.into_bytes()
+}
+
+/// The header lines of a `grid` field's ESRI ASCII text (a streamed download sends them,
+/// then [`esri_ascii_rows`] piece by piece, from the last row down).
+pub fn esri_ascii_header(grid: &Grid) -> String {
+    let mut out = String::with_capacity(200);
+    let _ = writeln!(out, "ncols        {}", grid.cols);
+    let _ = writeln!(out, "nrows        {}", grid.rows);
     let _ = writeln!(out, "xllcorner    {}", grid.x_min);
     let _ = writeln!(out, "yllcorner    {}", grid.y_min);
     if grid.square_cells() {
@@ -38,14 +39,30 @@ pub fn encode_esri_ascii(data: &[f32], grid: &Grid) -> Vec<u8> {
         let _ = writeln!(out, "dy           {}", grid.dy);
     }
     let _ = writeln!(out, "NODATA_value {NODATA}");
-    for j in (0..rows).rev() {
+    out
+}
+
+/// The lines of rows `rows` (storage indices) in file order, the largest y first.
+///
+/// # Panics
+/// If `data.len() != grid.rows * grid.cols` or `rows` reaches past the grid.
+pub fn esri_ascii_rows(data: &[f32], grid: &Grid, rows: std::ops::Range<usize>) -> String {
+    let cols = grid.cols;
+    assert_eq!(
+        data.len(),
+        grid.rows * cols,
+        "field length does not match its grid"
+    );
+    // About 10 characters a value.
+    let mut out = String::with_capacity(11 * rows.len() * cols);
+    for j in rows.rev() {
         for (i, v) in data[j * cols..(j + 1) * cols].iter().enumerate() {
             let v = if v.is_finite() { *v } else { NODATA };
             let sep = if i + 1 == cols { '\n' } else { ' ' };
             let _ = write!(out, "{v}{sep}");
         }
     }
-    out.into_bytes()
+    out
 }
 
 /// Errors of reading an ESRI ASCII grid.
