@@ -34,6 +34,10 @@ use super::idle::{IdleListener, IdleStream};
 /// Largest request head (request line and headers) accepted; 431 above. Above hyper's
 /// longest request target (64 KiB), so that a target too long gets its own 414.
 pub const MAX_HEADER_BYTES: usize = 96 * 1024;
+/// Largest buffer of a connection, each way: a request head must fit (so above
+/// [`MAX_HEADER_BYTES`]); a response's body pieces queue up to this before hyper stops
+/// asking for more (hyper's default, 400 KiB, is most of what a stalled download holds).
+pub const MAX_BUF_BYTES: usize = 128 * 1024;
 /// Most connections refused with a 503 at the same time (each for at most
 /// [`REFUSAL_DEADLINE`]); past that, connections over the cap are closed unanswered.
 pub const OVERFLOW: usize = 64;
@@ -63,7 +67,8 @@ pub async fn serve(
     builder
         .timer(TokioTimer::new())
         .header_read_timeout(settings.header_read_timeout)
-        .max_header_size(MAX_HEADER_BYTES);
+        .max_header_size(MAX_HEADER_BYTES)
+        .max_buf_size(MAX_BUF_BYTES);
     loop {
         let (stream, peer) = tokio::select! {
             accepted = axum::serve::Listener::accept(&mut listener) => accepted,

@@ -265,6 +265,12 @@ impl Scenario {
             .collect()
     }
 
+    /// Whether the side boundaries (y = ±width/2) are periodic (always, for scenarios): what
+    /// the solver runs with and what decides whether obstacles close the chute.
+    pub fn periodic_sides(&self) -> bool {
+        true
+    }
+
     /// The solver configuration for this scenario (assumes it passed validation).
     pub fn solver_config(&self) -> SolverConfig {
         let (h0, u0, _) = self.inflow_state();
@@ -279,7 +285,7 @@ impl Scenario {
             inflow_thickness_m: h0,
             inflow_velocity_m_s: u0,
             ends: EndBoundary::Open,
-            periodic_sides: true,
+            periodic_sides: self.periodic_sides(),
             drainage: self.schedule.drain_start_s.map(|start_s| Drainage {
                 start_s,
                 duration_s: self.schedule.drain_duration_s,

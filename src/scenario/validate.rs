@@ -8,6 +8,7 @@
 //! obstacle placement on the domain) are skipped while that section is itself invalid, so
 //! one mistake is reported once.
 
+mod connectivity;
 mod levels;
 mod material;
 mod parse;
@@ -310,8 +311,9 @@ impl Checker {
 
     /// On the grid (scanlines, so no obstacle is too large to check): every obstacle must
     /// contain a cell centre, else the solver never sees it; none may cover the inflow
-    /// column, and together they must leave every column open somewhere, else the flow
-    /// cannot enter or pass and the run shows nothing. Checked once every obstacle is valid.
+    /// column, and together they must leave a path of fluid cells from the inflow to the
+    /// outflow ([`connectivity`]), else the flow cannot enter or pass and the run shows
+    /// nothing. Checked once every obstacle is valid.
     fn obstacles_on_grid(&mut self, s: &Scenario, obstacles: &[(usize, Obstacle)]) {
         let vertices: usize = obstacles
             .iter()
@@ -363,12 +365,31 @@ impl Checker {
                 )
             });
         }
-        if let (true, Some(i)) = (all_valid, cover.blocked_column) {
+        let periodic = s.periodic_sides();
+        let closing = all_valid
+            .then(|| connectivity::closing_obstacles(&grid, &shapes, periodic))
+            .flatten();
+        for k in closing.iter().flatten() {
+            let others: Vec<String> = closing
+                .iter()
+                .flatten()
+                .filter(|o| *o != k)
+                .map(|o| format!("/obstacles/{}", obstacles[*o].0))
+                .collect();
+            let with = match others.len() {
+                0 => String::new(),
+                _ => format!(" together with {}", others.join(", ")),
+            };
+            let sides = if periodic {
+                "the sides are periodic: a path may leave one side and come back at the other"
+            } else {
+                "the sides are walls"
+            };
             self.push(
-                "/obstacles",
+                format!("/obstacles/{}", obstacles[*k].0),
                 format!(
-                    "the obstacles block the whole width of the chute at x = {:.4e} m (column {i}): nothing could flow past them",
-                    grid.x_center(i)
+                    "closes the chute{with}: no path of fluid cells leads from the inflow (x = 0) to the outflow (x = {} m) around the obstacles ({sides}), so nothing could flow past them",
+                    d.length_m
                 ),
             );
         }

@@ -99,6 +99,23 @@ pub struct Coverage {
     pub blocked_column: Option<usize>,
 }
 
+/// The cells of row `j` inside each obstacle: `(k, i0, i1)`, obstacle `k` covering the
+/// columns `i0..i1` (never empty), in obstacle order.
+pub fn row_spans(grid: &Grid, obstacles: &[&Obstacle], j: usize) -> Vec<(usize, usize, usize)> {
+    let y = grid.y_center(j);
+    let mut out = Vec::new();
+    for (k, o) in obstacles.iter().enumerate() {
+        let (spans, closed) = intervals(o, y);
+        for span in spans {
+            let (i0, i1) = columns(grid, o, y, span, closed);
+            if i1 > i0 {
+                out.push((k, i0, i1));
+            }
+        }
+    }
+    out
+}
+
 /// Rasterises the obstacles on the grid.
 pub fn coverage(grid: &Grid, obstacles: &[&Obstacle]) -> Coverage {
     let mut cells = vec![0; obstacles.len()];
@@ -106,16 +123,11 @@ pub fn coverage(grid: &Grid, obstacles: &[&Obstacle]) -> Coverage {
     let mut solid_rows = vec![0usize; grid.cells_x];
     let mut row = vec![false; grid.cells_x];
     for j in 0..grid.cells_y {
-        let y = grid.y_center(j);
         row.fill(false);
-        for (k, o) in obstacles.iter().enumerate() {
-            let (spans, closed) = intervals(o, y);
-            for span in spans {
-                let (i0, i1) = columns(grid, o, y, span, closed);
-                cells[k] += i1 - i0;
-                inflow_cells[k] += usize::from(i0 == 0 && i1 > 0);
-                row[i0..i1].fill(true);
-            }
+        for (k, i0, i1) in row_spans(grid, obstacles, j) {
+            cells[k] += i1 - i0;
+            inflow_cells[k] += usize::from(i0 == 0);
+            row[i0..i1].fill(true);
         }
         for (count, solid) in solid_rows.iter_mut().zip(&row) {
             *count += usize::from(*solid);
