@@ -47,9 +47,14 @@ RUN apt-get update \
     && mkdir -p /data && chown chuteflow:chuteflow /data
 COPY --from=builder /chuteflow /usr/local/bin/chuteflow
 COPY examples /usr/share/chuteflow/examples
+# glibc's allocator: two arenas and large blocks (fields, encodings) mapped and unmapped
+# whole, so that memory returns after a job or a burst of downloads (docs/operations.md:
+# 17 -> 114 -> 77 MB against 223 -> 314 -> 301 MB without, scripts/download_memory.py).
 ENV CHUTEFLOW_BIND=0.0.0.0:8080 \
     CHUTEFLOW_DATABASE=/data/chuteflow.db \
-    RUST_LOG=info
+    RUST_LOG=info \
+    MALLOC_ARENA_MAX=2 \
+    MALLOC_MMAP_THRESHOLD_=262144
 VOLUME /data
 WORKDIR /data
 USER chuteflow

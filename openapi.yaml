@@ -1109,7 +1109,13 @@ components:
       type: object
       required: [status, version, queued_jobs, running_jobs, workers, solver_threads_per_job, cpu_level]
       properties:
-        status: { type: string, enum: [ok] }
+        status:
+          type: string
+          enum: [ok, degraded]
+          description: >-
+            `degraded` when the server can read but not write (a full disk, a read-only file
+            system): `reason` says why; new jobs and results cannot be stored until it is fixed.
+        reason: { type: string }
         version: { type: string }
         queued_jobs: { type: integer, minimum: 0 }
         running_jobs: { type: integer, minimum: 0 }

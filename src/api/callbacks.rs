@@ -16,7 +16,7 @@ use tokio_util::sync::{CancellationToken, DropGuard};
 
 use super::jobs::status_info;
 use super::request::Execution;
-use crate::storage::{Db, PendingNotification, StorageError};
+use crate::storage::{Db, JobRow, JobStatus, PendingNotification, StorageError};
 
 /// How often the database is read for status changes to tell.
 const POLL_INTERVAL: Duration = Duration::from_millis(250);
@@ -111,7 +111,9 @@ impl Notifier {
         Ok(())
     }
 
-    /// Sends the callback for one status change in its own task.
+    /// Sends the callback for one status change in its own task. A job that finished
+    /// between two polls, never told `running`, has its `inProgressUri` told that it ran
+    /// first (issue 31.6): every job that starts is told `running` once, however short.
     fn tell(&self, pending: PendingNotification) {
         let row = pending.row;
         let execution: Execution = match serde_json::from_str(&pending.request) {
@@ -122,32 +124,75 @@ impl Notifier {
             }
         };
         let subscriber = execution.subscriber.unwrap_or_default();
-        let Some(uri) = subscriber.uri_for(row.status()) else {
-            return;
-        };
-        // The allow-list may have shrunk since the job was created.
-        if let Err(reason) = check_uri(uri, &self.allowed) {
-            tracing::warn!(job = %row.id, uri, reason, "callback not sent");
-            return;
+        let mut calls: Vec<(String, serde_json::Value, JobStatus)> = Vec::new();
+        let finished = matches!(
+            row.status(),
+            JobStatus::Successful | JobStatus::Failed | JobStatus::Dismissed
+        );
+        if finished && row.started.is_some() && pending.notified != "running" {
+            if let Some(uri) = subscriber.uri_for(JobStatus::Running) {
+                calls.push((uri.to_string(), ran(&row), JobStatus::Running));
+            }
         }
-        let request = self.client.post(uri).json(&status_info(&row));
-        let (job, uri, status) = (row.id, uri.to_string(), row.status);
-        tokio::spawn(async move {
-            for attempt in 1..=ATTEMPTS {
-                let Some(request) = request.try_clone() else {
-                    return;
-                };
-                match request.send().await.and_then(|r| r.error_for_status()) {
-                    Ok(_) => {
-                        tracing::debug!(%job, %uri, %status, "callback sent");
-                        return;
-                    }
-                    Err(e) if attempt == ATTEMPTS => {
-                        tracing::warn!(%job, %uri, %status, error = %e, "callback failed; giving up");
-                    }
-                    Err(_) => tokio::time::sleep(RETRY_AFTER * attempt).await,
-                }
+        if let Some(uri) = subscriber.uri_for(row.status()) {
+            calls.push((uri.to_string(), status_info(&row), row.status()));
+        }
+        // The allow-list may have shrunk since the job was created.
+        calls.retain(|(uri, _, _)| match check_uri(uri, &self.allowed) {
+            Ok(()) => true,
+            Err(reason) => {
+                tracing::warn!(job = %row.id, uri, reason, "callback not sent");
+                false
             }
         });
+        let client = self.client.clone();
+        let job = row.id;
+        tokio::spawn(async move {
+            for (uri, info, status) in calls {
+                send(&client, &job, &uri, &info, status).await;
+            }
+        });
+    }
+}
+
+/// The statusInfo a job had while running, from its row once finished.
+fn ran(row: &JobRow) -> serde_json::Value {
+    let mut info = status_info(row);
+    info["status"] = serde_json::json!(JobStatus::Running);
+    if let Some(members) = info.as_object_mut() {
+        members.remove("finished");
+        members.remove("message");
+    }
+    if let Some(links) = info["links"].as_array_mut() {
+        links.retain(|l| l["rel"] == "self" || l["rel"] == "related");
+    }
+    info
+}
+
+/// POSTs one callback, with a few attempts.
+async fn send(
+    client: &reqwest::Client,
+    job: &str,
+    uri: &str,
+    info: &serde_json::Value,
+    status: JobStatus,
+) {
+    for attempt in 1..=ATTEMPTS {
+        match client
+            .post(uri)
+            .json(info)
+            .send()
+            .await
+            .and_then(|r| r.error_for_status())
+        {
+            Ok(_) => {
+                tracing::debug!(%job, %uri, status = status.as_str(), "callback sent");
+                return;
+            }
+            Err(e) if attempt == ATTEMPTS => {
+                tracing::warn!(%job, %uri, status = status.as_str(), error = %e, "callback failed; giving up");
+            }
+            Err(_) => tokio::time::sleep(RETRY_AFTER * attempt).await,
+        }
     }
 }

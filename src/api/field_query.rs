@@ -89,15 +89,25 @@ impl FieldQuery {
     }
 }
 
-/// A finite number that fits f32 (the fields' precision), or 400 naming `name`.
+/// A finite number that fits f32 (the fields' precision), or 400 naming `name`: as not a
+/// finite number, or, finite, as out of the range of f32.
 fn finite(name: &str, raw: Option<&str>) -> Result<Option<f32>, ApiError> {
     let Some(raw) = raw else { return Ok(None) };
-    raw.trim()
+    let value = raw
+        .trim()
         .parse::<f64>()
         .ok()
-        .filter(|v| v.is_finite() && v.abs() <= f64::from(f32::MAX))
-        .map(|v| Some(v as f32))
-        .ok_or_else(|| ApiError::BadRequest(format!("{name} must be a finite number, not {raw:?}")))
+        .filter(|v| v.is_finite())
+        .ok_or_else(|| {
+            ApiError::BadRequest(format!("{name} must be a finite number, not {raw:?}"))
+        })?;
+    if value.abs() > f64::from(f32::MAX) {
+        return Err(ApiError::BadRequest(format!(
+            "{name} = {raw} is out of range: the fields are f32, so |{name}| must be at most {:e}",
+            f32::MAX
+        )));
+    }
+    Ok(Some(value as f32))
 }
 
 #[cfg(test)]
@@ -145,7 +155,12 @@ mod tests {
     fn bad_options_name_their_parameter() {
         assert!(refusal(&[("vmin", "NaN")]).starts_with("vmin"));
         assert!(refusal(&[("vmax", "inf")]).starts_with("vmax"));
-        assert!(refusal(&[("vmax", "1e39")]).starts_with("vmax"));
+        assert!(refusal(&[("vmax", "1e39")]).starts_with("vmax = 1e39 is out of range"));
+        let range = refusal(&[("vmin", "-1e308"), ("vmax", "1e308")]);
+        assert!(
+            range.starts_with("vmin = -1e308 is out of range"),
+            "{range}"
+        );
         assert!(refusal(&[("vmin", "2"), ("vmax", "1")]).starts_with("vmin (2)"));
         assert!(refusal(&[("vmin", "1"), ("vmax", "1")]).contains("below vmax"));
         for s in ["0", "17", "-1", "2.5", "x"] {

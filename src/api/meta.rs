@@ -84,15 +84,20 @@ pub async fn conformance() -> Json<Value> {
 pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiError> {
     state.db().check()?;
     let (queued, running) = state.db().job_counts().await?;
-    Ok(Json(json!({
-        "status": "ok",
+    let degraded = super::health_probe::write_problem(&state.config().database).await;
+    let mut health = json!({
+        "status": if degraded.is_some() { "degraded" } else { "ok" },
         "version": env!("CARGO_PKG_VERSION"),
         "queued_jobs": queued,
         "running_jobs": running,
         "workers": state.config().workers,
         "solver_threads_per_job": state.threads_per_job(),
         "cpu_level": state.cpu_level().name(),
-    })))
+    });
+    if let Some(reason) = degraded {
+        health["reason"] = json!(reason);
+    }
+    Ok(Json(health))
 }
 
 fn process_summary() -> Value {

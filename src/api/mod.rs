@@ -12,6 +12,7 @@ mod execute;
 mod extract;
 mod field_picture;
 mod field_query;
+mod health_probe;
 mod job_list;
 mod jobs;
 mod meta;

@@ -46,6 +46,11 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
         let next = match evaluations(&search, &members) {
             Ok(evaluated) => search.update(&evaluated),
             Err(why) => {
+                // The members that ran were evaluated, whatever their metric (issue 31.6).
+                search.evaluations = members
+                    .iter()
+                    .filter(|m| matches!(m.job.status.as_str(), "successful" | "failed"))
+                    .count();
                 search.fail(why);
                 None
             }

@@ -317,7 +317,8 @@ impl Limits {
 /// Parses and validates a scenario and checks it against `limits`: the scenario, or every
 /// problem with its pointer into the scenario JSON.
 pub fn accept(json: &serde_json::Value, limits: &Limits) -> Result<Scenario, Vec<FieldError>> {
-    let scenario = super::parse_scenario(json).map_err(|e| e.0)?;
+    let scenario = super::parse_scenario(json)
+        .map_err(|e| super::validate::cite_server_limit(e.0, json, limits.max_cells))?;
     let problems = limits.problems(&scenario);
     if problems.is_empty() {
         Ok(scenario)

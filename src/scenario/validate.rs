@@ -8,6 +8,7 @@
 //! obstacle placement on the domain) are skipped while that section is itself invalid, so
 //! one mistake is reported once.
 
+mod cells;
 mod connectivity;
 mod levels;
 mod material;
@@ -20,6 +21,7 @@ use serde::Serialize;
 use super::Scenario;
 use crate::solver::geometry::{Grid, Obstacle};
 
+pub use cells::cite_server_limit;
 pub use levels::{MAX_LEVELS, MIN_CELLS_PER_AXIS, MIN_LEVELS};
 pub use material::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG, MaterialBound};
 
@@ -191,6 +193,14 @@ impl Checker {
         self.require(n <= MAX_NAME_CHARS, "/name", || {
             format!("must be at most {MAX_NAME_CHARS} characters (got {n})")
         });
+        if let Some((k, c)) = name.chars().enumerate().find(|(_, c)| c.is_control()) {
+            let at = k + 1;
+            let reason = format!(
+                "must not contain control characters (U+{:04X} at character {at})",
+                c as u32
+            );
+            self.push("/name", reason);
+        }
     }
 
     fn domain(&mut self, s: &Scenario) {

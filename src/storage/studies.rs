@@ -253,9 +253,11 @@ async fn insert_member(
     .fetch_optional(&mut *tx)
     .await?;
     let (status, message) = match &source {
-        Some((_, from)) => (
+        // The member's own identity (issue 31.6): the job it reuses (maybe another
+        // owner's) is not named, and its run group says it was reused, not solved.
+        Some(_) => (
             "successful",
-            format!("finished: reused the results of job {from} (identical scenario)"),
+            "finished: reused the results of an earlier run of the identical scenario".to_string(),
         ),
         None => ("accepted", "queued".to_string()),
     };
@@ -283,8 +285,9 @@ async fn insert_member(
     let seq = done.last_insert_rowid();
     sqlx::query(
         "UPDATE jobs SET (result, started, finished, progress, simulated_time_s, step, eta_s, \
-         cell_steps_per_s, reused_from) = (SELECT result, ?1, ?1, 100, simulated_time_s, step, 0, \
-         cell_steps_per_s, ?2 FROM jobs WHERE seq = ?3) WHERE seq = ?4",
+         cell_steps_per_s, reused_from) = (SELECT json_set(result, '$.run.wall_time_s', 0.0, \
+         '$.run.cell_steps_per_s', 0.0, '$.run.reused', json('true')), ?1, ?1, 100, \
+         simulated_time_s, step, 0, 0.0, ?2 FROM jobs WHERE seq = ?3) WHERE seq = ?4",
     )
     .bind(t)
     .bind(&from_id)
