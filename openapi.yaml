@@ -9,7 +9,9 @@ info:
 
     Submit a scenario to `POST /processes/obstacle-flow/execution`, poll `GET /jobs/{jobId}`,
     then read `GET /jobs/{jobId}/results` and download fields. Errors are RFC 9457
-    `application/problem+json` documents.
+    `application/problem+json` documents, those of requests the server cannot parse (400,
+    414, 431) included. Any request may be answered `503` with `Retry-After` while the server
+    has `CHUTEFLOW_MAX_CONNECTIONS` connections open.
 
     The execute request is OGC's: `inputs` (the scenario), `outputs` (which of `result`,
     `deposit` and `snapshots`, in which media type, by value or by reference), `response`
