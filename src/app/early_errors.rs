@@ -47,6 +47,10 @@ fn detail(status: u16) -> Option<&'static str> {
 
 /// The replacement of `head` if it is one of hyper's own bare error responses.
 fn rewrite(head: &[u8]) -> Option<Vec<u8>> {
+    // Cheap tests first: this sees every write of every response.
+    if !head.starts_with(b"HTTP/1.") || !head.ends_with(b"\r\n\r\n") || head.len() > 4096 {
+        return None;
+    }
     let text = std::str::from_utf8(head).ok()?;
     let rest = text
         .strip_prefix("HTTP/1.1 ")
