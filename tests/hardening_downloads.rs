@@ -2,7 +2,7 @@
 //! streams from storage and ESRI ASCII from one shared decode, so 20 stalled clients of each
 //! on a 4 MB field keep the RSS growth small; the whole-field encodings (PNG, npz) are
 //! bounded by CHUTEFLOW_MAX_ENCODINGS, one more answered 503 problem+json with Retry-After
-//! while the streamed formats are still served.
+//! while the streamed formats, and the ESRI ASCII of a field already held, are still served.
 //!
 //! The full-size figures (2000 × 2000 cells, 50 downloads of each format and 200 stalled
 //! clients) come from `scripts/download_memory.py`.
@@ -123,8 +123,11 @@ async fn every_format_is_bounded_and_the_whole_encodings_are_limited() {
     drop(clients);
     tokio::time::sleep(Duration::from_millis(300)).await;
 
-    // One stalled whole encoding holds the one permit: the next is refused, streams are not.
-    let held = stalled(&server, &path("npz")).await;
+    // A stalled ESRI ASCII download (about 8 MB of text, more than the socket buffers take)
+    // holds its field, and so the one permit: PNG and npz are refused, the same field's
+    // ESRI ASCII and the streamed formats are not.
+    let thickness = format!("/jobs/{id}/results/deposit?field=h&f=asc");
+    let held = stalled(&server, &thickness).await;
     let t = Instant::now();
     let refused = loop {
         let answer = status_of(&api, &path("png")).await;
@@ -139,6 +142,8 @@ async fn every_format_is_bounded_and_the_whole_encodings_are_limited() {
     let problem: serde_json::Value = serde_json::from_str(&refused.2).unwrap();
     assert_eq!(problem["type"], "urn:chuteflow:problem:busy", "{problem}");
     assert_eq!(status_of(&api, &path("npz")).await.0, 503);
+    assert_eq!(status_of(&api, &path("asc")).await.0, 503, "another field");
+    assert_eq!(status_of(&api, &thickness).await.0, 200, "the shared field");
     for f in ["npy", "f32", "tiff"] {
         assert_eq!(status_of(&api, &path(f)).await.0, 200, "{f}");
     }

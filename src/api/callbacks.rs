@@ -129,10 +129,12 @@ impl Notifier {
             row.status(),
             JobStatus::Successful | JobStatus::Failed | JobStatus::Dismissed
         );
-        if finished && row.started.is_some() && pending.notified != "running" {
-            if let Some(uri) = subscriber.uri_for(JobStatus::Running) {
-                calls.push((uri.to_string(), ran(&row), JobStatus::Running));
-            }
+        if finished
+            && row.started.is_some()
+            && pending.notified != "running"
+            && let Some(uri) = subscriber.uri_for(JobStatus::Running)
+        {
+            calls.push((uri.to_string(), ran(&row), JobStatus::Running));
         }
         if let Some(uri) = subscriber.uri_for(row.status()) {
             calls.push((uri.to_string(), status_info(&row), row.status()));

@@ -31,11 +31,14 @@ pub struct Decoded {
 /// A decoded field shared by the downloads that need it (decoded by the first).
 pub type Shared = Arc<OnceCell<Decoded>>;
 
+/// (job seq, blob kind, field name): which field a decode is of.
+type FieldKey = (i64, String, String);
+
 /// The permits of whole-field work and the fields decoded for sharing.
 pub struct WholeFields {
     permits: Arc<Semaphore>,
     max: usize,
-    shared: Mutex<HashMap<(i64, String, String), Weak<OnceCell<Decoded>>>>,
+    shared: Mutex<HashMap<FieldKey, Weak<OnceCell<Decoded>>>>,
 }
 
 impl WholeFields {

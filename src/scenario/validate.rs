@@ -375,33 +375,12 @@ impl Checker {
                 )
             });
         }
-        let periodic = s.periodic_sides();
-        let closing = all_valid
-            .then(|| connectivity::closing_obstacles(&grid, &shapes, periodic))
-            .flatten();
-        for k in closing.iter().flatten() {
-            let others: Vec<String> = closing
-                .iter()
-                .flatten()
-                .filter(|o| *o != k)
-                .map(|o| format!("/obstacles/{}", obstacles[*o].0))
-                .collect();
-            let with = match others.len() {
-                0 => String::new(),
-                _ => format!(" together with {}", others.join(", ")),
-            };
-            let sides = if periodic {
-                "the sides are periodic: a path may leave one side and come back at the other"
-            } else {
-                "the sides are walls"
-            };
-            self.push(
-                format!("/obstacles/{}", obstacles[*k].0),
-                format!(
-                    "closes the chute{with}: no path of fluid cells leads from the inflow (x = 0) to the outflow (x = {} m) around the obstacles ({sides}), so nothing could flow past them",
-                    d.length_m
-                ),
-            );
+        if all_valid {
+            let ids: Vec<usize> = obstacles.iter().map(|(i, _)| *i).collect();
+            let periodic = s.periodic_sides();
+            for e in connectivity::refusals(&grid, &shapes, &ids, d.length_m, periodic) {
+                self.push(e.pointer, e.reason);
+            }
         }
     }
 

@@ -11,6 +11,7 @@
 //! When the chute is closed, the obstacles that close it are those that border both the
 //! fluid reached from the inflow and the fluid that reaches the outflow.
 
+use super::FieldError;
 use super::raster::row_spans;
 use crate::solver::geometry::{Grid, Obstacle};
 
@@ -149,6 +150,44 @@ pub fn closing_obstacles(
     } else {
         both
     })
+}
+
+/// The refusals of obstacles that close the chute: one per closing obstacle, at its pointer
+/// (`ids` are the obstacles' indices in the scenario), naming the others with it.
+pub fn refusals(
+    grid: &Grid,
+    obstacles: &[&Obstacle],
+    ids: &[usize],
+    length_m: f64,
+    periodic_sides: bool,
+) -> Vec<FieldError> {
+    let Some(closing) = closing_obstacles(grid, obstacles, periodic_sides) else {
+        return Vec::new();
+    };
+    let sides = match periodic_sides {
+        true => "the sides are periodic: a path may leave one side and come back at the other",
+        false => "the sides are walls",
+    };
+    closing
+        .iter()
+        .map(|k| {
+            let others: Vec<String> = closing
+                .iter()
+                .filter(|o| *o != k)
+                .map(|o| format!("/obstacles/{}", ids[*o]))
+                .collect();
+            let with = match others.len() {
+                0 => String::new(),
+                _ => format!(" together with {}", others.join(", ")),
+            };
+            FieldError {
+                pointer: format!("/obstacles/{}", ids[*k]),
+                reason: format!(
+                    "closes the chute{with}: no path of fluid cells leads from the inflow (x = 0) to the outflow (x = {length_m} m) around the obstacles ({sides}), so nothing could flow past them"
+                ),
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
