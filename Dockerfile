@@ -49,7 +49,7 @@ COPY --from=builder /chuteflow /usr/local/bin/chuteflow
 COPY examples /usr/share/chuteflow/examples
 # glibc's allocator: two arenas and large blocks (fields, encodings) mapped and unmapped
 # whole, so that memory returns after a job or a burst of downloads (docs/operations.md:
-# 17 -> 114 -> 77 MB against 223 -> 314 -> 301 MB without, scripts/download_memory.py).
+# 16 -> 110 -> 64 MB against 161 -> 249 -> 237 MB without, scripts/download_memory.py).
 ENV CHUTEFLOW_BIND=0.0.0.0:8080 \
     CHUTEFLOW_DATABASE=/data/chuteflow.db \
     RUST_LOG=info \
