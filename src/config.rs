@@ -343,6 +343,9 @@ mod tests {
             assert!(args.tokens_file.is_none());
             assert!(args.cors_origins.is_empty());
             assert!(args.callback_hosts.is_empty());
+            assert_eq!(args.header_read_timeout_s, 10.0);
+            assert_eq!(args.max_connections, 1024);
+            assert_eq!(args.max_encodings, 2);
             assert!(args.threads_per_job() >= 1);
         }
     }

@@ -179,3 +179,22 @@ fn errors_made_before_routing_are_problem_json() {
         400,
     );
 }
+
+#[test]
+fn the_new_settings_refuse_nonsense_naming_themselves() {
+    for (var, value) in [
+        ("CHUTEFLOW_HEADER_READ_TIMEOUT_S", "0"),
+        ("CHUTEFLOW_HEADER_READ_TIMEOUT_S", "inf"),
+        ("CHUTEFLOW_MAX_CONNECTIONS", "0"),
+        ("CHUTEFLOW_MAX_ENCODINGS", "0"),
+    ] {
+        let (_dir, db) = common::temp_db();
+        let (status, log) = faults_common::run_to_exit(&db, &[(var, value)]);
+        let status = status.unwrap_or_else(|| panic!("{var}={value}: the server started"));
+        assert!(
+            !status.success() && !log.contains("panicked"),
+            "{var}={value}:\n{log}"
+        );
+        assert!(log.contains(var), "{var}={value}: not named:\n{log}");
+    }
+}
