@@ -9,7 +9,9 @@ info:
 
     Submit a scenario to `POST /processes/obstacle-flow/execution`, poll `GET /jobs/{jobId}`,
     then read `GET /jobs/{jobId}/results` and download fields. Errors are RFC 9457
-    `application/problem+json` documents.
+    `application/problem+json` documents, those of requests the server cannot parse (400,
+    414, 431) included. Any request may be answered `503` with `Retry-After` while the server
+    has `CHUTEFLOW_MAX_CONNECTIONS` connections open.
 
     The execute request is OGC's: `inputs` (the scenario), `outputs` (which of `result`,
     `deposit` and `snapshots`, in which media type, by value or by reference), `response`
@@ -437,6 +439,7 @@ paths:
               schema: { type: string }
         "404": { $ref: "#/components/responses/NotReady" }
         "409": { $ref: "#/components/responses/JobFailed" }
+        "503": { $ref: "#/components/responses/Busy" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/results/result:
     parameters:
@@ -476,6 +479,7 @@ paths:
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotReady" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Busy" }
         "409": { $ref: "#/components/responses/JobFailed" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/results/peak:
@@ -502,6 +506,7 @@ paths:
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NotReady" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Busy" }
         "409": { $ref: "#/components/responses/JobFailed" }
         default: { $ref: "#/components/responses/Problem" }
   /jobs/{jobId}/timeseries:
@@ -563,6 +568,7 @@ paths:
         "400": { $ref: "#/components/responses/BadRequest" }
         "404": { $ref: "#/components/responses/NoSuchJob" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        "503": { $ref: "#/components/responses/Busy" }
         default: { $ref: "#/components/responses/Problem" }
 
   /studies:
@@ -1039,6 +1045,20 @@ components:
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
+    Busy:
+      description: |
+        CHUTEFLOW_MAX_ENCODINGS fields are already held whole for downloads (PNG pictures,
+        `.npz`, ESRI ASCII grids of other fields, deposits in-line in results), being encoded
+        or sent (type `urn:chuteflow:problem:busy`). NPY, raw f32 and GeoTIFF stream and are
+        not limited.
+      headers:
+        Retry-After:
+          description: Seconds to wait before retrying.
+          required: true
+          schema: { type: integer, minimum: 0 }
+      content:
+        application/problem+json:
+          schema: { $ref: "#/components/schemas/Problem" }
     Unavailable:
       description: The database is unavailable.
       headers:
@@ -1131,7 +1151,13 @@ components:
       type: object
       required: [status, version, backend, queued_jobs, running_jobs, workers, live_workers, solver_threads_per_job, cpu_level]
       properties:
-        status: { type: string, enum: [ok] }
+        status:
+          type: string
+          enum: [ok, degraded]
+          description: >-
+            `degraded` when the server can read but not write (a full disk, a read-only file
+            system): `reason` says why; new jobs and results cannot be stored until it is fixed.
+        reason: { type: string }
         version: { type: string }
         backend:
           type: string

@@ -2,6 +2,8 @@
 //! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]); and
 //! of a worker process without the HTTP server ([`worker::work_blocking`]).
 
+mod early_errors;
+mod http;
 mod idle;
 mod store;
 pub mod worker;
@@ -53,6 +55,10 @@ impl Application {
             .with_context(|| format!("listening on {} (CHUTEFLOW_BIND, --bind)", config.bind))?;
         let address = listener.local_addr()?;
         let idle_timeout = config.idle_timeout();
+        let http_settings = http::Settings {
+            header_read_timeout: config.header_read_timeout(),
+            max_connections: config.max_connections,
+        };
         let state = AppState::new(
             db.clone(),
             jobs.handle(),
@@ -61,14 +67,13 @@ impl Application {
             (threads_per_job, cpu_level),
         )?;
         let stop = CancellationToken::new();
-        let server = tokio::spawn(
-            axum::serve(
-                idle::IdleListener::new(listener, idle_timeout),
-                router(state),
-            )
-            .with_graceful_shutdown(stop.clone().cancelled_owned())
-            .into_future(),
-        );
+        let listener = idle::IdleListener::new(listener, idle_timeout);
+        let server = tokio::spawn(http::serve(
+            listener,
+            router(state),
+            http_settings,
+            stop.clone(),
+        ));
         tracing::info!(
             workers,
             threads_per_job,

@@ -88,8 +88,9 @@ pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiErr
         .db()
         .live_workers(super::fleet::fresh_s(&state))
         .await?;
-    Ok(Json(json!({
-        "status": "ok",
+    let degraded = super::health_probe::write_problem(state.db()).await;
+    let mut health = json!({
+        "status": if degraded.is_some() { "degraded" } else { "ok" },
         "version": env!("CARGO_PKG_VERSION"),
         "backend": state.db().backend(),
         "queued_jobs": queued,
@@ -98,7 +99,11 @@ pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiErr
         "live_workers": live.len(),
         "solver_threads_per_job": state.threads_per_job(),
         "cpu_level": state.cpu_level().name(),
-    })))
+    });
+    if let Some(reason) = degraded {
+        health["reason"] = json!(reason);
+    }
+    Ok(Json(health))
 }
 
 fn process_summary() -> Value {

@@ -13,6 +13,7 @@ mod extract;
 mod field_picture;
 mod field_query;
 mod fleet;
+mod health_probe;
 mod job_list;
 mod jobs;
 mod meta;
@@ -25,8 +26,10 @@ mod request;
 mod results;
 mod streamed;
 mod studies;
+mod whole_fields;
 
 pub use auth::{Access, AccessError};
+pub use error::{PROBLEM_JSON, problem};
 pub use openapi::OPENAPI_YAML;
 
 use std::sync::Arc;
@@ -62,6 +65,8 @@ struct Inner {
     openapi: openapi::Documents,
     process_description: serde_json::Value,
     metrics: metrics::Metrics,
+    /// Permits of whole-field downloads (`CHUTEFLOW_MAX_ENCODINGS`).
+    whole_fields: whole_fields::WholeFields,
     /// Stops the callback notifier when the last handle to the state is gone.
     _callbacks: DropGuard,
 }
@@ -89,6 +94,7 @@ impl AppState {
             openapi,
             process_description,
             metrics: metrics::Metrics::new()?,
+            whole_fields: whole_fields::WholeFields::new(config.max_encodings),
             config,
             _callbacks: callbacks,
         })))
@@ -117,6 +123,9 @@ impl AppState {
     }
     fn metrics(&self) -> &metrics::Metrics {
         &self.0.metrics
+    }
+    fn whole_fields(&self) -> &whole_fields::WholeFields {
+        &self.0.whole_fields
     }
     fn openapi(&self) -> &openapi::Documents {
         &self.0.openapi

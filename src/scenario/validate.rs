@@ -8,6 +8,8 @@
 //! obstacle placement on the domain) are skipped while that section is itself invalid, so
 //! one mistake is reported once.
 
+mod cells;
+mod connectivity;
 mod levels;
 mod material;
 mod parse;
@@ -19,6 +21,7 @@ use serde::Serialize;
 use super::Scenario;
 use crate::solver::geometry::{Grid, Obstacle};
 
+pub use cells::cite_server_limit;
 pub use levels::{MAX_LEVELS, MIN_CELLS_PER_AXIS, MIN_LEVELS};
 pub use material::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG, MaterialBound};
 
@@ -190,6 +193,14 @@ impl Checker {
         self.require(n <= MAX_NAME_CHARS, "/name", || {
             format!("must be at most {MAX_NAME_CHARS} characters (got {n})")
         });
+        if let Some((k, c)) = name.chars().enumerate().find(|(_, c)| c.is_control()) {
+            let at = k + 1;
+            let reason = format!(
+                "must not contain control characters (U+{:04X} at character {at})",
+                c as u32
+            );
+            self.push("/name", reason);
+        }
     }
 
     fn domain(&mut self, s: &Scenario) {
@@ -310,8 +321,9 @@ impl Checker {
 
     /// On the grid (scanlines, so no obstacle is too large to check): every obstacle must
     /// contain a cell centre, else the solver never sees it; none may cover the inflow
-    /// column, and together they must leave every column open somewhere, else the flow
-    /// cannot enter or pass and the run shows nothing. Checked once every obstacle is valid.
+    /// column, and together they must leave a path of fluid cells from the inflow to the
+    /// outflow ([`connectivity`]), else the flow cannot enter or pass and the run shows
+    /// nothing. Checked once every obstacle is valid.
     fn obstacles_on_grid(&mut self, s: &Scenario, obstacles: &[(usize, Obstacle)]) {
         let vertices: usize = obstacles
             .iter()
@@ -363,14 +375,12 @@ impl Checker {
                 )
             });
         }
-        if let (true, Some(i)) = (all_valid, cover.blocked_column) {
-            self.push(
-                "/obstacles",
-                format!(
-                    "the obstacles block the whole width of the chute at x = {:.4e} m (column {i}): nothing could flow past them",
-                    grid.x_center(i)
-                ),
-            );
+        if all_valid {
+            let ids: Vec<usize> = obstacles.iter().map(|(i, _)| *i).collect();
+            let periodic = s.periodic_sides();
+            for e in connectivity::refusals(&grid, &shapes, &ids, d.length_m, periodic) {
+                self.push(e.pointer, e.reason);
+            }
         }
     }
 

@@ -135,6 +135,11 @@ impl Db {
         self.backend
     }
 
+    /// The SQLite file (its real path); `None` on PostgreSQL.
+    pub fn file_path(&self) -> Option<&std::path::Path> {
+        self.file.as_deref().map(|f| f.path.as_path())
+    }
+
     /// Fails with [`StorageError::Gone`] when the SQLite file is no longer the one opened
     /// (deleted or replaced): connections already open would go on with the old file.
     pub fn check(&self) -> Result<(), StorageError> {

@@ -101,7 +101,7 @@ pub struct StoreSettings {
 #[derive(Debug)]
 pub(super) struct LockedFile {
     file: std::fs::File,
-    path: PathBuf,
+    pub(super) path: PathBuf,
     identity: (u64, u64),
 }
 

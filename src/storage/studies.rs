@@ -259,17 +259,19 @@ async fn insert_member(
     m: &NewMember,
     t: &str,
 ) -> sqlx::Result<()> {
-    let source: Option<(i64, String)> = sqlx::query_as(
-        "SELECT seq, id FROM jobs WHERE scenario = $1 AND status = 'successful' \
+    let source: Option<(i64, String, Option<String>)> = sqlx::query_as(
+        "SELECT seq, id, result FROM jobs WHERE scenario = $1 AND status = 'successful' \
          ORDER BY seq DESC LIMIT 1",
     )
     .bind(&m.scenario_json)
     .fetch_optional(&mut *tx)
     .await?;
     let (status, message) = match &source {
-        Some((_, from)) => (
+        // The member's own identity (issue 31.6): the job it reuses (maybe another
+        // owner's) is not named, and its run group says it was reused, not solved.
+        Some(_) => (
             "successful",
-            format!("finished: reused the results of job {from} (identical scenario)"),
+            "finished: reused the results of an earlier run of the identical scenario".to_string(),
         ),
         None => ("accepted", "queued".to_string()),
     };
@@ -292,14 +294,15 @@ async fn insert_member(
     .bind(&m.values_json)
     .fetch_one(&mut *tx)
     .await?;
-    let Some((from_seq, from_id)) = source else {
+    let Some((from_seq, from_id, result)) = source else {
         return Ok(());
     };
     sqlx::query(
         "UPDATE jobs SET (result, started, finished, progress, simulated_time_s, step, eta_s, \
-         cell_steps_per_s, reused_from) = (SELECT result, $1, $1, 100, simulated_time_s, step, 0, \
-         cell_steps_per_s, $2 FROM jobs WHERE seq = $3) WHERE seq = $4",
+         cell_steps_per_s, reused_from) = (SELECT $1, $2, $2, 100, simulated_time_s, step, 0, \
+         0.0, $3 FROM jobs WHERE seq = $4) WHERE seq = $5",
     )
+    .bind(result.as_deref().map(reused_result))
     .bind(t)
     .bind(&from_id)
     .bind(from_seq)
@@ -321,4 +324,21 @@ async fn insert_member(
             .await?;
     }
     Ok(())
+}
+
+/// A reused result as the member's own: its run group says it was reused and took no
+/// solving time (the source job's wall time and speed are not the member's).
+fn reused_result(result: &str) -> String {
+    let Ok(mut value) = serde_json::from_str::<serde_json::Value>(result) else {
+        return result.to_string();
+    };
+    if let Some(run) = value
+        .get_mut("run")
+        .and_then(serde_json::Value::as_object_mut)
+    {
+        run.insert("wall_time_s".into(), 0.0.into());
+        run.insert("cell_steps_per_s".into(), 0.0.into());
+        run.insert("reused".into(), true.into());
+    }
+    value.to_string()
 }

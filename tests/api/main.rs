@@ -12,6 +12,7 @@ mod convergence;
 mod fleet;
 mod jobs;
 mod loads;
+mod obstacles;
 mod ogc;
 mod ogc_results;
 mod pictures;

@@ -194,20 +194,19 @@ async fn senseless_obstacles_are_refused() {
     let server = start(&db, &[]);
     let api = Api::new(&server.base);
     let rect = |front: f64, length: f64, width: f64| json!({ "type": "rectangle", "front_x_m": front, "center_y_m": 0.0, "length_m": length, "width_m": width });
+    // A closed chute points at the obstacle that closes it (issue 31.4); one that covers
+    // the inflow is refused for that, the root cause, and not again as closing the chute.
     let cases = [
-        (
-            rect(0.0, 0.6, 0.2),
-            vec!["/inputs/obstacles/0", "/inputs/obstacles"],
-        ),
-        (rect(0.3, 0.05, 0.2), vec!["/inputs/obstacles"]),
+        (rect(0.0, 0.6, 0.2), vec!["/inputs/obstacles/0"]),
+        (rect(0.3, 0.05, 0.2), vec!["/inputs/obstacles/0"]),
         (rect(0.0, 0.05, 0.05), vec!["/inputs/obstacles/0"]),
         (
             json!({ "type": "circle", "center_x_m": 0.3, "center_y_m": 0.0, "radius_m": 1e308 }),
-            vec!["/inputs/obstacles/0", "/inputs/obstacles"],
+            vec!["/inputs/obstacles/0"],
         ),
         (
             json!({ "type": "polygon", "vertices_m": [[0.0, -0.1], [0.6, -0.1], [0.6, 0.1], [0.0, 0.1]] }),
-            vec!["/inputs/obstacles/0", "/inputs/obstacles"],
+            vec!["/inputs/obstacles/0"],
         ),
         // Large and many-sided, yet between the cell centres: still checked.
         (
