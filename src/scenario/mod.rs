@@ -297,6 +297,7 @@ impl Scenario {
                 flux: self.numerics.flux,
                 ..Numerics::default()
             },
+            refinement: Vec::new(),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use super::geometry::{Grid, Obstacle};
 use super::material::Material;
+pub use super::refine::CellRect;
 
 /// How the upstream (x = 0) and downstream (x = L) ends of the domain behave.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -202,6 +203,9 @@ pub struct SolverConfig {
     pub drainage: Option<Drainage>,
     pub initial: InitialState,
     pub numerics: Numerics,
+    /// Refinement patches of the base grid (ratio 2, `solver/refine/`); empty: the uniform
+    /// grid of `cells_x` × `cells_y`.
+    pub refinement: Vec<CellRect>,
 }
 
 impl SolverConfig {

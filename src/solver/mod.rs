@@ -23,6 +23,7 @@ pub mod loads;
 pub mod material;
 pub mod peaks;
 mod real;
+pub mod refine;
 // The public face is `solver::Solver`; the file is named for what it holds.
 #[allow(clippy::module_inception)]
 mod solver;

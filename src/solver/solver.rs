@@ -11,6 +11,7 @@ use super::geometry::NO_OBSTACLE;
 use super::loads::{ObstacleForce, PeakForce, RunUp, WallFaces};
 use super::peaks::PeakFields;
 use super::real::Real;
+use super::refine::{CellRect, Refinement};
 use super::ssp_rk2::Engine;
 use super::{Fields, MassBudget, SolverError, SolverState};
 
@@ -20,6 +21,8 @@ pub struct Solver<R> {
     config: SolverConfig,
     solid: Vec<bool>,
     engine: Engine<R>,
+    /// The refinement patches over the base grid `engine` (`None`: the uniform grid).
+    refinement: Option<Refinement<R>>,
     wall_faces: WallFaces,
     /// Per obstacle: the force after the last step, the largest so far, and scratch.
     forces: Vec<ObstacleForce>,
@@ -71,11 +74,20 @@ impl<R: Real> Solver<R> {
                 a.n[k] = R::of(if fluid { h * v } else { 0.0 });
             }
         }
-        engine.budget.initial_m3 = engine.volume();
+        let refinement = if config.refinement.is_empty() {
+            None
+        } else {
+            Some(Refinement::new(config, &mut engine, threads)?)
+        };
+        engine.budget.initial_m3 = match &refinement {
+            Some(r) => r.volume(&engine),
+            None => engine.volume(),
+        };
         Ok(Solver {
             config: config.clone(),
             solid,
             engine,
+            refinement,
             wall_faces,
             forces: vec![ObstacleForce::default(); obstacles],
             peak_forces: vec![PeakForce::default(); obstacles],
@@ -164,7 +176,10 @@ impl<R: Real> Solver<R> {
 
     /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
     pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
-        let dt = self.engine.step(t_target)?;
+        let dt = match &mut self.refinement {
+            Some(r) => r.step(&mut self.engine, t_target)?,
+            None => self.engine.step(t_target)?,
+        };
         if self.observing {
             self.observe();
         }
@@ -179,6 +194,11 @@ impl<R: Real> Solver<R> {
     /// Runs the stage sweeps at `level` (a lower level than the best, for tests and mixed
     /// fleets); fails if this CPU does not support it. Results do not depend on the level.
     pub fn set_cpu_level(&mut self, level: CpuLevel) -> Result<(), CpuLevelError> {
+        if let Some(r) = &mut self.refinement {
+            for e in r.engines_mut() {
+                e.set_cpu_level(level)?;
+            }
+        }
         self.engine.set_cpu_level(level)
     }
 
@@ -186,12 +206,32 @@ impl<R: Real> Solver<R> {
     /// switch, which it needs) and changes no result: tiles are skipped only where a full
     /// sweep would leave every cell exactly as it is.
     pub fn set_static_tile_skipping(&mut self, on: bool) {
+        if let Some(r) = &mut self.refinement {
+            for e in r.engines_mut() {
+                e.set_static_tile_skipping(on);
+            }
+        }
         self.engine.set_static_tile_skipping(on);
     }
 
-    /// Cell-steps skipped so far as exactly static (the work the skipping saved).
+    /// Cell-steps skipped so far as exactly static (the work the skipping saved), on every
+    /// level.
     pub fn skipped_cell_steps(&self) -> u64 {
-        self.engine.skipped_cell_steps()
+        let fine = self.refinement.iter().flat_map(|r| r.engines());
+        self.engine.skipped_cell_steps() + fine.map(|e| e.skipped_cell_steps()).sum::<u64>()
+    }
+
+    /// The refinement patches (base cells), empty on a uniform grid.
+    pub fn refinement_patches(&self) -> Vec<CellRect> {
+        self.refinement.iter().flat_map(|r| r.rects()).collect()
+    }
+
+    /// Fields of refinement patch `p` on its fine grid (2 × its base cells each way), as
+    /// [`Solver::fields`]; `None` without such a patch.
+    pub fn patch_fields(&self, p: usize) -> Option<Fields> {
+        let r = self.refinement.as_ref()?;
+        let e = r.engines().nth(p)?;
+        Some(r.fields_of(e, self.config.numerics.desingularisation_m))
     }
 
     /// `n` steps.
@@ -226,9 +266,12 @@ impl<R: Real> Solver<R> {
 
     /// Volume budget with the current in-domain volume.
     pub fn mass_budget(&self) -> MassBudget {
-        MassBudget {
-            in_domain_m3: self.engine.volume(),
-            ..self.engine.budget
+        match &self.refinement {
+            Some(r) => r.budget(&self.engine),
+            None => MassBudget {
+                in_domain_m3: self.engine.volume(),
+                ..self.engine.budget
+            },
         }
     }
 

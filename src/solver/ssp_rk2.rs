@@ -26,6 +26,9 @@ use super::tiles::StaticTiles;
 use super::{MassBudget, SolverError};
 
 mod ghosts;
+mod patch;
+
+pub(crate) use patch::{GhostValues, StageInput};
 
 /// Below this many cells a multi-thread solver uses one row chunk per thread.
 const SMALL_GRID_CELLS: usize = 200_000;
@@ -79,16 +82,31 @@ pub(crate) struct Engine<R> {
     peaks_pending: bool,
     /// The thinnest flow whose speed counts in the peak speed (m): one grain diameter.
     peak_speed_h_min: f64,
+    /// A refinement patch's ghost cells, set from the coarse level after the boundary fill
+    /// (`refine/`); `None` on the base grid.
+    pub ghosts: Option<GhostValues<R>>,
 }
 
 impl<R: Real> Engine<R> {
     pub fn new(cfg: &SolverConfig, solid: &[bool], threads: usize) -> Result<Self, SolverError> {
-        let grid = cfg.grid();
+        Self::with_grid(cfg, cfg.grid(), solid, threads, true)
+    }
+
+    /// [`Engine::new`] on `grid` (a refinement patch's), with a team of `threads` threads
+    /// (`own_team`) or of the calling thread only, to borrow another engine's team for its
+    /// steps ([`Engine::swap_team`]); scratch for `threads` members either way.
+    pub fn with_grid(
+        cfg: &SolverConfig,
+        grid: Grid,
+        solid: &[bool],
+        threads: usize,
+        own_team: bool,
+    ) -> Result<Self, SolverError> {
         let layout = Layout::new(grid.cells_x, grid.cells_y);
         let (nx, ny) = (layout.nx, layout.ny);
         let threads = threads.max(1);
         // The calling thread and `threads − 1` helpers: a job uses exactly `threads` threads.
-        let team = Team::new(threads)
+        let team = Team::new(if own_team { threads } else { 1 })
             .map_err(|e| SolverError::Config(format!("cannot start solver threads: {e}")))?;
         // Several chunks per thread balance the load on big grids; each costs one extra face
         // row and a task, so small grids take one chunk per thread.
@@ -182,6 +200,7 @@ impl<R: Real> Engine<R> {
             track_peaks: true,
             peaks_pending: true,
             peak_speed_h_min: cfg.material.grain_diameter_m,
+            ghosts: None,
         })
     }
 
@@ -281,6 +300,13 @@ impl<R: Real> Engine<R> {
 
     /// One SSP-RK2 step, with dt clipped so as not to pass `t_target`. Returns dt.
     pub fn step(&mut self, t_target: f64) -> Result<f64, SolverError> {
+        let dt = self.begin_step(t_target)?;
+        self.advance(dt, &mut |_| {})
+    }
+
+    /// The ghost cells of `a` at the current time and the step they allow (CFL, caps),
+    /// clipped so as not to pass `t_target`: the first half of [`Engine::step`].
+    pub fn begin_step(&mut self, t_target: f64) -> Result<f64, SolverError> {
         let t = self.time_s;
         let maxima = self.prepare(t)?;
         let mut dt = self.time_step(t, maxima);
@@ -294,7 +320,22 @@ impl<R: Real> Engine<R> {
                 dt_s: dt,
             });
         }
-        let inflow_steady = self.bounds.inflow_constant_from(self.last_step_start_s);
+        Ok(dt)
+    }
+
+    /// The SSP-RK2 step of `dt` after [`Engine::begin_step`]; `hook` sees each stage's input
+    /// (ghosts and velocities filled) once the stage has run, for the flux registers of
+    /// refinement. Returns dt.
+    pub fn advance(
+        &mut self,
+        dt: f64,
+        hook: &mut dyn FnMut(StageInput<'_, R>),
+    ) -> Result<f64, SolverError> {
+        let t = self.time_s;
+        let inflow_steady = match &self.ghosts {
+            Some(g) => g.steady,
+            None => self.bounds.inflow_constant_from(self.last_step_start_s),
+        };
         self.last_step_start_s = t;
         self.tiles
             .plan(&self.a.h, self.layout, self.base.g_normal, inflow_steady);
@@ -305,11 +346,13 @@ impl<R: Real> Engine<R> {
         c.dt_over_dx = R::of(c.mass_dt_over_dx);
         c.dt_over_dy = R::of(c.mass_dt_over_dy);
         self.stage::<false>(&c, [t, t + dt])?;
-        self.bounds.fill(&mut self.b, self.layout, t + dt);
+        self.fill_ghosts(true, t + dt);
         self.velocities::<false>(true, true);
+        hook(self.stage_input(false));
         // From here on `a` is overwritten: its velocities and maxima come from stage 2.
         self.interior_maxima = None;
         let s2 = self.stage::<true>(&c, [t, t + dt])?;
+        hook(self.stage_input(true));
         let skipped = self.tiles.skipped_maxima();
         self.interior_maxima = Some([0, 1, 2].map(|k| s2.maxima[k].max(skipped[k])));
         // The step's thickness is hⁿ + ½ dt (L₁ + L₂): the ends' mass fluxes of the two stages,

@@ -189,7 +189,7 @@ impl<R: Real> View<'_, R> {
     /// y-fluxes (convective − viscous) through the face between padded rows `pr − 1` and
     /// `pr` (2 ..= ny + 2).
     #[inline(always)]
-    fn y_faces(&self, c: &Coeffs<R>, pr: usize, out: [&mut [R]; 3]) {
+    pub(crate) fn y_faces(&self, c: &Coeffs<R>, pr: usize, out: [&mut [R]; 3]) {
         let nx = self.nx;
         let shifted = |r: usize, shift: isize| {
             let start = (self.row(r) + GHOST) as isize + shift;
@@ -223,7 +223,7 @@ impl<R: Real> View<'_, R> {
 
     /// x-fluxes (convective − viscous) of interior row j.
     #[inline(always)]
-    fn x_faces(&self, c: &Coeffs<R>, j: usize, sx: &mut [Vec<R>; 3], fx: [&mut [R]; 3]) {
+    pub(crate) fn x_faces(&self, c: &Coeffs<R>, j: usize, sx: &mut [Vec<R>; 3], fx: [&mut [R]; 3]) {
         let nx = self.nx;
         let base = self.row(j + GHOST);
         // Face f lies between cells f−1 and f (padded columns f + 1 and f + 2).

@@ -83,7 +83,11 @@ pub(crate) struct StaticTiles {
     /// is an inflow (ghosts set by time, not by the interior).
     periodic: [bool; 2],
     inflow: bool,
-    /// The inflow ghosts were the same in the last step as they are in this one.
+    /// Every edge's ghosts are set from outside (a refinement patch's, interpolated from the
+    /// coarse level): a tile whose reach touches any edge is skipped only while they are
+    /// steady, as the inflow's.
+    driven_edges: bool,
+    /// The inflow (or driven) ghosts were the same in the last step as they are in this one.
     inflow_steady: bool,
     /// Set by the sweep when a tile has a cell that is not exactly static in this step.
     active: Vec<AtomicBool>,
@@ -134,6 +138,7 @@ impl StaticTiles {
             enabled: exact,
             periodic,
             inflow,
+            driven_edges: false,
             inflow_steady: false,
             active: (0..count).map(|_| AtomicBool::new(true)).collect(),
             quiet: vec![false; count],
@@ -150,6 +155,11 @@ impl StaticTiles {
         };
         tiles.invalidate();
         tiles
+    }
+
+    /// Every edge's ghosts are set from outside from now on (see `driven_edges`).
+    pub fn set_driven_edges(&mut self) {
+        self.driven_edges = true;
     }
 
     /// Turns skipping on or off (it stays off where it would not be exact).
@@ -218,6 +228,11 @@ impl StaticTiles {
         let r = STEP_REACH as isize;
         let (x0, x1, y0, y1) = (x0 as isize, x1 as isize, y0 as isize, y1 as isize);
         if self.inflow && x0 - r < 0 && !self.inflow_steady {
+            return false;
+        }
+        let (nx, ny) = (self.nx as isize, self.ny as isize);
+        let at_edge = x0 - r < 0 || x1 + r > nx || y0 - r < 0 || y1 + r > ny;
+        if self.driven_edges && at_edge && !self.inflow_steady {
             return false;
         }
         let xs = Self::tile_ranges(x0 - r, x1 + r, self.nx, TILE_W, self.periodic[0]);

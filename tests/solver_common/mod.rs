@@ -28,6 +28,7 @@ pub fn periodic_box(slope_deg: f64, nx: usize, ny: usize, h: f64, u: f64) -> Sol
             v: vec![0.0; n],
         },
         numerics: Numerics::default(),
+        refinement: Vec::new(),
     }
 }
 

@@ -65,7 +65,7 @@ impl<R: Real> Engine<R> {
     /// Ghost cells of `a` at time t and their velocities; returns the wave-speed maxima of
     /// `a` (ghosts and interior), recomputing everything when `a` was set from outside.
     pub(super) fn prepare(&mut self, t: f64) -> Result<[f64; 3], SolverError> {
-        self.bounds.fill(&mut self.a, self.layout, t);
+        self.fill_ghosts(false, t);
         let interior = self.interior_maxima;
         let m = self.velocities::<true>(false, interior.is_some());
         if !m[3].is_finite() {

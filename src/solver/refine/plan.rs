@@ -1,0 +1,95 @@
+//! The patch set of the `"obstacles"` refinement: around each obstacle, the region the
+//! theory says the flow is decided in — the dead zone and bow shock upstream (length
+//! (7.23), at least the obstacle's width), the vacuum downstream (length (8.8)), and the
+//! dead zone's spread to the sides — plus a margin, snapped to base cells, kept
+//! [`MARGIN`](super::MARGIN) cells inside the grid and merged where two come close. Pure:
+//! the planning layer passes in the theory's lengths.
+
+use serde::{Deserialize, Serialize};
+
+use super::{CellRect, MARGIN};
+use crate::solver::geometry::{Grid, Obstacle};
+
+/// Settings of the `"obstacles"` refinement.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RefinementSettings {
+    /// The margin around the theory's region, in obstacle widths (of each obstacle's
+    /// bounding box across the slope).
+    pub margin_obstacle_widths: f64,
+}
+
+impl Default for RefinementSettings {
+    fn default() -> Self {
+        RefinementSettings {
+            margin_obstacle_widths: 0.5,
+        }
+    }
+}
+
+/// The theory's lengths (m) that size a patch: upstream of the obstacle (dead zone (7.23)
+/// and shock standoff), downstream (vacuum (8.8)); `None` where the theory gives none.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TheoryLengths {
+    pub dead_zone_m: Option<f64>,
+    pub vacuum_m: Option<f64>,
+    pub shock_standoff_m: Option<f64>,
+}
+
+/// Patches around `obstacles` on `grid` for `settings`.
+pub fn patches_around(
+    grid: &Grid,
+    obstacles: &[Obstacle],
+    lengths: TheoryLengths,
+    settings: &RefinementSettings,
+) -> Vec<CellRect> {
+    let (nx, ny) = (grid.cells_x, grid.cells_y);
+    if nx < 2 * MARGIN + 4 || ny < 2 * MARGIN + 4 {
+        return Vec::new();
+    }
+    let mut rects: Vec<CellRect> = obstacles
+        .iter()
+        .map(|o| {
+            let (x0, x1, y0, y1) = o.bounds();
+            let w = (y1 - y0).max(x1 - x0);
+            let margin = settings.margin_obstacle_widths * w;
+            let up = lengths
+                .dead_zone_m
+                .unwrap_or(0.0)
+                .max(lengths.shock_standoff_m.unwrap_or(0.0))
+                .max(w);
+            let down = lengths.vacuum_m.unwrap_or(2.0 * w).max(w);
+            let side = up;
+            let cell = |x: f64, d: f64, n: usize, up: bool| {
+                let c = if up { (x / d).ceil() } else { (x / d).floor() };
+                (c.max(0.0) as usize).clamp(MARGIN, n - MARGIN)
+            };
+            let y_of = |y: f64| y + 0.5 * grid.width_m;
+            CellRect {
+                i0: cell(x0 - up - margin, grid.dx, nx, false),
+                i1: cell(x1 + down + margin, grid.dx, nx, true),
+                j0: cell(y_of(y0 - side - margin), grid.dy, ny, false),
+                j1: cell(y_of(y1 + side + margin), grid.dy, ny, true),
+            }
+        })
+        .filter(|r| r.i1 >= r.i0 + 4 && r.j1 >= r.j0 + 4)
+        .collect();
+    // Merge patches that come within the nesting margin of each other.
+    loop {
+        let pair = (0..rects.len())
+            .flat_map(|a| (a + 1..rects.len()).map(move |b| (a, b)))
+            .find(|&(a, b)| !rects[a].apart(&rects[b], MARGIN));
+        let Some((a, b)) = pair else {
+            break;
+        };
+        let r = rects.swap_remove(b);
+        let m = &mut rects[a];
+        *m = CellRect {
+            i0: m.i0.min(r.i0),
+            j0: m.j0.min(r.j0),
+            i1: m.i1.max(r.i1),
+            j1: m.j1.max(r.j1),
+        };
+    }
+    rects
+}

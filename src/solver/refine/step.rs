@@ -1,0 +1,149 @@
+//! The subcycled step of a refined grid (Berger & Oliger 1984): one base step, two patch
+//! sub-steps of half its length, refluxing and averaging down (module notes in `mod.rs`).
+
+use super::CellRect;
+use super::patch::{self, Patch};
+use crate::solver::config::SolverConfig;
+use crate::solver::real::Real;
+use crate::solver::ssp_rk2::Engine;
+use crate::solver::{Fields, MassBudget, SolverError};
+
+/// The refinement patches of a base grid.
+pub(crate) struct Refinement<R> {
+    patches: Vec<Patch<R>>,
+}
+
+impl<R: Real> Refinement<R> {
+    /// The patches of `cfg.refinement` over the base engine `base` (whose state must be
+    /// the initial one), with the base cells under them averaged down from their fine
+    /// initial state.
+    pub fn new(cfg: &SolverConfig, base: &mut Engine<R>, threads: usize) -> Result<Self, SolverError> {
+        patch::check(cfg)?;
+        let patches = cfg
+            .refinement
+            .iter()
+            .map(|r| Patch::new(cfg, *r, base, threads))
+            .collect::<Result<Vec<_>, _>>()?;
+        for p in &patches {
+            p.average_down(base);
+        }
+        Ok(Refinement { patches })
+    }
+
+    /// The patch rectangles.
+    pub fn rects(&self) -> impl Iterator<Item = CellRect> + '_ {
+        self.patches.iter().map(|p| p.rect)
+    }
+
+    /// One step of the refined grid, with dt clipped so as not to pass `t_target`: the base
+    /// step of dt and two sub-steps of dt/2 on every patch. Returns dt.
+    pub fn step(&mut self, base: &mut Engine<R>, t_target: f64) -> Result<f64, SolverError> {
+        let t = base.time_s;
+        for p in &mut self.patches {
+            p.ghosts_at_start(base, t);
+        }
+        let mut dt = base.begin_step(t_target)?;
+        for p in &mut self.patches {
+            p.engine.swap_team(base);
+            let fine = p.engine.begin_step(f64::INFINITY);
+            p.engine.swap_team(base);
+            dt = dt.min(2.0 * fine?);
+        }
+        let patches = &mut self.patches;
+        base.advance(dt, &mut |input| {
+            for p in patches.iter_mut() {
+                p.register.record_coarse(&input);
+            }
+        })?;
+        let half = 0.5 * dt;
+        for p in &mut self.patches {
+            let constant = p.ghosts_at_end(base, dt);
+            p.register.clear_fine();
+            p.engine.swap_team(base);
+            // The first sub-step's ghosts of `a` were filled by `begin_step` at w = 0.
+            let Patch {
+                engine, register, ..
+            } = p;
+            let mut run = || -> Result<(), SolverError> {
+                engine.advance(half, &mut |input| register.record_fine(&input))?;
+                if let Some(g) = &mut engine.ghosts {
+                    g.steady = constant;
+                }
+                engine.begin_step(t + dt)?;
+                engine.advance(half, &mut |input| register.record_fine(&input))?;
+                Ok(())
+            };
+            let result = run();
+            p.engine.swap_team(base);
+            result?;
+            p.engine.time_s = base.time_s;
+        }
+        for p in &self.patches {
+            p.reflux(base, dt);
+            p.average_down(base);
+        }
+        Ok(dt)
+    }
+
+    /// The composite volume (m³): the base grid outside the patches and the fine cells.
+    pub fn volume(&self, base: &Engine<R>) -> f64 {
+        let mut v = base.volume();
+        for p in &self.patches {
+            v += p.volume() - p.base_volume_under(base);
+        }
+        v
+    }
+
+    /// The composite budget: the base grid's boundary fluxes (a patch's own where it covers
+    /// the whole grid), both levels' clamps, and the composite volume.
+    pub fn budget(&self, base: &Engine<R>) -> MassBudget {
+        let mut b = base.budget;
+        for p in &self.patches {
+            let f = p.engine.budget;
+            if p.whole {
+                (b.inflow_m3, b.outflow_m3) = (f.inflow_m3, f.outflow_m3);
+            }
+            b.clamp_m3 += f.clamp_m3;
+        }
+        b.in_domain_m3 = self.volume(base);
+        b
+    }
+
+    /// The patch engines.
+    pub fn engines(&self) -> impl Iterator<Item = &Engine<R>> {
+        self.patches.iter().map(|p| &p.engine)
+    }
+
+    pub fn engines_mut(&mut self) -> impl Iterator<Item = &mut Engine<R>> {
+        self.patches.iter_mut().map(|p| &mut p.engine)
+    }
+
+    /// The fields of a patch engine (f32, row-major over its fine cells), desingularised with
+    /// h_ε = `eps_m` as [`crate::solver::Solver::fields`].
+    pub fn fields_of(&self, e: &Engine<R>, eps_m: f64) -> Fields {
+        let l = e.layout;
+        let st = e.state();
+        let mut f = Fields {
+            cells_x: l.nx,
+            cells_y: l.ny,
+            h: Vec::with_capacity(l.nx * l.ny),
+            u: Vec::with_capacity(l.nx * l.ny),
+            v: Vec::with_capacity(l.nx * l.ny),
+            static_mask: Vec::with_capacity(l.nx * l.ny),
+            solid: Vec::with_capacity(l.nx * l.ny),
+        };
+        for j in 0..l.ny {
+            for k in l.interior_row(j) {
+                let (h, m, n) = (st.h[k].f64(), st.m[k].f64(), st.n[k].f64());
+                let w = crate::solver::kernel::inv_thickness(h, eps_m * eps_m);
+                let solid = e.mask[k] == R::ZERO;
+                f.h.push(h as f32);
+                f.u.push((m * w) as f32);
+                f.v.push((n * w) as f32);
+                f.static_mask.push(if !solid && m == 0.0 && n == 0.0 { 1.0 } else { 0.0 });
+                f.solid.push(solid);
+            }
+        }
+        f
+    }
+}

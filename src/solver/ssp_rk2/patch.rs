@@ -1,0 +1,159 @@
+//! What block-structured refinement (`solver/refine/`) needs of an engine: ghost cells set
+//! from outside (a patch's, interpolated from the coarse level in space and time), the
+//! stages' inputs for the flux registers, single-cell overwrites of the state (refluxing,
+//! averaging down) that keep the velocities, wave-speed maxima and static-tile plan exact,
+//! and a team of threads shared between the levels.
+
+use super::Engine;
+use crate::solver::kernel::{self, Coeffs};
+use crate::solver::layout::State;
+use crate::solver::real::Real;
+use crate::solver::sweep::View;
+use crate::solver::tiles::{TILE_H, TILE_W};
+
+/// Ghost values of a refinement patch, set after the ordinary boundary fill: for each
+/// padded ghost cell in `cells`, (h, hu, hv) at the coarse step's start (`old`) and end
+/// (`new`), interpolated linearly in time as old + w (new − old), w = (t − t0)/Δt clamped
+/// to [0, 1] (exactly `old` where the coarse state did not change, so a static layer stays
+/// exactly static).
+pub(crate) struct GhostValues<R> {
+    pub cells: Vec<usize>,
+    pub old: [Vec<R>; 3],
+    pub new: [Vec<R>; 3],
+    /// Start time (s) and length (s) of the coarse step.
+    pub t0_s: f64,
+    pub dt_s: f64,
+    /// The ghost values of this fine step are those of the last one (static-tile skipping
+    /// near the patch edges needs it, as near the inflow).
+    pub steady: bool,
+}
+
+impl<R: Real> GhostValues<R> {
+    /// No ghost cells yet (filled by the caller).
+    pub fn new(cells: Vec<usize>) -> Self {
+        let n = cells.len();
+        GhostValues {
+            cells,
+            old: std::array::from_fn(|_| vec![R::ZERO; n]),
+            new: std::array::from_fn(|_| vec![R::ZERO; n]),
+            t0_s: 0.0,
+            dt_s: 0.0,
+            steady: false,
+        }
+    }
+
+    /// Writes the ghost cells of `st` for time `t` (s).
+    fn apply(&self, st: &mut State<R>, t: f64) {
+        let w = if self.dt_s > 0.0 {
+            ((t - self.t0_s) / self.dt_s).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let w = R::of(w);
+        let fields = [&mut st.h, &mut st.m, &mut st.n];
+        for ((field, old), new) in fields.into_iter().zip(&self.old).zip(&self.new) {
+            for (q, &k) in self.cells.iter().enumerate() {
+                field[k] = old[q] + w * (new[q] - old[q]);
+            }
+        }
+    }
+}
+
+/// A stage's input as the flux registers read it: the state with its ghosts and
+/// velocities (`view`, over the whole grid), the scheme's constants, and which stage.
+pub(crate) struct StageInput<'a, R> {
+    pub view: View<'a, R>,
+    pub coeffs: &'a Coeffs<R>,
+    pub second: bool,
+}
+
+impl<R: Real> Engine<R> {
+    /// Ghost cells of `b` (or `a`) for time t: the boundaries, then a patch's own ghosts.
+    pub(super) fn fill_ghosts(&mut self, use_b: bool, t: f64) {
+        let st = if use_b { &mut self.b } else { &mut self.a };
+        self.bounds.fill(st, self.layout, t);
+        if let Some(g) = &self.ghosts {
+            g.apply(st, t);
+        }
+    }
+
+    /// The input of the first stage (`a` with its velocities) or of the second (`b`).
+    pub(super) fn stage_input(&self, second: bool) -> StageInput<'_, R> {
+        let (st, vel) = if second {
+            (&self.b, &self.vel[1])
+        } else {
+            (&self.a, &self.vel[0])
+        };
+        StageInput {
+            view: View {
+                solid_rows: &self.solid_rows,
+                st,
+                u: &vel[0],
+                v: &vel[1],
+                s: &self.mask,
+                x0: 0,
+                nx: self.layout.nx,
+                layout: self.layout,
+            },
+            coeffs: &self.base,
+            second,
+        }
+    }
+
+    /// Exchanges the thread teams of two engines (a patch borrows the base grid's for its
+    /// steps; the scratch of each engine has room for the larger team).
+    pub(crate) fn swap_team(&mut self, other: &mut Engine<R>) {
+        std::mem::swap(&mut self.team, &mut other.team);
+    }
+
+    /// Every edge's ghosts are set from outside: static tiles near them are skipped only
+    /// while `ghosts.steady`.
+    pub(crate) fn drive_edges(&mut self) {
+        self.tiles.set_driven_edges();
+    }
+
+    /// Sets the fluid mask of padded cell `k` (a patch's ghost cells); call
+    /// [`Engine::refresh_solid_rows`] after the last.
+    pub(crate) fn set_mask(&mut self, k: usize, fluid: bool) {
+        self.mask[k] = if fluid { R::ONE } else { R::ZERO };
+    }
+
+    /// Recomputes which padded rows hold a solid cell (after [`Engine::set_mask`]).
+    pub(crate) fn refresh_solid_rows(&mut self) {
+        let stride = self.layout.stride;
+        self.solid_rows = self
+            .mask
+            .chunks(stride)
+            .map(|row| row.contains(&R::ZERO))
+            .collect();
+    }
+
+    /// Overwrites interior cell `k` (padded index) of the current state with thickness
+    /// `h_m` (compensated) and momenta `m`, `n`, and its velocity; if anything changed, its
+    /// tile counts as moving in this step and the wave-speed maxima take it in, so the next
+    /// step's skipping and time step stay exact. Returns whether it changed.
+    pub(crate) fn set_cell(&mut self, k: usize, h_m: f64, m: R, n: R) -> bool {
+        let (hi, lo) = R::split(h_m);
+        let a = &mut self.a;
+        if a.h[k] == hi && a.h_lo[k] == lo && a.m[k] == m && a.n[k] == n {
+            return false;
+        }
+        (a.h[k], a.h_lo[k], a.m[k], a.n[k]) = (hi, lo, m, n);
+        let (u, v) = kernel::cell_velocity(&self.base, hi, m, n);
+        (self.vel[0][0][k], self.vel[0][1][k]) = (u, v);
+        if let Some(mx) = &mut self.interior_maxima {
+            let [sx, sy] = kernel::wave_speeds(&self.base, hi, u, v);
+            for (x, y) in mx.iter_mut().zip([sx, sy, hi]) {
+                *x = x.max(y.f64());
+            }
+        }
+        let (i, j) = self.layout.cell_of(k);
+        self.tiles.mark_active(i / TILE_W, j / TILE_H);
+        true
+    }
+
+    /// Adds `dv_m3` (m³) to the clamp volume of the budget (a reflux that went negative).
+    pub(crate) fn add_clamp(&mut self, dv_m3: f64) {
+        self.budget.clamp_m3 += dv_m3;
+    }
+}

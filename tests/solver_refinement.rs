@@ -1,0 +1,225 @@
+//! Block-structured refinement (`solver/refine/`): a patch over the whole grid is the
+//! uniform fine grid bit for bit; volume telescopes across coarse–fine faces to f64
+//! round-off with a front crossing them (f32 and f64 fields); a static layer across a
+//! coarse–fine face stays exactly static; a 1-D dam break (Ritter) through a patch is no
+//! worse than the uniform coarse grid and close to the uniform fine grid there.
+
+mod solver_common;
+
+use chuteflow::solver::config::{CellRect, EndBoundary, InitialState, SolverConfig};
+use chuteflow::solver::{Real, Solver};
+use solver_common::{periodic_box, uniform_flow};
+
+fn rect(i0: usize, j0: usize, i1: usize, j1: usize) -> CellRect {
+    CellRect { i0, j0, i1, j1 }
+}
+
+/// A periodic box of nx × ny cells of 5 mm with a moving, non-uniform flow: a thickness
+/// bump travelling downslope across the box.
+fn bump_box(nx: usize, ny: usize) -> SolverConfig {
+    let (h0, u0) = uniform_flow(35.0, 1.5);
+    let mut cfg = periodic_box(35.0, nx, ny, h0, u0);
+    let n = nx * ny;
+    let h = (0..n)
+        .map(|c| {
+            let (i, j) = ((c % nx) as f64, (c / nx) as f64);
+            let r2 = ((i - 0.25 * nx as f64) / 4.0).powi(2) + ((j - 0.5 * ny as f64) / 3.0).powi(2);
+            h0 * (1.0 + 2.0 * (-r2).exp())
+        })
+        .collect();
+    cfg.initial = InitialState::Fields {
+        h,
+        u: vec![u0; n],
+        v: vec![0.05 * u0; n],
+    };
+    cfg
+}
+
+/// A patch covering the whole grid steps exactly as the uniform grid of twice the cells
+/// each way: with the time step fixed by the cap (base cap 2 × the fine one's, so that each
+/// sub-step is the fine run's step), the patch's fields after 200 base steps are those of
+/// 400 fine steps, bit for bit (f32 and f64). Tolerance zero: the patch is the same engine
+/// with the same boundaries and states; only the base level above it is extra.
+#[test]
+fn whole_grid_patch_is_the_uniform_fine_grid() {
+    fn run<R: Real>() {
+        let (nx, ny) = (24, 12);
+        let mut cfg = bump_box(nx, ny);
+        cfg.numerics.max_time_step_s = Some(2e-4);
+        // The uniform fine grid with the base cells' initial fields.
+        let mut fine = cfg.clone();
+        (fine.cells_x, fine.cells_y) = (2 * nx, 2 * ny);
+        fine.numerics.max_time_step_s = Some(1e-4);
+        if let InitialState::Fields { h, u, v } = &cfg.initial {
+            let inject = |f: &Vec<f64>| -> Vec<f64> {
+                (0..4 * nx * ny)
+                    .map(|c| f[(c / (2 * nx)) / 2 * nx + (c % (2 * nx)) / 2])
+                    .collect()
+            };
+            fine.initial = InitialState::Fields {
+                h: inject(h),
+                u: inject(u),
+                v: inject(v),
+            };
+        }
+        cfg.refinement = vec![rect(0, 0, nx, ny)];
+        let mut refined = Solver::<R>::with_threads(&cfg, 2).unwrap();
+        let mut uniform = Solver::<R>::with_threads(&fine, 2).unwrap();
+        refined.run_steps(200).unwrap();
+        uniform.run_steps(400).unwrap();
+        let (a, b) = (refined.patch_fields(0).unwrap(), uniform.fields());
+        assert_eq!(a.h, b.h, "{}: thickness", R::NAME);
+        assert_eq!(a.u, b.u, "{}: u", R::NAME);
+        assert_eq!(a.v, b.v, "{}: v", R::NAME);
+        // Still moving: the comparison was made on flow.
+        assert!(b.static_mask.iter().any(|m| *m == 0.0));
+    }
+    run::<f32>();
+    run::<f64>();
+}
+
+/// Volume over 10⁴ base steps with the bump crossing a patch (periodic box, so it crosses
+/// each of its x-edges several times): |ΔV|/V ≤ 1e-12 in f32 and f64, the bound
+/// and the uniform grid's (10⁴ steps of f64 round-off, ~1e-16 each, stay well below it).
+#[test]
+fn volume_telescopes_across_coarse_fine_faces() {
+    fn run<R: Real>() -> f64 {
+        let (nx, ny) = (48, 16);
+        let mut cfg = bump_box(nx, ny);
+        cfg.refinement = vec![rect(18, 4, 34, 12)];
+        let mut s = Solver::<R>::with_threads(&cfg, 2).unwrap();
+        let before = s.mass_budget();
+        s.run_steps(10_000).unwrap();
+        let b = s.mass_budget();
+        let rel = (b.in_domain_m3 - before.in_domain_m3 - b.clamp_m3).abs() / before.in_domain_m3;
+        eprintln!(
+            "{}: relative volume change {rel:e} over 10^4 steps (clamp {:e} m3, t = {:.3} s)",
+            R::NAME,
+            b.clamp_m3,
+            s.time_s()
+        );
+        assert!(rel <= 1e-12, "{}: relative volume change {rel:e}", R::NAME);
+        assert!(s.fields().static_mask.iter().any(|m| *m == 0.0));
+        rel
+    }
+    run::<f32>();
+    run::<f64>();
+}
+
+/// A uniform 1.40 mm layer at 35° (below h_start = 1.469 mm) across the four edges of a
+/// patch stays exactly at rest for 10⁴ steps: every momentum zero and every thickness
+/// unchanged, on both levels (tolerance zero: the ghost interpolation, the time
+/// interpolation and the registers reproduce a uniform static layer exactly).
+#[test]
+fn static_layer_across_a_patch_edge_stays_exactly_static() {
+    for threads in [1, 2] {
+        let mut cfg = periodic_box(35.0, 32, 16, 1.40e-3, 0.0);
+        cfg.refinement = vec![rect(8, 4, 20, 12)];
+        let mut s = Solver::<f32>::with_threads(&cfg, threads).unwrap();
+        let h_before = s.fields().h;
+        let fine_before = s.patch_fields(0).unwrap().h;
+        s.run_steps(10_000).unwrap();
+        assert!(s.all_static(), "base grid moved");
+        let (f, p) = (s.fields(), s.patch_fields(0).unwrap());
+        assert_eq!(f.h, h_before, "base thickness changed");
+        assert_eq!(p.h, fine_before, "patch thickness changed");
+        assert!(p.u.iter().chain(&p.v).all(|x| *x == 0.0), "patch moved");
+        assert!(s.skipped_cell_steps() > 0, "static tiles are skipped on both levels");
+    }
+}
+
+fn g_normal() -> f64 {
+    9.81 * 35f64.to_radians().cos()
+}
+
+/// Ritter's solution for a dam at x0 holding depth h_l over a dry bed, at time t.
+fn ritter(x: f64, t: f64, x0: f64, h_l: f64) -> f64 {
+    let c0 = (g_normal() * h_l).sqrt();
+    let xi = (x - x0) / t;
+    if xi <= -c0 {
+        h_l
+    } else if xi < 2.0 * c0 {
+        (2.0 * c0 - xi).powi(2) / (9.0 * g_normal())
+    } else {
+        0.0
+    }
+}
+
+/// The frictionless, inviscid 1-D dam break of `tests/solver_exact.rs` (walls at the ends,
+/// 12 periodic rows) on `nx` cells, refined over the base columns `patch` if given.
+fn dam_break(nx: usize, patch: Option<(usize, usize)>) -> SolverConfig {
+    let ny = 12;
+    let (length, x0, h_l) = (2.0, 1.0, 0.01);
+    let mut cfg = periodic_box(35.0, nx, ny, 0.0, 0.0);
+    cfg.length_m = length;
+    cfg.width_m = ny as f64 * length / nx as f64;
+    cfg.ends = EndBoundary::Wall;
+    cfg.numerics.sources = false;
+    cfg.numerics.viscosity = false;
+    cfg.numerics.max_time_step_s = None;
+    cfg.numerics.precursor_thickness_m = 0.0;
+    let dx = length / nx as f64;
+    let row: Vec<f64> = (0..nx)
+        .map(|i| if (i as f64 + 0.5) * dx < x0 { h_l } else { 0.0 })
+        .collect();
+    let h: Vec<f64> = (0..ny).flat_map(|_| row.clone()).collect();
+    cfg.initial = InitialState::Fields {
+        u: vec![0.0; h.len()],
+        v: vec![0.0; h.len()],
+        h,
+    };
+    cfg.refinement = patch
+        .map(|(i0, i1)| vec![rect(i0, 3, i1, ny - 3)])
+        .unwrap_or_default();
+    cfg
+}
+
+/// L1 error of h on a middle row (relative to h_l · length of the window) over x in
+/// [x_lo, x_hi] at t = 0.6 s: of the composite solution (fine cells in the patch).
+fn dam_break_error(cfg: &SolverConfig, window: [f64; 2]) -> f64 {
+    let (t_end, x0, h_l) = (0.6, 1.0, 0.01);
+    let mut s = Solver::<f64>::new(cfg).unwrap();
+    while s.time_s() < t_end - 1e-12 {
+        s.step_until(t_end).unwrap();
+    }
+    let j = cfg.cells_y / 2;
+    let dx = cfg.length_m / cfg.cells_x as f64;
+    let in_window = |x: f64| (window[0]..window[1]).contains(&x);
+    let f = s.fields();
+    let mut err = 0.0;
+    for i in 0..cfg.cells_x {
+        let x = (i as f64 + 0.5) * dx;
+        let patch = cfg.refinement.first().filter(|r| r.contains(i, j));
+        if let Some(r) = patch {
+            let p = s.patch_fields(0).unwrap();
+            let fj = 2 * (j - r.j0);
+            for a in 0..2 {
+                let fx = x - 0.25 * dx + 0.5 * dx * a as f64;
+                let fi = 2 * (i - r.i0) + a;
+                if in_window(fx) {
+                    err += 0.5 * dx * (p.h[fj * p.cells_x + fi] as f64 - ritter(fx, t_end, x0, h_l)).abs();
+                }
+            }
+        } else if in_window(x) {
+            err += dx * (f.h[j * cfg.cells_x + i] as f64 - ritter(x, t_end, x0, h_l)).abs();
+        }
+    }
+    err / (h_l * (window[1] - window[0]))
+}
+
+/// The dam break's rarefaction and front (x from 0.83 to 1.34 m at t = 0.6 s) run inside a
+/// patch over x in [0.6, 1.6] m, its front crossing the base–patch... no: the rarefaction's
+/// head leaves the dam inside the patch, and the left-going wave reaches no edge. The L1
+/// error over [0.65, 1.55] m is no worse than the uniform coarse grid's and within 2 % of
+/// the uniform fine grid's (measured numbers are printed).
+#[test]
+fn dam_break_through_a_patch() {
+    let nx = 100;
+    let window = [0.65, 1.55];
+    let coarse = dam_break_error(&dam_break(nx, None), window);
+    let fine = dam_break_error(&dam_break(2 * nx, None), window);
+    let refined = dam_break_error(&dam_break(nx, Some((30, 80))), window);
+    eprintln!("L1 error in the window: coarse {coarse:.4e}, refined {refined:.4e}, fine {fine:.4e}");
+    assert!(refined <= coarse, "refined {refined:e} vs coarse {coarse:e}");
+    assert!(refined <= 1.02 * fine, "refined {refined:e} vs fine {fine:e}");
+}
