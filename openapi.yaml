@@ -1727,6 +1727,30 @@ components:
             2.8 % on the stagnation thickness of a 4.2 mm-cell case); central_upwind
             (Kurganov, Noelle & Petrova 2001: one-sided local speeds only). All keep static
             piles exactly at rest.
+        refinement:
+          default: none
+          description: >-
+            Grid refinement. "none" (the default): the uniform grid of domain.cells_x ×
+            domain.cells_y. "obstacles" (or {"mode": "obstacles", "margin_obstacle_widths":
+            0.5}): one level of static patches of base cells refined by 2 in x and y around
+            each obstacle, from the theory's dead-zone length (7.23) upstream (at least the
+            obstacle's width, also to each side) and vacuum length (8.8) downstream, plus
+            margin_obstacle_widths obstacle widths (default 0.5, in [0, 10]), kept 3 base
+            cells inside the domain and merged where two come within 3 cells. Each patch
+            takes two steps of dt/2 per base step, with its ghost cells interpolated from the
+            base grid and the base fluxes at its edges corrected to the fine ones, so volume
+            is conserved to round-off and a static layer across an edge stays at rest. The
+            result fields, diagnostics and loads are still read on the base grid, whose
+            cells under a patch hold the average of their fine cells.
+          oneOf:
+            - type: string
+              enum: [none, obstacles]
+            - type: object
+              additionalProperties: false
+              required: [mode]
+              properties:
+                mode: { type: string, enum: [none, obstacles] }
+                margin_obstacle_widths: { type: number, minimum: 0, maximum: 10, default: 0.5 }
         convergence_levels:
           type: integer
           minimum: 1

@@ -146,9 +146,9 @@ fn ritter(x: f64, t: f64, x0: f64, h_l: f64) -> f64 {
 }
 
 /// The frictionless, inviscid 1-D dam break of `tests/solver_exact.rs` (walls at the ends,
-/// 12 periodic rows) on `nx` cells, refined over the base columns `patch` if given.
+/// 40 periodic rows) on `nx` cells, refined over the base columns `patch` if given.
 fn dam_break(nx: usize, patch: Option<(usize, usize)>) -> SolverConfig {
-    let ny = 12;
+    let ny = 40;
     let (length, x0, h_l) = (2.0, 1.0, 0.01);
     let mut cfg = periodic_box(35.0, nx, ny, 0.0, 0.0);
     cfg.length_m = length;
@@ -207,11 +207,13 @@ fn dam_break_error(cfg: &SolverConfig, window: [f64; 2]) -> f64 {
     err / (h_l * (window[1] - window[0]))
 }
 
-/// The dam break's rarefaction and front (x from 0.83 to 1.34 m at t = 0.6 s) run inside a
-/// patch over x in [0.6, 1.6] m, its front crossing the base–patch... no: the rarefaction's
-/// head leaves the dam inside the patch, and the left-going wave reaches no edge. The L1
-/// error over [0.65, 1.55] m is no worse than the uniform coarse grid's and within 2 % of
-/// the uniform fine grid's (measured numbers are printed).
+/// The dam break's rarefaction and front (x from 0.83 to 1.34 m at t = 0.6 s) inside a
+/// patch over x in [0.6, 1.6] m (rows 3 .. 37 of 40, so that the coarse rows beside it
+/// reach the middle row only through ~17 coarse cells): the L1 error over [0.65, 1.55] m is
+/// no worse than the uniform coarse grid's and within 1 % of the uniform fine grid's
+/// (measured: 5.6592e-3 against 5.6595e-3 fine and 1.0819e-2 coarse). With the patch over
+/// [0.6, 1.2] m the front crosses its edge into the base grid: the error over the window is
+/// still below the coarse grid's.
 #[test]
 fn dam_break_through_a_patch() {
     let nx = 100;
@@ -221,5 +223,8 @@ fn dam_break_through_a_patch() {
     let refined = dam_break_error(&dam_break(nx, Some((30, 80))), window);
     eprintln!("L1 error in the window: coarse {coarse:.4e}, refined {refined:.4e}, fine {fine:.4e}");
     assert!(refined <= coarse, "refined {refined:e} vs coarse {coarse:e}");
-    assert!(refined <= 1.02 * fine, "refined {refined:e} vs fine {fine:e}");
+    assert!(refined <= 1.01 * fine, "refined {refined:e} vs fine {fine:e}");
+    let crossing = dam_break_error(&dam_break(nx, Some((30, 60))), window);
+    eprintln!("front crossing the patch edge: refined {crossing:.4e}");
+    assert!(crossing <= coarse, "crossing {crossing:e} vs coarse {coarse:e}");
 }

@@ -5,6 +5,7 @@
 //! pointer of the offending field.
 
 pub mod validate;
+pub mod refinement;
 
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +17,7 @@ use crate::solver::geometry::Obstacle;
 use crate::solver::material::Material;
 use crate::theory::TheoryInput;
 
+pub use refinement::RefinementSpec;
 pub use validate::{FieldError, ValidationErrors, escape_token, parse_scenario};
 
 pub mod plan;
@@ -123,6 +125,10 @@ pub struct NumericsSpec {
     /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
     /// result group. Absent in scenarios stored before it: they mean 1.
     pub convergence_levels: u32,
+    /// Grid refinement (`refinement.rs`): `"none"` (the default) or `"obstacles"`. Left out
+    /// of the JSON when `"none"`, so that stored scenarios read and write as before.
+    #[serde(skip_serializing_if = "RefinementSpec::is_none")]
+    pub refinement: RefinementSpec,
 }
 
 impl Default for Scenario {
@@ -203,6 +209,7 @@ impl Default for NumericsSpec {
             limiter_theta: n.limiter_theta,
             flux: n.flux,
             convergence_levels: 1,
+            refinement: RefinementSpec::None,
         }
     }
 }
@@ -297,7 +304,7 @@ impl Scenario {
                 flux: self.numerics.flux,
                 ..Numerics::default()
             },
-            refinement: Vec::new(),
+            refinement: self.refinement_patches(),
         }
     }
 }

@@ -446,6 +446,15 @@ impl Checker {
             "in [1, 2]",
             (1.0..=2.0).contains(&t),
         );
+        if let crate::scenario::RefinementSpec::Obstacles(r) = n.refinement {
+            let m = r.margin_obstacle_widths;
+            self.number(
+                "/numerics/refinement/margin_obstacle_widths",
+                m,
+                "in [0, 10]",
+                (0.0..=10.0).contains(&m),
+            );
+        }
     }
 }
 
