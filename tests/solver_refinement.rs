@@ -124,7 +124,10 @@ fn static_layer_across_a_patch_edge_stays_exactly_static() {
         assert_eq!(f.h, h_before, "base thickness changed");
         assert_eq!(p.h, fine_before, "patch thickness changed");
         assert!(p.u.iter().chain(&p.v).all(|x| *x == 0.0), "patch moved");
-        assert!(s.skipped_cell_steps() > 0, "static tiles are skipped on both levels");
+        assert!(
+            s.skipped_cell_steps() > 0,
+            "static tiles are skipped on both levels"
+        );
     }
 }
 
@@ -197,7 +200,9 @@ fn dam_break_error(cfg: &SolverConfig, window: [f64; 2]) -> f64 {
                 let fx = x - 0.25 * dx + 0.5 * dx * a as f64;
                 let fi = 2 * (i - r.i0) + a;
                 if in_window(fx) {
-                    err += 0.5 * dx * (p.h[fj * p.cells_x + fi] as f64 - ritter(fx, t_end, x0, h_l)).abs();
+                    err += 0.5
+                        * dx
+                        * (p.h[fj * p.cells_x + fi] as f64 - ritter(fx, t_end, x0, h_l)).abs();
                 }
             }
         } else if in_window(x) {
@@ -221,10 +226,21 @@ fn dam_break_through_a_patch() {
     let coarse = dam_break_error(&dam_break(nx, None), window);
     let fine = dam_break_error(&dam_break(2 * nx, None), window);
     let refined = dam_break_error(&dam_break(nx, Some((30, 80))), window);
-    eprintln!("L1 error in the window: coarse {coarse:.4e}, refined {refined:.4e}, fine {fine:.4e}");
-    assert!(refined <= coarse, "refined {refined:e} vs coarse {coarse:e}");
-    assert!(refined <= 1.01 * fine, "refined {refined:e} vs fine {fine:e}");
+    eprintln!(
+        "L1 error in the window: coarse {coarse:.4e}, refined {refined:.4e}, fine {fine:.4e}"
+    );
+    assert!(
+        refined <= coarse,
+        "refined {refined:e} vs coarse {coarse:e}"
+    );
+    assert!(
+        refined <= 1.01 * fine,
+        "refined {refined:e} vs fine {fine:e}"
+    );
     let crossing = dam_break_error(&dam_break(nx, Some((30, 60))), window);
     eprintln!("front crossing the patch edge: refined {crossing:.4e}");
-    assert!(crossing <= coarse, "crossing {crossing:e} vs coarse {coarse:e}");
+    assert!(
+        crossing <= coarse,
+        "crossing {crossing:e} vs coarse {coarse:e}"
+    );
 }

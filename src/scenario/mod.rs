@@ -4,8 +4,8 @@
 //! Parsing and validation live in [`validate`]; every problem is reported with the JSON
 //! pointer of the offending field.
 
-pub mod validate;
 pub mod refinement;
+pub mod validate;
 
 use serde::{Deserialize, Serialize};
 
@@ -125,9 +125,8 @@ pub struct NumericsSpec {
     /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
     /// result group. Absent in scenarios stored before it: they mean 1.
     pub convergence_levels: u32,
-    /// Grid refinement (`refinement.rs`): `"none"` (the default) or `"obstacles"`. Left out
-    /// of the JSON when `"none"`, so that stored scenarios read and write as before.
-    #[serde(skip_serializing_if = "RefinementSpec::is_none")]
+    /// Grid refinement (`refinement.rs`): `"none"` (the default) or `"obstacles"`. Absent in
+    /// scenarios stored before it: they mean `"none"`.
     pub refinement: RefinementSpec,
 }
 

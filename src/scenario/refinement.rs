@@ -113,7 +113,10 @@ mod tests {
     fn parses_names_and_settings() {
         let p = |s: &str| serde_json::from_str::<RefinementSpec>(s).unwrap();
         assert_eq!(p("\"none\""), RefinementSpec::None);
-        assert_eq!(p("\"obstacles\""), RefinementSpec::Obstacles(RefinementSettings::default()));
+        assert_eq!(
+            p("\"obstacles\""),
+            RefinementSpec::Obstacles(RefinementSettings::default())
+        );
         let r = p(r#"{"mode": "obstacles", "margin_obstacle_widths": 1.0}"#);
         assert_eq!(
             r,
@@ -122,7 +125,9 @@ mod tests {
             })
         );
         assert_eq!(p(&serde_json::to_string(&r).unwrap()), r);
-        assert!(serde_json::from_str::<RefinementSpec>(r#"{"mode": "obstacles", "x": 1}"#).is_err());
+        assert!(
+            serde_json::from_str::<RefinementSpec>(r#"{"mode": "obstacles", "x": 1}"#).is_err()
+        );
     }
 
     #[test]
@@ -134,6 +139,9 @@ mod tests {
         assert_eq!(p.len(), 1);
         let r = p[0];
         // The block: x 0.70–0.73 m (cells 210–219), y ±0.04 m (cells 78–102).
-        assert!(r.i0 < 210 && r.i1 > 219 + 70 && r.j0 < 78 && r.j1 > 102, "{r:?}");
+        assert!(
+            r.i0 < 210 && r.i1 > 219 + 70 && r.j0 < 78 && r.j1 > 102,
+            "{r:?}"
+        );
     }
 }

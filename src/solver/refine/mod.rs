@@ -62,7 +62,10 @@ impl CellRect {
 
     /// Are the two at least `gap` cells apart (in x or in y)?
     pub fn apart(&self, o: &CellRect, gap: usize) -> bool {
-        self.i1 + gap <= o.i0 || o.i1 + gap <= self.i0 || self.j1 + gap <= o.j0 || o.j1 + gap <= self.j0
+        self.i1 + gap <= o.i0
+            || o.i1 + gap <= self.i0
+            || self.j1 + gap <= o.j0
+            || o.j1 + gap <= self.j0
     }
 }
 

@@ -116,8 +116,8 @@ impl<R: Real> Patch<R> {
             let mut cells = Vec::new();
             for r in 0..layout.rows() {
                 for col in 0..layout.stride {
-                    let interior = (GHOST..GHOST + nx).contains(&col)
-                        && (GHOST..GHOST + ny).contains(&r);
+                    let interior =
+                        (GHOST..GHOST + nx).contains(&col) && (GHOST..GHOST + ny).contains(&r);
                     if interior {
                         continue;
                     }
@@ -202,7 +202,12 @@ impl<R: Real> Patch<R> {
 
 /// The initial state of a patch's fine cells: `cfg.initial` as on the base grid, given
 /// fields taken from the base cell that holds each fine cell.
-fn fill_initial<R: Real>(cfg: &SolverConfig, engine: &mut Engine<R>, solid: &[bool], rect: CellRect) {
+fn fill_initial<R: Real>(
+    cfg: &SolverConfig,
+    engine: &mut Engine<R>,
+    solid: &[bool],
+    rect: CellRect,
+) {
     let layout = engine.layout;
     let (nx, ny) = (layout.nx, layout.ny);
     let hp = cfg.numerics.precursor_thickness_m;

@@ -10,14 +10,18 @@ use crate::solver::{Fields, MassBudget, SolverError};
 
 /// The refinement patches of a base grid.
 pub(crate) struct Refinement<R> {
-    patches: Vec<Patch<R>>,
+    pub(super) patches: Vec<Patch<R>>,
 }
 
 impl<R: Real> Refinement<R> {
     /// The patches of `cfg.refinement` over the base engine `base` (whose state must be
     /// the initial one), with the base cells under them averaged down from their fine
     /// initial state.
-    pub fn new(cfg: &SolverConfig, base: &mut Engine<R>, threads: usize) -> Result<Self, SolverError> {
+    pub fn new(
+        cfg: &SolverConfig,
+        base: &mut Engine<R>,
+        threads: usize,
+    ) -> Result<Self, SolverError> {
         patch::check(cfg)?;
         let patches = cfg
             .refinement
@@ -140,7 +144,11 @@ impl<R: Real> Refinement<R> {
                 f.h.push(h as f32);
                 f.u.push((m * w) as f32);
                 f.v.push((n * w) as f32);
-                f.static_mask.push(if !solid && m == 0.0 && n == 0.0 { 1.0 } else { 0.0 });
+                f.static_mask.push(if !solid && m == 0.0 && n == 0.0 {
+                    1.0
+                } else {
+                    0.0
+                });
                 f.solid.push(solid);
             }
         }
