@@ -244,3 +244,24 @@ fn dam_break_through_a_patch() {
         "crossing {crossing:e} vs coarse {coarse:e}"
     );
 }
+
+/// A refined run resumed from a checkpoint steps exactly as the run that went on: base and
+/// patch fields bit for bit after 150 + 150 steps (the checkpoint carries the patches'
+/// fine states after the base grid's fields and peaks).
+#[test]
+fn refined_checkpoint_resumes_bit_for_bit() {
+    let mut cfg = bump_box(48, 16);
+    cfg.refinement = vec![rect(18, 4, 34, 12)];
+    let mut a = Solver::<f32>::with_threads(&cfg, 2).unwrap();
+    a.run_steps(150).unwrap();
+    let (state, bytes) = a.save();
+    let mut b = Solver::<f32>::with_threads(&cfg, 2).unwrap();
+    b.restore(&state, &bytes).unwrap();
+    a.run_steps(150).unwrap();
+    b.run_steps(150).unwrap();
+    assert_eq!(a.fields(), b.fields());
+    assert_eq!(a.patch_fields(0), b.patch_fields(0));
+    assert_eq!(a.time_s(), b.time_s());
+    // A checkpoint of another length is refused.
+    assert!(b.restore(&state, &bytes[..bytes.len() - 8]).is_err());
+}

@@ -373,6 +373,10 @@ impl<R: Real> Solver<R> {
             }
         }
         bytes.extend_from_slice(&self.peaks().to_bytes());
+        // A refined run's patches follow (none on a uniform grid: its checkpoints as before).
+        if let Some(r) = &self.refinement {
+            r.save(&mut bytes);
+        }
         let state = SolverState {
             time_s: self.engine.time_s,
             steps: self.engine.steps,
@@ -387,7 +391,18 @@ impl<R: Real> Solver<R> {
     pub fn restore(&mut self, state: &SolverState, bytes: &[u8]) -> Result<(), SolverError> {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
         let total = bytes.len();
-        let (bytes, peaks) = bytes.split_at(total.min(nx * ny * 24));
+        let fine_len = self.refinement.as_ref().map_or(0, |r| r.saved_len());
+        let (bytes, fine) = match &self.refinement {
+            Some(_) if total == nx * ny * 40 + fine_len => bytes.split_at(nx * ny * 40),
+            Some(_) => {
+                return Err(SolverError::Config(format!(
+                    "checkpoint holds {total} bytes, expected {} for {nx} x {ny} cells and the refinement patches",
+                    nx * ny * 40 + fine_len
+                )));
+            }
+            None => (bytes, &[][..]),
+        };
+        let (bytes, peaks) = bytes.split_at(bytes.len().min(nx * ny * 24));
         if bytes.len() != nx * ny * 24 || !(peaks.is_empty() || self.engine.read_peaks(peaks)) {
             return Err(SolverError::Config(format!(
                 "checkpoint holds {total} bytes, expected {} (or {}, with peak fields) for {nx} x {ny} cells",
@@ -414,6 +429,9 @@ impl<R: Real> Solver<R> {
             }
         }
         self.engine.time_s = state.time_s;
+        if let Some(r) = &mut self.refinement {
+            r.restore(fine, state.time_s);
+        }
         self.engine.steps = state.steps;
         self.engine.budget = state.budget;
         if state.peak_forces.len() == self.peak_forces.len() {

@@ -194,6 +194,12 @@ impl<R: Real> Patch<R> {
         constant
     }
 
+    /// After a restore: the last base step's ghost values are unknown (the first step's
+    /// tiles by the edges are swept, which changes no result).
+    pub fn forget_ghost_history(&mut self) {
+        self.last_steady = false;
+    }
+
     /// In-domain volume of the patch (m³).
     pub fn volume(&self) -> f64 {
         self.engine.volume()

@@ -86,6 +86,9 @@ impl<R: Real> Refinement<R> {
             p.reflux(base, dt);
             p.average_down(base);
         }
+        // The base maxima are recomputed from the state, not widened cell by cell, so that a
+        // resumed run steps exactly as this one.
+        base.forget_maxima();
         Ok(dt)
     }
 
@@ -111,6 +114,52 @@ impl<R: Real> Refinement<R> {
         }
         b.in_domain_m3 = self.volume(base);
         b
+    }
+
+    /// Appends every patch's fine state (thickness with its compensation, hu, hv as f64
+    /// little-endian, row by row) to a checkpoint.
+    pub fn save(&self, bytes: &mut Vec<u8>) {
+        for e in self.engines() {
+            let (l, st) = (e.layout, e.state());
+            let fields: [&dyn Fn(usize) -> f64; 3] =
+                [&|k| st.thickness(k), &|k| st.m[k].f64(), &|k| st.n[k].f64()];
+            for field in fields {
+                for j in 0..l.ny {
+                    bytes.extend(l.interior_row(j).flat_map(|k| field(k).to_le_bytes()));
+                }
+            }
+        }
+    }
+
+    /// Bytes [`Refinement::save`] writes.
+    pub fn saved_len(&self) -> usize {
+        self.engines().map(|e| 24 * e.layout.nx * e.layout.ny).sum()
+    }
+
+    /// Restores the patches' fine states from [`Refinement::save`]'s bytes at time `t_s`.
+    pub fn restore(&mut self, bytes: &[u8], t_s: f64) {
+        let mut values = bytes
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")));
+        for p in &mut self.patches {
+            let l = p.engine.layout;
+            let st = p.engine.state_mut();
+            let mut next = || values.next().unwrap_or(0.0);
+            for j in 0..l.ny {
+                for k in l.interior_row(j) {
+                    st.set_thickness(k, next());
+                }
+            }
+            for arr in [&mut st.m, &mut st.n] {
+                for j in 0..l.ny {
+                    for x in &mut arr[l.interior_row(j)] {
+                        *x = R::of(next());
+                    }
+                }
+            }
+            p.engine.time_s = t_s;
+            p.forget_ghost_history();
+        }
     }
 
     /// The patch engines.

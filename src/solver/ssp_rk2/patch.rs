@@ -152,6 +152,12 @@ impl<R: Real> Engine<R> {
         true
     }
 
+    /// Recomputes the velocities and wave-speed maxima of the whole state at the next step,
+    /// as after a restore (so that a refined run and its resumed copy take the same steps).
+    pub(crate) fn forget_maxima(&mut self) {
+        self.interior_maxima = None;
+    }
+
     /// Adds `dv_m3` (m³) to the clamp volume of the budget (a reflux that went negative).
     pub(crate) fn add_clamp(&mut self, dv_m3: f64) {
         self.budget.clamp_m3 += dv_m3;
