@@ -72,7 +72,7 @@ fn whole_grid_patch_is_the_uniform_fine_grid() {
         assert_eq!(a.u, b.u, "{}: u", R::NAME);
         assert_eq!(a.v, b.v, "{}: v", R::NAME);
         // Still moving: the comparison was made on flow.
-        assert!(b.static_mask.iter().any(|m| *m == 0.0));
+        assert!(b.static_mask.contains(&0.0));
     }
     run::<f32>();
     run::<f64>();
@@ -99,7 +99,7 @@ fn volume_telescopes_across_coarse_fine_faces() {
             s.time_s()
         );
         assert!(rel <= 1e-12, "{}: relative volume change {rel:e}", R::NAME);
-        assert!(s.fields().static_mask.iter().any(|m| *m == 0.0));
+        assert!(s.fields().static_mask.contains(&0.0));
         rel
     }
     run::<f32>();

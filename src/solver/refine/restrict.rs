@@ -4,8 +4,8 @@
 //! Refluxing: the base cell beside an edge face was updated with the base flux F_c; its
 //! update is corrected to the fine fluxes' sum ⟨F_f⟩ (two fine faces, two sub-steps, each a
 //! quarter in base units): thickness by ± ½ dt/Δ (S_c − ¼ Σ S_f) in f64 on the compensated
-//! thickness (S = F₁ + F₂ as the update sums it), momenta by ± dt/Δ (M_c − ¼ Σ M_f),
-//! + where the face is the cell's upper one. The fine cells' updates used exactly the fine
+//! thickness (S = F₁ + F₂ as the update sums it), momenta by ± dt/Δ (M_c − ¼ Σ M_f), the
+//! sign positive where the face is the cell's upper one. The fine cells' updates used exactly the fine
 //! fluxes, so volume telescopes across the levels to f64 round-off. A base cell that the step
 //! left at rest takes the momentum correction as an impulse through the friction projection
 //! (numerics notes §2.3): it stays at rest unless the impulse beats static friction, so a
