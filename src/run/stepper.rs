@@ -211,8 +211,13 @@ impl<R: Real> RunOf<R> {
         Advance::Finished
     }
 
+    /// The flow diagnostics, on the finest grid where the run is refined.
     fn flow_diagnostics(&self) -> FlowDiagnostics {
-        diagnostics::flow(&self.solver.fields(), &self.solver.diagnostics_context())
+        let s = &self.solver;
+        match (s.finest_fields(), s.finest_diagnostics_context()) {
+            (Some(f), Some(ctx)) => diagnostics::flow(&f, &ctx),
+            _ => diagnostics::flow(&s.fields(), &s.diagnostics_context()),
+        }
     }
 
     /// A time-series sample of the current state, whose `fields` the caller already has.
@@ -333,7 +338,13 @@ impl<R: Real> RunOf<R> {
                 froude,
             },
             steady: self.state.steady.clone(),
-            deposit: diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
+            deposit: match (
+                self.solver.finest_fields(),
+                self.solver.finest_diagnostics_context(),
+            ) {
+                (Some(f), Some(c)) => diagnostics::deposit(&f, &c, self.solver.time_s()),
+                _ => diagnostics::deposit(&fields, &ctx, self.solver.time_s()),
+            },
             resolution: Some(Resolution::of(&self.scenario, &theory)),
             theory,
             mass_balance: self.solver.mass_budget().into(),

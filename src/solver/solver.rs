@@ -337,6 +337,77 @@ impl<R: Real> Solver<R> {
         f
     }
 
+    /// The grid twice as fine as the base grid each way (the refinement patches' cells).
+    fn finest_grid(&self) -> Grid {
+        let g = self.grid();
+        Grid {
+            cells_x: 2 * g.cells_x,
+            cells_y: 2 * g.cells_y,
+            dx: 0.5 * g.dx,
+            dy: 0.5 * g.dy,
+            width_m: g.width_m,
+        }
+    }
+
+    /// A refined run's fields on the finest grid everywhere (2 cells_x × 2 cells_y): the
+    /// patches' fine cells, and each base cell elsewhere copied into its four fine cells.
+    /// `None` on a uniform grid.
+    pub fn finest_fields(&self) -> Option<Fields> {
+        let r = self.refinement.as_ref()?;
+        let base = self.fields();
+        let patches: Vec<(CellRect, Fields)> = r
+            .rects()
+            .zip(r.engines())
+            .map(|(rect, e)| {
+                (
+                    rect,
+                    r.fields_of(e, self.config.numerics.desingularisation_m),
+                )
+            })
+            .collect();
+        let g = self.finest_grid();
+        let (nx, ny) = (g.cells_x, g.cells_y);
+        let mut f = Fields {
+            cells_x: nx,
+            cells_y: ny,
+            h: Vec::with_capacity(nx * ny),
+            u: Vec::with_capacity(nx * ny),
+            v: Vec::with_capacity(nx * ny),
+            static_mask: Vec::with_capacity(nx * ny),
+            solid: Vec::with_capacity(nx * ny),
+        };
+        for fj in 0..ny {
+            for fi in 0..nx {
+                let (i, j) = (fi / 2, fj / 2);
+                let (src, c) = match patches.iter().find(|(rect, _)| rect.contains(i, j)) {
+                    Some((rect, p)) => (p, (fj - 2 * rect.j0) * p.cells_x + fi - 2 * rect.i0),
+                    None => (&base, j * base.cells_x + i),
+                };
+                f.h.push(src.h[c]);
+                f.u.push(src.u[c]);
+                f.v.push(src.v[c]);
+                f.static_mask.push(src.static_mask[c]);
+                f.solid.push(src.solid[c]);
+            }
+        }
+        Some(f)
+    }
+
+    /// The diagnostics context of [`Solver::finest_fields`]; `None` on a uniform grid.
+    pub fn finest_diagnostics_context(&self) -> Option<Context> {
+        self.refinement.as_ref()?;
+        let grid = self.finest_grid();
+        let labels = grid.obstacle_labels(&self.config.obstacles);
+        let frames = (0..self.config.obstacles.len())
+            .map(|o| ObstacleFrame::of(&grid, &labels, &self.config.obstacles, o))
+            .collect();
+        Some(Context {
+            grid,
+            frames,
+            ..self.diagnostics_context()
+        })
+    }
+
     /// What the diagnostics need to interpret the fields.
     pub fn diagnostics_context(&self) -> Context {
         let c = &self.config;
