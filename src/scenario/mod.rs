@@ -4,6 +4,7 @@
 //! Parsing and validation live in [`validate`]; every problem is reported with the JSON
 //! pointer of the offending field.
 
+pub mod refinement;
 pub mod validate;
 
 /// The OGC process that runs a scenario (the service's one process; every job and study
@@ -20,6 +21,7 @@ use crate::solver::geometry::Obstacle;
 use crate::solver::material::Material;
 use crate::theory::TheoryInput;
 
+pub use refinement::RefinementSpec;
 pub use validate::{FieldError, ValidationErrors, escape_token, parse_scenario};
 
 pub mod plan;
@@ -127,6 +129,9 @@ pub struct NumericsSpec {
     /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
     /// result group. Absent in scenarios stored before it: they mean 1.
     pub convergence_levels: u32,
+    /// Grid refinement (`refinement.rs`): `"none"` (the default) or `"obstacles"`. Absent in
+    /// scenarios stored before it: they mean `"none"`.
+    pub refinement: RefinementSpec,
 }
 
 impl Default for Scenario {
@@ -207,6 +212,7 @@ impl Default for NumericsSpec {
             limiter_theta: n.limiter_theta,
             flux: n.flux,
             convergence_levels: 1,
+            refinement: RefinementSpec::None,
         }
     }
 }
@@ -307,6 +313,7 @@ impl Scenario {
                 flux: self.numerics.flux,
                 ..Numerics::default()
             },
+            refinement: self.refinement_patches(),
         }
     }
 }

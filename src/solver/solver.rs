@@ -11,6 +11,7 @@ use super::geometry::NO_OBSTACLE;
 use super::loads::{ObstacleForce, PeakForce, RunUp, WallFaces};
 use super::peaks::PeakFields;
 use super::real::Real;
+use super::refine::{CellRect, Refinement};
 use super::ssp_rk2::Engine;
 use super::{Fields, MassBudget, SolverError, SolverState};
 
@@ -20,6 +21,8 @@ pub struct Solver<R> {
     config: SolverConfig,
     solid: Vec<bool>,
     engine: Engine<R>,
+    /// The refinement patches over the base grid `engine` (`None`: the uniform grid).
+    refinement: Option<Refinement<R>>,
     wall_faces: WallFaces,
     /// Per obstacle: the force after the last step, the largest so far, and scratch.
     forces: Vec<ObstacleForce>,
@@ -71,11 +74,20 @@ impl<R: Real> Solver<R> {
                 a.n[k] = R::of(if fluid { h * v } else { 0.0 });
             }
         }
-        engine.budget.initial_m3 = engine.volume();
+        let refinement = if config.refinement.is_empty() {
+            None
+        } else {
+            Some(Refinement::new(config, &mut engine, threads)?)
+        };
+        engine.budget.initial_m3 = match &refinement {
+            Some(r) => r.volume(&engine),
+            None => engine.volume(),
+        };
         Ok(Solver {
             config: config.clone(),
             solid,
             engine,
+            refinement,
             wall_faces,
             forces: vec![ObstacleForce::default(); obstacles],
             peak_forces: vec![PeakForce::default(); obstacles],
@@ -164,7 +176,10 @@ impl<R: Real> Solver<R> {
 
     /// One SSP-RK2 step with dt clipped so that the time does not pass `t_target`.
     pub fn step_until(&mut self, t_target: f64) -> Result<f64, SolverError> {
-        let dt = self.engine.step(t_target)?;
+        let dt = match &mut self.refinement {
+            Some(r) => r.step(&mut self.engine, t_target)?,
+            None => self.engine.step(t_target)?,
+        };
         if self.observing {
             self.observe();
         }
@@ -179,6 +194,11 @@ impl<R: Real> Solver<R> {
     /// Runs the stage sweeps at `level` (a lower level than the best, for tests and mixed
     /// fleets); fails if this CPU does not support it. Results do not depend on the level.
     pub fn set_cpu_level(&mut self, level: CpuLevel) -> Result<(), CpuLevelError> {
+        if let Some(r) = &mut self.refinement {
+            for e in r.engines_mut() {
+                e.set_cpu_level(level)?;
+            }
+        }
         self.engine.set_cpu_level(level)
     }
 
@@ -186,12 +206,32 @@ impl<R: Real> Solver<R> {
     /// switch, which it needs) and changes no result: tiles are skipped only where a full
     /// sweep would leave every cell exactly as it is.
     pub fn set_static_tile_skipping(&mut self, on: bool) {
+        if let Some(r) = &mut self.refinement {
+            for e in r.engines_mut() {
+                e.set_static_tile_skipping(on);
+            }
+        }
         self.engine.set_static_tile_skipping(on);
     }
 
-    /// Cell-steps skipped so far as exactly static (the work the skipping saved).
+    /// Cell-steps skipped so far as exactly static (the work the skipping saved), on every
+    /// level.
     pub fn skipped_cell_steps(&self) -> u64 {
-        self.engine.skipped_cell_steps()
+        let fine = self.refinement.iter().flat_map(|r| r.engines());
+        self.engine.skipped_cell_steps() + fine.map(|e| e.skipped_cell_steps()).sum::<u64>()
+    }
+
+    /// The refinement patches (base cells), empty on a uniform grid.
+    pub fn refinement_patches(&self) -> Vec<CellRect> {
+        self.refinement.iter().flat_map(|r| r.rects()).collect()
+    }
+
+    /// Fields of refinement patch `p` on its fine grid (2 × its base cells each way), as
+    /// [`Solver::fields`]; `None` without such a patch.
+    pub fn patch_fields(&self, p: usize) -> Option<Fields> {
+        let r = self.refinement.as_ref()?;
+        let e = r.engines().nth(p)?;
+        Some(r.fields_of(e, self.config.numerics.desingularisation_m))
     }
 
     /// `n` steps.
@@ -226,9 +266,12 @@ impl<R: Real> Solver<R> {
 
     /// Volume budget with the current in-domain volume.
     pub fn mass_budget(&self) -> MassBudget {
-        MassBudget {
-            in_domain_m3: self.engine.volume(),
-            ..self.engine.budget
+        match &self.refinement {
+            Some(r) => r.budget(&self.engine),
+            None => MassBudget {
+                in_domain_m3: self.engine.volume(),
+                ..self.engine.budget
+            },
         }
     }
 
@@ -294,6 +337,77 @@ impl<R: Real> Solver<R> {
         f
     }
 
+    /// The grid twice as fine as the base grid each way (the refinement patches' cells).
+    fn finest_grid(&self) -> Grid {
+        let g = self.grid();
+        Grid {
+            cells_x: 2 * g.cells_x,
+            cells_y: 2 * g.cells_y,
+            dx: 0.5 * g.dx,
+            dy: 0.5 * g.dy,
+            width_m: g.width_m,
+        }
+    }
+
+    /// A refined run's fields on the finest grid everywhere (2 cells_x × 2 cells_y): the
+    /// patches' fine cells, and each base cell elsewhere copied into its four fine cells.
+    /// `None` on a uniform grid.
+    pub fn finest_fields(&self) -> Option<Fields> {
+        let r = self.refinement.as_ref()?;
+        let base = self.fields();
+        let patches: Vec<(CellRect, Fields)> = r
+            .rects()
+            .zip(r.engines())
+            .map(|(rect, e)| {
+                (
+                    rect,
+                    r.fields_of(e, self.config.numerics.desingularisation_m),
+                )
+            })
+            .collect();
+        let g = self.finest_grid();
+        let (nx, ny) = (g.cells_x, g.cells_y);
+        let mut f = Fields {
+            cells_x: nx,
+            cells_y: ny,
+            h: Vec::with_capacity(nx * ny),
+            u: Vec::with_capacity(nx * ny),
+            v: Vec::with_capacity(nx * ny),
+            static_mask: Vec::with_capacity(nx * ny),
+            solid: Vec::with_capacity(nx * ny),
+        };
+        for fj in 0..ny {
+            for fi in 0..nx {
+                let (i, j) = (fi / 2, fj / 2);
+                let (src, c) = match patches.iter().find(|(rect, _)| rect.contains(i, j)) {
+                    Some((rect, p)) => (p, (fj - 2 * rect.j0) * p.cells_x + fi - 2 * rect.i0),
+                    None => (&base, j * base.cells_x + i),
+                };
+                f.h.push(src.h[c]);
+                f.u.push(src.u[c]);
+                f.v.push(src.v[c]);
+                f.static_mask.push(src.static_mask[c]);
+                f.solid.push(src.solid[c]);
+            }
+        }
+        Some(f)
+    }
+
+    /// The diagnostics context of [`Solver::finest_fields`]; `None` on a uniform grid.
+    pub fn finest_diagnostics_context(&self) -> Option<Context> {
+        self.refinement.as_ref()?;
+        let grid = self.finest_grid();
+        let labels = grid.obstacle_labels(&self.config.obstacles);
+        let frames = (0..self.config.obstacles.len())
+            .map(|o| ObstacleFrame::of(&grid, &labels, &self.config.obstacles, o))
+            .collect();
+        Some(Context {
+            grid,
+            frames,
+            ..self.diagnostics_context()
+        })
+    }
+
     /// What the diagnostics need to interpret the fields.
     pub fn diagnostics_context(&self) -> Context {
         let c = &self.config;
@@ -330,6 +444,10 @@ impl<R: Real> Solver<R> {
             }
         }
         bytes.extend_from_slice(&self.peaks().to_bytes());
+        // A refined run's patches follow (none on a uniform grid: its checkpoints as before).
+        if let Some(r) = &self.refinement {
+            r.save(&mut bytes);
+        }
         let state = SolverState {
             time_s: self.engine.time_s,
             steps: self.engine.steps,
@@ -344,7 +462,18 @@ impl<R: Real> Solver<R> {
     pub fn restore(&mut self, state: &SolverState, bytes: &[u8]) -> Result<(), SolverError> {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
         let total = bytes.len();
-        let (bytes, peaks) = bytes.split_at(total.min(nx * ny * 24));
+        let fine_len = self.refinement.as_ref().map_or(0, |r| r.saved_len());
+        let (bytes, fine) = match &self.refinement {
+            Some(_) if total == nx * ny * 40 + fine_len => bytes.split_at(nx * ny * 40),
+            Some(_) => {
+                return Err(SolverError::Config(format!(
+                    "checkpoint holds {total} bytes, expected {} for {nx} x {ny} cells and the refinement patches",
+                    nx * ny * 40 + fine_len
+                )));
+            }
+            None => (bytes, &[][..]),
+        };
+        let (bytes, peaks) = bytes.split_at(bytes.len().min(nx * ny * 24));
         if bytes.len() != nx * ny * 24 || !(peaks.is_empty() || self.engine.read_peaks(peaks)) {
             return Err(SolverError::Config(format!(
                 "checkpoint holds {total} bytes, expected {} (or {}, with peak fields) for {nx} x {ny} cells",
@@ -371,6 +500,9 @@ impl<R: Real> Solver<R> {
             }
         }
         self.engine.time_s = state.time_s;
+        if let Some(r) = &mut self.refinement {
+            r.restore(fine, state.time_s);
+        }
         self.engine.steps = state.steps;
         self.engine.budget = state.budget;
         if state.peak_forces.len() == self.peak_forces.len() {
