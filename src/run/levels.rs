@@ -166,7 +166,21 @@ pub fn attach_convergence(
     }
     let coarse = run_coarse(scenario, threads, cpu_level, tick)?;
     let all: Vec<&RunResult> = std::iter::once(&*fine).chain(&coarse).collect();
-    fine.convergence = Some(Convergence::of(scenario, &all));
+    let convergence = Convergence::of(scenario, &all);
+    let m = &convergence.metrics;
+    fine.warnings.extend(crate::scenario::warnings::of_gci([
+        ("steady.dead_zone_length_m", m.dead_zone_length_m.gci_fine),
+        ("steady.vacuum_length_m", m.vacuum_length_m.gci_fine),
+        (
+            "steady.stagnation_thickness_m",
+            m.stagnation_thickness_m.gci_fine,
+        ),
+        (
+            "deposit.far_field_thickness_m",
+            m.far_field_thickness_m.gci_fine,
+        ),
+    ]));
+    fine.convergence = Some(convergence);
     Ok(())
 }
 

@@ -5,7 +5,9 @@ use serde::{Deserialize, Serialize};
 
 use super::levels::Convergence;
 use crate::encodings::csv::{Cell, Table};
+use crate::scenario::PeaksWindow;
 use crate::scenario::plan::Resolution;
+use crate::scenario::warnings::Warning;
 use crate::solver::diagnostics::{DepositDiagnostics, FlowDiagnostics};
 use crate::solver::loads::ObstacleForce;
 use crate::solver::peaks::PeakFields;
@@ -118,6 +120,13 @@ pub struct RunResult {
     /// The grid-convergence estimate of `numerics.convergence_levels` 2 or 3; absent with 1.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub convergence: Option<Convergence>,
+    /// From when the peak fields and peak forces count (absent in results stored before it:
+    /// from 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peaks: Option<PeaksWindow>,
+    /// Where the numbers are weak (`docs/warnings.md`); empty when none.
+    #[serde(default)]
+    pub warnings: Vec<Warning>,
 }
 
 /// Names of the peak fields, as stored and downloaded (`/jobs/{id}/results/peak?field=`).

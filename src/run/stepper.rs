@@ -12,6 +12,7 @@ use super::report::{
 };
 use crate::scenario::Scenario;
 use crate::scenario::plan::Resolution;
+use crate::scenario::warnings::{self, Warning};
 use crate::solver::diagnostics::{self, FlowDiagnostics};
 use crate::solver::loads::ObstacleForce;
 use crate::solver::{CpuLevel, CpuLevelError, Fields, Real, Solver, SolverError, SolverState};
@@ -42,6 +43,10 @@ struct RunnerState {
     wall_before_s: f64,
     finished: bool,
     stopped_when_static: bool,
+    /// The peak fields were restarted at `schedule.peaks_from_s` (absent in older
+    /// checkpoints: their runs counted from 0).
+    #[serde(default)]
+    peaks_restarted: bool,
 }
 
 /// A run in progress, with f32 fields (the product's precision).
@@ -77,6 +82,7 @@ impl<R: Real> RunOf<R> {
             wall_before_s: 0.0,
             finished: false,
             stopped_when_static: false,
+            peaks_restarted: false,
         };
         Ok(RunOf {
             scenario: scenario.clone(),
@@ -155,6 +161,11 @@ impl<R: Real> RunOf<R> {
             {
                 self.take_steady();
             }
+            let peaks_from = self.peaks_from_s();
+            if !self.state.peaks_restarted && peaks_from > 0.0 && t + 1e-12 >= peaks_from {
+                self.solver.reset_peaks();
+                self.state.peaks_restarted = true;
+            }
             if t + 1e-12 >= self.end_time_s() || self.stop_now_static() {
                 return Ok(self.complete());
             }
@@ -164,12 +175,20 @@ impl<R: Real> RunOf<R> {
             {
                 next_event = next_event.min(start);
             }
+            if !self.state.peaks_restarted && peaks_from > 0.0 {
+                next_event = next_event.min(peaks_from);
+            }
             self.solver.step_until(next_event)?;
             if call_start.elapsed() > MAX_ADVANCE_WALL {
                 break;
             }
         }
         Ok(Advance::Running)
+    }
+
+    /// When the peak fields start counting (s): [`Scenario::peaks_window`].
+    fn peaks_from_s(&self) -> f64 {
+        self.scenario.peaks_window().from_s
     }
 
     fn stop_now_static(&mut self) -> bool {
@@ -359,6 +378,35 @@ impl<R: Real> RunOf<R> {
                 threads: self.threads,
             },
             convergence: None,
+            peaks: Some(self.scenario.peaks_window()),
+            warnings: self.warnings(&theory),
         }
+    }
+
+    /// The scenario's warnings revised by what the run measured (`not_steady`, a measured
+    /// open vacuum).
+    fn warnings(&self, theory: &theory::Predictions) -> Vec<Warning> {
+        let s = &self.scenario;
+        let steady = self.state.steady.as_ref();
+        let mut w = warnings::of_flow(warnings::of_scenario(s, theory), s, steady);
+        let t = self.solver.time_s();
+        let steady_time_s = s.schedule.drain_start_s.map_or(t, |d| d.min(t));
+        let before: Vec<&Sample> = self
+            .state
+            .series
+            .iter()
+            .filter(|x| x.time_s <= steady_time_s + 1e-9)
+            .collect();
+        let (h0, u0, _) = s.inflow_state();
+        let input = match before.as_slice() {
+            [.., a, b] => Some(warnings::SteadinessInput {
+                steady_time_s,
+                samples: [a, b].map(|x| (x.time_s, x.in_domain_m3, x.flow.dead_zone_length_m)),
+                inflow_flux_m3_s: h0 * u0 * s.domain.width_m,
+            }),
+            _ => None,
+        };
+        w.extend(warnings::of_steadiness(input, steady));
+        w
     }
 }

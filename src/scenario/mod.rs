@@ -19,6 +19,7 @@ use crate::theory::TheoryInput;
 pub use validate::{FieldError, ValidationErrors, escape_token, parse_scenario};
 
 pub mod plan;
+pub mod warnings;
 
 /// A simulation scenario as submitted by users.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -94,15 +95,37 @@ pub struct ScheduleSpec {
     pub snapshot_interval_s: f64,
     /// After drainage, end the run as soon as all material is static.
     pub stop_when_static: bool,
+    /// From when the peak fields (and peak forces, run-up) count (s); `null` (the default):
+    /// 0 for a precursor start, [`Scenario::uniform_start_transit_s`] for a uniform start.
+    pub peaks_from_s: Option<f64>,
 }
 
+/// The state at t = 0.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum InitialSpec {
+    /// A thin static film everywhere; the flow arrives from the inflow (the paper's start).
     #[default]
     Precursor,
+    /// The whole strip holds the uniform inflow (h0, u0), the lee of the obstacles too: a
+    /// moving layer fills the vacuum and the dead zone at t = 0 and leaves a thin static
+    /// layer behind the block while it drains. Steady sooner, but not the paper's start; the
+    /// peak fields count only from `schedule.peaks_from_s`.
     UniformFlow,
 }
+
+/// From when a run's peak fields count, and why (the `peaks` result group).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PeaksWindow {
+    /// Peaks count from this time (s) to the end of the run.
+    pub from_s: f64,
+    /// How `from_s` was chosen.
+    pub rule: String,
+}
+
+/// Safety factor on the inflow's transit from the last obstacle to the outflow: the thin
+/// layer left in the lee moves slower than u0 (the flow rule (2.9): thinner is slower).
+pub const UNIFORM_START_TRANSIT_FACTOR: f64 = 1.5;
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -178,6 +201,7 @@ impl Default for ScheduleSpec {
             drain_duration_s: 0.5,
             snapshot_interval_s: 5.0,
             stop_when_static: false,
+            peaks_from_s: None,
         }
     }
 }
@@ -238,6 +262,47 @@ impl Scenario {
             u0,
             froude,
             obstacle_width_m: first_rectangle(&self.obstacles).map(|r| r.width_m),
+        }
+    }
+
+    /// For a uniform start: when the initial layer has passed the last obstacle, i.e. the
+    /// layer that was at its downslope end at t = 0 has left the domain at the inflow speed,
+    /// [`UNIFORM_START_TRANSIT_FACTOR`] × (length_m − x_rear) / u0 (s), x_rear the
+    /// largest x of any obstacle (0 without one).
+    pub fn uniform_start_transit_s(&self) -> f64 {
+        let rear = self
+            .obstacles
+            .iter()
+            .map(|o| o.bounds().1)
+            .fold(0.0_f64, f64::max)
+            .clamp(0.0, self.domain.length_m);
+        let (_, u0, _) = self.inflow_state();
+        if u0 > 0.0 {
+            UNIFORM_START_TRANSIT_FACTOR * (self.domain.length_m - rear) / u0
+        } else {
+            0.0
+        }
+    }
+
+    /// From when the peak fields count: `schedule.peaks_from_s`, or its default for this
+    /// start (never past the end of the run).
+    pub fn peaks_window(&self) -> PeaksWindow {
+        let end = self.schedule.end_time_s;
+        match (self.schedule.peaks_from_s, self.initial) {
+            (Some(t), _) => PeaksWindow {
+                from_s: t,
+                rule: "schedule.peaks_from_s".into(),
+            },
+            (None, InitialSpec::Precursor) => PeaksWindow {
+                from_s: 0.0,
+                rule: "precursor start: from t = 0".into(),
+            },
+            (None, InitialSpec::UniformFlow) => PeaksWindow {
+                from_s: self.uniform_start_transit_s().min(end),
+                rule: format!(
+                    "uniform start: from when the initial layer has passed the last obstacle, {UNIFORM_START_TRANSIT_FACTOR} x (length_m - obstacle rear) / u0"
+                ),
+            },
         }
     }
 

@@ -12,7 +12,10 @@ use crate::solver::config::StepLimits;
 use crate::solver::material::GRAVITY;
 
 mod resolution;
-pub use resolution::{CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT, Resolution};
+pub use resolution::{
+    CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT, DEAD_ZONE_CELLS_WARNING, Resolution,
+    VACUUM_CELLS_WARNING,
+};
 
 /// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
 /// benchmark's 1.2e8 cell-steps/s on 2 threads of this machine (its medians are 1.28–1.41e8,

@@ -408,6 +408,15 @@ impl Checker {
             "> 0 (s)",
             c.drain_duration_s > 0.0,
         );
+        if let Some(t) = c.peaks_from_s {
+            let ok = t >= 0.0 && (!end_ok || t < c.end_time_s);
+            self.number(
+                "/schedule/peaks_from_s",
+                t,
+                ">= 0 and < end_time_s (s), or null",
+                ok,
+            );
+        }
     }
 
     fn numerics(&mut self, s: &Scenario) {

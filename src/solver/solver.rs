@@ -128,6 +128,13 @@ impl<R: Real> Solver<R> {
         &self.peak_forces
     }
 
+    /// Forgets the peak fields, the peak forces and the run-up: from now on they count
+    /// from the current state (`schedule.peaks_from_s`).
+    pub fn reset_peaks(&mut self) {
+        self.engine.reset_peaks();
+        self.peak_forces.fill(PeakForce::default());
+    }
+
     /// The peak fields so far (every state counted, the current one included).
     pub fn peaks(&self) -> Cow<'_, PeakFields> {
         self.engine.peaks()

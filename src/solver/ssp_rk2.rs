@@ -200,6 +200,12 @@ impl<R: Real> Engine<R> {
         Cow::Owned(peaks)
     }
 
+    /// Forgets the peak fields: they count again from the current state on.
+    pub fn reset_peaks(&mut self) {
+        self.peaks = PeakFields::new(self.layout.nx, self.layout.ny);
+        self.peaks_pending = true;
+    }
+
     /// Restores the peak fields of a checkpoint; false if the length is wrong.
     pub fn read_peaks(&mut self, bytes: &[u8]) -> bool {
         self.peaks.read_bytes(bytes)

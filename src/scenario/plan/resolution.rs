@@ -16,6 +16,19 @@ use crate::theory::Predictions;
 /// 50 (2.5 mm); at 37 it was 7 % short.
 pub const CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT: f64 = 50.0;
 
+/// Cells along L_deadzone (7.23) below which the `under_resolved_dead_zone` warning is
+/// raised: the fewest with which one of the paper's cases came within 5 % (the supercritical
+/// case with `central_upwind_contact` at 1.67 mm, 42 cells); below it neither did, with
+/// either flux (docs/validation.md, "The cell size at which the 5 % holds").
+pub const DEAD_ZONE_CELLS_WARNING: f64 = 42.0;
+
+/// Cells along x_v (8.8) below which the `under_resolved_vacuum` warning is raised. At the
+/// coarsest grid measured, 3.33 mm, where (8.8) spans 84 (supercritical, x_v = 0.280 m) and
+/// 45 (subcritical, 0.149 m) cells, `central_upwind_contact` had both vacuum lengths within
+/// 5 % of their 0.83 mm values (+0.0 %, −4.5 %); Kurganov–Tadmor needed 2.5 mm (112 and 60
+/// cells: −4.5 %, −4.3 %). Fewer than 45 cells were not shown to be within 5 %.
+pub const VACUUM_CELLS_WARNING: f64 = 45.0;
+
 /// The `resolution` group of a dry run and of a result.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Resolution {
