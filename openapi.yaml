@@ -172,6 +172,7 @@ paths:
           description: "RFC 7240 preferences; `respond-async` is acknowledged with `Preference-Applied`, others are ignored."
           required: false
           schema: { type: string }
+        - $ref: "#/components/parameters/strict"
       requestBody:
         required: true
         content:
@@ -213,7 +214,9 @@ paths:
     post:
       tags: [processes]
       operationId: validateScenario
-      summary: Dry run; derived inflow, theory predictions, resolution and a cost estimate
+      summary: Dry run; derived inflow, theory predictions, resolution, warnings and a cost estimate
+      parameters:
+        - $ref: "#/components/parameters/strict"
       requestBody:
         required: true
         content:
@@ -645,7 +648,8 @@ paths:
         One row per member: index, job id, status, the varied values (columns named by their
         pointers), the steady and deposit metrics beside the paper's predictions (7.16),
         (7.23), (8.8) and the simulated/theory ratios, the (7.23) length in cells
-        (`dead_zone_cells`), the wall time. JSON (columns + rows)
+        (`dead_zone_cells`), the wall time, `warnings` (the codes of the member's warnings,
+        space-separated; docs/warnings.md) and `reused`. JSON (columns + rows)
         or CSV (`Accept: text/csv`).
       responses:
         "200":
@@ -793,6 +797,16 @@ components:
         Required for creating and dismissing when the server has CHUTEFLOW_TOKEN set; with
         CHUTEFLOW_TOKENS_FILE required on every route but the open ones (a client's token).
   parameters:
+    strict:
+      name: strict
+      in: query
+      required: false
+      description: |
+        Refuse a valid scenario for its warnings (docs/warnings.md) with `422` problem+json of
+        type `urn:chuteflow:problem:strict-warnings`: `true` for any warning, a comma-separated
+        list of codes for those only (`under_resolved_dead_zone,thin_inflow`), `false` (the
+        default) for none. An unknown code is a `400`.
+      schema: { type: string, pattern: "^(true|false|[a-z_]+(,[a-z_]+)*)$" }
     jobId:
       name: jobId
       in: path
@@ -970,7 +984,9 @@ components:
     InvalidScenario:
       description: |
         The execute request is invalid: the scenario is invalid or exceeds this server's
-        limits (cells, snapshots; type `urn:chuteflow:problem:invalid-scenario`), or its
+        limits (cells, snapshots; type `urn:chuteflow:problem:invalid-scenario`), has warnings
+        that `?strict=` refuses (type `urn:chuteflow:problem:strict-warnings`, each error's
+        reason starting with the warning's code), or its
         `outputs`, `response` or `subscriber` are (type `urn:chuteflow:problem:invalid-request`,
         e.g. a callback host not on CHUTEFLOW_CALLBACK_HOSTS). `errors` names every problem by
         its JSON pointer in the request body (`/inputs/...`, `/subscriber/successUri`, ...).
@@ -1185,6 +1201,10 @@ components:
         eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds to the end." }
         cell_steps_per_s: { type: number, nullable: true, description: "Solver throughput." }
         resumed_from_s: { type: number, nullable: true, description: "Simulated time of the checkpoint the job was last resumed from after a restart." }
+        warnings:
+          type: array
+          description: "The job's warnings: its scenario's until it has a result, then the result's (docs/warnings.md). In the job's own status document and the execute response; not in job lists."
+          items: { $ref: "#/components/schemas/Warning" }
         owner: { type: string, nullable: true, description: "The client that submitted the job (its name in CHUTEFLOW_TOKENS_FILE); null when no named client did." }
         study:
           type: object
@@ -1684,12 +1704,47 @@ components:
           default: 5.0
           description: Interval between stored snapshots and time-series samples (s); end_time_s / snapshot_interval_s + 1 is limited by CHUTEFLOW_MAX_SNAPSHOTS.
         stop_when_static: { type: boolean, default: false, description: "After drainage, end the run once all material is static." }
+        peaks_from_s:
+          type: number
+          minimum: 0
+          nullable: true
+          default: null
+          description: >-
+            From when the peak fields, peak forces and run-up count (s), before end_time_s. null:
+            0 for a precursor start; for a uniform start once the initial layer has passed the
+            last obstacle, 1.5 (length_m − the obstacles' largest x) / u0. The result's `peaks`
+            group says which.
+    PeaksWindow:
+      type: object
+      required: [from_s, rule]
+      description: From when a run's peak fields, peak forces and run-up count, and why.
+      properties:
+        from_s: { type: number, minimum: 0, description: "Peaks count from this time (s) to the end." }
+        rule: { type: string, description: "schedule.peaks_from_s, or the default for the start." }
+    Warning:
+      type: object
+      required: [code, message, pointer, values]
+      description: "A weak result (docs/warnings.md): a stable code, a message, the JSON pointer of the scenario member to change, and the numbers behind it (SI units in their names)."
+      properties:
+        code:
+          type: string
+          enum: [under_resolved_dead_zone, under_resolved_vacuum, thin_inflow, open_vacuum, high_gci, obstacle_finer_than_cell, search_tolerance_finer_than_cell, not_steady]
+        message: { type: string }
+        pointer: { type: string }
+        values:
+          type: object
+          additionalProperties: { type: number, nullable: true }
     Initial:
       type: object
       additionalProperties: false
       required: [type]
       default: { type: precursor }
-      description: Precursor layer only (the paper), or the domain filled with the uniform inflow.
+      description: >-
+        `precursor` (the default, the paper's start): a thin static film, the flow arrives from
+        the inflow. `uniform_flow`: the whole strip holds the uniform inflow at t = 0, the lee of
+        the obstacles too, so the vacuum and the dead zone start filled with moving material and
+        a thin static layer stays behind the block; steady sooner, and the peak fields count only
+        from `schedule.peaks_from_s`.
       properties:
         type: { type: string, enum: [precursor, uniform_flow] }
     Numerics:
@@ -1798,9 +1853,14 @@ components:
         relative_cost: { type: number, description: "Cell-steps over the fine grid's: 1/8 (1/64) when CFL-limited, 1/4 (1/16) under a binding cap." }
     ValidationReport:
       type: object
-      required: [valid, scenario, inflow, theory, resolution, cost]
+      required: [valid, warnings, peaks, scenario, inflow, theory, resolution, cost]
       properties:
         valid: { type: boolean, enum: [true] }
+        warnings:
+          type: array
+          description: Where the result will be weak (docs/warnings.md); empty when nothing is.
+          items: { $ref: "#/components/schemas/Warning" }
+        peaks: { $ref: "#/components/schemas/PeaksWindow" }
         scenario: { $ref: "#/components/schemas/Scenario" }
         inflow: { $ref: "#/components/schemas/InflowState" }
         theory: { $ref: "#/components/schemas/Theory" }
@@ -1895,6 +1955,14 @@ components:
             threads: { type: integer }
         convergence:
           $ref: "#/components/schemas/Convergence"
+        peaks:
+          description: From when the peak fields count; absent in results stored before it (from 0).
+          allOf:
+            - $ref: "#/components/schemas/PeaksWindow"
+        warnings:
+          type: array
+          description: Where the numbers are weak (docs/warnings.md); empty when nothing is.
+          items: { $ref: "#/components/schemas/Warning" }
         storage:
           type: object
           description: What storing snapshots and checkpoints cost the last attempt of the run.

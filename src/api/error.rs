@@ -20,6 +20,8 @@ pub const INVALID_STUDY: &str = "urn:chuteflow:problem:invalid-study";
 pub const INVALID_REQUEST: &str = "urn:chuteflow:problem:invalid-request";
 pub const JOB_FAILED: &str = "urn:chuteflow:problem:job-failed";
 pub const QUEUE_FULL: &str = "urn:chuteflow:problem:queue-full";
+/// `?strict=` refused a valid scenario for its warnings.
+pub const STRICT_WARNINGS: &str = "urn:chuteflow:problem:strict-warnings";
 
 /// Seconds a client is asked to wait when the queue is full.
 pub const RETRY_AFTER_S: u32 = 30;
@@ -45,6 +47,9 @@ pub enum ApiError {
     NotFound(String),
     #[error("the scenario is invalid: {} problem(s)", .0.len())]
     InvalidScenario(Vec<FieldError>),
+    /// `?strict=`: the scenario is valid but has the warnings asked to be refused.
+    #[error("the scenario has {} warning(s) that ?strict= refuses", .0.len())]
+    StrictWarnings(Vec<FieldError>),
     #[error("the study is invalid: {} problem(s)", .0.len())]
     InvalidStudy(Vec<FieldError>),
     /// Problems with the execute request outside its inputs (outputs, response, subscriber).
@@ -83,7 +88,8 @@ impl ApiError {
             ApiError::JobFailed { .. } => StatusCode::CONFLICT,
             ApiError::InvalidScenario(_)
             | ApiError::InvalidStudy(_)
-            | ApiError::InvalidRequest(_) => StatusCode::UNPROCESSABLE_ENTITY,
+            | ApiError::InvalidRequest(_)
+            | ApiError::StrictWarnings(_) => StatusCode::UNPROCESSABLE_ENTITY,
             ApiError::BadRequest(_) => StatusCode::BAD_REQUEST,
             ApiError::PayloadTooLarge(_) => StatusCode::PAYLOAD_TOO_LARGE,
             ApiError::UnsupportedMediaType(_) => StatusCode::UNSUPPORTED_MEDIA_TYPE,
@@ -105,6 +111,7 @@ impl ApiError {
             ApiError::InvalidScenario(_) => INVALID_SCENARIO,
             ApiError::InvalidStudy(_) => INVALID_STUDY,
             ApiError::InvalidRequest(_) => INVALID_REQUEST,
+            ApiError::StrictWarnings(_) => STRICT_WARNINGS,
             ApiError::QueueFull(_) => QUEUE_FULL,
             _ => "about:blank",
         }
@@ -153,7 +160,8 @@ impl IntoResponse for ApiError {
         let extra = match &self {
             ApiError::InvalidScenario(errors)
             | ApiError::InvalidStudy(errors)
-            | ApiError::InvalidRequest(errors) => Some(("errors", json!(errors))),
+            | ApiError::InvalidRequest(errors)
+            | ApiError::StrictWarnings(errors) => Some(("errors", json!(errors))),
             _ => None,
         };
         let mut response = problem(status, self.type_uri(), &self.to_string(), extra);

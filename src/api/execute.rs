@@ -11,15 +11,18 @@ use axum::Json;
 use axum::extract::State;
 use axum::http::{HeaderMap, HeaderName, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
+use serde::Deserialize;
 use serde_json::{Value, json};
 
 use super::auth::Writer;
 use super::error::ApiError;
-use super::extract::{JsonBody, KnownProcess};
-use super::jobs::status_info;
+use super::extract::{JsonBody, KnownProcess, Query};
+use super::jobs::{status_info, with_warnings};
 use super::request;
 use super::{AppState, PROCESS_ID};
+use crate::scenario::Scenario;
 use crate::scenario::plan::{CostEstimate, Resolution};
+use crate::scenario::warnings::{self, Code, Warning, strict_problems};
 use crate::storage::NewJob;
 use crate::theory;
 
@@ -27,15 +30,70 @@ const PREFER: HeaderName = HeaderName::from_static("prefer");
 const PREFERENCE_APPLIED: HeaderName = HeaderName::from_static("preference-applied");
 const RESPOND_ASYNC: &str = "respond-async";
 
+/// `?strict=`: `true` refuses a scenario with any warning (422), a comma-separated list of
+/// codes only those; `false` or absent none.
+#[derive(Debug, Default, Deserialize)]
+pub struct StrictQuery {
+    strict: Option<String>,
+}
+
+impl StrictQuery {
+    /// The codes refused (`Some(None)`: all of them), or `None`.
+    fn codes(&self) -> Result<Option<Option<Vec<Code>>>, ApiError> {
+        match self.strict.as_deref().map(str::trim) {
+            None | Some("false") => Ok(None),
+            Some("true") => Ok(Some(None)),
+            Some(list) => list
+                .split(',')
+                .map(|c| {
+                    Code::parse(c.trim()).ok_or_else(|| {
+                        let known: Vec<&str> = Code::ALL.iter().map(|c| c.as_str()).collect();
+                        ApiError::BadRequest(format!(
+                            "strict: {c:?} is not a warning code; give true, false or a comma-separated list of {}",
+                            known.join(", ")
+                        ))
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()
+                .map(|codes| Some(Some(codes))),
+        }
+    }
+
+    /// 422 when the scenario's `warnings` include refused ones.
+    fn check(&self, warnings: &[Warning]) -> Result<(), ApiError> {
+        let Some(codes) = self.codes()? else {
+            return Ok(());
+        };
+        let problems: Vec<_> = strict_problems(warnings, codes.as_deref())
+            .into_iter()
+            .map(|p| p.under("/inputs"))
+            .collect();
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(ApiError::StrictWarnings(problems))
+        }
+    }
+}
+
+/// The warnings of a valid scenario ([`warnings::of_scenario`]).
+pub fn scenario_warnings(scenario: &Scenario) -> Vec<Warning> {
+    warnings::of_scenario(scenario, &theory::predict(&scenario.theory_input()))
+}
+
 pub async fn execute(
     State(state): State<AppState>,
     Writer(caller): Writer,
     _process: KnownProcess,
+    Query(strict): Query<StrictQuery>,
     headers: HeaderMap,
     JsonBody(body): JsonBody,
 ) -> Result<Response, ApiError> {
+    strict.codes()?;
     let request = parsed_off_runtime(&state, body).await?;
     let (scenario, execution) = (request.scenario, request.execution);
+    let warnings = scenario_warnings(&scenario);
+    strict.check(&warnings)?;
     let id = uuid::Uuid::new_v4().to_string();
     let stored = serde_json::to_string(&scenario).map_err(anyhow::Error::from)?;
     let execution_json = serde_json::to_string(&execution).map_err(anyhow::Error::from)?;
@@ -59,7 +117,7 @@ pub async fn execute(
     let mut response = (
         StatusCode::CREATED,
         [(header::LOCATION, format!("/jobs/{id}"))],
-        Json(status_info(&row)),
+        Json(with_warnings(status_info(&row), &warnings)),
     )
         .into_response();
     if prefers(&headers, RESPOND_ASYNC) {
@@ -82,13 +140,19 @@ fn prefers(headers: &HeaderMap, preference: &str) -> bool {
 
 pub async fn validate(
     State(state): State<AppState>,
+    Query(strict): Query<StrictQuery>,
     JsonBody(body): JsonBody,
 ) -> Result<Json<Value>, ApiError> {
+    strict.codes()?;
     let scenario = parsed_off_runtime(&state, body).await?.scenario;
     let (h0, u0, froude) = scenario.inflow_state();
     let predictions = theory::predict(&scenario.theory_input());
+    let warnings = warnings::of_scenario(&scenario, &predictions);
+    strict.check(&warnings)?;
     Ok(Json(json!({
         "valid": true,
+        "warnings": warnings,
+        "peaks": scenario.peaks_window(),
         "scenario": scenario,
         "inflow": { "thickness_m": h0, "velocity_m_s": u0, "froude": froude },
         "theory": predictions,

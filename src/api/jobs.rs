@@ -7,7 +7,10 @@ use serde_json::{Value, json};
 use super::AppState;
 use super::auth::{Caller, Writer};
 use super::error::ApiError;
+use super::execute::scenario_warnings;
 use super::extract::job_id;
+use crate::scenario::Scenario;
+use crate::scenario::warnings::Warning;
 use crate::storage::{JobRow, JobStatus};
 
 /// OGC `statusInfo` of a job, plus the solver's progress figures. The OGC members without a
@@ -57,6 +60,27 @@ pub fn status_info(row: &JobRow) -> Value {
     info
 }
 
+/// statusInfo with the job's `warnings` ([`crate::scenario::warnings`]).
+pub fn with_warnings(mut info: Value, warnings: &[Warning]) -> Value {
+    info["warnings"] = json!(warnings);
+    info
+}
+
+/// A job's warnings: its result's once it has one, else its scenario's.
+pub async fn job_warnings(state: &AppState, row: &JobRow) -> Result<Vec<Warning>, ApiError> {
+    if row.status() == JobStatus::Successful
+        && let Some(result) = state.db().job_result(row.seq).await?
+    {
+        let result: Value = serde_json::from_str(&result).map_err(anyhow::Error::from)?;
+        return Ok(serde_json::from_value(result["warnings"].clone()).unwrap_or_default());
+    }
+    let Some(scenario) = state.db().job_scenario(row.seq).await? else {
+        return Ok(Vec::new());
+    };
+    let scenario: Scenario = serde_json::from_str(&scenario).map_err(anyhow::Error::from)?;
+    Ok(scenario_warnings(&scenario))
+}
+
 /// Looks a job up by its path id for `caller` (404 no-such-job when unknown, or another
 /// client's).
 pub async fn find(state: &AppState, caller: &Caller, raw_id: &str) -> Result<JobRow, ApiError> {
@@ -85,7 +109,9 @@ pub async fn status(
     caller: Caller,
     Path(id): Path<String>,
 ) -> Result<Json<Value>, ApiError> {
-    Ok(Json(status_info(&find(&state, &caller, &id).await?)))
+    let row = find(&state, &caller, &id).await?;
+    let warnings = job_warnings(&state, &row).await?;
+    Ok(Json(with_warnings(status_info(&row), &warnings)))
 }
 
 /// Dismisses a job the caller sees (an admin any; a submitter its own).

@@ -10,7 +10,8 @@ use serde_json::{Value, json};
 use tokio_util::sync::CancellationToken;
 
 use super::Shared;
-use crate::scenario::parse_scenario;
+use crate::scenario::warnings;
+use crate::scenario::{Scenario, parse_scenario};
 use crate::storage::{Db, MemberRow, NewMember};
 use crate::study::report;
 use crate::study::search::{Search, scenario_at};
@@ -44,7 +45,7 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
             continue;
         }
         let next = match evaluations(&search, &members) {
-            Ok(evaluated) => search.update(&evaluated),
+            Ok(evaluated) => next_on_the_grid(&mut search, &evaluated, &spec),
             Err(why) => {
                 search.fail(why);
                 None
@@ -74,6 +75,48 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Most values [`next_on_the_grid`] snaps before it gives up narrowing (each halves the
+/// bracket: 60 reach f64 resolution).
+const MAX_SNAPS: usize = 60;
+
+/// The next value to solve: the bisection's midpoint, unless the searched member is an
+/// obstacle dimension or position and the midpoint's obstacle covers the same cells as an
+/// end of the bracket; then it counts as evaluated with that end's metric (`snapped`, not
+/// solved) and the bisection goes on, until a midpoint covers new cells or the bracket is
+/// within the tolerance.
+fn next_on_the_grid(search: &mut Search, members: &[(f64, f64)], spec: &str) -> Option<f64> {
+    let mut next = search.update(&search.with_snapped(members));
+    let geometric = scenario_with(spec, &search.pointer, search.range[0])
+        .is_ok_and(|s| warnings::cell_along(&s, &search.pointer).is_some());
+    if !geometric {
+        return next;
+    }
+    for _ in 0..MAX_SNAPS {
+        let (Some(x), [Some(a), Some(b)]) = (next, search.bracket) else {
+            return next;
+        };
+        let [Ok(mx), Ok(ma), Ok(mb)] = [x, a, b].map(|v| cells_at(spec, &search.pointer, v)) else {
+            return next;
+        };
+        let like = if mx == ma {
+            a
+        } else if mx == mb {
+            b
+        } else {
+            return next;
+        };
+        search.snapped.push([x, like]);
+        next = search.update(&search.with_snapped(members));
+    }
+    next
+}
+
+/// The solid cells of the study's base with the searched member at `x`.
+fn cells_at(spec: &str, pointer: &str, x: f64) -> Result<Vec<bool>, String> {
+    let s = scenario_with(spec, pointer, x)?;
+    Ok(s.solver_config().grid().solid_mask(&s.obstacles))
+}
+
 /// (parameter value, metric value) of every member; why not when a member failed or has no
 /// value of the metric.
 fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>, String> {
@@ -93,7 +136,7 @@ fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>
                 .result_json
                 .as_deref()
                 .and_then(|r| serde_json::from_str::<Value>(r).ok())
-                .and_then(|r| report::metric(&r, &search.target.metric));
+                .and_then(|r| report::search_metric(&r, &search.target.metric));
             match (x, metric) {
                 (Some(x), Some(v)) => Ok((x, v)),
                 _ => Err(format!(
@@ -107,6 +150,17 @@ fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>
 
 /// The member with the searched parameter at `x`: the study's base with that value.
 fn member_at(spec: &str, pointer: &str, x: f64) -> Result<NewMember, String> {
+    let scenario = scenario_with(spec, pointer, x)?;
+    Ok(NewMember {
+        job_id: uuid::Uuid::new_v4().to_string(),
+        scenario_json: serde_json::to_string(&scenario).map_err(|e| e.to_string())?,
+        end_time_s: scenario.schedule.end_time_s,
+        values_json: json!({ pointer: x }).to_string(),
+    })
+}
+
+/// The study's base scenario with the searched member at `x`.
+fn scenario_with(spec: &str, pointer: &str, x: f64) -> Result<Scenario, String> {
     let body: Value = serde_json::from_str(spec).map_err(|e| e.to_string())?;
     let base = parse_scenario(&body["base"]).map_err(|e| format!("the base: {e:?}"))?;
     let canonical = serde_json::to_value(&base).map_err(|e| e.to_string())?;
@@ -121,10 +175,5 @@ fn member_at(spec: &str, pointer: &str, x: f64) -> Result<NewMember, String> {
             problems.join("; ")
         )
     })?;
-    Ok(NewMember {
-        job_id: uuid::Uuid::new_v4().to_string(),
-        scenario_json: serde_json::to_string(&scenario).map_err(|e| e.to_string())?,
-        end_time_s: scenario.schedule.end_time_s,
-        values_json: json!({ pointer: x }).to_string(),
-    })
+    Ok(scenario)
 }

@@ -192,6 +192,18 @@ pub fn metric(result: &Value, column: &str) -> Option<f64> {
     }
 }
 
+/// The metric a search compares with its target: [`metric`], but a vacuum that does not
+/// close inside the domain (`vacuum_closed: false`) is longer than the domain, +∞, which
+/// meets any `at_least` and no `at_most` target.
+pub fn search_metric(result: &Value, column: &str) -> Option<f64> {
+    let open = |group: &str| result[group]["vacuum_closed"] == Value::Bool(false);
+    match column {
+        "vacuum_length_m" | "vacuum_ratio" if open("steady") => Some(f64::INFINITY),
+        "deposit_vacuum_length_m" if open("deposit") => Some(f64::INFINITY),
+        _ => metric(result, column),
+    }
+}
+
 /// A member as the table needs it.
 pub struct MemberResult<'a> {
     pub index: usize,
@@ -209,6 +221,7 @@ pub fn results_table(parameters: &[String], members: &[MemberResult]) -> Table {
     let mut columns: Vec<String> = ["index", "jobID", "status"].map(String::from).to_vec();
     columns.extend(parameters.iter().cloned());
     columns.extend(metric_columns().map(String::from));
+    columns.push("warnings".into());
     columns.push("reused".into());
     let mut table = Table::new(columns);
     for member in members {
@@ -236,10 +249,26 @@ pub fn results_table(parameters: &[String], members: &[MemberResult]) -> Table {
             })
             .collect();
         row.extend(metrics.into_iter().chain(ratios).map(Cell::from));
+        row.push(warning_codes(member.result));
         row.push(Cell::Text(member.reused.to_string()));
         table.push(row);
     }
     table
+}
+
+/// The `warnings` cell: the codes of a result's warnings, space-separated (empty: none).
+fn warning_codes(result: Option<&Value>) -> Cell {
+    let codes: Vec<&str> = result
+        .and_then(|r| r["warnings"].as_array())
+        .into_iter()
+        .flatten()
+        .filter_map(|w| w["code"].as_str())
+        .collect();
+    if codes.is_empty() {
+        Cell::Empty
+    } else {
+        Cell::Text(codes.join(" "))
+    }
 }
 
 /// The number at `path` in a result document; array elements are named by their index.
@@ -306,6 +335,7 @@ mod tests {
     #[test]
     fn rows_carry_values_metrics_and_ratios() {
         let result = json!({
+            "warnings": [{"code": "thin_inflow"}, {"code": "not_steady"}],
             "steady": {"dead_zone_length_m": 0.2, "vacuum_length_m": null},
             "theory": {"dead_zone_length_m": 0.25, "vacuum_length_m": 0.3},
         });
@@ -327,6 +357,10 @@ mod tests {
         assert_eq!(row[col("dead_zone_length_m")], Cell::Number(0.2));
         assert_eq!(row[col("dead_zone_ratio")], Cell::Number(0.2 / 0.25));
         assert_eq!(row[col("vacuum_ratio")], Cell::Empty);
+        assert_eq!(
+            row[col("warnings")],
+            Cell::Text("thin_inflow not_steady".into())
+        );
         assert_eq!(row.len(), t.columns.len());
     }
 }

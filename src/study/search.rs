@@ -58,6 +58,10 @@ pub struct Search {
     /// Members evaluated so far.
     pub evaluations: usize,
     pub message: Option<String>,
+    /// Values not solved because their obstacle covers the same cells as a member's:
+    /// `[value, that member's value]`; they count as evaluated with its metric.
+    #[serde(default)]
+    pub snapped: Vec<[f64; 2]>,
 }
 
 /// Relative slack on the tolerance, so that a bracket of width `tolerance` up to rounding is
@@ -85,7 +89,20 @@ impl Search {
             bracket: [Some(range[0]), Some(range[1])],
             evaluations: 0,
             message: None,
+            snapped: Vec::new(),
         }
+    }
+
+    /// The evaluations of the members (value, metric) with the snapped values added, each
+    /// with its member's metric.
+    pub fn with_snapped(&self, members: &[(f64, f64)]) -> Vec<(f64, f64)> {
+        let mut all = members.to_vec();
+        for [x, like] in &self.snapped {
+            if let Some(&(_, m)) = all.iter().find(|(v, _)| v == like) {
+                all.push((*x, m));
+            }
+        }
+        all
     }
 
     /// Ends the search unfound with `message`.
@@ -100,7 +117,7 @@ impl Search {
     /// the ends of the range among them; the next value to evaluate, if the search goes on.
     pub fn update(&mut self, evaluated: &[(f64, f64)]) -> Option<f64> {
         let [lo, hi] = self.range;
-        self.evaluations = evaluated.len();
+        self.evaluations = evaluated.len().saturating_sub(self.snapped.len());
         let meeting = evaluated
             .iter()
             .filter(|(_, m)| self.target.met_by(*m))
@@ -126,7 +143,15 @@ impl Search {
                 None
             }
             (Some(a), Some(b)) if b - a <= self.tolerance * (1.0 + SLACK) => {
-                found(self, b, "the bracket is within the tolerance")
+                let snapped = self.snapped.iter().any(|[x, _]| *x == a || *x == b);
+                let why = if snapped {
+                    format!(
+                        "the bracket [{a}, {b}] is within the tolerance and within one cell of the obstacle's geometry: every value in it covers the same cells as one of its ends, so the grid cannot tell them apart; {b} is the smallest value covering the cells of the member that meets the target"
+                    )
+                } else {
+                    "the bracket is within the tolerance".to_string()
+                };
+                found(self, b, &why)
             }
             (Some(a), Some(b)) => Some(0.5 * (a + b)),
             _ if evaluated.len() < 2 => None,
@@ -329,6 +354,21 @@ mod tests {
         assert_eq!(s.bracket, [Some(3.0), Some(3.5)]);
         assert_eq!(s.evaluations, evaluations_needed([2.0, 6.0], 0.5));
         assert_eq!(s.evaluations, 5);
+    }
+
+    /// Values that snap to a member's cells count with its metric and are not members.
+    #[test]
+    fn snapped_values_narrow_the_bracket() {
+        let mut s = search();
+        s.snapped = vec![[4.0, 6.0], [3.0, 2.0]];
+        let all = s.with_snapped(&[(2.0, 2.0), (6.0, 6.0)]);
+        assert_eq!(all, [(2.0, 2.0), (6.0, 6.0), (4.0, 6.0), (3.0, 2.0)]);
+        assert_eq!(s.update(&all), Some(3.5));
+        assert_eq!(s.evaluations, 2);
+        s.snapped.push([3.5, 6.0]);
+        assert_eq!(s.update(&s.with_snapped(&[(2.0, 2.0), (6.0, 6.0)])), None);
+        assert!(s.found && s.message.as_deref().unwrap().contains("one cell"));
+        assert_eq!(s.answer, Some(3.5));
     }
 
     #[test]
