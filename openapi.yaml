@@ -1249,7 +1249,13 @@ components:
             Finds the smallest value of the numeric member `pointer` in `range` whose member job
             meets `target` (the metric assumed monotone in the parameter), by bisection until
             the bracket is no wider than `tolerance`. Each evaluation is a member job; the first
-            two are the ends of the range. At most 2 + ⌈log₂((hi − lo) / tolerance)⌉
+            two are the ends of the range. A vacuum that does not close inside the domain counts
+            as longer than the domain (it meets any `at_least` target on `vacuum_length_m`).
+            For an obstacle member (`/obstacles/k/width_m`, ...) and a metric measured on the
+            grid alone, a midpoint whose obstacle covers the same cells as an end of the
+            bracket is not solved: it counts with that end's metric (`snapped`), and the search
+            stops when the bracket is within one cell of the obstacle's geometry and says so.
+            At most 2 + ⌈log₂((hi − lo) / tolerance)⌉
             evaluations, which must not exceed the server's member limit.
           additionalProperties: false
           required: [pointer, range, target, tolerance]
@@ -1332,6 +1338,14 @@ components:
                 does (null where there is none); the range before its ends are evaluated.
             evaluations: { type: integer, minimum: 0, description: "Members evaluated so far." }
             message: { type: string, nullable: true, description: "Why the search ended." }
+            snapped:
+              type: array
+              description: "Values not solved, `[value, the member's value whose cells its obstacle covers]`; they count with that member's metric."
+              items: { type: array, minItems: 2, maxItems: 2, items: { type: number } }
+        warnings:
+          type: array
+          description: "For a search study: the warnings of its question (`search_tolerance_finer_than_cell`); each member's are in its result and the table's `warnings` column."
+          items: { $ref: "#/components/schemas/Warning" }
         links: { $ref: "#/components/schemas/Links" }
     StudyList:
       type: object
@@ -1343,9 +1357,13 @@ components:
         links: { $ref: "#/components/schemas/Links" }
     StudyValidation:
       type: object
-      required: [valid, name, parameters, members, values, cost]
+      required: [valid, warnings, name, parameters, members, values, cost]
       properties:
         valid: { type: boolean }
+        warnings:
+          type: array
+          description: The question's warnings (a search's `search_tolerance_finer_than_cell`); each member's come with its result.
+          items: { $ref: "#/components/schemas/Warning" }
         name: { type: string }
         parameters: { type: array, items: { type: string } }
         members: { type: integer, minimum: 1 }
@@ -1687,7 +1705,7 @@ components:
     Schedule:
       type: object
       additionalProperties: false
-      default: { end_time_s: 60.0, drain_start_s: 45.0, drain_duration_s: 0.5, snapshot_interval_s: 5.0, stop_when_static: false }
+      default: { end_time_s: 60.0, drain_start_s: 45.0, drain_duration_s: 0.5, snapshot_interval_s: 5.0, stop_when_static: false, peaks_from_s: null }
       properties:
         end_time_s: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 10000, default: 60.0, description: "Simulated end time (s)." }
         drain_start_s:

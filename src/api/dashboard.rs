@@ -72,12 +72,12 @@ const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
     (
         "small",
-        "small: 240 × 80 cells, starts filled with the inflow, 3 s with drainage (about 5–10 s)",
+        "small: 240 × 80 cells, the flow arrives, 5 s with drainage from 3.5 s (about 10–20 s)",
         include_str!("../dashboard/small.json"),
     ),
     (
         "quick",
-        "quick: 360 × 120 cells, stops when static (10–15 s)",
+        "quick: 360 × 120 cells, the flow arrives, stops when static (about a minute)",
         include_str!("../../examples/quick.json"),
     ),
     (

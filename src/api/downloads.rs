@@ -264,10 +264,8 @@ async fn picture(
                 .job_result(seq)
                 .await?
                 .and_then(|r| serde_json::from_str(&r).ok());
-            let t = result.and_then(|r| r["deposit"]["time_s"].as_f64());
-            t.map_or("final deposit".into(), |t| {
-                format!("final deposit, t = {t:.2} s")
-            })
+            let drains = scenario.schedule.drain_start_s.is_some();
+            super::field_picture::result_when(kind == BlobKind::Peak, drains, result.as_ref())
         }
     };
     Ok(Picture {

@@ -22,6 +22,31 @@ pub struct Picture {
     pub options: PictureOptions,
 }
 
+/// What a picture of a finished run's field shows, for its title: the peak fields' time
+/// window (`peaks` group; from 0 in results stored before it), or the final state at its
+/// time, named a deposit only when the run drains.
+pub fn result_when(peak: bool, drains: bool, result: Option<&serde_json::Value>) -> String {
+    let end = result.and_then(|r| r["run"]["simulated_time_s"].as_f64());
+    if peak {
+        let from = result
+            .and_then(|r| r["peaks"]["from_s"].as_f64())
+            .unwrap_or(0.0);
+        return match end {
+            Some(end) => format!("peak over t = {from:.2}–{end:.2} s"),
+            None => format!("peak from t = {from:.2} s"),
+        };
+    }
+    let what = if drains {
+        "final deposit"
+    } else {
+        "final state (no drainage)"
+    };
+    match result.and_then(|r| r["deposit"]["time_s"].as_f64()) {
+        Some(t) => format!("{what}, t = {t:.2} s"),
+        None => what.to_string(),
+    }
+}
+
 /// Checks the size `options` ask of a picture of `grid` (before any work is done).
 pub fn check_size(grid: &Grid, options: &PictureOptions) -> Result<(), ApiError> {
     let checked = match options.style {

@@ -13,6 +13,7 @@ use super::error::ApiError;
 use super::extract::{JsonBody, Query, paging};
 use super::negotiate::{self, CSV, JSON};
 use super::{AppState, PROCESS_ID};
+use crate::scenario::warnings::{self, Warning};
 use crate::storage::{MemberRow, NewMember, NewStudy, StudyRow};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
 use crate::study::search::Search;
@@ -91,8 +92,15 @@ pub async fn validate(
 ) -> Result<Json<Value>, ApiError> {
     let (study, _) = checked(&state, body).await?;
     let threads = state.threads_per_job();
+    let warnings: Vec<Warning> = match (&study.search, study.members.first()) {
+        (Some(s), Some(m)) => warnings::of_search(&m.scenario, &s.pointer, s.tolerance)
+            .into_iter()
+            .collect(),
+        _ => Vec::new(),
+    };
     Ok(Json(json!({
         "valid": true,
+        "warnings": warnings,
         "name": study.name,
         "parameters": study.parameters,
         "members": study.members.len(),
@@ -174,9 +182,21 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
         ],
     });
     if let Some(s) = search {
+        info["warnings"] = json!(search_warnings(row, &s));
         info["search"] = json!(s);
     }
     Ok(info)
+}
+
+/// The warnings of a search study's question (`search_tolerance_finer_than_cell`).
+fn search_warnings(row: &StudyRow, search: &Search) -> Vec<Warning> {
+    let spec: Value = serde_json::from_str(&row.spec).unwrap_or_default();
+    let Ok(base) = crate::scenario::parse_scenario(&spec["base"]) else {
+        return Vec::new();
+    };
+    warnings::of_search(&base, &search.pointer, search.tolerance)
+        .into_iter()
+        .collect()
 }
 
 /// Remaining wall time (s): the members still to run times the mean wall time of those that

@@ -80,14 +80,16 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
 const MAX_SNAPS: usize = 60;
 
 /// The next value to solve: the bisection's midpoint, unless the searched member is an
-/// obstacle dimension or position and the midpoint's obstacle covers the same cells as an
+/// obstacle dimension or position, the metric is measured on the grid alone
+/// ([`report::measured_on_the_grid`]) and the midpoint's obstacle covers the same cells as an
 /// end of the bracket; then it counts as evaluated with that end's metric (`snapped`, not
 /// solved) and the bisection goes on, until a midpoint covers new cells or the bracket is
 /// within the tolerance.
 fn next_on_the_grid(search: &mut Search, members: &[(f64, f64)], spec: &str) -> Option<f64> {
     let mut next = search.update(&search.with_snapped(members));
-    let geometric = scenario_with(spec, &search.pointer, search.range[0])
-        .is_ok_and(|s| warnings::cell_along(&s, &search.pointer).is_some());
+    let geometric = report::measured_on_the_grid(&search.target.metric)
+        && scenario_with(spec, &search.pointer, search.range[0])
+            .is_ok_and(|s| warnings::cell_along(&s, &search.pointer).is_some());
     if !geometric {
         return next;
     }

@@ -204,6 +204,21 @@ pub fn search_metric(result: &Value, column: &str) -> Option<f64> {
     }
 }
 
+/// Whether the metric column is measured on the grid alone (no theory, no scenario input in
+/// it): then two members whose obstacles cover the same cells have the same value.
+pub fn measured_on_the_grid(column: &str) -> bool {
+    !(column.starts_with("theory_")
+        || column.ends_with("_ratio")
+        || [
+            "froude",
+            "inflow_thickness_m",
+            "dead_zone_cells",
+            "h_stop_m",
+            "wall_time_s",
+        ]
+        .contains(&column))
+}
+
 /// A member as the table needs it.
 pub struct MemberResult<'a> {
     pub index: usize,
