@@ -662,6 +662,28 @@ paths:
         "404": { $ref: "#/components/responses/NoSuchStudy" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
         default: { $ref: "#/components/responses/Problem" }
+  /studies/{studyId}/report:
+    parameters:
+      - $ref: "#/components/parameters/studyId"
+    get:
+      tags: [studies]
+      operationId: getStudyReport
+      summary: The study's report, a self-contained print-ready HTML page
+      description: |
+        The question (base scenario, varied parameters or the search's target and answer),
+        the results table with units, the plots (embedded PNGs), each member's warnings and
+        grid-convergence figures, the theory compared with and where it does not apply, and
+        the provenance that reproduces it (version, git revision, CPU level, settings, each
+        member's canonical scenario SHA-256). Nothing is fetched from elsewhere; it prints to
+        PDF from a browser with a page break before each section. Partial while the study runs.
+      responses:
+        "200":
+          description: The report.
+          content:
+            text/html:
+              schema: { type: string }
+        "404": { $ref: "#/components/responses/NoSuchStudy" }
+        default: { $ref: "#/components/responses/Problem" }
   /studies/{studyId}/plots/{name}:
     parameters:
       - $ref: "#/components/parameters/studyId"
@@ -713,6 +735,19 @@ paths:
             text/html:
               schema: { type: string }
         "304": { description: Not modified (the `If-None-Match` ETag matches). }
+        default: { $ref: "#/components/responses/Problem" }
+  /dashboard/:
+    get:
+      tags: [dashboard]
+      operationId: getDashboardSlash
+      summary: A permanent redirect to /dashboard
+      responses:
+        "308":
+          description: To `/dashboard`.
+          headers:
+            Location:
+              required: true
+              schema: { type: string, enum: [/dashboard] }
         default: { $ref: "#/components/responses/Problem" }
   /dashboard/{asset}:
     parameters:

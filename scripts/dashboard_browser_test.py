@@ -212,6 +212,10 @@ def test_job(driver, args, screens, expected_statuses):
     status, job = api(base, f"/jobs/{job_id}")
     if not check("the job page shows it successful", job.get("status") == "successful" and driver.find_elements(By.CSS_SELECTOR, ".page-head .badge-successful"), job):
         return None
+    codes = [w["code"] for w in job.get("warnings", [])]
+    wait(driver, 20, "the warnings line", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#job-warnings .badge-warning")) == len(codes))
+    shown_codes = [b.get_attribute("data-code") for b in driver.find_elements(By.CSS_SELECTOR, "#job-warnings .badge-warning")]
+    check("the job page shows the job's warnings as badges", shown_codes == codes, f"{shown_codes} vs {codes}")
     wait(driver, 20, "the deposit in the field viewer", lambda d: (d.find_element(By.CSS_SELECTOR, ".field-viewer").get_attribute("data-rendered") or "").startswith("deposit:"))
     canvas = driver.find_element(By.CSS_SELECTOR, ".field-viewer canvas.field-canvas")
     colours = driver.execute_script(DISTINCT_COLOURS_JS, canvas)
@@ -343,8 +347,32 @@ def test_study(driver, args, screens):
     wait(driver, 30, "the comparison", lambda d: len(d.find_elements(By.CSS_SELECTOR, "#compare-grid canvas")) >= 3)
     colours = [driver.execute_script(DISTINCT_COLOURS_JS, c) for c in driver.find_elements(By.CSS_SELECTOR, "#compare-grid canvas")]
     check("the comparison shows two deposits and their difference", len(colours) >= 3 and min(colours) >= 10, colours)
+    warned = [r for r in results["rows"] if r[columns.index("warnings")]]
+    badges = len(driver.find_elements(By.CSS_SELECTOR, "#study-results .badge-warning"))
+    expected_badges = sum(len(r[columns.index("warnings")].split()) for r in warned)
+    check("the results table shows each member's warnings as badges", badges == expected_badges, f"{badges} badges, {expected_badges} warnings")
     driver.execute_script("window.scrollTo(0, 0)")
     shot(driver, screens, "study.png")
+    test_report(driver, args, screens, study_id)
+
+
+def test_report(driver, args, screens, study_id):
+    print("== the study report", flush=True)
+    driver.get(args.base + f"/studies/{study_id}/report")
+    wait(driver, 20, "the report", lambda d: len(d.find_elements(By.TAG_NAME, "h2")) >= 5)
+    heads = [h.text for h in driver.find_elements(By.TAG_NAME, "h2")]
+    wanted = ["The question", "Results", "Plots", "Members", "theory", "Provenance"]
+    check("the report has its sections", all(any(w in h for h in heads) for w in wanted), heads)
+    images = driver.find_elements(By.TAG_NAME, "img")
+    drawn = [driver.execute_script("return arguments[0].complete && arguments[0].naturalWidth", i) for i in images]
+    check("the report's plots are embedded and drawn", len(images) >= 2 and all(drawn), drawn)
+    pdf = driver.execute_cdp_cmd("Page.printToPDF", {"printBackground": True, "preferCSSPageSize": True})
+    data = __import__("base64").b64decode(pdf["data"])
+    with open(os.path.join(screens, "report.pdf"), "wb") as f:
+        f.write(data)
+    pages = data.count(b"/Type /Page") - data.count(b"/Type /Pages")
+    check("the report prints to a PDF of several pages", data.startswith(b"%PDF") and pages >= 3, f"{len(data)} bytes, {pages} pages")
+    shot(driver, screens, "report.png")
 
 
 def main():

@@ -81,7 +81,16 @@ async fn pictures_and_gis_exports_of_a_real_run() {
     assert_eq!(text_value(&text, "vmax"), "0.05");
     assert_eq!(text_value(&text, "units"), "m");
     assert_eq!(text_value(&text, "field"), "h");
-    assert!(text_value(&text, "Title").contains("final deposit, t = 0.50 s"));
+    // Undrained: the final state, not a deposit (issue 30).
+    assert!(text_value(&text, "Title").contains("final state (no drainage), t = 0.50 s"));
+    let (_, peak) = fetch(
+        &app,
+        &format!("/jobs/{id}/results/peak?field=pressure&f=png"),
+    )
+    .await;
+    let peak_text = decode(&peak).3;
+    let title = text_value(&peak_text, "Title");
+    assert!(title.contains("peak over t = 0.00 to 0.50 s"), "{title}");
     let (_, png2) = fetch(&app, &format!("{deposit}?f=png&scale=2")).await;
     let (_, png3) = fetch(&app, &format!("{deposit}?f=png&scale=3")).await;
     let (w2, _, _, _) = decode(&png2);

@@ -155,6 +155,11 @@ pub async fn index(headers: HeaderMap) -> Response {
     asset_response(&headers, media, body)
 }
 
+/// `GET /dashboard/`: a permanent redirect to `/dashboard` (its scripts are relative to it).
+pub async fn to_index() -> Redirect {
+    Redirect::permanent(DASHBOARD_PATH)
+}
+
 /// `GET /dashboard/{asset}`: a script, the style sheet or the icon.
 pub async fn asset(Path(name): Path<String>, headers: HeaderMap) -> Result<Response, ApiError> {
     let (media, body) = find_asset(&name)

@@ -32,7 +32,7 @@ pub fn result_when(peak: bool, drains: bool, result: Option<&serde_json::Value>)
             .and_then(|r| r["peaks"]["from_s"].as_f64())
             .unwrap_or(0.0);
         return match end {
-            Some(end) => format!("peak over t = {from:.2}–{end:.2} s"),
+            Some(end) => format!("peak over t = {from:.2} to {end:.2} s"),
             None => format!("peak from t = {from:.2} s"),
         };
     }

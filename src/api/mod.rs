@@ -23,6 +23,7 @@ mod request;
 mod results;
 mod streamed;
 mod studies;
+mod study_report;
 
 pub use auth::{Access, AccessError};
 pub use openapi::OPENAPI_YAML;
@@ -152,7 +153,9 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(DELETE "/studies/{studyId}" => studies::dismiss),
         route!(GET "/studies/{studyId}/results" => studies::results),
         route!(GET "/studies/{studyId}/plots/{name}" => plots::plot),
+        route!(GET "/studies/{studyId}/report" => study_report::report),
         route!(GET "/dashboard" => dashboard::index),
+        route!(GET "/dashboard/" => dashboard::to_index),
         route!(GET "/dashboard/{asset}" => dashboard::asset),
         route!(GET "/dashboard/api/config" => dashboard::config),
         route!(GET "/dashboard/api/scenarios" => dashboard::scenarios),
@@ -164,7 +167,7 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
 /// the landing page, conformance, health and the process description: the API definition
 /// in its other forms, the process list and the dashboard's static files and settings
 /// (which it needs to ask for a token at all).
-const OPEN_ROUTES: [&str; 11] = [
+const OPEN_ROUTES: [&str; 12] = [
     "/",
     "/conformance",
     "/openapi.yaml",
@@ -174,13 +177,15 @@ const OPEN_ROUTES: [&str; 11] = [
     "/processes",
     "/processes/{processId}",
     "/dashboard",
+    "/dashboard/",
     "/dashboard/{asset}",
     "/dashboard/api/config",
 ];
 
-/// Routes that choose among several media types themselves; every other one answers only
-/// JSON (406 to an `Accept` without it).
-const NEGOTIATED: [&str; 7] = [
+/// Routes that choose among several media types themselves, or answer HTML, scripts and
+/// styles (the dashboard, the study report); every other one answers only JSON (406 to an
+/// `Accept` without it).
+const NEGOTIATED: [&str; 11] = [
     "/openapi.yaml",
     "/jobs/{jobId}/timeseries",
     "/jobs/{jobId}/results/deposit",
@@ -188,6 +193,10 @@ const NEGOTIATED: [&str; 7] = [
     "/jobs/{jobId}/snapshots/{index}/{field}",
     "/studies/{studyId}/results",
     "/studies/{studyId}/plots/{name}",
+    "/studies/{studyId}/report",
+    "/dashboard",
+    "/dashboard/",
+    "/dashboard/{asset}",
 ];
 
 /// `(METHOD, path)` of every route, for checking against the OpenAPI document.

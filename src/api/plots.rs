@@ -102,7 +102,7 @@ pub async fn plot(
 }
 
 /// The first successful members' deposit thickness on one colour scale.
-async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
+pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
     let members = state.db().study_members(&row.id, false).await?;
     let parameters = super::studies::parameters(row);
     let mut panels = Vec::new();

@@ -1,6 +1,7 @@
 //! `chuteflow study STUDY.json --out DIR`: a design study run locally, member after member,
 //! with the service's validation, results table (`results.csv`, `results.json`) and plots
-//! (`plots/*.svg`, `plots/*.png`); each member's result and deposit under `members/NNNN/`.
+//! (`plots/*.svg`, `plots/*.png`), with `--report` the print-ready `report.html`; each
+//! member's result and deposit under `members/NNNN/`.
 //! Identical members are solved once.
 
 use std::collections::HashMap;
@@ -19,6 +20,7 @@ use crate::scenario::plan::Limits;
 use crate::scenario::validate::MAX_CELLS;
 use crate::study::plots;
 use crate::study::report::{MemberResult, results_table, table_json};
+use crate::study::report_html::{GIT_REVISION, Provenance, ReportInput, ReportMember, render};
 use crate::study::{StudyLimits, expand};
 
 /// `chuteflow study STUDY.json --out DIR [--threads N]`.
@@ -34,6 +36,9 @@ pub struct StudyArgs {
     pub threads: Option<usize>,
     #[command(flatten)]
     pub cpu: CpuArgs,
+    /// Also write `report.html`: the study's self-contained, print-ready report.
+    #[arg(long)]
+    pub report: bool,
 }
 
 pub fn study(args: StudyArgs) -> anyhow::Result<()> {
@@ -148,6 +153,63 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
     }
     let deposits = plots::deposits(&study.name, panels, grain);
     write_both(&plots_dir, "deposits", |f| deposits.render(f))?;
+    if args.report {
+        let members = study
+            .members
+            .iter()
+            .zip(&results)
+            .enumerate()
+            .map(|(k, (m, (result, _)))| {
+                Ok(ReportMember {
+                    index: k,
+                    job_id: ids[k].clone(),
+                    status: "successful".into(),
+                    values: values[k].clone(),
+                    result: Some(result.clone()),
+                    scenario_json: Some(serde_json::to_string(&m.scenario)?),
+                })
+            })
+            .collect::<Result<Vec<_>, serde_json::Error>>()?;
+        let png = |c: Result<crate::encodings::plot::Chart, String>| {
+            c.and_then(|c| c.render(Format::Png).map_err(|e| e.to_string()))
+        };
+        let input = ReportInput {
+            name: study.name.clone(),
+            spec: body.clone(),
+            parameters: study.parameters.clone(),
+            search: None,
+            plots: vec![
+                (
+                    "Dead-zone length against the theory (7.23)".into(),
+                    png(plots::dead_zone_collapse(&table)),
+                ),
+                (
+                    "Vacuum length against the theory (8.8)".into(),
+                    png(plots::vacuum(&table)),
+                ),
+                (
+                    "Deposits of the members".into(),
+                    deposits.render(Format::Png).map_err(|e| e.to_string()),
+                ),
+            ],
+            table,
+            members,
+            provenance: Provenance {
+                version: env!("CARGO_PKG_VERSION").into(),
+                git_revision: GIT_REVISION.into(),
+                cpu_level: level.name().into(),
+                settings: vec![
+                    ("solver threads".into(), threads.to_string()),
+                    (
+                        "command".into(),
+                        format!("chuteflow study {} --report", args.study.display()),
+                    ),
+                ],
+                generated: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+            },
+        };
+        std::fs::write(args.out.join("report.html"), render(&input))?;
+    }
     eprintln!(
         "done: {n} members; results and plots in {}",
         args.out.display()

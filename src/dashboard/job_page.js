@@ -8,7 +8,7 @@ import { FieldViewer } from './field_controls.js';
 import { timeSeriesPlots, theoryTable, resultGroups } from './job_results.js';
 import { summaryTable, scenarioSketch } from './scenario_view.js';
 import { jobName, etaText } from './jobs_page.js';
-import { el, fmt, fmtTime, fmtDuration, statusBadge, progressBar, Poller, ACTIVE, shortId, reportError } from './util.js';
+import { el, fmt, fmtTime, fmtDuration, statusBadge, progressBar, Poller, ACTIVE, shortId, reportError, warningsBox } from './util.js';
 
 export async function jobPage(view, { id, config }) {
   const [first, scenarioMap] = await Promise.all([getJSONOr404(`/jobs/${id}`), scenarios([id]).catch(() => ({}))]);
@@ -25,12 +25,13 @@ export async function jobPage(view, { id, config }) {
   const bar = el('div');
   const eta = el('span', { class: 'muted' });
   const message = el('p', { class: 'muted', id: 'job-message' });
+  const warningsLine = el('div', { id: 'job-warnings' });
   const actions = el('span');
   const progressTable = el('tbody');
   view.append(
     el('div', { class: 'page-head' },
       el('h1', { text: name }), badge, bar, eta, el('span', { class: 'spacer' }), actions),
-    el('div', { class: 'muted small mono' }, `job ${id}`), message);
+    el('div', { class: 'muted small mono' }, `job ${id}`), message, warningsLine);
 
   const studyLine = el('p');
   view.append(studyLine);
@@ -70,6 +71,7 @@ export async function jobPage(view, { id, config }) {
     eta.textContent = job.status === 'running' ? `ETA ${etaText(job)}` : etaText(job);
     message.textContent = job.message ? `${job.status === 'failed' ? 'Failed: ' : ''}${job.message}` : '';
     message.classList.toggle('field-error', job.status === 'failed');
+    warningsLine.replaceChildren(warningsBox(job.warnings));
     const rows = [
       ['status', job.status], ['created', fmtTime(job.created)], ['started', fmtTime(job.started)], ['finished', fmtTime(job.finished)],
       ['simulated', `${fmt(job.simulated_time_s)} of ${fmt(job.end_time_s)} s`], ['steps', fmt(job.step)],

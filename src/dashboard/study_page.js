@@ -6,7 +6,7 @@
 import { getJSON, getJSONOr404, del, download, ApiError } from './api.js';
 import { Comparison } from './compare.js';
 import { unavailable, countsText, studyEta } from './studies_page.js';
-import { el, fmt, fmtTime, statusBadge, progressBar, Poller, ACTIVE, shortId, reportError } from './util.js';
+import { el, fmt, fmtTime, statusBadge, warningBadge, warningsBox, progressBar, Poller, ACTIVE, shortId, reportError } from './util.js';
 
 const PLOTS = [
   ['dead-zone-collapse', 'Dead-zone length against the theory'],
@@ -16,6 +16,22 @@ const PLOTS = [
 
 function valuesText(values) {
   return Object.entries(values || {}).map(([p, v]) => `${p.split('/').pop()} = ${fmt(v)}`).join(', ');
+}
+
+// A search study's answer, bracket, members and why it stopped; its question's warnings.
+function searchSummary(study) {
+  const s = study.search;
+  if (!s) return [];
+  const t = s.target || {};
+  const goal = t.at_least !== undefined ? `${t.metric} ≥ ${fmt(t.at_least)}` : `${t.metric} ≤ ${fmt(t.at_most)}`;
+  const answer = !s.done ? 'searching…' : s.found ? `answer: ${s.pointer} = ${fmt(s.answer)}` : 'no value in the range meets the target';
+  const bracket = `bracket [${(s.bracket || []).map((x) => (x === null ? '—' : fmt(x))).join(', ')}]`;
+  const snapped = (s.snapped || []).length ? `, ${s.snapped.length} value(s) not solved (same cells as a member)` : '';
+  return [
+    el('p', { class: 'search-answer' }, el('strong', { text: answer }), ` · ${goal} · ${bracket} · ${s.evaluations} member(s) solved${snapped}`),
+    s.message ? el('p', { class: 'muted small', text: s.message }) : el('span'),
+    warningsBox(study.warnings),
+  ];
 }
 
 export async function studyPage(view, { id, config }) {
@@ -38,13 +54,14 @@ export async function studyPage(view, { id, config }) {
   const membersBody = el('tbody');
   const membersHead = el('thead');
   const countsLine = el('p', { class: 'muted' });
+  const searchBox = el('div', { id: 'search-answer' });
   const resultsBox = el('div', { class: 'table-wrap' }, el('p', { class: 'muted', text: 'Results appear as members finish.' }));
   const plotsBox = el('div', { class: 'study-plots', id: 'study-plots' });
   const metricSelect = el('select', { 'aria-label': 'metric' });
   const paramSelect = el('select', { 'aria-label': 'parameter' });
   const comparison = new Comparison({ grainFreeBelow: config.grain_free_below_m, describe: (m) => `#${m.index}: ${valuesText(m.values)}` });
   view.append(
-    el('div', { class: 'card' }, el('h2', { text: 'Members' }), countsLine, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'members-table' }, membersHead, membersBody))),
+    el('div', { class: 'card' }, el('h2', { text: 'Members' }), countsLine, searchBox, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'members-table' }, membersHead, membersBody))),
     el('div', { class: 'card', id: 'study-results-card' }, el('h2', {}, 'Results ',
       el('button', { type: 'button', class: 'small', onclick: () => download(`/studies/${id}/results`, 'text/csv', `study-${shortId(id)}.csv`).catch(reportError) }, 'CSV')),
       el('p', { class: 'muted small', text: 'Click a column header to sort. Lengths in m, thicknesses in m, times in s (as the API gives them).' }), resultsBox),
@@ -64,6 +81,7 @@ export async function studyPage(view, { id, config }) {
     bar.replaceChildren(p);
     eta.textContent = ACTIVE.has(study.status) ? `ETA ${studyEta(study)}` : studyEta(study);
     countsLine.textContent = countsText(study.counts);
+    searchBox.replaceChildren(...searchSummary(study));
     actions.replaceChildren(el('span', {}, ACTIVE.has(study.status) ? el('button', {
       type: 'button', class: 'danger', onclick: async () => {
         if (!confirm('Dismiss every member of this study?')) return;
@@ -114,6 +132,7 @@ export async function studyPage(view, { id, config }) {
       const raw = v === null || v === undefined ? 'null' : String(v);
       if (cols[k] === 'jobID' && v) return el('td', { 'data-value': raw }, el('a', { href: `#/jobs/${v}`, class: 'mono' }, shortId(v)));
       if (cols[k] === 'status' && v) return el('td', { 'data-value': raw }, statusBadge(v));
+      if (cols[k] === 'warnings') return el('td', { 'data-value': raw }, ...(v ? String(v).split(' ') : []).map((code) => warningBadge({ code })));
       return el('td', { class: 'num', 'data-value': raw, text: fmt(v) });
     })));
     resultsBox.replaceChildren(el('table', { class: 'data', id: 'study-results' }, el('thead', {}, head), el('tbody', {}, body)));

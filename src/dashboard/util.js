@@ -73,6 +73,20 @@ export function fmtTime(iso) {
 
 export const ACTIVE = new Set(['accepted', 'running']);
 
+// A warning of the API (docs/warnings.md) as a badge: its code, the message on hover.
+export function warningBadge(w) {
+  return el('span', { class: 'badge badge-warning', 'data-code': w.code, title: w.message || w.code, text: String(w.code).replace(/_/g, ' ') });
+}
+
+// A list of warnings as badges with their messages below (nothing when there are none).
+export function warningsBox(warnings) {
+  const list = warnings || [];
+  if (!list.length) return el('span');
+  return el('div', { class: 'warnings' },
+    el('div', {}, ...list.map(warningBadge)),
+    el('ul', { class: 'small muted' }, ...list.map((w) => el('li', { text: `${w.code}: ${w.message}` }))));
+}
+
 export function statusBadge(status) {
   return el('span', { class: `badge badge-${status}`, text: status });
 }

@@ -138,14 +138,36 @@ fn padded(xs: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-const PALETTE: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
+/// Okabe & Ito's colour-blind-safe palette (black last: the 1:1 line is grey). Beyond eight
+/// series the colours come from an even walk around the hue circle, so none repeats.
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(213, 94, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(204, 121, 167),
+    RGBColor(240, 228, 66),
+    RGBColor(0, 0, 0),
 ];
+
+/// The colour of series `k` of `n`: the palette's while it lasts, distinct hues beyond.
+fn series_colour(k: usize, n: usize) -> RGBColor {
+    if n <= PALETTE.len() {
+        return PALETTE[k];
+    }
+    let h = k as f64 / n as f64 * 6.0;
+    let x = (1.0 - (h % 2.0 - 1.0).abs()) * 200.0;
+    let (r, g, b) = match h as u32 {
+        0 => (200.0, x, 0.0),
+        1 => (x, 200.0, 0.0),
+        2 => (0.0, 200.0, x),
+        3 => (0.0, x, 200.0),
+        4 => (x, 0.0, 200.0),
+        _ => (200.0, 0.0, x),
+    };
+    RGBColor(r as u8, g as u8, b as u8)
+}
 
 impl Drawing for Chart {
     fn size(&self) -> (u32, u32) {
@@ -184,7 +206,7 @@ impl Drawing for Chart {
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.mix(0.5)));
         }
         for (k, s) in self.series.iter().enumerate() {
-            let colour = PALETTE[k % PALETTE.len()];
+            let colour = series_colour(k, self.series.len());
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()

@@ -7,6 +7,7 @@ pub mod expand;
 pub mod plots;
 pub mod pointer;
 pub mod report;
+pub mod report_html;
 pub mod search;
 
 pub use expand::{Member, Study, StudyLimits, expand};

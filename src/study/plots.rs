@@ -35,7 +35,7 @@ fn number(c: &Cell) -> Option<f64> {
 
 fn label(c: &Cell) -> String {
     match c {
-        Cell::Number(x) => format!("{x}"),
+        Cell::Number(x) => crate::study::report_html::number(*x),
         Cell::Integer(i) => i.to_string(),
         Cell::Text(s) => s.clone(),
         Cell::Empty => "–".into(),
@@ -189,7 +189,10 @@ pub fn deposit_panel(
         .iter()
         .map(|p| {
             let name = p.rsplit('/').next().unwrap_or(p);
-            format!("{name} = {}", values.get(p).unwrap_or(&Value::Null))
+            match values.get(p).and_then(Value::as_f64) {
+                Some(x) => format!("{name} = {}", crate::study::report_html::number(x)),
+                None => format!("{name} = {}", values.get(p).unwrap_or(&Value::Null)),
+            }
         })
         .collect();
     Panel {

@@ -1,0 +1,93 @@
+//! `GET /studies/{studyId}/report`: the study's self-contained, print-ready HTML report
+//! ([`crate::study::report_html`]), partial while it runs.
+
+use axum::extract::{Path, State};
+use axum::http::header;
+use axum::response::{IntoResponse, Response};
+use serde_json::Value;
+
+use super::AppState;
+use super::auth::Caller;
+use super::error::ApiError;
+use super::plots::deposits;
+use super::studies::{find, parameters, table};
+use crate::encodings::plot::{Chart, Format};
+use crate::study::plots;
+use crate::study::report_html::{GIT_REVISION, Provenance, ReportInput, ReportMember, render};
+use crate::study::search::Search;
+
+pub async fn report(
+    State(state): State<AppState>,
+    caller: Caller,
+    Path(id): Path<String>,
+) -> Result<Response, ApiError> {
+    let row = find(&state, &caller, &id).await?;
+    let t = table(&state, &row).await?;
+    let db = state.db();
+    let mut members = Vec::new();
+    for m in db.study_members(&row.id, true).await? {
+        let parse = |s: &Option<String>| s.as_deref().and_then(|s| serde_json::from_str(s).ok());
+        members.push(ReportMember {
+            index: m.job.study_index.unwrap_or(0) as usize,
+            job_id: m.job.id.clone(),
+            status: m.job.status.clone(),
+            values: parse(&m.values_json).unwrap_or(Value::Null),
+            result: parse(&m.result_json),
+            scenario_json: db.job_scenario(m.job.seq).await?,
+        });
+    }
+    let deposits = deposits(&state, &row).await?;
+    let search: Option<Search> = row
+        .search
+        .as_deref()
+        .and_then(|s| serde_json::from_str(s).ok());
+    let config = state.config();
+    let input = ReportInput {
+        name: row.name.clone(),
+        spec: serde_json::from_str(&row.spec).unwrap_or(Value::Null),
+        parameters: parameters(&row),
+        search,
+        members,
+        plots: Vec::new(),
+        provenance: Provenance {
+            version: env!("CARGO_PKG_VERSION").into(),
+            git_revision: GIT_REVISION.into(),
+            cpu_level: state.cpu_level().name().into(),
+            settings: vec![
+                (
+                    "solver threads per job".into(),
+                    state.threads_per_job().to_string(),
+                ),
+                ("workers".into(), config.workers.to_string()),
+                ("study".into(), row.id.clone()),
+                ("study created".into(), row.created.clone()),
+            ],
+            generated: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+        },
+        table: t,
+    };
+    let html = tokio::task::spawn_blocking(move || {
+        let mut input = input;
+        let png = |c: Result<Chart, String>| {
+            c.and_then(|c| c.render(Format::Png).map_err(|e| e.to_string()))
+        };
+        input.plots = vec![
+            (
+                "Dead-zone length against the theory (7.23)".into(),
+                png(plots::dead_zone_collapse(&input.table)),
+            ),
+            (
+                "Vacuum length against the theory (8.8)".into(),
+                png(plots::vacuum(&input.table)),
+            ),
+            (
+                "Deposits of the members".into(),
+                deposits.render(Format::Png).map_err(|e| e.to_string()),
+            ),
+        ];
+        render(&input)
+    })
+    .await
+    .map_err(anyhow::Error::from)?;
+    Ok(([(header::CONTENT_TYPE, "text/html; charset=utf-8")], html).into_response())
+}

@@ -1,0 +1,91 @@
+//! The study report (issue 30): `GET /studies/{id}/report` is one self-contained HTML page
+//! with the question, the table, embedded plots, each member's warnings and convergence, the
+//! theory and the provenance (each member's canonical scenario hash).
+
+mod common;
+
+use std::time::Duration;
+
+use common::{config, small_scenario, spawn, temp_db};
+use serde_json::json;
+use sha2::{Digest, Sha256};
+
+#[tokio::test]
+async fn the_report_is_one_self_contained_page() {
+    let (_dir, db) = temp_db();
+    let app = spawn(config(&db)).await;
+    let mut base = small_scenario();
+    base["numerics"]["convergence_levels"] = json!(2);
+    let study = json!({
+        "name": "report <check>",
+        "base": base,
+        "vary": [{"pointer": "/obstacles/0/width_m", "values": [0.06, 0.09000000000000001]}],
+    });
+    let (code, created) = app.post_json("/studies", &study).await;
+    assert_eq!(code, 201, "{created}");
+    let id = created["studyID"].as_str().unwrap();
+    let start = std::time::Instant::now();
+    loop {
+        let (_, s) = app.get_json(&format!("/studies/{id}")).await;
+        if s["status"] == "successful" {
+            break;
+        }
+        assert!(start.elapsed() < Duration::from_secs(120), "{s}");
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+    let r = app.get(&format!("/studies/{id}/report")).await;
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.headers()["content-type"], "text/html; charset=utf-8");
+    let html = r.text().await.unwrap();
+    for section in [
+        "The question",
+        "Results",
+        "Plots",
+        "Members: warnings and grid convergence",
+        "where it does not apply",
+        "Provenance",
+    ] {
+        assert!(html.contains(section), "no section {section}");
+    }
+    assert!(html.contains("report &lt;check&gt;"), "the name is escaped");
+    assert!(
+        html.contains("<b>/obstacles/0/width_m</b> (m): 0.06, 0.09"),
+        "values without float noise"
+    );
+    assert!(
+        html.matches("data:image/png;base64,").count() >= 2,
+        "embedded plots"
+    );
+    assert!(
+        !html.contains("src=\"http") && !html.contains("href=\"http"),
+        "nothing fetched"
+    );
+    assert!(html.contains("GCI fine"), "the convergence figures");
+    assert!(
+        html.contains("under_resolved_dead_zone"),
+        "the members' warnings"
+    );
+    // Each member's canonical scenario hash: the SHA-256 of its stored scenario.
+    let (_, status) = app.get_json(&format!("/studies/{id}")).await;
+    for m in status["members"].as_array().unwrap() {
+        let job = m["jobID"].as_str().unwrap();
+        assert!(html.contains(job));
+        let (_, scenarios) = app
+            .get_json(&format!("/dashboard/api/scenarios?ids={job}"))
+            .await;
+        let scenario = &scenarios["scenarios"][job];
+        assert!(scenario.is_object(), "{scenarios}");
+        let canonical: chuteflow::scenario::Scenario =
+            serde_json::from_value(scenario.clone()).unwrap();
+        let digest: String = Sha256::digest(serde_json::to_string(&canonical).unwrap())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        assert!(html.contains(&digest), "hash of {job}");
+    }
+    let (code, _) = app
+        .get_json("/studies/00000000-0000-0000-0000-000000000000/report")
+        .await;
+    assert_eq!(code, 404);
+    app.stop().await;
+}
