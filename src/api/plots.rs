@@ -107,6 +107,7 @@ pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMu
     let parameters = super::studies::parameters(row);
     let mut panels = Vec::new();
     let mut grain = 0.0;
+    let mut drained = true;
     let db = state.db();
     for m in members
         .iter()
@@ -122,6 +123,7 @@ pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMu
         };
         let scenario: Scenario = serde_json::from_str(&scenario).map_err(anyhow::Error::from)?;
         grain = scenario.material.material().grain_diameter_m;
+        drained &= scenario.schedule.drain_start_s.is_some();
         let values: Value = m
             .values_json
             .as_deref()
@@ -136,5 +138,5 @@ pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMu
             solid.into_mask()?,
         ));
     }
-    Ok(plots::deposits(&row.name, panels, grain))
+    Ok(plots::deposits(&row.name, panels, grain, drained))
 }

@@ -151,7 +151,11 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         let chart = chart.map_err(anyhow::Error::msg)?;
         write_both(&plots_dir, name, |f| chart.render(f))?;
     }
-    let deposits = plots::deposits(&study.name, panels, grain);
+    let drained = study
+        .members
+        .iter()
+        .all(|m| m.scenario.schedule.drain_start_s.is_some());
+    let deposits = plots::deposits(&study.name, panels, grain, drained);
     write_both(&plots_dir, "deposits", |f| deposits.render(f))?;
     if args.report {
         let members = study

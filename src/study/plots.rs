@@ -207,8 +207,14 @@ pub fn deposit_panel(
 }
 
 /// The members' final thickness side by side on one colour scale (0 to the largest value),
-/// grain-free (thinner than a grain diameter `grain_m`) light grey.
-pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMultiples {
+/// grain-free (thinner than a grain diameter `grain_m`) light grey; a deposit only when every
+/// member drains (`drained`), else the final state.
+pub fn deposits(
+    study_name: &str,
+    panels: Vec<Panel>,
+    grain_m: f64,
+    drained: bool,
+) -> SmallMultiples {
     let max = panels
         .iter()
         .flat_map(|p| p.values.iter().copied())
@@ -216,7 +222,12 @@ pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMult
         .fold(1e-6f32, f32::max);
     SmallMultiples {
         title: format!(
-            "{study_name}: final thickness (the deposit), {} members",
+            "{study_name}: {}, {} members",
+            if drained {
+                "final thickness (the deposit)"
+            } else {
+                "final thickness (the state at the end; no drainage)"
+            },
             panels.len()
         ),
         panels,

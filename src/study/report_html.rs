@@ -128,7 +128,7 @@ fn value_text(v: &Value) -> String {
 fn pointer_unit(pointer: &str) -> &'static str {
     let last = pointer.rsplit('/').next().unwrap_or("");
     match last {
-        _ if last.ends_with("_deg") => "°",
+        _ if last.ends_with("_deg") => "deg",
         _ if last.ends_with("_m_s") => "m/s",
         _ if last.ends_with("_m") => "m",
         _ if last.ends_with("_s") => "s",
@@ -144,7 +144,9 @@ table { border-collapse: collapse; margin: 0.4em 0; font-size: 8.5pt; }
 th, td { border: 1px solid #bbb; padding: 2px 5px; text-align: right; vertical-align: top; }
 th { background: #eee; } td.text, th.text { text-align: left; }
 .muted { color: #666; } .mono { font-family: 'DejaVu Sans Mono', monospace; font-size: 8pt; }
-.badge { display: inline-block; padding: 0 5px; border-radius: 8px; background: #b35900; color: #fff; font-size: 7.5pt; margin: 1px; }
+.badge { display: inline-block; padding: 0 4px; border-radius: 7px; background: #b35900; color: #fff; font-size: 6.5pt; margin: 1px; }
+table.main { width: 100%; } td.codes { max-width: 3.2cm; text-align: left; }
+pre.base { white-space: pre-wrap; word-break: break-all; }
 figure { margin: 0.6em 0; break-inside: avoid; } figure img { max-width: 100%; max-height: 20cm; }
 figcaption { font-size: 9pt; color: #444; }
 .member { break-inside: avoid; margin-bottom: 0.6em; }
@@ -240,8 +242,8 @@ fn question(h: &mut String, r: &ReportInput) {
     if let Some(base) = r.spec.get("base") {
         let _ = writeln!(
             h,
-            "<p>Base scenario (as submitted; every other member takes the paper's supercritical defaults):</p><pre class=\"mono\">{}</pre>",
-            esc(&serde_json::to_string_pretty(base).unwrap_or_default())
+            "<p>Base scenario (as submitted; every other member takes the paper's supercritical defaults):</p><pre class=\"mono base\">{}</pre>",
+            esc(&serde_json::to_string(base).unwrap_or_default())
         );
     }
 }
@@ -274,7 +276,7 @@ fn main_table(h: &mut String, r: &ReportInput) {
             cols.push((k, label.into(), unit.into()));
         }
     }
-    h.push_str("<h2>Results</h2>\n<p class=\"muted\">Steady values (just before drainage, or at the end) beside the paper's theory; ratios simulated / theory. Every column is in the CSV (<span class=\"mono\">/results</span>).</p>\n<table><thead><tr>");
+    h.push_str("<h2>Results</h2>\n<p class=\"muted\">Steady values (just before drainage, or at the end) beside the paper's theory; ratios simulated / theory. Every column is in the CSV (<span class=\"mono\">/results</span>).</p>\n<table class=\"main\"><thead><tr>");
     for (_, label, unit) in &cols {
         let unit = if unit.is_empty() {
             String::new()
@@ -290,7 +292,7 @@ fn main_table(h: &mut String, r: &ReportInput) {
             let c = &row[*k];
             if label == "warnings" {
                 let codes = cell_text(c);
-                h.push_str("<td class=\"text\">");
+                h.push_str("<td class=\"codes\">");
                 for code in codes.split(' ').filter(|c| *c != "—" && !c.is_empty()) {
                     let _ = write!(h, "<span class=\"badge\">{}</span>", esc(code));
                 }
