@@ -388,7 +388,6 @@ impl<R: Real> RunOf<R> {
     fn warnings(&self, theory: &theory::Predictions) -> Vec<Warning> {
         let s = &self.scenario;
         let steady = self.state.steady.as_ref();
-        let mut w = warnings::of_flow(warnings::of_scenario(s, theory), s, steady);
         let t = self.solver.time_s();
         let steady_time_s = s.schedule.drain_start_s.map_or(t, |d| d.min(t));
         let before: Vec<&Sample> = self
@@ -397,6 +396,12 @@ impl<R: Real> RunOf<R> {
             .iter()
             .filter(|x| x.time_s <= steady_time_s + 1e-9)
             .collect();
+        // More than the precursor film trickling out: a share of what came in.
+        let reached_outflow = before
+            .last()
+            .is_some_and(|x| x.outflow_m3 > 0.01 * x.inflow_m3);
+        let scenario_warnings = warnings::of_scenario(s, theory);
+        let mut w = warnings::of_flow(scenario_warnings, s, steady, reached_outflow);
         let (h0, u0, _) = s.inflow_state();
         let input = match before.as_slice() {
             [.., a, b] => Some(warnings::SteadinessInput {

@@ -200,15 +200,21 @@ fn open_vacuum(message: String, values: &[(&str, f64)]) -> Warning {
 }
 
 /// The scenario warnings revised by the measured steady flow: a measured open vacuum
-/// replaces the predicted one, a vacuum that closed drops it.
+/// replaces the predicted one, a vacuum that closed drops it. Before the flow has reached
+/// the outflow (`reached_outflow`) a vacuum open to the end is only the flow not there yet:
+/// the prediction stands.
 pub fn of_flow(
     mut w: Vec<Warning>,
     s: &Scenario,
     steady: Option<&FlowDiagnostics>,
+    reached_outflow: bool,
 ) -> Vec<Warning> {
     let Some(closed) = steady.and_then(|f| f.vacuum_closed) else {
         return w;
     };
+    if !closed && !reached_outflow {
+        return w;
+    }
     w.retain(|x| x.code != Code::OpenVacuum);
     if !closed {
         w.push(open_vacuum(

@@ -65,7 +65,7 @@ pub fn scenario_hash(json: &str) -> String {
 
 /// The columns of the report's main table, with their labels and units, in order (those
 /// the table has).
-const MAIN_COLUMNS: [(&str, &str, &str); 13] = [
+const MAIN_COLUMNS: [(&str, &str, &str); 11] = [
     ("dead_zone_length_m", "dead zone L", "m"),
     ("theory_dead_zone_length_m", "theory (7.23)", "m"),
     ("dead_zone_ratio", "ratio", "–"),
@@ -76,8 +76,6 @@ const MAIN_COLUMNS: [(&str, &str, &str); 13] = [
     ("stagnation_thickness_m", "stagnation h", "m"),
     ("theory_stagnation_thickness_m", "theory (7.16)", "m"),
     ("force_x_n", "force F_x", "N"),
-    ("froude", "Fr", "–"),
-    ("inflow_thickness_m", "inflow h0", "m"),
     ("warnings", "warnings", ""),
 ];
 
@@ -145,7 +143,8 @@ th, td { border: 1px solid #bbb; padding: 2px 5px; text-align: right; vertical-a
 th { background: #eee; } td.text, th.text { text-align: left; }
 .muted { color: #666; } .mono { font-family: 'DejaVu Sans Mono', monospace; font-size: 8pt; }
 .badge { display: inline-block; padding: 0 4px; border-radius: 7px; background: #b35900; color: #fff; font-size: 6.5pt; margin: 1px; }
-table.main { width: 100%; } td.codes { max-width: 3.2cm; text-align: left; }
+table.main { width: 100%; } td.codes { max-width: 3cm; text-align: left; }
+td.codes .badge { white-space: normal; overflow-wrap: anywhere; }
 pre.base { white-space: pre-wrap; word-break: break-all; }
 figure { margin: 0.6em 0; break-inside: avoid; } figure img { max-width: 100%; max-height: 20cm; }
 figcaption { font-size: 9pt; color: #444; }
@@ -160,7 +159,7 @@ pub fn render(r: &ReportInput) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name} — chuteflow study report</title><style>{STYLE}</style></head><body>\n<h1>{name}</h1>\n<p class=\"muted\">chuteflow study report · generated {gen} · chuteflow {ver} ({rev})</p>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><link rel=\"icon\" href=\"data:,\"><title>{name} — chuteflow study report</title><style>{STYLE}</style></head><body>\n<h1>{name}</h1>\n<p class=\"muted\">chuteflow study report · generated {gen} · chuteflow {ver} ({rev})</p>\n",
         name = esc(&r.name),
         gen = esc(&r.provenance.generated),
         ver = esc(&r.provenance.version),
@@ -186,9 +185,9 @@ fn question(h: &mut String, r: &ReportInput) {
             _ => t.metric.clone(),
         };
         let unit = pointer_unit(&s.pointer);
-        let _ = write!(
+        let _ = writeln!(
             h,
-            "<p>The smallest <b>{p}</b> ({unit}) in [{lo}, {hi}] for which <b>{goal}</b>, to within {tol} {unit}, by bisection.</p>\n",
+            "<p>The smallest <b>{p}</b> ({unit}) in [{lo}, {hi}] for which <b>{goal}</b>, to within {tol} {unit}, by bisection.</p>",
             p = esc(&s.pointer),
             lo = number(s.range[0]),
             hi = number(s.range[1]),
@@ -205,9 +204,9 @@ fn question(h: &mut String, r: &ReportInput) {
             .iter()
             .map(|b| b.map_or("—".into(), number))
             .collect();
-        let _ = write!(
+        let _ = writeln!(
             h,
-            "<p><b>Answer: {}</b> · bracket [{}] · {} member(s) solved, {} value(s) not solved (same cells as a member)<br><span class=\"muted\">{}</span></p>\n",
+            "<p><b>Answer: {}</b> · bracket [{}] · {} member(s) solved, {} value(s) not solved (same cells as a member)<br><span class=\"muted\">{}</span></p>",
             esc(&answer),
             bracket.join(", "),
             s.evaluations,

@@ -54,8 +54,10 @@ fn a_coarse_short_domain_warns() {
 
 #[test]
 fn thin_inflow_and_small_obstacles_warn() {
-    let mut s = Scenario::default();
-    s.inflow = crate::scenario::InflowSpec::Thickness { thickness_m: 1e-3 };
+    let mut s = Scenario {
+        inflow: crate::scenario::InflowSpec::Thickness { thickness_m: 1e-3 },
+        ..Default::default()
+    };
     if let Obstacle::Rectangle { width_m, .. } = &mut s.obstacles[0] {
         *width_m = 1e-3;
     }
