@@ -144,7 +144,7 @@ th { background: #eee; } td.text, th.text { text-align: left; }
 .muted { color: #666; } .mono { font-family: 'DejaVu Sans Mono', monospace; font-size: 8pt; }
 .badge { display: inline-block; padding: 0 4px; border-radius: 7px; background: #b35900; color: #fff; font-size: 6.5pt; margin: 1px; }
 table.main { width: 100%; } td.codes { max-width: 3cm; text-align: left; }
-td.codes .badge { white-space: normal; overflow-wrap: anywhere; }
+td.codes .badge { white-space: normal; }
 pre.base { white-space: pre-wrap; word-break: break-all; }
 figure { margin: 0.6em 0; break-inside: avoid; } figure img { max-width: 100%; max-height: 20cm; }
 figcaption { font-size: 9pt; color: #444; }
@@ -293,7 +293,8 @@ fn main_table(h: &mut String, r: &ReportInput) {
                 let codes = cell_text(c);
                 h.push_str("<td class=\"codes\">");
                 for code in codes.split(' ').filter(|c| *c != "—" && !c.is_empty()) {
-                    let _ = write!(h, "<span class=\"badge\">{}</span>", esc(code));
+                    let words = code.replace('_', " ");
+                    let _ = write!(h, "<span class=\"badge\">{}</span>", esc(&words));
                 }
                 h.push_str("</td>");
             } else {
