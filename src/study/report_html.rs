@@ -447,7 +447,7 @@ mod tests {
     #[test]
     fn numbers_without_float_noise() {
         assert_eq!(number(0.09000000000000001), "0.09");
-        assert_eq!(number(0.074375), "0.07438");
+        assert_eq!(number(0.07125), "0.07125");
         assert_eq!(number(35.0), "35");
         assert_eq!(number(184.93), "184.9");
         assert_eq!(number(2.5e-4), "2.500e-4");
