@@ -214,6 +214,7 @@ paths:
           description: "RFC 7240 preferences; `respond-async` is acknowledged with `Preference-Applied`, others are ignored."
           required: false
           schema: { type: string }
+        - $ref: "#/components/parameters/strict"
       requestBody:
         required: true
         content:
@@ -255,7 +256,9 @@ paths:
     post:
       tags: [processes]
       operationId: validateScenario
-      summary: Dry run; derived inflow, theory predictions, resolution and a cost estimate
+      summary: Dry run; derived inflow, theory predictions, resolution, warnings and a cost estimate
+      parameters:
+        - $ref: "#/components/parameters/strict"
       requestBody:
         required: true
         content:
@@ -691,7 +694,8 @@ paths:
         One row per member: index, job id, status, the varied values (columns named by their
         pointers), the steady and deposit metrics beside the paper's predictions (7.16),
         (7.23), (8.8) and the simulated/theory ratios, the (7.23) length in cells
-        (`dead_zone_cells`), the wall time. JSON (columns + rows)
+        (`dead_zone_cells`), the wall time, `warnings` (the codes of the member's warnings,
+        space-separated; docs/warnings.md) and `reused`. JSON (columns + rows)
         or CSV (`Accept: text/csv`).
       responses:
         "200":
@@ -703,6 +707,28 @@ paths:
               schema: { type: string }
         "404": { $ref: "#/components/responses/NoSuchStudy" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
+        default: { $ref: "#/components/responses/Problem" }
+  /studies/{studyId}/report:
+    parameters:
+      - $ref: "#/components/parameters/studyId"
+    get:
+      tags: [studies]
+      operationId: getStudyReport
+      summary: The study's report, a self-contained print-ready HTML page
+      description: |
+        The question (base scenario, varied parameters or the search's target and answer),
+        the results table with units, the plots (embedded PNGs), each member's warnings and
+        grid-convergence figures, the theory compared with and where it does not apply, and
+        the provenance that reproduces it (version, git revision, CPU level, settings, each
+        member's canonical scenario SHA-256). Nothing is fetched from elsewhere; it prints to
+        PDF from a browser with a page break before each section. Partial while the study runs.
+      responses:
+        "200":
+          description: The report.
+          content:
+            text/html:
+              schema: { type: string }
+        "404": { $ref: "#/components/responses/NoSuchStudy" }
         default: { $ref: "#/components/responses/Problem" }
   /studies/{studyId}/plots/{name}:
     parameters:
@@ -755,6 +781,19 @@ paths:
             text/html:
               schema: { type: string }
         "304": { description: Not modified (the `If-None-Match` ETag matches). }
+        default: { $ref: "#/components/responses/Problem" }
+  /dashboard/:
+    get:
+      tags: [dashboard]
+      operationId: getDashboardSlash
+      summary: A permanent redirect to /dashboard
+      responses:
+        "308":
+          description: To `/dashboard`.
+          headers:
+            Location:
+              required: true
+              schema: { type: string, enum: [/dashboard] }
         default: { $ref: "#/components/responses/Problem" }
   /dashboard/{asset}:
     parameters:
@@ -839,6 +878,16 @@ components:
         Required for creating and dismissing when the server has CHUTEFLOW_TOKEN set; with
         CHUTEFLOW_TOKENS_FILE required on every route but the open ones (a client's token).
   parameters:
+    strict:
+      name: strict
+      in: query
+      required: false
+      description: |
+        Refuse a valid scenario for its warnings (docs/warnings.md) with `422` problem+json of
+        type `urn:chuteflow:problem:strict-warnings`: `true` for any warning, a comma-separated
+        list of codes for those only (`under_resolved_dead_zone,thin_inflow`), `false` (the
+        default) for none. An unknown code is a `400`.
+      schema: { type: string, pattern: "^(true|false|[a-z_]+(,[a-z_]+)*)$" }
     jobId:
       name: jobId
       in: path
@@ -1016,7 +1065,9 @@ components:
     InvalidScenario:
       description: |
         The execute request is invalid: the scenario is invalid or exceeds this server's
-        limits (cells, snapshots; type `urn:chuteflow:problem:invalid-scenario`), or its
+        limits (cells, snapshots; type `urn:chuteflow:problem:invalid-scenario`), has warnings
+        that `?strict=` refuses (type `urn:chuteflow:problem:strict-warnings`, each error's
+        reason starting with the warning's code), or its
         `outputs`, `response` or `subscriber` are (type `urn:chuteflow:problem:invalid-request`,
         e.g. a callback host not on CHUTEFLOW_CALLBACK_HOSTS). `errors` names every problem by
         its JSON pointer in the request body (`/inputs/...`, `/subscriber/successUri`, ...).
@@ -1281,6 +1332,10 @@ components:
         eta_s: { type: number, nullable: true, description: "Estimated wall-clock seconds to the end." }
         cell_steps_per_s: { type: number, nullable: true, description: "Solver throughput." }
         resumed_from_s: { type: number, nullable: true, description: "Simulated time of the checkpoint the job was last resumed from after a restart." }
+        warnings:
+          type: array
+          description: "The job's warnings: its scenario's until it has a result, then the result's (docs/warnings.md). In the job's own status document and the execute response; not in job lists."
+          items: { $ref: "#/components/schemas/Warning" }
         owner: { type: string, nullable: true, description: "The client that submitted the job (its name in CHUTEFLOW_TOKENS_FILE); null when no named client did." }
         worker:
           type: string
@@ -1333,7 +1388,13 @@ components:
             Finds the smallest value of the numeric member `pointer` in `range` whose member job
             meets `target` (the metric assumed monotone in the parameter), by bisection until
             the bracket is no wider than `tolerance`. Each evaluation is a member job; the first
-            two are the ends of the range. At most 2 + ⌈log₂((hi − lo) / tolerance)⌉
+            two are the ends of the range. A vacuum that does not close inside the domain counts
+            as longer than the domain (it meets any `at_least` target on `vacuum_length_m`).
+            For an obstacle member (`/obstacles/k/width_m`, ...) and a metric measured on the
+            grid alone, a midpoint whose obstacle covers the same cells as an end of the
+            bracket is not solved: it counts with that end's metric (`snapped`), and the search
+            stops when the bracket is within one cell of the obstacle's geometry and says so.
+            At most 2 + ⌈log₂((hi − lo) / tolerance)⌉
             evaluations, which must not exceed the server's member limit.
           additionalProperties: false
           required: [pointer, range, target, tolerance]
@@ -1416,6 +1477,14 @@ components:
                 does (null where there is none); the range before its ends are evaluated.
             evaluations: { type: integer, minimum: 0, description: "Members evaluated so far." }
             message: { type: string, nullable: true, description: "Why the search ended." }
+            snapped:
+              type: array
+              description: "Values not solved, `[value, the member's value whose cells its obstacle covers]`; they count with that member's metric."
+              items: { type: array, minItems: 2, maxItems: 2, items: { type: number } }
+        warnings:
+          type: array
+          description: "For a search study: the warnings of its question (`search_tolerance_finer_than_cell`); each member's are in its result and the table's `warnings` column."
+          items: { $ref: "#/components/schemas/Warning" }
         links: { $ref: "#/components/schemas/Links" }
     StudyList:
       type: object
@@ -1427,9 +1496,13 @@ components:
         links: { $ref: "#/components/schemas/Links" }
     StudyValidation:
       type: object
-      required: [valid, name, parameters, members, values, cost]
+      required: [valid, warnings, name, parameters, members, values, cost]
       properties:
         valid: { type: boolean }
+        warnings:
+          type: array
+          description: The question's warnings (a search's `search_tolerance_finer_than_cell`); each member's come with its result.
+          items: { $ref: "#/components/schemas/Warning" }
         name: { type: string }
         parameters: { type: array, items: { type: string } }
         members: { type: integer, minimum: 1 }
@@ -1771,7 +1844,7 @@ components:
     Schedule:
       type: object
       additionalProperties: false
-      default: { end_time_s: 60.0, drain_start_s: 45.0, drain_duration_s: 0.5, snapshot_interval_s: 5.0, stop_when_static: false }
+      default: { end_time_s: 60.0, drain_start_s: 45.0, drain_duration_s: 0.5, snapshot_interval_s: 5.0, stop_when_static: false, peaks_from_s: null }
       properties:
         end_time_s: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 10000, default: 60.0, description: "Simulated end time (s)." }
         drain_start_s:
@@ -1788,12 +1861,47 @@ components:
           default: 5.0
           description: Interval between stored snapshots and time-series samples (s); end_time_s / snapshot_interval_s + 1 is limited by CHUTEFLOW_MAX_SNAPSHOTS.
         stop_when_static: { type: boolean, default: false, description: "After drainage, end the run once all material is static." }
+        peaks_from_s:
+          type: number
+          minimum: 0
+          nullable: true
+          default: null
+          description: >-
+            From when the peak fields, peak forces and run-up count (s), before end_time_s. null:
+            0 for a precursor start; for a uniform start once the initial layer has passed the
+            last obstacle, 1.5 (length_m − the obstacles' largest x) / u0. The result's `peaks`
+            group says which.
+    PeaksWindow:
+      type: object
+      required: [from_s, rule]
+      description: From when a run's peak fields, peak forces and run-up count, and why.
+      properties:
+        from_s: { type: number, minimum: 0, description: "Peaks count from this time (s) to the end." }
+        rule: { type: string, description: "schedule.peaks_from_s, or the default for the start." }
+    Warning:
+      type: object
+      required: [code, message, pointer, values]
+      description: "A weak result (docs/warnings.md): a stable code, a message, the JSON pointer of the scenario member to change, and the numbers behind it (SI units in their names)."
+      properties:
+        code:
+          type: string
+          enum: [under_resolved_dead_zone, under_resolved_vacuum, thin_inflow, open_vacuum, high_gci, obstacle_finer_than_cell, search_tolerance_finer_than_cell, not_steady]
+        message: { type: string }
+        pointer: { type: string }
+        values:
+          type: object
+          additionalProperties: { type: number, nullable: true }
     Initial:
       type: object
       additionalProperties: false
       required: [type]
       default: { type: precursor }
-      description: Precursor layer only (the paper), or the domain filled with the uniform inflow.
+      description: >-
+        `precursor` (the default, the paper's start): a thin static film, the flow arrives from
+        the inflow. `uniform_flow`: the whole strip holds the uniform inflow at t = 0, the lee of
+        the obstacles too, so the vacuum and the dead zone start filled with moving material and
+        a thin static layer stays behind the block; steady sooner, and the peak fields count only
+        from `schedule.peaks_from_s`.
       properties:
         type: { type: string, enum: [precursor, uniform_flow] }
     Numerics:
@@ -1926,9 +2034,14 @@ components:
         relative_cost: { type: number, description: "Cell-steps over the fine grid's: 1/8 (1/64) when CFL-limited, 1/4 (1/16) under a binding cap." }
     ValidationReport:
       type: object
-      required: [valid, scenario, inflow, theory, resolution, cost]
+      required: [valid, warnings, peaks, scenario, inflow, theory, resolution, cost]
       properties:
         valid: { type: boolean, enum: [true] }
+        warnings:
+          type: array
+          description: Where the result will be weak (docs/warnings.md); empty when nothing is.
+          items: { $ref: "#/components/schemas/Warning" }
+        peaks: { $ref: "#/components/schemas/PeaksWindow" }
         scenario: { $ref: "#/components/schemas/Scenario" }
         inflow: { $ref: "#/components/schemas/InflowState" }
         theory: { $ref: "#/components/schemas/Theory" }
@@ -2023,6 +2136,14 @@ components:
             threads: { type: integer }
         convergence:
           $ref: "#/components/schemas/Convergence"
+        peaks:
+          description: From when the peak fields count; absent in results stored before it (from 0).
+          allOf:
+            - $ref: "#/components/schemas/PeaksWindow"
+        warnings:
+          type: array
+          description: Where the numbers are weak (docs/warnings.md); empty when nothing is.
+          items: { $ref: "#/components/schemas/Warning" }
         storage:
           type: object
           description: What storing snapshots and checkpoints cost the last attempt of the run.

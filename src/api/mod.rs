@@ -26,6 +26,7 @@ mod request;
 mod results;
 mod streamed;
 mod studies;
+mod study_report;
 mod whole_fields;
 
 pub use auth::{Access, AccessError};
@@ -171,7 +172,9 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
         route!(DELETE "/studies/{studyId}" => studies::dismiss),
         route!(GET "/studies/{studyId}/results" => studies::results),
         route!(GET "/studies/{studyId}/plots/{name}" => plots::plot),
+        route!(GET "/studies/{studyId}/report" => study_report::report),
         route!(GET "/dashboard" => dashboard::index),
+        route!(GET "/dashboard/" => dashboard::to_index),
         route!(GET "/dashboard/{asset}" => dashboard::asset),
         route!(GET "/dashboard/api/config" => dashboard::config),
         route!(GET "/dashboard/api/scenarios" => dashboard::scenarios),
@@ -183,7 +186,7 @@ pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
 /// the landing page, conformance, health and the process description: the API definition
 /// in its other forms, the process list and the dashboard's static files and settings
 /// (which it needs to ask for a token at all).
-const OPEN_ROUTES: [&str; 11] = [
+const OPEN_ROUTES: [&str; 12] = [
     "/",
     "/conformance",
     "/openapi.yaml",
@@ -193,13 +196,15 @@ const OPEN_ROUTES: [&str; 11] = [
     "/processes",
     "/processes/{processId}",
     "/dashboard",
+    "/dashboard/",
     "/dashboard/{asset}",
     "/dashboard/api/config",
 ];
 
-/// Routes that choose among several media types themselves; every other one answers only
-/// JSON (406 to an `Accept` without it).
-const NEGOTIATED: [&str; 8] = [
+/// Routes that choose among several media types themselves, or answer HTML, scripts and
+/// styles (the dashboard, the study report); every other one answers only JSON (406 to an
+/// `Accept` without it).
+const NEGOTIATED: [&str; 12] = [
     "/openapi.yaml",
     "/metrics",
     "/jobs/{jobId}/timeseries",
@@ -208,6 +213,10 @@ const NEGOTIATED: [&str; 8] = [
     "/jobs/{jobId}/snapshots/{index}/{field}",
     "/studies/{studyId}/results",
     "/studies/{studyId}/plots/{name}",
+    "/studies/{studyId}/report",
+    "/dashboard",
+    "/dashboard/",
+    "/dashboard/{asset}",
 ];
 
 /// `(METHOD, path)` of every route, for checking against the OpenAPI document.

@@ -102,11 +102,12 @@ pub async fn plot(
 }
 
 /// The first successful members' deposit thickness on one colour scale.
-async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
+pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
     let members = state.db().study_members(&row.id, false).await?;
     let parameters = super::studies::parameters(row);
     let mut panels = Vec::new();
     let mut grain = 0.0;
+    let mut drained = true;
     let db = state.db();
     for m in members
         .iter()
@@ -122,6 +123,7 @@ async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, Ap
         };
         let scenario: Scenario = serde_json::from_str(&scenario).map_err(anyhow::Error::from)?;
         grain = scenario.material.material().grain_diameter_m;
+        drained &= scenario.schedule.drain_start_s.is_some();
         let values: Value = m
             .values_json
             .as_deref()
@@ -136,5 +138,5 @@ async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, Ap
             solid.into_mask()?,
         ));
     }
-    Ok(plots::deposits(&row.name, panels, grain))
+    Ok(plots::deposits(&row.name, panels, grain, drained))
 }

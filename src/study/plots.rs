@@ -35,7 +35,7 @@ fn number(c: &Cell) -> Option<f64> {
 
 fn label(c: &Cell) -> String {
     match c {
-        Cell::Number(x) => format!("{x}"),
+        Cell::Number(x) => crate::study::report_html::number(*x),
         Cell::Integer(i) => i.to_string(),
         Cell::Text(s) => s.clone(),
         Cell::Empty => "–".into(),
@@ -189,7 +189,10 @@ pub fn deposit_panel(
         .iter()
         .map(|p| {
             let name = p.rsplit('/').next().unwrap_or(p);
-            format!("{name} = {}", values.get(p).unwrap_or(&Value::Null))
+            match values.get(p).and_then(Value::as_f64) {
+                Some(x) => format!("{name} = {}", crate::study::report_html::number(x)),
+                None => format!("{name} = {}", values.get(p).unwrap_or(&Value::Null)),
+            }
         })
         .collect();
     Panel {
@@ -204,8 +207,14 @@ pub fn deposit_panel(
 }
 
 /// The members' final thickness side by side on one colour scale (0 to the largest value),
-/// grain-free (thinner than a grain diameter `grain_m`) light grey.
-pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMultiples {
+/// grain-free (thinner than a grain diameter `grain_m`) light grey; a deposit only when every
+/// member drains (`drained`), else the final state.
+pub fn deposits(
+    study_name: &str,
+    panels: Vec<Panel>,
+    grain_m: f64,
+    drained: bool,
+) -> SmallMultiples {
     let max = panels
         .iter()
         .flat_map(|p| p.values.iter().copied())
@@ -213,7 +222,12 @@ pub fn deposits(study_name: &str, panels: Vec<Panel>, grain_m: f64) -> SmallMult
         .fold(1e-6f32, f32::max);
     SmallMultiples {
         title: format!(
-            "{study_name}: final thickness (the deposit), {} members",
+            "{study_name}: {}, {} members",
+            if drained {
+                "final thickness (the deposit)"
+            } else {
+                "final thickness (the state at the end; no drainage)"
+            },
             panels.len()
         ),
         panels,

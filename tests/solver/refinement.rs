@@ -4,7 +4,7 @@
 //! coarse–fine face stays exactly static; a 1-D dam break (Ritter) through a patch is no
 //! worse than the uniform coarse grid and close to the uniform fine grid there.
 
-mod solver_common;
+use crate::solver_common;
 
 use chuteflow::solver::config::{CellRect, EndBoundary, InitialState, SolverConfig};
 use chuteflow::solver::{Real, Solver};
