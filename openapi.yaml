@@ -887,7 +887,9 @@ components:
         type `urn:chuteflow:problem:strict-warnings`: `true` for any warning, a comma-separated
         list of codes for those only (`under_resolved_dead_zone,thin_inflow`), `false` (the
         default) for none. An unknown code is a `400`.
-      schema: { type: string, pattern: "^(true|false|[a-z_]+(,[a-z_]+)*)$" }
+      schema:
+        type: string
+        pattern: "^(true|false|(under_resolved_dead_zone|under_resolved_vacuum|thin_inflow|open_vacuum|high_gci|obstacle_finer_than_cell|search_tolerance_finer_than_cell|not_steady)(,(under_resolved_dead_zone|under_resolved_vacuum|thin_inflow|open_vacuum|high_gci|obstacle_finer_than_cell|search_tolerance_finer_than_cell|not_steady))*)$"
     jobId:
       name: jobId
       in: path

@@ -75,6 +75,17 @@ def request(base, method, path, body=None):
 
 
 def scenario(kind, i):
+    if kind == "tiny":
+        # 48 x 16 cells, 0.05 s simulated: a few milliseconds of solving, so the claim and
+        # the completion's writes dominate (the claim latency under competing workers).
+        return {
+            "name": f"bench tiny {i}",
+            "domain": {"length_m": 0.6, "width_m": 0.2, "cells_x": 48, "cells_y": 16},
+            "obstacles": [{"type": "rectangle", "front_x_m": 0.2, "center_y_m": 0.0,
+                           "length_m": 0.03, "width_m": 0.08}],
+            "schedule": {"end_time_s": 0.05 + 0.0001 * i, "drain_start_s": None,
+                         "snapshot_interval_s": 0.05},
+        }
     if kind == "small":
         # 96 x 32 cells, 1 s simulated: about half a second on one thread.
         return {
@@ -108,7 +119,7 @@ def main():
     p.add_argument("--database", required=True, help="postgres:// URL of a server (a role that may create databases)")
     p.add_argument("--binary", default="target/release/chuteflow")
     p.add_argument("--workers", type=int, default=1)
-    p.add_argument("--kind", choices=["small", "paper"], default="small")
+    p.add_argument("--kind", choices=["tiny", "small", "paper"], default="small")
     p.add_argument("--jobs", type=int, default=20)
     p.add_argument("--timeout", type=float, default=1800)
     args = p.parse_args()

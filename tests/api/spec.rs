@@ -186,3 +186,20 @@ fn custom_material_bounds_match_the_validation() {
         "{description}"
     );
 }
+
+/// `?strict=`'s pattern in openapi.yaml names exactly the warning codes the server knows, so
+/// a value the document calls valid is never refused as an unknown code.
+#[test]
+fn the_strict_pattern_lists_every_warning_code() {
+    use chuteflow::scenario::warnings::Code;
+    let doc = spec();
+    let pattern = doc["components"]["parameters"]["strict"]["schema"]["pattern"]
+        .as_str()
+        .expect("the strict parameter's pattern");
+    let listed: std::collections::BTreeSet<&str> = pattern
+        .split(['(', ')', '|', ',', '^', '$', '*'])
+        .filter(|w| !w.is_empty() && *w != "true" && *w != "false")
+        .collect();
+    let known: std::collections::BTreeSet<&str> = Code::ALL.iter().map(|c| c.as_str()).collect();
+    assert_eq!(listed, known, "{pattern}");
+}
