@@ -47,20 +47,7 @@ pub(super) async fn download(
         [NPY, RAW, TIFF].contains(&media),
         "only NPY, raw f32 and GeoTIFF stream from storage"
     );
-    let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
-    let stored = state
-        .db()
-        .field_stream(seq, kind, field)
-        .await?
-        .ok_or_else(gone)?;
-    let (rows, cols) = (stored.rows as usize, stored.cols as usize);
-    if stored.raw_len != 4 * (rows * cols) as u64 {
-        return Err(anyhow::anyhow!(
-            "stored field has {} bytes, expected 4 × {rows} × {cols}",
-            stored.raw_len
-        )
-        .into());
-    }
+    let (stored, rows, cols) = stored_f32(state, seq, kind, field).await?;
     let scenario = stored_scenario(state, seq).await?;
     let header = match media {
         NPY => Bytes::from(encodings::npy_f32_preamble(rows, cols)),
@@ -120,4 +107,29 @@ pub(super) async fn ascii(
     let body = futures_util::stream::once(async move { Ok(header) }).chain(pieces);
     EncodedField::described(ASC, grid.rows, grid.cols, &scenario)
         .respond(Body::from_stream(body), name)
+}
+
+/// A stored f32 field as a stream, with its (rows, cols): 404 when it is gone, an internal
+/// error when its length is not 4 bytes a cell.
+pub(super) async fn stored_f32(
+    state: &AppState,
+    seq: i64,
+    kind: BlobKind,
+    field: &str,
+) -> Result<(crate::storage::FieldStream, usize, usize), ApiError> {
+    let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
+    let stored = state
+        .db()
+        .field_stream(seq, kind, field)
+        .await?
+        .ok_or_else(gone)?;
+    let (rows, cols) = (stored.rows as usize, stored.cols as usize);
+    if stored.raw_len != 4 * (rows * cols) as u64 {
+        return Err(anyhow::anyhow!(
+            "stored field has {} bytes, expected 4 × {rows} × {cols}",
+            stored.raw_len
+        )
+        .into());
+    }
+    Ok((stored, rows, cols))
 }

@@ -101,20 +101,7 @@ async fn decode(
     kind: BlobKind,
     field: &str,
 ) -> Result<(Vec<f32>, Grid), ApiError> {
-    let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
-    let stored = state
-        .db()
-        .field_stream(seq, kind, field)
-        .await?
-        .ok_or_else(gone)?;
-    let (rows, cols) = (stored.rows as usize, stored.cols as usize);
-    if stored.raw_len != 4 * (rows * cols) as u64 {
-        return Err(anyhow::anyhow!(
-            "stored field has {} bytes, expected 4 × {rows} × {cols}",
-            stored.raw_len
-        )
-        .into());
-    }
+    let (stored, rows, cols) = super::streamed::stored_f32(state, seq, kind, field).await?;
     let scenario = super::streamed::stored_scenario(state, seq).await?;
     let d = &scenario.domain;
     let grid = Grid::of_domain(rows, cols, d.length_m, d.width_m);

@@ -34,7 +34,7 @@ mod studies;
 mod tests;
 mod workers;
 
-pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob};
+pub use blobs::{BlobKind, FIELD_NAMES, FieldBlob, FieldStream};
 pub use executions::PendingNotification;
 pub use fence::Lease;
 pub use jobs::{Completion, JobFilter, NewJob};
