@@ -6,7 +6,7 @@ process asynchronously asking for a results document, polls the job to `successf
 fetches every declared output through the client, dismisses a second job and reads the
 job list filtered by processID. Any error or unexpected answer exits non-zero; CI
 (.ci/run) runs it against the live server. The part between the README markers is the
-README's "Using a standard client" snippet (a test checks that they agree).
+"Using a standard client" snippet of docs/api.md (a test checks that they agree).
 
 OWSLib 0.35 has methods for the landing page, the API definition, conformance, the
 process list and description and execution; jobs, results and dismissal go through its

@@ -383,7 +383,7 @@ fn execute_inputs_are_the_scenario_members() {
     }
 }
 
-/// The README's OWSLib snippet is the part of `scripts/owslib_client.py` that CI runs.
+/// The OWSLib snippet of `docs/api.md` is the part of `scripts/owslib_client.py` that CI runs.
 #[test]
 fn the_readme_shows_the_owslib_snippet_that_ci_runs() {
     let script = include_str!("../../scripts/owslib_client.py");
@@ -398,9 +398,9 @@ fn the_readme_shows_the_owslib_snippet_that_ci_runs() {
         .lines()
         .map(|l| format!("{}\n", l.strip_prefix("    ").unwrap_or(l)))
         .collect();
-    let readme = include_str!("../../README.md");
+    let api_doc = include_str!("../../docs/api.md");
     assert!(
-        readme.contains(&format!("```python\n{snippet}```")),
-        "README.md lacks the snippet of scripts/owslib_client.py:\n{snippet}"
+        api_doc.contains(&format!("```python\n{snippet}```")),
+        "docs/api.md lacks the snippet of scripts/owslib_client.py:\n{snippet}"
     );
 }
