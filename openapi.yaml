@@ -1650,8 +1650,9 @@ components:
     Subscriber:
       type: object
       description: |
-        Callback URLs (plain `http://`, to hosts on the server's CHUTEFLOW_CALLBACK_HOSTS;
-        others are refused with 422). Each status change of the job is POSTed there as its
+        Callback URLs (`http://` or `https://`, to hosts on the server's
+        CHUTEFLOW_CALLBACK_HOSTS; others are refused with 422; `https://` certificates are
+        verified, a subscriber whose certificate does not verify is not called). Each status change of the job is POSTed there as its
         statusInfo: `inProgressUri` when it starts running (or is queued again after a
         restart), `successUri` when it succeeds, `failedUri` when it fails or is dismissed.
         A subscriber that is down changes nothing for the job.

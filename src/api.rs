@@ -1,307 +1,40 @@
-//! The HTTP API (OGC API – Processes 1.0 conventions, JSON, RFC 9457 problem+json errors).
+//! The HTTP API (OGC API – Processes 1.0 conventions, JSON, RFC 9457 problem+json errors),
+//! grouped by what a path serves:
 //!
-//! [`ROUTES`](routes) is the one table the router is built from; a test checks it against
-//! the paths and methods of `openapi.yaml`.
+//! | module | serves |
+//! |---|---|
+//! | [`routes`] | the one route table, which routes are open and which negotiate |
+//! | `ogc/` | the landing page, conformance, the process and its outputs, `openapi.*`, `/health` |
+//! | `jobs/` | execution and the dry run, job status, the job list, results, callbacks |
+//! | `fields/` | snapshots, deposits and peak fields in every download format and as pictures |
+//! | `studies/` | design studies: create, status, tables, plots, the report |
+//! | `fleet/` | `GET /workers`, `GET /metrics`, the health write probe |
+//! | `dashboard` | the browser app's assets and settings |
+//! | `auth/` | tokens and roles |
+//!
+//! Shared by all: [`AppState`] (`state.rs`), one error type (`error.rs`), extractors whose
+//! rejections are problem+json (`extract.rs`) and content negotiation (`negotiate.rs`).
 
 mod auth;
-mod callbacks;
 mod dashboard;
-mod downloads;
 mod error;
-mod execute;
 mod extract;
-mod field_picture;
-mod field_query;
+mod fields;
 mod fleet;
-mod health_probe;
-mod job_list;
 mod jobs;
-mod meta;
-mod metrics;
 mod negotiate;
-mod openapi;
-mod outputs;
-mod plots;
-mod request;
-mod results;
-mod streamed;
+mod ogc;
+mod routes;
+mod state;
 mod studies;
-mod study_report;
-mod whole_fields;
 
 pub use auth::{Access, AccessError};
 pub use error::{PROBLEM_JSON, problem};
-pub use openapi::OPENAPI_YAML;
-
-use std::sync::Arc;
-
-use axum::Router;
-use axum::extract::DefaultBodyLimit;
-use axum::http::{HeaderName, HeaderValue, Method, header};
-use axum::routing::{MethodFilter, MethodRouter, on};
-use tokio_util::sync::DropGuard;
-use tower_http::cors::{AllowOrigin, CorsLayer};
-use tower_http::trace::TraceLayer;
-
-use crate::config::ServeArgs;
-use crate::jobs::JobHandle;
-use crate::solver::CpuLevel;
-use crate::storage::Db;
+pub(crate) use jobs::callbacks::start as start_callbacks;
+pub use ogc::openapi::OPENAPI_YAML;
+pub use routes::route_table;
+pub(crate) use routes::{metrics_router, router};
+pub(crate) use state::AppState;
 
 /// The process this service offers.
 pub use crate::scenario::PROCESS_ID;
-
-/// State shared by the handlers.
-#[derive(Clone)]
-pub(crate) struct AppState(Arc<Inner>);
-
-struct Inner {
-    db: Db,
-    jobs: JobHandle,
-    config: ServeArgs,
-    access: auth::Access,
-    threads_per_job: usize,
-    /// The solvers' CPU level (`/health`).
-    cpu_level: CpuLevel,
-    openapi: openapi::Documents,
-    process_description: serde_json::Value,
-    metrics: metrics::Metrics,
-    /// Permits of whole-field downloads (`CHUTEFLOW_MAX_ENCODINGS`).
-    whole_fields: whole_fields::WholeFields,
-    /// Stops the callback notifier when the last handle to the state is gone.
-    _callbacks: DropGuard,
-}
-
-impl AppState {
-    /// The handlers' state over a database, a worker pool and the access settings (read
-    /// before the database is opened, [`Access::from_config`]); starts the callback
-    /// notifier (on the current tokio runtime).
-    pub(crate) fn new(
-        db: Db,
-        jobs: JobHandle,
-        config: ServeArgs,
-        access: Access,
-        (threads_per_job, cpu_level): (usize, CpuLevel),
-    ) -> anyhow::Result<AppState> {
-        let openapi = openapi::Documents::new()?;
-        let process_description = meta::process_description(&openapi.doc)?;
-        let callbacks = callbacks::start(db.clone(), config.callback_hosts.clone())?;
-        Ok(AppState(Arc::new(Inner {
-            access,
-            db,
-            jobs,
-            threads_per_job,
-            cpu_level,
-            openapi,
-            process_description,
-            metrics: metrics::Metrics::new()?,
-            whole_fields: whole_fields::WholeFields::new(config.max_encodings),
-            config,
-            _callbacks: callbacks,
-        })))
-    }
-
-    pub fn db(&self) -> &Db {
-        &self.0.db
-    }
-    pub fn jobs(&self) -> &JobHandle {
-        &self.0.jobs
-    }
-    pub fn config(&self) -> &ServeArgs {
-        &self.0.config
-    }
-    pub fn threads_per_job(&self) -> usize {
-        self.0.threads_per_job
-    }
-    pub fn cpu_level(&self) -> CpuLevel {
-        self.0.cpu_level
-    }
-    pub fn access(&self) -> &auth::Access {
-        &self.0.access
-    }
-    pub fn process_description(&self) -> &serde_json::Value {
-        &self.0.process_description
-    }
-    fn metrics(&self) -> &metrics::Metrics {
-        &self.0.metrics
-    }
-    fn whole_fields(&self) -> &whole_fields::WholeFields {
-        &self.0.whole_fields
-    }
-    fn openapi(&self) -> &openapi::Documents {
-        &self.0.openapi
-    }
-}
-
-/// `(METHOD, path, handler)`: `route!(GET "/jobs" => job_list::list)`.
-macro_rules! route {
-    ($method:ident $path:literal => $handler:expr) => {
-        (Method::$method, $path, on(MethodFilter::$method, $handler))
-    };
-}
-
-/// Every route of the API. The router is built from this table.
-pub(crate) fn routes() -> Vec<(Method, &'static str, MethodRouter<AppState>)> {
-    vec![
-        route!(GET "/" => dashboard::browsers_to_dashboard(meta::landing)),
-        route!(GET "/conformance" => meta::conformance),
-        route!(GET "/openapi.yaml" => openapi::yaml),
-        route!(GET "/openapi.json" => openapi::json),
-        route!(GET "/openapi.html" => openapi::html),
-        route!(GET "/health" => meta::health),
-        route!(GET "/workers" => fleet::list),
-        route!(GET "/metrics" => metrics::metrics),
-        route!(GET "/processes" => meta::processes),
-        route!(GET "/processes/{processId}" => meta::process),
-        route!(POST "/processes/{processId}/execution" => execute::execute),
-        route!(POST "/scenarios/validate" => execute::validate),
-        route!(GET "/jobs" => job_list::list),
-        route!(GET "/jobs/{jobId}" => jobs::status),
-        route!(DELETE "/jobs/{jobId}" => jobs::dismiss),
-        route!(GET "/jobs/{jobId}/results" => results::results),
-        route!(GET "/jobs/{jobId}/results/result" => results::result),
-        route!(GET "/jobs/{jobId}/results/deposit" => downloads::deposit),
-        route!(GET "/jobs/{jobId}/results/peak" => downloads::peak),
-        route!(GET "/jobs/{jobId}/timeseries" => results::timeseries),
-        route!(GET "/jobs/{jobId}/snapshots" => downloads::snapshots),
-        route!(GET "/jobs/{jobId}/snapshots/{index}/{field}" => downloads::snapshot_field),
-        route!(POST "/studies" => studies::create),
-        route!(GET "/studies" => studies::list),
-        route!(POST "/studies/validate" => studies::validate),
-        route!(GET "/studies/{studyId}" => studies::status),
-        route!(DELETE "/studies/{studyId}" => studies::dismiss),
-        route!(GET "/studies/{studyId}/results" => studies::results),
-        route!(GET "/studies/{studyId}/plots/{name}" => plots::plot),
-        route!(GET "/studies/{studyId}/report" => study_report::report),
-        route!(GET "/dashboard" => dashboard::index),
-        route!(GET "/dashboard/" => dashboard::to_index),
-        route!(GET "/dashboard/{asset}" => dashboard::asset),
-        route!(GET "/dashboard/api/config" => dashboard::config),
-        route!(GET "/dashboard/api/scenarios" => dashboard::scenarios),
-    ]
-}
-
-/// Routes open to anyone even with named clients (`CHUTEFLOW_TOKENS_FILE`): they show no
-/// client's data. Every other route needs a client's token then ([`auth::gate`]). Besides
-/// the landing page, conformance, health and the process description: the API definition
-/// in its other forms, the process list and the dashboard's static files and settings
-/// (which it needs to ask for a token at all).
-const OPEN_ROUTES: [&str; 12] = [
-    "/",
-    "/conformance",
-    "/openapi.yaml",
-    "/openapi.json",
-    "/openapi.html",
-    "/health",
-    "/processes",
-    "/processes/{processId}",
-    "/dashboard",
-    "/dashboard/",
-    "/dashboard/{asset}",
-    "/dashboard/api/config",
-];
-
-/// Routes that choose among several media types themselves, or answer HTML, scripts and
-/// styles (the dashboard, the study report); every other one answers only JSON (406 to an
-/// `Accept` without it).
-const NEGOTIATED: [&str; 12] = [
-    "/openapi.yaml",
-    "/metrics",
-    "/jobs/{jobId}/timeseries",
-    "/jobs/{jobId}/results/deposit",
-    "/jobs/{jobId}/results/peak",
-    "/jobs/{jobId}/snapshots/{index}/{field}",
-    "/studies/{studyId}/results",
-    "/studies/{studyId}/plots/{name}",
-    "/studies/{studyId}/report",
-    "/dashboard",
-    "/dashboard/",
-    "/dashboard/{asset}",
-];
-
-/// `(METHOD, path)` of every route, for checking against the OpenAPI document.
-pub fn route_table() -> Vec<(String, &'static str)> {
-    routes()
-        .into_iter()
-        .map(|(m, p, _)| (m.to_string(), p))
-        .collect()
-}
-
-/// The application's router.
-pub(crate) fn router(state: AppState) -> Router {
-    let mut router = Router::new();
-    for (_, path, handler) in routes() {
-        let handler = if NEGOTIATED.contains(&path) {
-            handler
-        } else {
-            handler.route_layer(axum::middleware::from_fn(extract::json_only))
-        };
-        let handler = if OPEN_ROUTES.contains(&path) {
-            handler
-        } else {
-            handler.route_layer(axum::middleware::from_fn_with_state(
-                state.clone(),
-                auth::gate,
-            ))
-        };
-        router = router.route(path, handler);
-    }
-    let cors = cors_layer(&state.config().cors_origins);
-    let body_limit = state.config().max_body_bytes;
-    let router = router
-        .fallback(meta::not_found)
-        .route_layer(axum::middleware::from_fn_with_state(
-            state.clone(),
-            metrics::observe,
-        ))
-        .layer(axum::middleware::map_response(error::problemize))
-        .layer(DefaultBodyLimit::max(body_limit))
-        .layer(TraceLayer::new_for_http().on_failure(
-            // ApiError logs each failure once, at a level fitting its cause.
-            tower_http::trace::DefaultOnFailure::new().level(tracing::Level::DEBUG),
-        ))
-        .with_state(state);
-    match cors {
-        Some(cors) => router.layer(cors),
-        None => router,
-    }
-}
-
-/// CORS for dashboards: `*` allows any origin; an empty list sends no CORS headers.
-fn cors_layer(origins: &[String]) -> Option<CorsLayer> {
-    let origins: Vec<&str> = origins
-        .iter()
-        .map(|s| s.trim())
-        .filter(|s| !s.is_empty())
-        .collect();
-    if origins.is_empty() {
-        return None;
-    }
-    let allow = if origins.contains(&"*") {
-        AllowOrigin::any()
-    } else {
-        AllowOrigin::list(origins.iter().filter_map(|o| HeaderValue::from_str(o).ok()))
-    };
-    let exposed = [
-        "location",
-        "link",
-        "preference-applied",
-        "retry-after",
-        "x-array-shape",
-        "x-array-dtype",
-        "x-grid-spacing",
-        "x-grid-origin",
-    ];
-    Some(
-        CorsLayer::new()
-            .allow_origin(allow)
-            .allow_methods([Method::GET, Method::POST, Method::DELETE])
-            .allow_headers([
-                header::CONTENT_TYPE,
-                header::AUTHORIZATION,
-                header::ACCEPT,
-                HeaderName::from_static("prefer"),
-            ])
-            .expose_headers(exposed.map(HeaderName::from_static)),
-    )
-}

@@ -2,6 +2,7 @@
 //! on one configuration ([`Application`]), serving until a signal ([`serve_blocking`]); and
 //! of a worker process without the HTTP server ([`worker::work_blocking`]).
 
+pub mod copy_store;
 mod early_errors;
 mod http;
 mod idle;
@@ -14,9 +15,9 @@ use std::time::Duration;
 use anyhow::Context;
 use tokio::net::TcpListener;
 use tokio::task::JoinHandle;
-use tokio_util::sync::CancellationToken;
+use tokio_util::sync::{CancellationToken, DropGuard};
 
-use crate::api::{AppState, router};
+use crate::api::{AppState, metrics_router, router, start_callbacks};
 use crate::config::ServeArgs;
 use crate::jobs::JobSystem;
 use crate::storage::Db;
@@ -35,6 +36,10 @@ pub struct Application {
     jobs: JobSystem,
     stop: CancellationToken,
     server: JoinHandle<std::io::Result<()>>,
+    /// Where `CHUTEFLOW_METRICS_BIND` serves `/metrics`, if set.
+    metrics_address: Option<SocketAddr>,
+    /// Stops the callback notifier when the application is dropped.
+    _callbacks: DropGuard,
 }
 
 impl Application {
@@ -66,8 +71,15 @@ impl Application {
             access,
             (threads_per_job, cpu_level),
         )?;
+        // The notifier polls the store for status changes to call back; it stops with the
+        // application (the guard is dropped with it).
+        let callbacks = start_callbacks(db.clone(), state.config())?;
         let stop = CancellationToken::new();
         let listener = idle::IdleListener::new(listener, idle_timeout);
+        let metrics_address = match state.config().metrics_bind.clone() {
+            Some(bind) => Some(serve_metrics(&bind, state.clone(), stop.clone()).await?),
+            None => None,
+        };
         let server = tokio::spawn(http::serve(
             listener,
             router(state),
@@ -86,6 +98,8 @@ impl Application {
             jobs,
             stop,
             server,
+            metrics_address,
+            _callbacks: callbacks,
         })
     }
 
@@ -93,9 +107,9 @@ impl Application {
         self.address
     }
 
-    /// A token that stops the application gracefully when cancelled.
-    pub fn stop_token(&self) -> CancellationToken {
-        self.stop.clone()
+    /// The address of the metrics-only listener (`CHUTEFLOW_METRICS_BIND`), if any.
+    pub fn metrics_address(&self) -> Option<SocketAddr> {
+        self.metrics_address
     }
 
     /// Serves until SIGINT/SIGTERM (or the stop token), then shuts down gracefully.
@@ -134,6 +148,28 @@ impl Application {
         }
         Ok(())
     }
+}
+
+/// Serves `GET /metrics` alone on `bind` until `stop`; its address.
+async fn serve_metrics(
+    bind: &str,
+    state: AppState,
+    stop: CancellationToken,
+) -> anyhow::Result<SocketAddr> {
+    let listener = TcpListener::bind(bind)
+        .await
+        .with_context(|| format!("listening on {bind} (CHUTEFLOW_METRICS_BIND, --metrics-bind)"))?;
+    let address = listener.local_addr()?;
+    tracing::info!("metrics on http://{address}/metrics");
+    tokio::spawn(async move {
+        let served = axum::serve(listener, metrics_router(state))
+            .with_graceful_shutdown(stop.cancelled_owned())
+            .await;
+        if let Err(e) = served {
+            tracing::warn!(error = %e, "the metrics listener stopped");
+        }
+    });
+    Ok(address)
 }
 
 pub(crate) async fn shutdown_signal() {

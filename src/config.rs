@@ -1,14 +1,16 @@
 //! Service configuration: flags and environment variables with documented defaults.
 //!
 //! Every option can be given as a `chuteflow serve` flag or as the environment variable
-//! named beside it; the README's configuration table lists them all. Log verbosity comes
+//! named beside it; docs/operations.md's configuration table lists them all. Log verbosity comes
 //! from `RUST_LOG` (default `info`).
 
+mod copy;
 mod serve;
 mod store;
 mod work;
 mod worker;
 
+pub use copy::CopyStoreArgs;
 pub use serve::ServeArgs;
 pub use store::StoreArgs;
 pub use work::WorkArgs;

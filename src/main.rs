@@ -1,6 +1,7 @@
 //! `chuteflow [serve]` runs the HTTP service, `chuteflow worker` solver workers only;
 //! `chuteflow run` runs one scenario offline;
-//! `chuteflow bench` measures solver throughput.
+//! `chuteflow bench` measures solver throughput;
+//! `chuteflow copy-store` moves a store's studies and jobs into another.
 
 use clap::{Parser, Subcommand};
 
@@ -27,6 +28,8 @@ enum Command {
     Study(chuteflow::cli::StudyArgs),
     /// Measure solver throughput (cell-steps per second) on the paper's supercritical case.
     Bench(chuteflow::cli::BenchArgs),
+    /// Copy every study and job from one store into another (e.g. SQLite to PostgreSQL).
+    CopyStore(chuteflow::config::CopyStoreArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -35,6 +38,10 @@ fn main() -> anyhow::Result<()> {
         Some(Command::Run(args)) => chuteflow::cli::run(args),
         Some(Command::Study(args)) => chuteflow::cli::study(args),
         Some(Command::Bench(args)) => chuteflow::cli::bench(args),
+        Some(Command::CopyStore(args)) => {
+            logging();
+            chuteflow::app::copy_store::copy_store_blocking(args)
+        }
         Some(Command::Serve(args)) => {
             logging();
             chuteflow::app::serve_blocking(args)

@@ -1,6 +1,6 @@
 //! Who may do what: open (no token configured), one token (`CHUTEFLOW_TOKEN`: writes need
 //! it, reads stay open) or named clients (`CHUTEFLOW_TOKENS_FILE`: every route but the
-//! [open ones](super::OPEN_ROUTES) needs a client's token; a non-admin client sees and
+//! [open ones](crate::api::routes::OPEN_ROUTES) needs a client's token; a non-admin client sees and
 //! touches only its own jobs and studies, others' are 404; readers may not write, 403).
 //! Setting both is a start-up error.
 //!
@@ -20,8 +20,8 @@ use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use sha2::{Digest, Sha256};
 
-use super::AppState;
-use super::error::ApiError;
+use crate::api::AppState;
+use crate::api::error::ApiError;
 use crate::config::{ConfigError, ServeArgs};
 use clients::Client;
 

@@ -18,11 +18,11 @@ use axum::response::{IntoResponse, Redirect, Response};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use super::AppState;
-use super::auth::Caller;
-use super::error::ApiError;
-use super::extract::Query;
-use super::negotiate::{self, JSON};
+use crate::api::AppState;
+use crate::api::auth::Caller;
+use crate::api::error::ApiError;
+use crate::api::extract::Query;
+use crate::api::negotiate::{self, JSON};
 
 /// Where the dashboard lives.
 pub const DASHBOARD_PATH: &str = "/dashboard";
@@ -172,7 +172,7 @@ pub async fn asset(Path(name): Path<String>, headers: HeaderMap) -> Result<Respo
 fn studies_routed() -> bool {
     static ROUTED: OnceLock<bool> = OnceLock::new();
     *ROUTED.get_or_init(|| {
-        super::route_table()
+        crate::api::route_table()
             .iter()
             .any(|(_, path)| *path == "/studies" || path.starts_with("/studies/"))
     })
@@ -311,7 +311,7 @@ mod tests {
 
     #[test]
     fn openapi_lists_every_asset() {
-        let doc: Value = serde_yaml_ng::from_str(super::super::OPENAPI_YAML).unwrap();
+        let doc: Value = serde_yaml_ng::from_str(crate::api::OPENAPI_YAML).unwrap();
         let listed: Vec<&str> =
             doc["paths"]["/dashboard/{asset}"]["parameters"][0]["schema"]["enum"]
                 .as_array()

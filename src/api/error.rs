@@ -36,7 +36,7 @@ pub const PROBLEM_JSON: &str = "application/problem+json";
 pub enum ApiError {
     #[error("no job with id {0:?}")]
     NoSuchJob(String),
-    #[error("no process with id {0:?}; this service offers {process}", process = super::PROCESS_ID)]
+    #[error("no process with id {0:?}; this service offers {process}", process = crate::api::PROCESS_ID)]
     NoSuchProcess(String),
     #[error("job {id} was dismissed; it has no results")]
     Dismissed { id: String },

@@ -8,8 +8,8 @@ use axum::http::StatusCode;
 use axum::http::request::Parts;
 use serde::de::DeserializeOwned;
 
-use super::PROCESS_ID;
-use super::error::ApiError;
+use crate::api::PROCESS_ID;
+use crate::api::error::ApiError;
 
 /// A JSON request body: 415 without a JSON content type, 413 over the body limit, 400 when
 /// it is not JSON.
@@ -109,6 +109,6 @@ pub async fn json_only(
     req: Request,
     next: axum::middleware::Next,
 ) -> Result<axum::response::Response, ApiError> {
-    super::negotiate::choose(req.headers(), &[super::negotiate::JSON])?;
+    crate::api::negotiate::choose(req.headers(), &[crate::api::negotiate::JSON])?;
     Ok(next.run(req).await)
 }

@@ -1,11 +1,15 @@
 //! `GET /workers`: the processes that solve jobs on this store, from their heartbeats.
+//! Also the Prometheus metrics ([`metrics`]) and the health check's write probe.
+
+pub(super) mod health_probe;
+pub(super) mod metrics;
 
 use axum::Json;
 use axum::extract::State;
 use serde_json::{Value, json};
 
-use super::AppState;
-use super::error::ApiError;
+use crate::api::AppState;
+use crate::api::error::ApiError;
 
 /// Heartbeats within this many renewal periods count as live.
 const LIVE_PERIODS: f64 = 3.0;

@@ -3,7 +3,7 @@
 
 use axum::http::{HeaderMap, header};
 
-use super::error::ApiError;
+use crate::api::error::ApiError;
 
 /// Media types of field downloads, the default first.
 pub const NPY: &str = "application/x-npy";

@@ -1,6 +1,9 @@
 //! Design studies: `POST /studies` (and the dry run `POST /studies/validate`), the study list,
 //! a study's status, its dismissal, its results table (JSON or CSV) and its plots.
 
+pub(super) mod plots;
+pub(super) mod report;
+
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::{HeaderMap, StatusCode, header};
@@ -8,13 +11,13 @@ use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use super::auth::{Caller, Writer};
-use super::error::ApiError;
-use super::extract::{JsonBody, Query, paging};
-use super::negotiate::{self, CSV, JSON};
-use super::{AppState, PROCESS_ID};
+use crate::api::auth::{Caller, Writer};
+use crate::api::error::ApiError;
+use crate::api::extract::{JsonBody, Query, paging};
+use crate::api::negotiate::{self, CSV, JSON};
+use crate::api::{AppState, PROCESS_ID};
 use crate::scenario::warnings::{self, Warning};
-use crate::storage::{JobStatus, MemberRow, NewMember, NewStudy, StudyRow};
+use crate::storage::{JobStatus, MemberRow, NewStudy, StudyRow};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
 use crate::study::search::Search;
 use crate::study::{Study, StudyLimits, expand};
@@ -50,15 +53,7 @@ pub async fn create(
     let members = study
         .members
         .iter()
-        .map(|m| {
-            let values: serde_json::Map<String, Value> = m.values.iter().cloned().collect();
-            Ok(NewMember {
-                job_id: uuid::Uuid::new_v4().to_string(),
-                scenario_json: serde_json::to_string(&m.scenario)?,
-                end_time_s: m.scenario.schedule.end_time_s,
-                values_json: Value::Object(values).to_string(),
-            })
-        })
+        .map(crate::jobs::new_member)
         .collect::<Result<Vec<_>, serde_json::Error>>()
         .map_err(anyhow::Error::from)?;
     let search_json = study.search.as_ref().map(|s| json!(s).to_string());

@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context as _;
 
-use crate::config::CpuArgs;
+use super::OfflineArgs;
 use crate::encodings::{self, encode_npy};
 use crate::run::{Advance, PeakReport, Progress, Run, RunResult, attach_convergence, series_table};
 use crate::scenario::{FieldError, parse_scenario};
@@ -22,22 +22,16 @@ use crate::solver::{CpuLevel, Fields};
 pub struct RunArgs {
     /// Scenario JSON file.
     pub scenario: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Solver threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
     #[command(flatten)]
-    pub cpu: CpuArgs,
+    pub output: OfflineArgs,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let json = read_json(&args.scenario)?;
     let scenario = parse_scenario(&json).map_err(|e| invalid("scenario", &e.0))?;
-    let threads = threads_or_all(args.threads);
-    let level = args.cpu.resolve()?;
-    let snapshots = args.out.join("snapshots");
+    let threads = threads_or_all(args.output.threads);
+    let level = args.output.cpu.resolve()?;
+    let snapshots = args.output.out.join("snapshots");
     std::fs::create_dir_all(&snapshots)
         .with_context(|| format!("cannot create {}", snapshots.display()))?;
 
@@ -57,14 +51,14 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     bar.finish(&run.progress());
     let result = result_with_convergence(&run, threads, level, &mut bar)?;
-    write_fields(&args.out, "deposit_", &run.fields(), grain)?;
-    write_peaks(&args.out, &run.peaks(), run.solver().config())?;
+    write_fields(&args.output.out, "deposit_", &run.fields(), grain)?;
+    write_peaks(&args.output.out, &run.peaks(), run.solver().config())?;
     std::fs::write(
-        args.out.join("result.json"),
+        args.output.out.join("result.json"),
         serde_json::to_string_pretty(&result)?,
     )?;
     std::fs::write(
-        args.out.join("timeseries.csv"),
+        args.output.out.join("timeseries.csv"),
         series_table(run.series()).to_csv(),
     )?;
     eprintln!(
@@ -75,7 +69,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         result.run.cell_steps_per_s,
         100.0 * result.run.skipped_cell_fraction,
         result.mass_balance.relative_error,
-        args.out.display()
+        args.output.out.display()
     );
     Ok(())
 }

@@ -10,10 +10,10 @@ use std::path::{Path, PathBuf};
 use anyhow::Context as _;
 use serde_json::Value;
 
+use super::OfflineArgs;
 use super::run::{
     ProgressLine, invalid, read_json, result_with_convergence, threads_or_all, write_fields,
 };
-use crate::config::CpuArgs;
 use crate::encodings::plot::Format;
 use crate::run::{Advance, Run};
 use crate::scenario::plan::Limits;
@@ -28,14 +28,8 @@ use crate::study::{StudyLimits, expand};
 pub struct StudyArgs {
     /// Study JSON file (the body of `POST /studies`).
     pub study: PathBuf,
-    /// Output directory (created if missing).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Solver threads (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
     #[command(flatten)]
-    pub cpu: CpuArgs,
+    pub output: OfflineArgs,
     /// Also write `report.html`: the study's self-contained, print-ready report.
     #[arg(long)]
     pub report: bool,
@@ -43,8 +37,8 @@ pub struct StudyArgs {
 
 pub fn study(args: StudyArgs) -> anyhow::Result<()> {
     let body = read_json(&args.study)?;
-    let threads = threads_or_all(args.threads);
-    let level = args.cpu.resolve()?;
+    let threads = threads_or_all(args.output.threads);
+    let level = args.output.cpu.resolve()?;
     let limits = StudyLimits {
         member: Limits {
             max_cells: MAX_CELLS,
@@ -66,8 +60,8 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         study.name,
         study.estimated_seconds(threads)
     );
-    let members_dir = args.out.join("members");
-    let plots_dir = args.out.join("plots");
+    let members_dir = args.output.out.join("members");
+    let plots_dir = args.output.out.join("plots");
     for dir in [&members_dir, &plots_dir] {
         std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     }
@@ -76,11 +70,15 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
     let mut panels = Vec::new();
     let mut grain = 0.0;
     let mut bar = ProgressLine::new();
+    let values: Vec<Value> = study
+        .members
+        .iter()
+        .map(|m| Value::Object(m.values.iter().cloned().collect()))
+        .collect();
     for (k, member) in study.members.iter().enumerate() {
         let key = serde_json::to_string(&member.scenario)?;
         let dir = members_dir.join(format!("{k:04}"));
         std::fs::create_dir_all(&dir)?;
-        let values: Value = Value::Object(member.values.iter().cloned().collect());
         if let Some(result) = solved.get(&key) {
             std::fs::write(
                 dir.join("result.json"),
@@ -109,7 +107,7 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
             panels.push(plots::deposit_panel(
                 k,
                 &study.parameters,
-                &values,
+                &values[k],
                 &member.scenario,
                 fields.h,
                 fields.solid,
@@ -118,11 +116,6 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         solved.insert(key, result.clone());
         results.push((result, false));
     }
-    let values: Vec<Value> = study
-        .members
-        .iter()
-        .map(|m| Value::Object(m.values.iter().cloned().collect()))
-        .collect();
     let ids: Vec<String> = (0..n).map(|k| format!("member-{k:04}")).collect();
     let rows: Vec<MemberResult> = results
         .iter()
@@ -137,9 +130,9 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         })
         .collect();
     let table = results_table(&study.parameters, &rows);
-    std::fs::write(args.out.join("results.csv"), table.to_csv())?;
+    std::fs::write(args.output.out.join("results.csv"), table.to_csv())?;
     std::fs::write(
-        args.out.join("results.json"),
+        args.output.out.join("results.json"),
         serde_json::to_string_pretty(&table_json(&table))?,
     )?;
     let figures = [
@@ -212,11 +205,11 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
                 generated: chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
             },
         };
-        std::fs::write(args.out.join("report.html"), render(&input))?;
+        std::fs::write(args.output.out.join("report.html"), render(&input))?;
     }
     eprintln!(
         "done: {n} members; results and plots in {}",
-        args.out.display()
+        args.output.out.display()
     );
     Ok(())
 }

@@ -56,6 +56,14 @@ pub struct ServeArgs {
     /// server call into its own network.
     #[arg(long, env = "CHUTEFLOW_CALLBACK_HOSTS", value_delimiter = ',')]
     pub callback_hosts: Vec<String>,
+    /// PEM file of certificate authorities that `https://` callbacks trust besides the
+    /// public web roots (an internal CA). Unset: the public roots only (webpki-roots).
+    #[arg(long, env = "CHUTEFLOW_CALLBACK_CA_FILE")]
+    pub callback_ca_file: Option<PathBuf>,
+    /// A second address that serves `GET /metrics` alone, without tokens (for a monitoring
+    /// network); `/metrics` on the main address stays as it is. Unset: none.
+    #[arg(long, env = "CHUTEFLOW_METRICS_BIND")]
+    pub metrics_bind: Option<String>,
     /// Seconds a connection may make no progress (a client that stops reading a download,
     /// a request sent in part, an idle keep-alive) before it is dropped.
     #[arg(long, env = "CHUTEFLOW_IDLE_TIMEOUT_S", default_value_t = 60.0)]

@@ -14,7 +14,7 @@ use tokio_util::sync::CancellationToken;
 
 use super::retry::{Budget, retry};
 use super::worker::{self, Finished, JobRun, Outcome};
-use super::writer::{StoreStats, Writer};
+use super::writer::{StoreStats, Writer, new_cell_steps};
 use super::{Shared, WorkerSettings};
 use crate::scenario::Scenario;
 use crate::storage::{Claimed, Completion, Db, Lease, LeaseSettings, StorageError};
@@ -257,6 +257,7 @@ impl WorkerLoop {
             series: done.series,
             deposit: done.deposit,
             peaks: done.peaks,
+            new_cell_steps: new_cell_steps(stats.cell_steps_recorded, done.progress.cell_steps),
             end_progress: done.progress,
         });
         self.patient("storing the results", || {

@@ -6,15 +6,17 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use serde_json::{Value, json};
+use serde_json::Value;
 use tokio_util::sync::CancellationToken;
 
 use super::Shared;
+use crate::scenario::plan::Limits;
 use crate::scenario::warnings;
 use crate::scenario::{Scenario, parse_scenario};
 use crate::storage::{Db, JobStatus, MemberRow, NewMember};
+use crate::study::Member;
 use crate::study::report;
-use crate::study::search::{Search, scenario_at};
+use crate::study::search::{self, Search};
 
 /// How often the searches are looked at.
 pub const TICK: Duration = Duration::from_millis(500);
@@ -47,7 +49,7 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
                 // The members that ran were evaluated, whatever their metric (issue 31.6).
                 search.evaluations = members
                     .iter()
-                    .filter(|m| matches!(m.job.status.as_str(), "successful" | "failed"))
+                    .filter(|m| matches!(m.job.status, JobStatus::Successful | JobStatus::Failed))
                     .count();
                 search.fail(why);
                 None
@@ -152,32 +154,30 @@ fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>
         .collect()
 }
 
-/// The member with the searched parameter at `x`: the study's base with that value.
+/// The member with the searched parameter at `x`, to queue.
 fn member_at(spec: &str, pointer: &str, x: f64) -> Result<NewMember, String> {
-    let scenario = scenario_with(spec, pointer, x)?;
-    Ok(NewMember {
-        job_id: uuid::Uuid::new_v4().to_string(),
-        scenario_json: serde_json::to_string(&scenario).map_err(|e| e.to_string())?,
-        end_time_s: scenario.schedule.end_time_s,
-        values_json: json!({ pointer: x }).to_string(),
-    })
+    let member = search_member(spec, pointer, x)?;
+    super::new_member(&member).map_err(|e| e.to_string())
 }
 
 /// The study's base scenario with the searched member at `x`.
 fn scenario_with(spec: &str, pointer: &str, x: f64) -> Result<Scenario, String> {
+    Ok(search_member(spec, pointer, x)?.scenario)
+}
+
+/// [`search::member_at`] on the study's stored body `spec`.
+fn search_member(spec: &str, pointer: &str, x: f64) -> Result<Member, String> {
     let body: Value = serde_json::from_str(spec).map_err(|e| e.to_string())?;
     let base = parse_scenario(&body["base"]).map_err(|e| format!("the base: {e:?}"))?;
     let canonical = serde_json::to_value(&base).map_err(|e| e.to_string())?;
-    let doc = scenario_at(&canonical, pointer, x)?;
-    let scenario = parse_scenario(&doc).map_err(|e| {
-        let problems: Vec<String> =
-            e.0.iter()
-                .map(|p| format!("{}: {}", p.pointer, p.reason))
-                .collect();
+    search::member_at(&canonical, pointer, x, &Limits::scenario_only()).map_err(|problems| {
+        let problems: Vec<String> = problems
+            .iter()
+            .map(|p| format!("{}: {}", p.pointer, p.reason))
+            .collect();
         format!(
             "{pointer} = {x} gives an invalid scenario: {}",
             problems.join("; ")
         )
-    })?;
-    Ok(scenario)
+    })
 }

@@ -54,6 +54,15 @@ pub struct StoreStats {
     /// Database writes of snapshots, samples and checkpoints (s).
     pub write_s: f64,
     pub checkpoints_stored: usize,
+    /// The run's cell updates ([`Progress::cell_steps`]) at the last progress written.
+    #[serde(skip)]
+    pub cell_steps_recorded: u64,
+}
+
+/// Cell updates solved since `recorded` when the run reports `now`: a count that went down
+/// is a new run's (the next convergence grid), counted whole.
+pub fn new_cell_steps(recorded: u64, now: u64) -> u64 {
+    if now >= recorded { now - recorded } else { now }
 }
 
 /// The writer of one job.
@@ -94,11 +103,11 @@ impl Writer {
                     {
                         tracing::warn!(seq = self.lease.seq, error = %e, "could not note the resume");
                     }
-                    self.progress(&progress).await;
+                    self.progress(&progress, &mut stats).await;
                 }
-                WriterMsg::Progress(p) => self.progress(&p).await,
+                WriterMsg::Progress(p) => self.progress(&p, &mut stats).await,
                 WriterMsg::Noted { progress, message } => {
-                    self.record_progress(&progress, &message).await
+                    self.record_progress(&progress, &message, &mut stats).await
                 }
                 WriterMsg::Snapshot {
                     snapshot,
@@ -132,15 +141,16 @@ impl Writer {
     }
 
     /// Records progress, best effort: a failed write is logged and skipped.
-    async fn progress(&self, p: &Progress) {
+    async fn progress(&self, p: &Progress, stats: &mut StoreStats) {
         let message = format!("running: t = {:.3} s of {:.3} s", p.time_s, p.end_time_s);
-        self.record_progress(p, &message).await
+        self.record_progress(p, &message, stats).await
     }
 
     /// Records progress with `message`, best effort.
-    async fn record_progress(&self, p: &Progress, message: &str) {
-        match self.db.record_progress(&self.lease, p, message).await {
-            Ok(true) => {}
+    async fn record_progress(&self, p: &Progress, message: &str, stats: &mut StoreStats) {
+        let new = new_cell_steps(stats.cell_steps_recorded, p.cell_steps);
+        match self.db.record_progress(&self.lease, p, new, message).await {
+            Ok(true) => stats.cell_steps_recorded = p.cell_steps,
             // Dismissed, or claimed again: the solver stops.
             Ok(false) => self.cancel.store(true, Ordering::SeqCst),
             Err(e) => tracing::warn!(seq = self.lease.seq, error = %e, "progress not recorded"),

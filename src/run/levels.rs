@@ -251,6 +251,7 @@ mod tests {
             percent,
             cell_steps_per_s: 1.0,
             eta_s,
+            cell_steps: 0,
         }
     }
 

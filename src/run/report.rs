@@ -193,6 +193,9 @@ pub struct Progress {
     pub percent: f64,
     pub cell_steps_per_s: f64,
     pub eta_s: Option<f64>,
+    /// Cell updates solved by this run since it started or resumed (a convergence level's
+    /// run counts from 0 again): what `chuteflow_cell_steps_total` adds up.
+    pub cell_steps: u64,
 }
 
 /// The time series as a table: one row per sample, the columns of [`Sample::COLUMNS`]; empty

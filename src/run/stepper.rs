@@ -296,6 +296,7 @@ impl<R: Real> RunOf<R> {
             percent: (100.0 * t / end).clamp(0.0, 100.0),
             cell_steps_per_s: rate,
             eta_s: (sim_rate > 0.0).then(|| (end - t).max(0.0) / sim_rate),
+            cell_steps: steps_here * self.solver.cells() as u64,
         }
     }
 

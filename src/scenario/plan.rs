@@ -1,6 +1,6 @@
 //! Planning a run before it is queued: the time steps a scenario will take, what it costs on
 //! this machine, and whether it fits a server's limits. The API's dry run and job creation,
-//! the offline commands and (soon) studies all plan through here, so the rules cannot drift.
+//! the offline commands and every study member plan through here, so the rules cannot drift.
 //!
 //! The time step is the solver's own rule ([`StepLimits`]), applied to the inflow state with
 //! safety factors for what the flow does near the obstacle.
@@ -213,6 +213,18 @@ pub struct Limits {
 }
 
 impl Limits {
+    /// No server limits beyond the scenario's own validation: for the members a search adds
+    /// between the ends of its range, which were held to the server's limits when the study
+    /// was created.
+    pub fn scenario_only() -> Limits {
+        Limits {
+            max_cells: super::validate::MAX_CELLS,
+            max_snapshots: usize::MAX,
+            max_job_seconds: f64::INFINITY,
+            solver_threads: 1,
+        }
+    }
+
     /// The problems of a valid scenario under these limits, with pointers into the scenario.
     pub fn problems(&self, s: &Scenario) -> Vec<FieldError> {
         let mut problems = Vec::new();
@@ -331,10 +343,7 @@ pub fn accept(json: &serde_json::Value, limits: &Limits) -> Result<Scenario, Vec
 }
 
 fn problem(pointer: &str, reason: String) -> FieldError {
-    FieldError {
-        pointer: pointer.into(),
-        reason,
-    }
+    FieldError::new(pointer, reason)
 }
 
 /// Duration of the deposit phase (s): from the drainage start to the end.

@@ -33,6 +33,14 @@ pub struct FieldError {
 }
 
 impl FieldError {
+    /// The problem `reason` at `pointer`.
+    pub fn new(pointer: impl Into<String>, reason: impl Into<String>) -> FieldError {
+        FieldError {
+            pointer: pointer.into(),
+            reason: reason.into(),
+        }
+    }
+
     /// The same problem with its pointer under `prefix` (a pointer into an enclosing
     /// document, e.g. `/inputs`).
     pub fn under(self, prefix: &str) -> FieldError {

@@ -353,9 +353,11 @@ pub fn strict_problems(warnings: &[Warning], codes: Option<&[Code]>) -> Vec<Fiel
     warnings
         .iter()
         .filter(|w| codes.is_none_or(|c| c.contains(&w.code)))
-        .map(|w| FieldError {
-            pointer: w.pointer.clone(),
-            reason: format!("{} (strict): {}", w.code.as_str(), w.message),
+        .map(|w| {
+            FieldError::new(
+                w.pointer.clone(),
+                format!("{} (strict): {}", w.code.as_str(), w.message),
+            )
         })
         .collect()
 }

@@ -118,10 +118,6 @@ impl Grid {
     pub fn y_center(&self, j: usize) -> f64 {
         -0.5 * self.width_m + (j as f64 + 0.5) * self.dy
     }
-    /// Column whose centre is nearest to x (clamped to the grid).
-    pub fn column_at(&self, x: f64) -> usize {
-        ((x / self.dx - 0.5).round().max(0.0) as usize).min(self.cells_x - 1)
-    }
     /// Row whose centre is nearest to y (clamped to the grid).
     pub fn row_at(&self, y: f64) -> usize {
         (((y + 0.5 * self.width_m) / self.dy - 0.5).round().max(0.0) as usize).min(self.cells_y - 1)

@@ -49,6 +49,8 @@ pub struct Completion {
     pub deposit: Fields,
     pub peaks: PeakReport,
     pub end_progress: Progress,
+    /// Cell updates solved since the last progress write.
+    pub new_cell_steps: u64,
 }
 
 impl Db {
@@ -164,6 +166,16 @@ impl Db {
         )
     }
 
+    /// Cell updates solved for every job of the store so far (redone work after a lost
+    /// lease included): a total that only grows, as jobs are never deleted.
+    pub async fn cell_steps_total(&self) -> Result<u64, StorageError> {
+        let (total,): (Option<i64>,) =
+            sqlx::query_as("SELECT CAST(SUM(cell_steps) AS BIGINT) FROM jobs")
+                .fetch_one(&self.pool)
+                .await?;
+        Ok(total.unwrap_or(0).max(0) as u64)
+    }
+
     /// Queued jobs per group, the queue's unit of fairness: `single` for the single jobs,
     /// else the study's id.
     pub async fn queue_depths(&self) -> Result<Vec<(String, i64)>, StorageError> {
@@ -212,8 +224,8 @@ impl Db {
         let p = &c.end_progress;
         sqlx::query(
             "UPDATE jobs SET status = 'successful', message = 'finished', result = $1, finished = $2, updated = $3, \
-             progress = 100, simulated_time_s = $4, step = $5, eta_s = 0, cell_steps_per_s = $6, lease = NULL \
-             WHERE seq = $7",
+             progress = 100, simulated_time_s = $4, step = $5, eta_s = 0, cell_steps_per_s = $6, lease = NULL, \
+             cell_steps = cell_steps + $8 WHERE seq = $7",
         )
         .bind(&c.result_json)
         .bind(&t)
@@ -222,6 +234,7 @@ impl Db {
         .bind(p.step as i64)
         .bind(p.cell_steps_per_s)
         .bind(seq)
+        .bind(c.new_cell_steps as i64)
         .execute(&mut *tx)
         .await?;
         blobs::replace_samples(&mut tx, seq, &samples).await?;

@@ -170,17 +170,19 @@ impl Db {
         Ok(done.rows_affected() == 1)
     }
 
-    /// Records progress of a running job; `false` when the job is no longer held under
-    /// `lease` (dismissed, or taken over).
+    /// Records progress of a running job and `new_cell_steps` more cell updates solved;
+    /// `false` when the job is no longer held under `lease` (dismissed, or taken over).
     pub async fn record_progress(
         &self,
         lease: &Lease,
         p: &Progress,
+        new_cell_steps: u64,
         message: &str,
     ) -> Result<bool, StorageError> {
         let done = sqlx::query(
             "UPDATE jobs SET progress = $1, simulated_time_s = $2, step = $3, eta_s = $4, cell_steps_per_s = $5, \
-             message = $6, updated = $7 WHERE seq = $8 AND status = 'running' AND lease = $9",
+             message = $6, updated = $7, cell_steps = cell_steps + $10 \
+             WHERE seq = $8 AND status = 'running' AND lease = $9",
         )
         .bind(p.percent)
         .bind(p.time_s)
@@ -191,6 +193,7 @@ impl Db {
         .bind(now())
         .bind(lease.seq)
         .bind(&lease.token)
+        .bind(new_cell_steps as i64)
         .execute(&self.pool)
         .await?;
         Ok(done.rows_affected() == 1)

@@ -21,6 +21,7 @@ mod blobs;
 mod checkpoints;
 mod chunks;
 mod compress;
+mod copy;
 mod executions;
 mod fence;
 mod jobs;

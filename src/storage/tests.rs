@@ -96,4 +96,5 @@ suite!(
     notifications_claimed_once,
     workers_heartbeats,
     competing_claims_never_double,
+    copy_store_moves_everything,
 );

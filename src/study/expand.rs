@@ -5,21 +5,14 @@
 
 use serde_json::{Map, Value};
 
+use super::member::Member;
 use super::pointer;
 use super::search::{self, Search};
+use crate::scenario::FieldError;
 use crate::scenario::plan::{self, CostEstimate, Limits};
-use crate::scenario::{FieldError, Scenario};
 
 /// Most characters of a study name.
 pub const MAX_NAME_CHARS: usize = 200;
-
-/// One member of a study: its scenario and the varied values (pointer, value), in the
-/// order of the study's parameters.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Member {
-    pub scenario: Scenario,
-    pub values: Vec<(String, Value)>,
-}
 
 /// A study ready to be queued.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,19 +54,12 @@ impl Study {
     }
 }
 
-pub(super) fn problem(pointer: impl Into<String>, reason: impl Into<String>) -> FieldError {
-    FieldError {
-        pointer: pointer.into(),
-        reason: reason.into(),
-    }
-}
-
 const MEMBERS: [&str; 6] = ["name", "base", "vary", "combine", "members", "search"];
 
 /// Builds and checks every member of a study body.
 pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldError>> {
     let Some(obj) = body.as_object() else {
-        return Err(vec![problem(
+        return Err(vec![FieldError::new(
             "",
             "a study is an object {\"name\", \"base\", \"vary\"}, {\"name\", \"base\", \"search\"} or {\"name\", \"members\"}",
         )]);
@@ -82,7 +68,7 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
         .keys()
         .filter(|k| !MEMBERS.contains(&k.as_str()))
         .map(|k| {
-            problem(
+            FieldError::new(
                 format!("/{}", crate::scenario::escape_token(k)),
                 format!("unknown member; a study has {}", MEMBERS.join(", ")),
             )
@@ -92,7 +78,7 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
         None => "study".to_string(),
         Some(Value::String(s)) if (1..=MAX_NAME_CHARS).contains(&s.chars().count()) => s.clone(),
         Some(_) => {
-            errors.push(problem(
+            errors.push(FieldError::new(
                 "/name",
                 format!("must be a string of 1 to {MAX_NAME_CHARS} characters"),
             ));
@@ -106,7 +92,7 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
                 .iter()
                 .any(|k| obj.contains_key(*k)) =>
         {
-            Err(vec![problem(
+            Err(vec![FieldError::new(
                 "/search",
                 "a search study has name, base and search: no vary, combine or members",
             )])
@@ -118,13 +104,13 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
                 (parameters, m)
             })
         }
-        (Some(_), Some(_)) => Err(vec![problem(
+        (Some(_), Some(_)) => Err(vec![FieldError::new(
             "/members",
             "give either members or base with vary, not both",
         )]),
         (Some(members), None) => listed(members, limits),
         (None, Some(base)) => varied(obj, base, limits),
-        (None, None) => Err(vec![problem(
+        (None, None) => Err(vec![FieldError::new(
             "",
             "required: members (a list of scenarios) or base (a scenario) with vary",
         )]),
@@ -163,7 +149,7 @@ fn study_limit_problems(study: &Study, limits: &StudyLimits) -> Vec<FieldError> 
     };
     let n = study.members.len();
     if n > limits.max_members {
-        return vec![problem(
+        return vec![FieldError::new(
             at,
             format!(
                 "the study has {n} members, more than this server's limit of {}",
@@ -173,7 +159,7 @@ fn study_limit_problems(study: &Study, limits: &StudyLimits) -> Vec<FieldError> 
     }
     let seconds = study.estimated_seconds(limits.solver_threads);
     if seconds > limits.max_seconds {
-        return vec![problem(
+        return vec![FieldError::new(
             at,
             format!(
                 "the study's estimated wall time is {seconds:.0} s, more than this server's limit of {:.0} s",
@@ -189,7 +175,7 @@ type Built = Result<(Vec<String>, Vec<Member>), Vec<FieldError>>;
 /// `"members": [<scenario>, …]`.
 fn listed(members: &Value, limits: &StudyLimits) -> Built {
     let Some(list) = members.as_array().filter(|l| !l.is_empty()) else {
-        return Err(vec![problem(
+        return Err(vec![FieldError::new(
             "/members",
             "must be a non-empty list of scenarios",
         )]);
@@ -246,12 +232,17 @@ fn varied(obj: &Map<String, Value>, base: &Value, limits: &StudyLimits) -> Built
         None => false,
         Some(Value::String(s)) if s == "grid" => false,
         Some(Value::String(s)) if s == "zip" => true,
-        Some(_) => return Err(vec![problem("/combine", "must be \"grid\" or \"zip\"")]),
+        Some(_) => {
+            return Err(vec![FieldError::new(
+                "/combine",
+                "must be \"grid\" or \"zip\"",
+            )]);
+        }
     };
     let combos = if zip {
         let n = axes[0].values.len();
         if let Some((k, a)) = axes.iter().enumerate().find(|(_, a)| a.values.len() != n) {
-            return Err(vec![problem(
+            return Err(vec![FieldError::new(
                 format!("/vary/{k}/values"),
                 format!(
                     "combine \"zip\" needs lists of equal length: {} values here, {n} in /vary/0/values",
@@ -299,7 +290,7 @@ fn varied(obj: &Map<String, Value>, base: &Value, limits: &StudyLimits) -> Built
 
 fn axes<'a>(vary: Option<&'a Value>, canonical: &Value) -> Result<Vec<Axis<'a>>, Vec<FieldError>> {
     let Some(list) = vary.and_then(Value::as_array).filter(|l| !l.is_empty()) else {
-        return Err(vec![problem(
+        return Err(vec![FieldError::new(
             "/vary",
             "required with base: a non-empty list of {\"pointer\": \"/slope_deg\", \"values\": [32, 34]}",
         )]);
@@ -314,7 +305,7 @@ fn axes<'a>(vary: Option<&'a Value>, canonical: &Value) -> Result<Vec<Axis<'a>>,
                 .and_then(Value::as_array)
                 .filter(|v| !v.is_empty()),
         ) else {
-            errors.push(problem(
+            errors.push(FieldError::new(
                 at,
                 "must be {\"pointer\": <JSON pointer into the scenario>, \"values\": [non-empty list]}",
             ));
@@ -324,13 +315,13 @@ fn axes<'a>(vary: Option<&'a Value>, canonical: &Value) -> Result<Vec<Axis<'a>>,
             .as_object()
             .and_then(|o| o.keys().find(|k| *k != "pointer" && *k != "values"))
         {
-            errors.push(problem(format!("{at}/{extra}"), "unknown member"));
+            errors.push(FieldError::new(format!("{at}/{extra}"), "unknown member"));
         }
         let mut probe = canonical.clone();
         if let Err(why) = pointer::member_mut(&mut probe, p) {
-            errors.push(problem(format!("{at}/pointer"), why));
+            errors.push(FieldError::new(format!("{at}/pointer"), why));
         } else if let Some(j) = axes.iter().position(|a| pointer::overlaps(&a.pointer, p)) {
-            errors.push(problem(
+            errors.push(FieldError::new(
                 format!("{at}/pointer"),
                 format!("overlaps /vary/{j}/pointer ({})", axes[j].pointer),
             ));
@@ -355,7 +346,7 @@ fn grid(axes: &[Axis], max_members: usize) -> Result<Vec<Vec<usize>>, Vec<FieldE
         .try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
         .unwrap_or(usize::MAX);
     if n > max_members {
-        return Err(vec![problem(
+        return Err(vec![FieldError::new(
             "/vary",
             format!("the grid has {n} members, more than this server's limit of {max_members}"),
         )]);
@@ -386,13 +377,13 @@ fn blame(axes: &[Axis], combo: &[usize], p: FieldError) -> FieldError {
         .enumerate()
         .find(|(_, (a, _))| pointer::overlaps(&a.pointer, &p.pointer))
     {
-        Some((k, (a, &i))) => problem(
+        Some((k, (a, &i))) => FieldError::new(
             format!("/vary/{k}/values/{i}"),
             format!("{} gives {}: {}", shown(a, i), p.pointer, p.reason),
         ),
         None => {
             let values: Vec<String> = axes.iter().zip(combo).map(|(a, &i)| shown(a, i)).collect();
-            problem(
+            FieldError::new(
                 "/vary",
                 format!(
                     "the member with {} is invalid at {}: {}",

@@ -13,7 +13,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
-use super::expand::{Member, problem};
+use super::member::Member;
 use super::{pointer, report};
 use crate::scenario::FieldError;
 use crate::scenario::plan::{self, Limits};
@@ -170,6 +170,22 @@ pub fn scenario_at(canonical: &Value, pointer: &str, x: f64) -> Result<Value, St
     Ok(doc)
 }
 
+/// The member with the searched parameter at `x`: `canonical` (the base scenario as
+/// canonical JSON) with that value, validated and planned under `limits`. The one way a
+/// search member is made: the range's ends when the study is created, each midpoint after.
+pub fn member_at(
+    canonical: &Value,
+    pointer: &str,
+    x: f64,
+    limits: &Limits,
+) -> Result<Member, Vec<FieldError>> {
+    let doc = scenario_at(canonical, pointer, x).map_err(|e| vec![FieldError::new(pointer, e)])?;
+    Ok(Member {
+        scenario: plan::accept(&doc, limits)?,
+        values: vec![(pointer.to_string(), Value::from(x))],
+    })
+}
+
 /// Checks `"search"` of a study body against the canonical base: the search and its first two
 /// members, the ends of the range.
 pub fn parse(
@@ -180,7 +196,7 @@ pub fn parse(
 ) -> Result<(Search, Vec<Member>), Vec<FieldError>> {
     const KEYS: [&str; 4] = ["pointer", "range", "target", "tolerance"];
     let Some(obj) = search.as_object() else {
-        return Err(vec![problem(
+        return Err(vec![FieldError::new(
             "/search",
             "must be {\"pointer\", \"range\": [lo, hi], \"target\": {\"metric\", \"at_least\" | \"at_most\"}, \"tolerance\"}",
         )]);
@@ -188,11 +204,11 @@ pub fn parse(
     let mut errors: Vec<FieldError> = obj
         .keys()
         .filter(|k| !KEYS.contains(&k.as_str()))
-        .map(|k| problem(format!("/search/{k}"), "unknown member"))
+        .map(|k| FieldError::new(format!("/search/{k}"), "unknown member"))
         .collect();
     let pointer = match obj.get("pointer").and_then(Value::as_str) {
         None => {
-            errors.push(problem(
+            errors.push(FieldError::new(
                 "/search/pointer",
                 "required: a JSON pointer into the scenario",
             ));
@@ -200,11 +216,11 @@ pub fn parse(
         }
         Some(p) => match pointer::member_mut(&mut canonical.clone(), p) {
             Err(why) => {
-                errors.push(problem("/search/pointer", why));
+                errors.push(FieldError::new("/search/pointer", why));
                 None
             }
             Ok(v) if !v.is_number() => {
-                errors.push(problem(
+                errors.push(FieldError::new(
                     "/search/pointer",
                     format!("{p} is {v} in the base, not a number"),
                 ));
@@ -221,7 +237,7 @@ pub fn parse(
         Some([a, b]) => match (a.as_f64(), b.as_f64()) {
             (Some(lo), Some(hi)) if lo < hi => Some([lo, hi]),
             _ => {
-                errors.push(problem(
+                errors.push(FieldError::new(
                     "/search/range",
                     "must be two numbers [lo, hi] with lo < hi",
                 ));
@@ -229,7 +245,7 @@ pub fn parse(
             }
         },
         _ => {
-            errors.push(problem(
+            errors.push(FieldError::new(
                 "/search/range",
                 "required: two numbers [lo, hi] with lo < hi",
             ));
@@ -240,7 +256,10 @@ pub fn parse(
     let tolerance = match obj.get("tolerance").and_then(Value::as_f64) {
         Some(t) if t > 0.0 && t.is_finite() => Some(t),
         _ => {
-            errors.push(problem("/search/tolerance", "required: a number > 0"));
+            errors.push(FieldError::new(
+                "/search/tolerance",
+                "required: a number > 0",
+            ));
             None
         }
     };
@@ -251,21 +270,17 @@ pub fn parse(
     };
     let needed = evaluations_needed(range, tolerance);
     if needed > max_members {
-        errors.push(problem(
+        errors.push(FieldError::new(
             "/search/tolerance",
             format!("the search needs up to {needed} evaluations, more than this server's limit of {max_members} members"),
         ));
     }
     let mut members = Vec::new();
     for (i, x) in range.into_iter().enumerate() {
-        let doc = scenario_at(canonical, &pointer, x).expect("checked against the base");
-        match plan::accept(&doc, limits) {
-            Ok(scenario) => members.push(Member {
-                scenario,
-                values: vec![(pointer.clone(), Value::from(x))],
-            }),
+        match member_at(canonical, &pointer, x, limits) {
+            Ok(member) => members.push(member),
             Err(problems) => errors.extend(problems.into_iter().map(|p| {
-                problem(
+                FieldError::new(
                     format!("/search/range/{i}"),
                     format!("{pointer} = {x} gives {}: {}", p.pointer, p.reason),
                 )
@@ -281,7 +296,7 @@ pub fn parse(
 
 fn parse_target(target: Option<&Value>, errors: &mut Vec<FieldError>) -> Option<Target> {
     let Some(obj) = target.and_then(Value::as_object) else {
-        errors.push(problem(
+        errors.push(FieldError::new(
             "/search/target",
             "required: {\"metric\": <results column>, \"at_least\" | \"at_most\": <number>}",
         ));
@@ -292,12 +307,15 @@ fn parse_target(target: Option<&Value>, errors: &mut Vec<FieldError>) -> Option<
         .keys()
         .filter(|k| !["metric", "at_least", "at_most"].contains(&k.as_str()))
     {
-        errors.push(problem(format!("/search/target/{k}"), "unknown member"));
+        errors.push(FieldError::new(
+            format!("/search/target/{k}"),
+            "unknown member",
+        ));
     }
     let metric = obj.get("metric").and_then(Value::as_str);
     if !metric.is_some_and(|m| report::metric_columns().any(|c| c == m)) {
         let columns: Vec<&str> = report::metric_columns().collect();
-        errors.push(problem(
+        errors.push(FieldError::new(
             "/search/target/metric",
             format!(
                 "must be one of the results table's metrics: {}",
@@ -309,11 +327,14 @@ fn parse_target(target: Option<&Value>, errors: &mut Vec<FieldError>) -> Option<
     let (at_least, at_most) = (bound("at_least"), bound("at_most"));
     for (k, v) in [("at_least", at_least), ("at_most", at_most)] {
         if v == Some(None) {
-            errors.push(problem(format!("/search/target/{k}"), "must be a number"));
+            errors.push(FieldError::new(
+                format!("/search/target/{k}"),
+                "must be a number",
+            ));
         }
     }
     if at_least.is_some() == at_most.is_some() {
-        errors.push(problem(
+        errors.push(FieldError::new(
             "/search/target",
             "give exactly one of at_least and at_most",
         ));

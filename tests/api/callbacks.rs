@@ -9,12 +9,12 @@ use std::time::Duration;
 
 use common::{config, scenario_until, small_scenario, spawn, temp_db};
 use serde_json::{Value, json};
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
-use tokio::net::{TcpListener, TcpStream};
+use tokio::io::{AsyncRead, AsyncReadExt, AsyncWrite, AsyncWriteExt};
+use tokio::net::TcpListener;
 use tokio::sync::mpsc;
 
 /// A callback as received: the request path and its JSON body.
-type Callback = (String, Value);
+pub(crate) type Callback = (String, Value);
 
 /// Listens on 127.0.0.1 and reports every POST it answers (204).
 async fn listener() -> (SocketAddr, mpsc::UnboundedReceiver<Callback>) {
@@ -35,7 +35,7 @@ async fn listener() -> (SocketAddr, mpsc::UnboundedReceiver<Callback>) {
 }
 
 /// Reads one HTTP/1.1 request (headers, then `Content-Length` bytes) and answers 204.
-async fn answer(mut stream: TcpStream) -> Option<Callback> {
+pub(crate) async fn answer<S: AsyncRead + AsyncWrite + Unpin>(mut stream: S) -> Option<Callback> {
     let mut request = Vec::new();
     let mut buffer = [0u8; 4096];
     let header_end = loop {
@@ -73,7 +73,7 @@ async fn answer(mut stream: TcpStream) -> Option<Callback> {
     Some((path, body))
 }
 
-async fn next(rx: &mut mpsc::UnboundedReceiver<Callback>) -> Callback {
+pub(crate) async fn next(rx: &mut mpsc::UnboundedReceiver<Callback>) -> Callback {
     tokio::time::timeout(Duration::from_secs(30), rx.recv())
         .await
         .expect("a callback within 30 s")
@@ -150,7 +150,7 @@ async fn subscribers_are_told_of_each_status_change_once() {
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn callbacks_go_only_to_allowed_hosts_over_http() {
+async fn callbacks_go_only_to_allowed_hosts_over_http_or_https() {
     let (_dir, db) = temp_db();
     // The default: no callback hosts at all.
     let app = spawn(config(&db)).await;
@@ -181,7 +181,7 @@ async fn callbacks_go_only_to_allowed_hosts_over_http() {
             "/subscriber/failedUri",
         ),
         (
-            json!({ "inProgressUri": "https://127.0.0.1/x" }),
+            json!({ "inProgressUri": "ftp://127.0.0.1/x" }),
             "/subscriber/inProgressUri",
         ),
         (

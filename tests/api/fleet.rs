@@ -68,12 +68,83 @@ async fn workers_health_status_and_metrics_show_the_fleet() {
         "{text}"
     );
     for job in [busy, queued] {
-        let r = reqwest::Client::new()
+        let r = crate::common::client()
             .delete(app.api.url(&format!("/jobs/{job}")))
             .send()
             .await
             .unwrap();
         assert_eq!(r.status(), 200);
     }
+    app.stop().await;
+}
+
+/// With named clients `/metrics` needs a token; `CHUTEFLOW_METRICS_BIND` serves it alone on a
+/// second address without one. `chuteflow_cell_steps_total` is every cell update solved:
+/// for one uninterrupted job on the uniform grid, its steps times its cells, exactly.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
+    let (dir, db) = temp_db();
+    let clients = dir.path().join("clients.json");
+    let token = "metrics-test-token";
+    let entry = serde_json::json!([{ "name": "ops", "token": token, "role": "submitter" }]);
+    std::fs::write(&clients, entry.to_string()).unwrap();
+    let mut cfg = config(&db);
+    cfg.tokens_file = Some(clients);
+    cfg.metrics_bind = Some("127.0.0.1:0".into());
+    let app = spawn(cfg).await;
+    let metrics = format!(
+        "http://{}",
+        app.app.metrics_address().expect("a metrics address")
+    );
+    let client = crate::common::client();
+
+    assert_eq!(
+        app.api.get("/metrics").await.status(),
+        401,
+        "the main address needs a token"
+    );
+    let r = client.get(format!("{metrics}/jobs")).send().await.unwrap();
+    assert_eq!(r.status(), 404, "the metrics address serves nothing else");
+
+    let scenario = small_scenario();
+    let r = client
+        .post(app.api.url("/processes/obstacle-flow/execution"))
+        .bearer_auth(token)
+        .json(&serde_json::json!({ "inputs": scenario }))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 201);
+    let id = r.json::<serde_json::Value>().await.unwrap()["jobID"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let done = loop {
+        let r = client
+            .get(app.api.url(&format!("/jobs/{id}")))
+            .bearer_auth(token)
+            .send()
+            .await
+            .unwrap();
+        let status: serde_json::Value = r.json().await.unwrap();
+        if status["status"] == "successful" {
+            break status;
+        }
+        assert_ne!(status["status"], "failed", "{status}");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    };
+    let cells = scenario["domain"]["cells_x"].as_u64().unwrap()
+        * scenario["domain"]["cells_y"].as_u64().unwrap();
+    let expected = done["step"].as_u64().expect("steps") * cells;
+    let text = client
+        .get(format!("{metrics}/metrics"))
+        .send()
+        .await
+        .unwrap()
+        .text()
+        .await
+        .unwrap();
+    let line = format!("chuteflow_cell_steps_total {expected}");
+    assert!(text.lines().any(|l| l == line), "no {line:?} in\n{text}");
     app.stop().await;
 }

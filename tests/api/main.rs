@@ -7,6 +7,7 @@
 mod common;
 
 mod callbacks;
+mod callbacks_tls;
 mod cli_study;
 mod convergence;
 mod fleet;

@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use chuteflow::scenario::parse_scenario;
 use chuteflow::theory;
-use common::{Api, config, small_scenario, spawn, temp_db};
+use common::{config, small_scenario, spawn, temp_db};
 use serde_json::{Value, json};
 
 const LONG: Duration = Duration::from_secs(180);
@@ -32,25 +32,6 @@ fn search_study(target: Value, tolerance: f64) -> Value {
         "base": small_scenario(),
         "search": {"pointer": WIDTH, "range": [0.04, 0.12], "target": target, "tolerance": tolerance},
     })
-}
-
-/// Polls the study until its search is done; the status document then.
-async fn wait_search(api: &Api, id: &str) -> Value {
-    let start = std::time::Instant::now();
-    loop {
-        let (code, body) = api.get_json(&format!("/studies/{id}")).await;
-        assert_eq!(code, 200, "{body}");
-        if body["search"]["done"] == true {
-            return body;
-        }
-        // Between members too: a search not done is not finished.
-        assert!(
-            body["status"] == "accepted" || body["status"] == "running",
-            "{body}"
-        );
-        assert!(start.elapsed() < LONG, "search did not finish: {body}");
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    }
 }
 
 #[tokio::test]
@@ -79,7 +60,7 @@ async fn search_finds_the_width_where_the_theory_vacuum_length_reaches_a_thresho
     assert_eq!(created["search"]["done"], false);
     assert_eq!(created["search"]["target"], target);
 
-    let done = wait_search(&app, &id).await;
+    let done = app.wait_search(&id, LONG).await;
     assert_eq!(done["status"], "successful", "{done}");
     let search = &done["search"];
     assert_eq!(search["found"], true, "{done}");
@@ -133,7 +114,9 @@ async fn search_finds_the_width_where_the_theory_vacuum_length_reaches_a_thresho
             .post_json("/studies", &search_study(target, tolerance))
             .await;
         assert_eq!(code, 201, "{created}");
-        let done = wait_search(&app, created["studyID"].as_str().unwrap()).await;
+        let done = app
+            .wait_search(created["studyID"].as_str().unwrap(), LONG)
+            .await;
         assert_eq!(done["status"], "successful", "{done}");
         assert_eq!(done["search"]["found"], found, "{done}");
         assert_eq!(done["search"]["answer"], answer, "{done}");

@@ -22,6 +22,7 @@ pub fn config(db: &Path) -> ServeArgs {
     c.token = None;
     c.cors_origins = Vec::new();
     c.callback_hosts = Vec::new();
+    c.callback_ca_file = None;
     c.max_cells = 20_000;
     c.max_queued = 100;
     c.work.max_snapshots = 200;
@@ -72,11 +73,24 @@ impl TestApp {
     }
 }
 
+/// Installs the crypto provider that reqwest's TLS (which the service's `https://` callbacks
+/// enable) needs before a client is built: ring, as the service's own TLS uses.
+pub fn tls_provider() {
+    #[allow(deprecated)] // ring has no post-quantum key exchange; the service uses it too
+    let _ = rustls::crypto::ring::default_provider().install_default();
+}
+
+/// An HTTP client for the tests.
+pub fn client() -> reqwest::Client {
+    tls_provider();
+    reqwest::Client::new()
+}
+
 impl Api {
     pub fn new(base: &str) -> Api {
         Api {
             base: base.to_string(),
-            client: reqwest::Client::new(),
+            client: client(),
         }
     }
 
@@ -179,6 +193,25 @@ impl Api {
                 "timed out waiting for job {id}; last status {body}"
             );
             tokio::time::sleep(Duration::from_millis(50)).await;
+        }
+    }
+
+    /// Polls study `id` until its search is done (a search not done is queued or running,
+    /// between members too); the study's status document then.
+    pub async fn wait_search(&self, id: &str, timeout: Duration) -> Value {
+        let start = Instant::now();
+        loop {
+            let (code, body) = self.get_json(&format!("/studies/{id}")).await;
+            assert_eq!(code, 200, "{body}");
+            if body["search"]["done"] == true {
+                return body;
+            }
+            assert!(
+                body["status"] == "accepted" || body["status"] == "running",
+                "{body}"
+            );
+            assert!(start.elapsed() < timeout, "search did not finish: {body}");
+            tokio::time::sleep(Duration::from_millis(100)).await;
         }
     }
 

@@ -4,7 +4,7 @@
 //! request sent in part, are dropped after the idle timeout.
 //!
 //! The full-size figures (50 downloads of a 4 M-cell field and 200 stalled clients) come from
-//! `scripts/download_memory.py`; see the README's "Service performance".
+//! `scripts/download_memory.py`; see docs/performance.md, "Service performance".
 
 use crate::common;
 use crate::faults_common;

@@ -24,7 +24,7 @@ const FAST_LEASES: [(&str, &str); 3] = [
 ];
 
 /// A database of its own on the test server: its URL.
-async fn fresh_database() -> String {
+pub(crate) async fn fresh_database() -> String {
     let url = std::env::var("CHUTEFLOW_TEST_POSTGRES").expect(NEEDS);
     sqlx::any::install_default_drivers();
     let name = format!("f_{}", uuid::Uuid::new_v4().simple());
@@ -221,7 +221,7 @@ async fn a_dismissal_stops_the_job_on_another_process_within_two_seconds() {
     })
     .await;
     let t = Instant::now();
-    let r = reqwest::Client::new()
+    let r = crate::common::client()
         .delete(api.url(&format!("/jobs/{id}")))
         .send()
         .await
@@ -302,4 +302,58 @@ async fn a_grid_study_spreads_over_both_workers() {
     }
     let pids: std::collections::BTreeSet<u32> = workers.iter().map(Server::pid).collect();
     assert_eq!(solvers, pids, "both workers solved members");
+}
+
+/// A search study's status once its search is done.
+async fn searched(api: &Api, study: &Value) -> Value {
+    let (code, created) = api.post_json("/studies", study).await;
+    assert_eq!(code, 201, "{created}");
+    let id = created["studyID"].as_str().unwrap();
+    api.wait_search(id, Duration::from_secs(240)).await
+}
+
+/// The search-mode twin of the grid study: two workers and an API process on PostgreSQL
+/// advance the bisection exactly once per finished member, and find the same answer, bracket
+/// and evaluations as one SQLite server.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+#[ignore = "needs PostgreSQL: set CHUTEFLOW_TEST_POSTGRES (.ci/run does)"]
+async fn a_search_study_on_two_workers_finds_what_one_sqlite_server_finds() {
+    let mut base = short(0);
+    base["schedule"] =
+        json!({ "end_time_s": 0.3, "drain_start_s": null, "snapshot_interval_s": 0.15 });
+    // The theory's vacuum length (8.8) grows as w²: the threshold is its value at 0.08 m.
+    let mut at = base.clone();
+    at["obstacles"][0]["width_m"] = json!(0.08);
+    let scenario = chuteflow::scenario::parse_scenario(&at).expect("a valid base");
+    let threshold = chuteflow::theory::predict(&scenario.theory_input())
+        .vacuum_length_m
+        .expect("a vacuum length");
+    let study = json!({
+        "name": "twin",
+        "base": base,
+        "search": {
+            "pointer": "/obstacles/0/width_m",
+            "range": [0.04, 0.12],
+            "target": {"metric": "theory_vacuum_length_m", "at_least": threshold},
+            "tolerance": 0.01,
+        },
+    });
+    let f = fleet(2, &[]).await;
+    let on_postgres = searched(&f.api, &study).await;
+
+    let dir = tempfile::tempdir().unwrap();
+    let server = start(&dir.path().join("twin.db"), &[]);
+    let on_sqlite = searched(&Api::new(&server.base), &study).await;
+
+    let (pg, lite) = (&on_postgres["search"], &on_sqlite["search"]);
+    assert_eq!(pg["found"], true, "{on_postgres}");
+    for key in ["answer", "bracket", "evaluations", "found"] {
+        assert_eq!(pg[key], lite[key], "{key}: {pg} against {lite}");
+    }
+    let members = |s: &Value| s["members"].as_array().map_or(0, Vec::len);
+    assert_eq!(
+        members(&on_postgres),
+        members(&on_sqlite),
+        "one member per evaluation"
+    );
 }

@@ -14,6 +14,7 @@ mod downloads;
 mod fleet;
 mod http;
 mod large_downloads;
+mod moving;
 mod smaller;
 mod stop;
 mod storage;

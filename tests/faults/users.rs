@@ -197,6 +197,7 @@ fn client_with(token: &str) -> reqwest::Client {
     let mut headers = reqwest::header::HeaderMap::new();
     let value = format!("Bearer {token}").parse().unwrap();
     headers.insert(reqwest::header::AUTHORIZATION, value);
+    crate::common::tls_provider();
     reqwest::Client::builder()
         .default_headers(headers)
         .build()

@@ -3,34 +3,29 @@
 //! ESRI ASCII grid, a GeoTIFF or an `.npz` with coordinates, chosen by the `Accept` header
 //! or named by `?f=` (the links of the results do). Bodies stream in chunks.
 
-use std::convert::Infallible;
-
 use axum::Json;
-use axum::body::Body;
+
 use axum::extract::{Path, State};
-use axum::http::{HeaderMap, HeaderValue, header};
+use axum::http::HeaderMap;
 use axum::response::Response;
 use bytes::Bytes;
 use serde_json::{Value, json};
 use tokio::sync::OwnedSemaphorePermit;
 
-use super::AppState;
-use super::auth::Caller;
-use super::error::ApiError;
-use super::extract::Query;
-use super::field_picture::{self, Picture};
-use super::field_query::{FieldQuery, PictureOptions, Style};
-use super::jobs::{find, find_live};
-use super::negotiate::{self, ASC, FIELD_TYPES, NPY, NPZ, PNG, RAW, TIFF};
-use super::results::require_successful;
-use super::streamed;
+use crate::api::AppState;
+use crate::api::auth::Caller;
+use crate::api::error::ApiError;
+use crate::api::extract::Query;
+use crate::api::fields::picture::{self, Picture};
+use crate::api::fields::query::{FieldQuery, PictureOptions, Style};
+use crate::api::fields::response::{field_response, stream};
+use crate::api::fields::{stored, streamed};
+use crate::api::jobs::status::{find, find_live, require_successful};
+use crate::api::negotiate::{self, ASC, FIELD_TYPES, NPY, NPZ, PNG, RAW, TIFF};
 use crate::encodings::{self, Grid};
 use crate::run::PEAK_FIELD_NAMES;
 use crate::scenario::Scenario;
 use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
-
-/// Download bodies are sent in chunks of this size.
-const CHUNK: usize = 64 * 1024;
 
 fn field_links(id: &str, index: i64) -> Vec<Value> {
     FIELD_NAMES
@@ -152,7 +147,7 @@ async fn result_field(
 /// The download of a stored field: NPY, raw f32 and GeoTIFF streamed from storage as it
 /// decodes them ([`streamed::download`]), ESRI ASCII streamed from the field decoded once
 /// ([`streamed::ascii`]), PNG and `.npz` encoded whole (a picture's colour scale and the
-/// zip's CRC need every value), each holding a permit of [`super::whole_fields`] until sent.
+/// zip's CRC need every value), each holding a permit of [`crate::api::fields::whole`] until sent.
 async fn deliver(
     state: &AppState,
     (seq, kind, field): (i64, BlobKind, &str),
@@ -171,7 +166,7 @@ async fn deliver(
 }
 
 /// A stored field encoded in one media type, with the grid its headers describe and the
-/// permit its memory holds ([`super::whole_fields`]).
+/// permit its memory holds ([`crate::api::fields::whole`]).
 pub struct EncodedField {
     pub bytes: Bytes,
     pub media: &'static str,
@@ -202,12 +197,12 @@ async fn encode_field_with(
 ) -> Result<EncodedField, ApiError> {
     let db = state.db();
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
-    let scenario = streamed::stored_scenario(state, seq).await?;
+    let scenario = stored::scenario(state, seq).await?;
     let d = &scenario.domain;
     if media == PNG {
         // Refused before a permit is taken (the fields are on the scenario's grid).
         let grid = Grid::of_domain(d.cells_y, d.cells_x, d.length_m, d.width_m);
-        field_picture::check_size(&grid, &options)?;
+        picture::check_size(&grid, &options)?;
     }
     let permit = state.whole_fields().permit()?;
     let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
@@ -219,7 +214,7 @@ async fn encode_field_with(
     );
     let field = field.to_string();
     let bytes = if media == PNG {
-        field_picture::check_size(&grid, &options)?;
+        picture::check_size(&grid, &options)?;
         let parts = picture(state, seq, kind, field, blob, grid, &scenario, options).await?;
         tokio::task::spawn_blocking(move || parts.assemble()?.encode())
             .await
@@ -311,7 +306,11 @@ async fn picture(
                 .await?
                 .and_then(|r| serde_json::from_str(&r).ok());
             let drains = scenario.schedule.drain_start_s.is_some();
-            super::field_picture::result_when(kind == BlobKind::Peak, drains, result.as_ref())
+            crate::api::fields::picture::result_when(
+                kind == BlobKind::Peak,
+                drains,
+                result.as_ref(),
+            )
         }
     };
     Ok(PictureParts {
@@ -331,50 +330,7 @@ impl EncodedField {
     /// picture is shown in place (`inline`), other formats saved.
     pub fn into_response(mut self, name: &str) -> Result<Response, ApiError> {
         let body = stream(self.bytes.clone(), self.permit.take());
-        self.respond(body, name)
-    }
-
-    /// A `rows` × `cols` field of `scenario` in `media`, without its bytes (for a body that
-    /// streams them).
-    pub(super) fn described(
-        media: &'static str,
-        rows: usize,
-        cols: usize,
-        scenario: &Scenario,
-    ) -> EncodedField {
-        let d = &scenario.domain;
-        EncodedField {
-            bytes: Bytes::new(),
-            media,
-            grid: Grid::of_domain(rows, cols, d.length_m, d.width_m),
-            permit: None,
-        }
-    }
-
-    /// A download of `body` (this field's bytes however they come) with the field's headers.
-    pub(super) fn respond(&self, body: Body, name: &str) -> Result<Response, ApiError> {
-        let extension = negotiate::field_format(self.media).unwrap_or("bin");
-        let mut response = Response::new(body);
-        let h = response.headers_mut();
-        let value = |s: String| HeaderValue::from_str(&s).map_err(anyhow::Error::from);
-        let disposition = if self.media == PNG {
-            "inline"
-        } else {
-            "attachment"
-        };
-        h.insert(header::CONTENT_TYPE, HeaderValue::from_static(self.media));
-        h.insert(
-            header::CONTENT_DISPOSITION,
-            value(format!("{disposition}; filename=\"{name}.{extension}\""))?,
-        );
-        let g = self.grid;
-        h.insert("x-array-shape", value(format!("{},{}", g.rows, g.cols))?);
-        h.insert("x-array-dtype", HeaderValue::from_static("<f4"));
-        h.insert("x-grid-spacing", value(format!("{},{}", g.dx, g.dy))?);
-        let (x0, y0) = (g.x_min + 0.5 * g.dx, g.y_min + 0.5 * g.dy);
-        h.insert("x-grid-origin", value(format!("{x0},{y0}"))?);
-        h.insert(header::VARY, HeaderValue::from_static("accept"));
-        Ok(response)
+        field_response(body, self.media, &self.grid, name)
     }
 }
 
@@ -404,14 +360,4 @@ fn encode(blob: FieldBlob, field: &str, grid: &Grid, media: &str) -> Result<Vec<
         NPZ => encodings::npz::encode_npz(field, &values, grid).map_err(|e| internal(&e))?,
         other => return Err(internal(&format!("no encoder for {other}"))),
     })
-}
-
-/// A body that streams `bytes` in [`CHUNK`]-sized pieces, holding `permit` until it has
-/// been sent or dropped.
-fn stream(bytes: Bytes, permit: Option<OwnedSemaphorePermit>) -> Body {
-    let pieces = (0..bytes.len()).step_by(CHUNK).map(move |start| {
-        let _held = &permit;
-        Ok::<_, Infallible>(bytes.slice(start..(start + CHUNK).min(bytes.len())))
-    });
-    Body::from_stream(futures_util::stream::iter(pieces))
 }

@@ -2,8 +2,8 @@
 //! programs, on the automatic colour range or the one `vmin`/`vmax` fix; both carry the
 //! range, units and field in tEXt chunks (`field`, `units`, `vmin`, `vmax`, `Title`).
 
-use super::error::ApiError;
-use super::field_query::{PictureOptions, Style};
+use crate::api::error::ApiError;
+use crate::api::fields::query::{PictureOptions, Style};
 use crate::encodings::figure::{self, FieldFigure};
 use crate::encodings::{ColourScale, Grid, Quantity, auto_scale, encode_png_with_text};
 

@@ -5,7 +5,7 @@
 
 use serde::Deserialize;
 
-use super::error::ApiError;
+use crate::api::error::ApiError;
 use crate::encodings::figure::{CellSize, MAX_CELL_PX};
 
 /// The raw query; `field` is the deposit route's (a snapshot names its field in the path).

@@ -3,7 +3,7 @@
 //! [`encodings::geotiff_stream`], whose strips point at the stored rows), so they are sent as
 //! storage decodes them, a piece at a time ([`crate::storage::FieldStream`]), never whole in
 //! memory. An ESRI ASCII grid goes north first, the reverse of the stored order: its
-//! downloads share the field decoded once ([`super::whole_fields`]) and each formats its text
+//! downloads share the field decoded once ([`crate::api::fields::whole`]) and each formats its text
 //! a piece at a time, off the async runtime. Pictures and `.npz` are encoded whole
 //! (`downloads.rs`), bounded in number.
 //!
@@ -15,23 +15,13 @@ use axum::response::Response;
 use bytes::Bytes;
 use futures_util::StreamExt;
 
-use super::AppState;
-use super::downloads::EncodedField;
-use super::error::ApiError;
-use super::negotiate::{ASC, NPY, RAW, TIFF};
+use crate::api::AppState;
+use crate::api::error::ApiError;
+use crate::api::fields::response::field_response;
+use crate::api::fields::stored;
+use crate::api::negotiate::{ASC, NPY, RAW, TIFF};
 use crate::encodings::{self, Grid, esri_ascii, geotiff_stream::geotiff_head};
-use crate::scenario::Scenario;
 use crate::storage::BlobKind;
-
-/// The scenario a job stored (its grid sizes the fields).
-pub(super) async fn stored_scenario(state: &AppState, seq: i64) -> Result<Scenario, ApiError> {
-    Ok(state
-        .db()
-        .job_scenario(seq)
-        .await?
-        .and_then(|s| serde_json::from_str(&s).ok())
-        .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?)
-}
 
 /// The download of a stored field as NPY, raw f32 or GeoTIFF (`media`), named `name`,
 /// streamed.
@@ -47,15 +37,13 @@ pub(super) async fn download(
         [NPY, RAW, TIFF].contains(&media),
         "only NPY, raw f32 and GeoTIFF stream from storage"
     );
-    let (stored, rows, cols) = stored_f32(state, seq, kind, field).await?;
-    let scenario = stored_scenario(state, seq).await?;
+    let (stored, rows, cols) = stored::f32_stream(state, seq, kind, field).await?;
+    let scenario = stored::scenario(state, seq).await?;
+    let d = &scenario.domain;
+    let grid = Grid::of_domain(rows, cols, d.length_m, d.width_m);
     let header = match media {
         NPY => Bytes::from(encodings::npy_f32_preamble(rows, cols)),
-        TIFF => {
-            let d = &scenario.domain;
-            let grid = Grid::of_domain(rows, cols, d.length_m, d.width_m);
-            Bytes::from(geotiff_head(&grid).map_err(anyhow::Error::from)?)
-        }
+        TIFF => Bytes::from(geotiff_head(&grid).map_err(anyhow::Error::from)?),
         _ => Bytes::new(),
     };
     let body = futures_util::stream::once(async move { Ok(header) })
@@ -63,7 +51,7 @@ pub(super) async fn download(
         .map(|piece| {
             piece.inspect_err(|e| tracing::warn!(error = %e, "a field download broke off"))
         });
-    EncodedField::described(media, rows, cols, &scenario).respond(Body::from_stream(body), name)
+    field_response(Body::from_stream(body), media, &grid, name)
 }
 
 /// Values of an ESRI ASCII grid formatted per piece of its body (about 80 KiB of text).
@@ -79,7 +67,6 @@ pub(super) async fn ascii(
     name: &str,
 ) -> Result<Response, ApiError> {
     let shared = state.whole_fields().shared(state, seq, kind, field).await?;
-    let scenario = stored_scenario(state, seq).await?;
     let decoded = shared
         .get()
         .ok_or_else(|| anyhow::anyhow!("field not decoded"))?;
@@ -105,31 +92,5 @@ pub(super) async fn ascii(
         }
     });
     let body = futures_util::stream::once(async move { Ok(header) }).chain(pieces);
-    EncodedField::described(ASC, grid.rows, grid.cols, &scenario)
-        .respond(Body::from_stream(body), name)
-}
-
-/// A stored f32 field as a stream, with its (rows, cols): 404 when it is gone, an internal
-/// error when its length is not 4 bytes a cell.
-pub(super) async fn stored_f32(
-    state: &AppState,
-    seq: i64,
-    kind: BlobKind,
-    field: &str,
-) -> Result<(crate::storage::FieldStream, usize, usize), ApiError> {
-    let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
-    let stored = state
-        .db()
-        .field_stream(seq, kind, field)
-        .await?
-        .ok_or_else(gone)?;
-    let (rows, cols) = (stored.rows as usize, stored.cols as usize);
-    if stored.raw_len != 4 * (rows * cols) as u64 {
-        return Err(anyhow::anyhow!(
-            "stored field has {} bytes, expected 4 × {rows} × {cols}",
-            stored.raw_len
-        )
-        .into());
-    }
-    Ok((stored, rows, cols))
+    field_response(Body::from_stream(body), ASC, &grid, name)
 }

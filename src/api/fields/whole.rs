@@ -16,8 +16,8 @@ use std::sync::{Arc, Mutex, Weak};
 use futures_util::StreamExt;
 use tokio::sync::{OnceCell, OwnedSemaphorePermit, Semaphore};
 
-use super::AppState;
-use super::error::ApiError;
+use crate::api::AppState;
+use crate::api::error::ApiError;
 use crate::encodings::Grid;
 use crate::storage::BlobKind;
 
@@ -101,8 +101,9 @@ async fn decode(
     kind: BlobKind,
     field: &str,
 ) -> Result<(Vec<f32>, Grid), ApiError> {
-    let (stored, rows, cols) = super::streamed::stored_f32(state, seq, kind, field).await?;
-    let scenario = super::streamed::stored_scenario(state, seq).await?;
+    let (stored, rows, cols) =
+        crate::api::fields::stored::f32_stream(state, seq, kind, field).await?;
+    let scenario = crate::api::fields::stored::scenario(state, seq).await?;
     let d = &scenario.domain;
     let grid = Grid::of_domain(rows, cols, d.length_m, d.width_m);
     let runtime = tokio::runtime::Handle::current();

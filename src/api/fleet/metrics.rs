@@ -11,11 +11,12 @@ use axum::http::{HeaderValue, header};
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
 use prometheus::{
-    Encoder, GaugeVec, HistogramOpts, HistogramVec, IntGauge, IntGaugeVec, Opts, Registry,
+    Encoder, GaugeVec, HistogramOpts, HistogramVec, IntCounter, IntGauge, IntGaugeVec, Opts,
+    Registry,
 };
 
-use super::AppState;
-use super::error::ApiError;
+use crate::api::AppState;
+use crate::api::error::ApiError;
 use crate::storage::JobStatus;
 
 /// This process's metrics.
@@ -27,6 +28,9 @@ pub struct Metrics {
     running: IntGauge,
     live_workers: IntGauge,
     heartbeat_age: GaugeVec,
+    cell_steps: IntCounter,
+    /// One scrape at a time: each sets the store's figures afresh before encoding them.
+    scrape: tokio::sync::Mutex<()>,
 }
 
 impl Metrics {
@@ -63,6 +67,11 @@ impl Metrics {
             ),
             &["worker"],
         )?;
+        let cell_steps = IntCounter::new(
+            "cell_steps_total",
+            "Cell updates solved for every job of the store (all workers, redone work included)",
+        )?;
+        registry.register(Box::new(cell_steps.clone()))?;
         registry.register(Box::new(requests.clone()))?;
         registry.register(Box::new(jobs.clone()))?;
         registry.register(Box::new(queue_depth.clone()))?;
@@ -77,6 +86,8 @@ impl Metrics {
             running,
             live_workers,
             heartbeat_age,
+            cell_steps,
+            scrape: tokio::sync::Mutex::new(()),
         })
     }
 }
@@ -102,6 +113,7 @@ pub async fn observe(State(state): State<AppState>, request: Request, next: Next
 pub async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError> {
     let db = state.db();
     let m = state.metrics();
+    let _one_scrape = m.scrape.lock().await;
     let counts = db.status_counts().await?;
     for status in JobStatus::ALL {
         let n = counts
@@ -120,7 +132,9 @@ pub async fn metrics(State(state): State<AppState>) -> Result<Response, ApiError
     for (group, n) in db.queue_depths().await? {
         m.queue_depth.with_label_values(&[group.as_str()]).set(n);
     }
-    let workers = db.live_workers(super::fleet::fresh_s(&state)).await?;
+    m.cell_steps.reset();
+    m.cell_steps.inc_by(db.cell_steps_total().await?);
+    let workers = db.live_workers(crate::api::fleet::fresh_s(&state)).await?;
     m.live_workers.set(workers.len() as i64);
     m.heartbeat_age.reset();
     for w in &workers {

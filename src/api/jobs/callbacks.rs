@@ -2,20 +2,28 @@
 //! as its statusInfo to the URL for it (`inProgressUri` while queued or running, `successUri`,
 //! `failedUri` after a failure or a dismissal).
 //!
-//! Callbacks only go to hosts on `CHUTEFLOW_CALLBACK_HOSTS` (empty by default), over plain
-//! HTTP, without following redirects or proxies: a request cannot make the server call into
+//! Callbacks only go to hosts on `CHUTEFLOW_CALLBACK_HOSTS` (empty by default), over HTTP or
+//! HTTPS (rustls with the public web roots and `CHUTEFLOW_CALLBACK_CA_FILE`'s, the TLS stack
+//! of the PostgreSQL connection), without following redirects or proxies: a request cannot make the server call into
 //! its own network. A poll loop ([`start`]) reads the status changes from the database, so
 //! the workers know nothing of callbacks and a change made while the server was down is
 //! still told after the next start. Each callback runs in its own task with timeouts and a
 //! few attempts; a subscriber that is down changes nothing for the job.
 
+use std::path::Path;
+use std::sync::Arc;
 use std::time::Duration;
 
-use reqwest::Url;
+use anyhow::Context;
+use rustls::pki_types::CertificateDer;
+use rustls::pki_types::pem::PemObject;
+
 use tokio_util::sync::{CancellationToken, DropGuard};
 
-use super::jobs::status_info;
-use super::request::Execution;
+use crate::api::jobs::request::Execution;
+use crate::api::jobs::status::status_info;
+use crate::api::jobs::subscriber::{check_uri, none_allowed};
+use crate::config::ServeArgs;
 use crate::storage::{Db, JobRow, JobStatus, PendingNotification, StorageError};
 
 /// How often the database is read for status changes to tell.
@@ -26,43 +34,17 @@ const RETRY_AFTER: Duration = Duration::from_secs(2);
 const CONNECT_TIMEOUT: Duration = Duration::from_secs(5);
 const REQUEST_TIMEOUT: Duration = Duration::from_secs(10);
 
-/// Checks that `uri` is an `http://` URL to a host on `allowed` (`host` or `host:port`
-/// entries, case-insensitive).
-pub fn check_uri(uri: &str, allowed: &[String]) -> Result<(), String> {
-    let url = Url::parse(uri).map_err(|e| format!("not an absolute URL: {e}"))?;
-    if url.scheme() != "http" {
-        return Err("only http:// callback URLs are supported".into());
-    }
-    let host = url.host_str().unwrap_or_default().to_ascii_lowercase();
-    let port = url.port_or_known_default().unwrap_or(80);
-    let listed = allowed
-        .iter()
-        .map(|a| a.trim().to_ascii_lowercase())
-        .any(|a| a == host || a == format!("{host}:{port}"));
-    match (listed, none_allowed(allowed)) {
-        (true, _) => Ok(()),
-        (false, true) => {
-            Err("this server sends no callbacks (CHUTEFLOW_CALLBACK_HOSTS is empty)".into())
-        }
-        (false, false) => Err(format!(
-            "host {host} is not on this server's callback allow-list (CHUTEFLOW_CALLBACK_HOSTS)"
-        )),
-    }
-}
-
-/// An empty allow-list (unset, or only blank entries).
-fn none_allowed(allowed: &[String]) -> bool {
-    allowed.iter().all(|a| a.trim().is_empty())
-}
-
 /// Starts the notifier; it stops when the guard is dropped. Without allowed hosts nothing
 /// could be called back, and nothing runs.
-pub fn start(db: Db, allowed: Vec<String>) -> anyhow::Result<DropGuard> {
+pub fn start(db: Db, config: &ServeArgs) -> anyhow::Result<DropGuard> {
     let stop = CancellationToken::new();
+    let allowed = config.callback_hosts.clone();
     if none_allowed(&allowed) {
         return Ok(stop.drop_guard());
     }
+    let tls = tls_config(config.callback_ca_file.as_deref())?;
     let client = reqwest::Client::builder()
+        .tls_backend_preconfigured(tls)
         .connect_timeout(CONNECT_TIMEOUT)
         .timeout(REQUEST_TIMEOUT)
         .redirect(reqwest::redirect::Policy::none())
@@ -76,6 +58,38 @@ pub fn start(db: Db, allowed: Vec<String>) -> anyhow::Result<DropGuard> {
     };
     tokio::spawn(notifier.run(stop.clone()));
     Ok(stop.drop_guard())
+}
+
+/// TLS for `https://` callbacks: rustls on ring, trusting the public web roots and the
+/// authorities of `ca_file` (PEM).
+fn tls_config(ca_file: Option<&Path>) -> anyhow::Result<rustls::ClientConfig> {
+    let mut roots = rustls::RootCertStore::empty();
+    roots.extend(webpki_roots::TLS_SERVER_ROOTS.iter().cloned());
+    if let Some(path) = ca_file {
+        let shown = path.display();
+        let certs = CertificateDer::pem_file_iter(path)
+            .with_context(|| format!("reading CHUTEFLOW_CALLBACK_CA_FILE {shown}"))?;
+        let mut added = 0;
+        for cert in certs {
+            let cert = cert.with_context(|| format!("a certificate in {shown}"))?;
+            roots
+                .add(cert)
+                .with_context(|| format!("a certificate in {shown}"))?;
+            added += 1;
+        }
+        anyhow::ensure!(
+            added > 0,
+            "CHUTEFLOW_CALLBACK_CA_FILE {shown} holds no certificate"
+        );
+    }
+    // ring, as sqlx's PostgreSQL connection uses (rustls deprecates it for having no
+    // post-quantum key exchange; one crypto library in the binary matters more here).
+    #[allow(deprecated)]
+    let provider = Arc::new(rustls::crypto::ring::default_provider());
+    Ok(rustls::ClientConfig::builder_with_provider(provider)
+        .with_safe_default_protocol_versions()?
+        .with_root_certificates(roots)
+        .with_no_client_auth())
 }
 
 struct Notifier {

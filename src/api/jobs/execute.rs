@@ -14,13 +14,12 @@ use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use super::auth::Writer;
-use super::error::ApiError;
-use super::extract::{JsonBody, KnownProcess, Query};
-use super::jobs::{status_info, with_warnings};
-use super::request;
-use super::{AppState, PROCESS_ID};
-use crate::scenario::Scenario;
+use crate::api::auth::Writer;
+use crate::api::error::ApiError;
+use crate::api::extract::{JsonBody, KnownProcess, Query};
+use crate::api::jobs::request;
+use crate::api::jobs::status::{scenario_warnings, status_info, with_warnings};
+use crate::api::{AppState, PROCESS_ID};
 use crate::scenario::plan::{CostEstimate, Resolution};
 use crate::scenario::warnings::{self, Code, Warning, strict_problems};
 use crate::storage::NewJob;
@@ -74,11 +73,6 @@ impl StrictQuery {
             Err(ApiError::StrictWarnings(problems))
         }
     }
-}
-
-/// The warnings of a valid scenario ([`warnings::of_scenario`]).
-pub fn scenario_warnings(scenario: &Scenario) -> Vec<Warning> {
-    warnings::of_scenario(scenario, &theory::predict(&scenario.theory_input()))
 }
 
 pub async fn execute(

@@ -9,12 +9,12 @@ use axum::extract::State;
 use chrono::{DateTime, Utc};
 use serde_json::{Value, json};
 
-use super::AppState;
-use super::auth::Caller;
-use super::error::ApiError;
-use super::extract::Query;
-use super::jobs::status_info;
-use super::negotiate;
+use crate::api::AppState;
+use crate::api::auth::Caller;
+use crate::api::error::ApiError;
+use crate::api::extract::Query;
+use crate::api::jobs::status::status_info;
+use crate::api::negotiate;
 use crate::storage::{JobFilter, JobStatus};
 
 pub const DEFAULT_LIMIT: u32 = 100;

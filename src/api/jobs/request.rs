@@ -7,13 +7,12 @@
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value};
 
-use super::callbacks;
-use super::error::ApiError;
-use super::outputs::Output;
+use crate::api::error::ApiError;
+use crate::api::jobs::subscriber::{Subscriber, check_uri};
+use crate::api::ogc::outputs::Output;
 use crate::config::ServeArgs;
 use crate::scenario::plan;
 use crate::scenario::{FieldError, Scenario, escape_token};
-use crate::storage::JobStatus;
 
 /// How the results of a job are presented.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -41,29 +40,6 @@ pub struct Requested {
     pub output: Output,
     pub media: String,
     pub transmission: Transmission,
-}
-
-/// Callback URLs, each for the statuses named.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct Subscriber {
-    pub success_uri: Option<String>,
-    pub in_progress_uri: Option<String>,
-    pub failed_uri: Option<String>,
-}
-
-impl Subscriber {
-    const MEMBERS: [&str; 3] = ["successUri", "inProgressUri", "failedUri"];
-
-    /// The URL told of `status`: success, failure (a dismissal too: the job will not
-    /// succeed) or progress (queued, running).
-    pub fn uri_for(&self, status: JobStatus) -> Option<&str> {
-        match status {
-            JobStatus::Successful => self.success_uri.as_deref(),
-            JobStatus::Failed | JobStatus::Dismissed => self.failed_uri.as_deref(),
-            JobStatus::Accepted | JobStatus::Running => self.in_progress_uri.as_deref(),
-        }
-    }
 }
 
 /// What the request asks for besides the inputs; stored with the job.
@@ -106,10 +82,7 @@ struct Problems(Vec<FieldError>);
 
 impl Problems {
     fn add(&mut self, pointer: impl Into<String>, reason: impl Into<String>) {
-        self.0.push(FieldError {
-            pointer: pointer.into(),
-            reason: reason.into(),
-        });
+        self.0.push(FieldError::new(pointer.into(), reason.into()));
     }
 }
 
@@ -346,7 +319,7 @@ fn subscriber(value: &Value, allowed: &[String], problems: &mut Problems) -> Opt
             problems.add(at, "unknown member");
             continue;
         }
-        match uri.as_str().map(|u| callbacks::check_uri(u, allowed)) {
+        match uri.as_str().map(|u| check_uri(u, allowed)) {
             Some(Ok(())) => uris.push((key.as_str(), uri.as_str().unwrap_or_default())),
             Some(Err(reason)) => problems.add(at, reason),
             None => problems.add(at, "must be a URL"),

@@ -11,41 +11,16 @@ use axum::response::{IntoResponse, Response};
 use base64::Engine;
 use serde_json::{Map, Value, json};
 
-use super::AppState;
-use super::auth::Caller;
-use super::downloads::{EncodedField, encode_field, snapshot_list};
-use super::error::ApiError;
-use super::jobs::{find, find_live};
-use super::negotiate::{self, CSV, JSON};
-use super::outputs::Output;
-use super::request::{Execution, Requested, ResponseMode, Transmission};
+use crate::api::AppState;
+use crate::api::auth::Caller;
+use crate::api::error::ApiError;
+use crate::api::fields::downloads::{EncodedField, encode_field, snapshot_list};
+use crate::api::jobs::request::{Execution, Requested, ResponseMode, Transmission};
+use crate::api::jobs::status::{find, find_live, require_successful};
+use crate::api::negotiate::{self, CSV, JSON};
+use crate::api::ogc::outputs::Output;
 use crate::run::{PEAK_FIELD_NAMES, Sample, series_table};
-use crate::storage::{BlobKind, FIELD_NAMES, JobRow, JobStatus};
-
-/// Results exist only for successful jobs: 404 result-not-ready while queued or running,
-/// 409 with the reason for a failed job, 404 no-such-job once dismissed.
-pub fn require_successful(row: &JobRow) -> Result<(), ApiError> {
-    let id = row.id.clone();
-    match row.status() {
-        JobStatus::Successful => Ok(()),
-        JobStatus::Accepted => Err(ApiError::ResultNotReady {
-            id,
-            status: "queued",
-        }),
-        JobStatus::Running => Err(ApiError::ResultNotReady {
-            id,
-            status: "running",
-        }),
-        JobStatus::Dismissed => Err(ApiError::Dismissed { id }),
-        JobStatus::Failed => {
-            let message = row
-                .message
-                .clone()
-                .unwrap_or_else(|| "unknown reason".into());
-            Err(ApiError::JobFailed { id, message })
-        }
-    }
-}
+use crate::storage::{BlobKind, FIELD_NAMES, JobRow};
 
 pub async fn results(
     State(state): State<AppState>,

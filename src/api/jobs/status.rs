@@ -4,14 +4,14 @@ use axum::Json;
 use axum::extract::{Path, State};
 use serde_json::{Value, json};
 
-use super::AppState;
-use super::auth::{Caller, Writer};
-use super::error::ApiError;
-use super::execute::scenario_warnings;
-use super::extract::job_id;
+use crate::api::AppState;
+use crate::api::auth::{Caller, Writer};
+use crate::api::error::ApiError;
+use crate::api::extract::job_id;
 use crate::scenario::Scenario;
-use crate::scenario::warnings::Warning;
+use crate::scenario::warnings::{self, Warning};
 use crate::storage::{JobRow, JobStatus};
+use crate::theory;
 
 /// OGC `statusInfo` of a job, plus the solver's progress figures. The OGC members without a
 /// value yet (`message`, `started`, `finished`) are left out: their schema has no null.
@@ -68,6 +68,11 @@ pub fn with_warnings(mut info: Value, warnings: &[Warning]) -> Value {
     info
 }
 
+/// The warnings of a valid scenario ([`warnings::of_scenario`]).
+pub fn scenario_warnings(scenario: &Scenario) -> Vec<Warning> {
+    warnings::of_scenario(scenario, &theory::predict(&scenario.theory_input()))
+}
+
 /// A job's warnings: its result's once it has one, else its scenario's.
 pub async fn job_warnings(state: &AppState, row: &JobRow) -> Result<Vec<Warning>, ApiError> {
     if row.status() == JobStatus::Successful
@@ -81,6 +86,31 @@ pub async fn job_warnings(state: &AppState, row: &JobRow) -> Result<Vec<Warning>
     };
     let scenario: Scenario = serde_json::from_str(&scenario).map_err(anyhow::Error::from)?;
     Ok(scenario_warnings(&scenario))
+}
+
+/// Results exist only for successful jobs: 404 result-not-ready while queued or running,
+/// 409 with the reason for a failed job, 404 no-such-job once dismissed.
+pub fn require_successful(row: &JobRow) -> Result<(), ApiError> {
+    let id = row.id.clone();
+    match row.status() {
+        JobStatus::Successful => Ok(()),
+        JobStatus::Accepted => Err(ApiError::ResultNotReady {
+            id,
+            status: "queued",
+        }),
+        JobStatus::Running => Err(ApiError::ResultNotReady {
+            id,
+            status: "running",
+        }),
+        JobStatus::Dismissed => Err(ApiError::Dismissed { id }),
+        JobStatus::Failed => {
+            let message = row
+                .message
+                .clone()
+                .unwrap_or_else(|| "unknown reason".into());
+            Err(ApiError::JobFailed { id, message })
+        }
+    }
 }
 
 /// Looks a job up by its path id for `caller` (404 no-such-job when unknown, or another

@@ -6,12 +6,12 @@ use axum::http::HeaderMap;
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use super::error::ApiError;
-use super::extract::{KnownProcess, Query};
-use super::negotiate;
-use super::openapi::{HTML_TYPE, JSON_TYPE, YAML_TYPE};
-use super::outputs::Output;
-use super::{AppState, PROCESS_ID};
+use crate::api::error::ApiError;
+use crate::api::extract::{KnownProcess, Query};
+use crate::api::negotiate;
+use crate::api::ogc::openapi::{HTML_TYPE, JSON_TYPE, YAML_TYPE};
+use crate::api::ogc::outputs::Output;
+use crate::api::{AppState, PROCESS_ID};
 
 fn link(href: &str, rel: &str, kind: &str, title: &str) -> Value {
     json!({ "href": href, "rel": rel, "type": kind, "title": title })
@@ -86,9 +86,9 @@ pub async fn health(State(state): State<AppState>) -> Result<Json<Value>, ApiErr
     let (queued, running) = state.db().job_counts().await?;
     let live = state
         .db()
-        .live_workers(super::fleet::fresh_s(&state))
+        .live_workers(crate::api::fleet::fresh_s(&state))
         .await?;
-    let degraded = super::health_probe::write_problem(state.db()).await;
+    let degraded = crate::api::fleet::health_probe::write_problem(state.db()).await;
     let mut health = json!({
         "status": if degraded.is_some() { "degraded" } else { "ok" },
         "version": env!("CARGO_PKG_VERSION"),
@@ -226,7 +226,7 @@ fn resolve(v: &Value, doc: &Value, depth: usize) -> anyhow::Result<Value> {
 mod tests {
     #[test]
     fn process_description_lists_the_scenario_inputs() {
-        let doc = serde_yaml_ng::from_str(super::super::OPENAPI_YAML).unwrap();
+        let doc = serde_yaml_ng::from_str(crate::api::OPENAPI_YAML).unwrap();
         let d = super::process_description(&doc).unwrap();
         for input in [
             "slope_deg",

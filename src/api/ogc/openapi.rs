@@ -7,10 +7,10 @@ use axum::http::header;
 use axum::response::{IntoResponse, Response};
 use serde_json::Value;
 
-use super::AppState;
+use crate::api::AppState;
 
 /// The OpenAPI document.
-pub const OPENAPI_YAML: &str = include_str!("../../openapi.yaml");
+pub const OPENAPI_YAML: &str = include_str!("../../../openapi.yaml");
 pub const YAML_TYPE: &str = "application/vnd.oai.openapi;version=3.0";
 pub const JSON_TYPE: &str = "application/vnd.oai.openapi+json;version=3.0";
 pub const HTML_TYPE: &str = "text/html";

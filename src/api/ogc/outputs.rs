@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
-use super::negotiate::{FIELD_TYPES, JSON, field_format};
+use crate::api::negotiate::{FIELD_TYPES, JSON, field_format};
 
 /// An output of the `obstacle-flow` process.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -6,12 +6,12 @@ use axum::http::{HeaderMap, header};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 
-use super::AppState;
-use super::auth::Caller;
-use super::error::ApiError;
-use super::extract::Query;
-use super::negotiate;
-use super::studies::{find, table};
+use crate::api::AppState;
+use crate::api::auth::Caller;
+use crate::api::error::ApiError;
+use crate::api::extract::Query;
+use crate::api::negotiate;
+use crate::api::studies::{find, table};
 use serde_json::Value;
 
 use crate::encodings::plot::{Format, SmallMultiples};
@@ -104,7 +104,7 @@ pub async fn plot(
 /// The first successful members' deposit thickness on one colour scale.
 pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
     let members = state.db().study_members(&row.id, false).await?;
-    let parameters = super::studies::parameters(row);
+    let parameters = crate::api::studies::parameters(row);
     let mut panels = Vec::new();
     let mut grain = 0.0;
     let mut drained = true;

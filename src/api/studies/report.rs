@@ -6,11 +6,11 @@ use axum::http::header;
 use axum::response::{IntoResponse, Response};
 use serde_json::Value;
 
-use super::AppState;
-use super::auth::Caller;
-use super::error::ApiError;
-use super::plots::deposits;
-use super::studies::{find, parameters, table};
+use crate::api::AppState;
+use crate::api::auth::Caller;
+use crate::api::error::ApiError;
+use crate::api::studies::plots::deposits;
+use crate::api::studies::{find, parameters, table};
 use crate::encodings::plot::{Chart, Format};
 use crate::study::plots;
 use crate::study::report_html::{GIT_REVISION, Provenance, ReportInput, ReportMember, render};

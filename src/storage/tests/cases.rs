@@ -9,8 +9,10 @@ use crate::storage::{
     Db, JobStatus, LeaseSettings, NewJob, NewMember, NewStudy, StorageError, WorkerInfo,
 };
 
+mod copy;
 mod data;
 
+pub use copy::*;
 pub use data::*;
 
 pub(super) const LEASES: LeaseSettings = LeaseSettings {
@@ -63,6 +65,7 @@ pub(super) fn progress(t: f64) -> Progress {
         percent: t * 100.0,
         cell_steps_per_s: 1e6,
         eta_s: Some(1.0 - t),
+        cell_steps: (t * 1e6) as u64,
     }
 }
 
@@ -157,7 +160,7 @@ pub async fn fencing_after_loss(db: Db) {
     let fresh = db.claim_next_job("w/2", &LEASES).await.unwrap().unwrap();
     // Every write of the stale holder is refused and changes nothing.
     assert!(
-        !db.record_progress(&stale.lease, &progress(0.5), "stale")
+        !db.record_progress(&stale.lease, &progress(0.5), 500, "stale")
             .await
             .unwrap()
     );
@@ -183,9 +186,17 @@ pub async fn fencing_after_loss(db: Db) {
     assert!(db.checkpoint(stale.lease.seq).await.unwrap().is_none());
     // The new holder writes.
     assert!(
-        db.record_progress(&fresh.lease, &progress(0.25), "fresh")
+        db.record_progress(&fresh.lease, &progress(0.25), 1000, "fresh")
             .await
             .unwrap()
+    );
+    db.record_progress(&fresh.lease, &progress(0.3), 234, "fresh")
+        .await
+        .unwrap();
+    assert_eq!(
+        db.cell_steps_total().await.unwrap(),
+        1234,
+        "the fresh holder's cell updates count, the stale one's do not"
     );
     let row = db.job("f").await.unwrap().unwrap();
     assert_eq!(

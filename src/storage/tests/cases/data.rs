@@ -108,6 +108,7 @@ pub async fn complete_and_dismiss(db: Db) {
         deposit: deposit.clone(),
         peaks,
         end_progress: progress(1.0),
+        new_cell_steps: 0,
     });
     db.complete_job(&c.lease, completion.clone()).await.unwrap();
     let row = db.job("d").await.unwrap().unwrap();
@@ -159,6 +160,7 @@ pub async fn studies_members_and_reuse(db: Db) {
         deposit: fields(4, 4, 0.0),
         peaks: PeakReport { arrays: Vec::new() },
         end_progress: progress(1.0),
+        new_cell_steps: 0,
     });
     db.complete_job(&c.lease, completion).await.unwrap();
     let s = NewStudy {
