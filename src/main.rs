@@ -16,6 +16,9 @@ struct Cli {
     command: Option<Command>,
 }
 
+// Parsed once at start-up: the size of the largest variant (the service's settings) costs
+// nothing worth a box.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// Run the HTTP service (the default), with solver workers unless `--workers 0`.

@@ -331,7 +331,7 @@ impl<R: Real> View<'_, R> {
             let [mass_x, mass_below, mass_above] = if SECOND_STAGE {
                 [&fx[0][..nx + 1], &gb[0][..nx], &ga[0][..nx]]
             } else {
-                kept.map(|k| &k[..])
+                kept
             };
             if SECOND_STAGE {
                 // The ends' mass fluxes as the update applies them: both stages' summed.

@@ -96,7 +96,7 @@ async fn an_api_and_two_workers_share_the_queue() {
     .await;
     let mut solvers = std::collections::BTreeSet::new();
     for id in &ids {
-        let (done, _) = watch(&api, id, Duration::from_secs(90), |b| {
+        let (done, _) = watch(api, id, Duration::from_secs(90), |b| {
             b["status"] == "successful"
         })
         .await;
@@ -132,7 +132,7 @@ async fn a_killed_worker_is_resumed_elsewhere_from_its_checkpoint() {
     let mut first = start_worker(db, &generic);
     let scenario = medium();
     let id = api.submit_ok(&scenario).await;
-    let (running, _) = watch(&api, &id, Duration::from_secs(60), |b| {
+    let (running, _) = watch(api, &id, Duration::from_secs(60), |b| {
         b["status"] == "running" && b["progress"].as_i64().unwrap() >= 20
     })
     .await;
@@ -140,7 +140,7 @@ async fn a_killed_worker_is_resumed_elsewhere_from_its_checkpoint() {
     signal(first.pid(), "KILL");
     let _ = first.child.wait();
     let second = start_worker(db, &FAST_LEASES);
-    let (done, _) = watch(&api, &id, Duration::from_secs(120), |b| {
+    let (done, _) = watch(api, &id, Duration::from_secs(120), |b| {
         b["status"] == "successful"
     })
     .await;
@@ -216,7 +216,7 @@ async fn a_dismissal_stops_the_job_on_another_process_within_two_seconds() {
     let f = fleet(1, &[]).await;
     let (workers, api) = (&f.workers, &f.api);
     let id = api.submit_ok(&medium()).await;
-    watch(&api, &id, Duration::from_secs(60), |b| {
+    watch(api, &id, Duration::from_secs(60), |b| {
         b["status"] == "running" && b["progress"].as_i64().unwrap() >= 5
     })
     .await;
@@ -294,7 +294,7 @@ async fn a_grid_study_spreads_over_both_workers() {
     assert_eq!(members.len(), 8);
     let mut solvers = std::collections::BTreeSet::new();
     for id in &members {
-        let (done, _) = watch(&api, id, Duration::from_secs(120), |b| {
+        let (done, _) = watch(api, id, Duration::from_secs(120), |b| {
             b["status"] == "successful"
         })
         .await;

@@ -126,14 +126,13 @@ fn peak_fields_match_the_oracle(threads: usize) {
     assert_eq!(p.h, h_max, "peak thickness");
     assert_eq!(p.h_time, h_time, "time of the peak thickness");
     let mut reached = 0;
-    for k in 0..n {
+    for (k, &oracle) in speed_max.iter().enumerate().take(n) {
         let speed = p.speed_sq[k].sqrt();
         assert!(
-            (speed - speed_max[k]).abs() <= 1e-6 * speed_max[k].max(1e-6),
-            "cell {k}: peak speed {speed} vs oracle {}",
-            speed_max[k]
+            (speed - oracle).abs() <= 1e-6 * oracle.max(1e-6),
+            "cell {k}: peak speed {speed} vs oracle {oracle}"
         );
-        reached += usize::from(speed_max[k] > 0.0);
+        reached += usize::from(oracle > 0.0);
     }
     assert!(
         reached > n / 2,

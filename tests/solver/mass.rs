@@ -47,7 +47,7 @@ fn f32_closed_box_keeps_its_volume_over_1e5_steps() {
         assert!(rel < TARGET, "{ends:?}: relative volume change {rel:e}");
         // Still moving at the end: the budget was tested on flow, not on a settled pile.
         let f = s.fields();
-        assert!(f.static_mask.iter().any(|m| *m == 0.0));
+        assert!(f.static_mask.contains(&0.0));
     }
 }
 

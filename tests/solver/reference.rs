@@ -17,13 +17,13 @@
 //! without the static-face switch, with h_ε doubled or ν 1 % larger is 3e-5 to 2e-3 off.
 
 #[path = "reference_impl/mod.rs"]
-mod reference;
+mod naive;
 use crate::solver_common;
 
 use chuteflow::solver::config::{Drainage, EndBoundary, InitialState, SolverConfig};
 use chuteflow::solver::geometry::Obstacle;
 use chuteflow::solver::{MassBudget, Solver};
-use reference::{Cell, Field, Scheme};
+use naive::{Cell, Field, Scheme};
 use solver_common::{periodic_box, uniform_flow};
 
 const NX: usize = 112;
@@ -163,7 +163,7 @@ fn reference_run(cfg: &SolverConfig, scheme: &Scheme) -> Run {
         .collect();
     let (mut run, mut t) = (Run::empty(), 0.0);
     for _ in 0..STEPS {
-        let step = reference::step(scheme, &field, t);
+        let step = naive::step(scheme, &field, t);
         t += step.dt;
         run.dts.push(step.dt);
         run.budget.inflow_m3 += step.inflow_m3;

@@ -273,7 +273,6 @@ impl PictureParts {
 
 /// What a picture of `blob` needs from storage: the obstacles, the thickness (for the
 /// grain-free cells of a figure) and the time the field is of.
-#[allow(clippy::too_many_arguments)]
 async fn picture(
     state: &AppState,
     seq: i64,
