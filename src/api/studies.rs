@@ -17,7 +17,8 @@ use crate::api::extract::{JsonBody, Query, paging};
 use crate::api::negotiate::{self, CSV, JSON};
 use crate::api::{AppState, PROCESS_ID};
 use crate::scenario::warnings::{self, Warning};
-use crate::storage::{JobStatus, MemberRow, NewStudy, StudyRow};
+use crate::storage::{MemberRow, NewStudy, StudyRow};
+use crate::study::progress::{self, MemberProgress};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
 use crate::study::search::Search;
 use crate::study::{Study, StudyLimits, expand};
@@ -134,15 +135,16 @@ fn values(m: &MemberRow) -> Value {
 async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError> {
     let members = state.db().study_members(&row.id, false).await?;
     let counts = Counts::of(members.iter().map(|m| m.job.status.as_str()));
-    let n = members.len().max(1) as f64;
-    let progress = members
+    let progress: Vec<MemberProgress> = members
         .iter()
-        .map(|m| match m.job.status.as_str() {
-            "accepted" | "running" => m.job.progress.clamp(0.0, 100.0),
-            _ => 100.0,
+        .map(|m| MemberProgress {
+            status: m.job.status.as_str(),
+            percent: m.job.progress,
+            started: m.job.started.as_deref(),
+            finished: m.job.finished.as_deref(),
+            reused: m.reused_from.is_some(),
         })
-        .sum::<f64>()
-        / n;
+        .collect();
     let id = &row.id;
     let search: Option<Search> = row
         .search
@@ -158,8 +160,8 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
         "status": status,
         "created": row.created,
         "owner": row.owner,
-        "progress": progress.floor() as i64,
-        "eta_s": eta_s(&members),
+        "progress": progress::percent(&progress).floor() as i64,
+        "eta_s": progress::eta_s(&progress),
         "counts": counts,
         "parameters": parameters(row),
         "members": members.iter().map(|m| json!({
@@ -192,41 +194,6 @@ fn search_warnings(row: &StudyRow, search: &Search) -> Vec<Warning> {
     warnings::of_search(&base, &search.pointer, search.tolerance)
         .into_iter()
         .collect()
-}
-
-/// Remaining wall time (s): the members still to run times the mean wall time of those that
-/// ran here, less the running members' progress; `None` before any finished.
-fn eta_s(members: &[MemberRow]) -> Option<f64> {
-    let walls: Vec<f64> = members
-        .iter()
-        .filter(|m| m.job.status == JobStatus::Successful && m.reused_from.is_none())
-        .filter_map(|m| {
-            Some(seconds_between(
-                m.job.started.as_deref()?,
-                m.job.finished.as_deref()?,
-            ))
-        })
-        .collect();
-    let left: f64 = members
-        .iter()
-        .map(|m| match m.job.status.as_str() {
-            "accepted" => 1.0,
-            "running" => 1.0 - m.job.progress.clamp(0.0, 100.0) / 100.0,
-            _ => 0.0,
-        })
-        .sum();
-    if left == 0.0 {
-        return Some(0.0);
-    }
-    (!walls.is_empty()).then(|| left * walls.iter().sum::<f64>() / walls.len() as f64)
-}
-
-fn seconds_between(a: &str, b: &str) -> f64 {
-    let parse = |s: &str| chrono::DateTime::parse_from_rfc3339(s).ok();
-    match (parse(a), parse(b)) {
-        (Some(a), Some(b)) => (b - a).num_microseconds().unwrap_or(0) as f64 * 1e-6,
-        _ => 0.0,
-    }
 }
 
 pub async fn status(

@@ -130,6 +130,24 @@ mod tests {
         );
     }
 
+    /// The canonical JSON of a uniform-grid scenario is what it was before refinement
+    /// existed (no `refinement` member: stored results are reused, hashes unchanged), and a
+    /// refined one keeps its setting; both parse back to themselves.
+    #[test]
+    fn the_canonical_json_names_refinement_only_when_there_is_one() {
+        let uniform = crate::scenario::parse_scenario(&serde_json::json!({})).unwrap();
+        let text = serde_json::to_string(&uniform).unwrap();
+        assert!(!text.contains("refinement"), "{text}");
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(crate::scenario::parse_scenario(&back).unwrap(), uniform);
+        let asked = serde_json::json!({ "numerics": { "refinement": "obstacles" } });
+        let refined = crate::scenario::parse_scenario(&asked).unwrap();
+        let text = serde_json::to_string(&refined).unwrap();
+        assert!(text.contains("\"refinement\""), "{text}");
+        let back: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(crate::scenario::parse_scenario(&back).unwrap(), refined);
+    }
+
     #[test]
     fn paper_case_gets_one_patch_around_the_block() {
         let mut s = Scenario::default();

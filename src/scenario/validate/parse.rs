@@ -133,17 +133,19 @@ pub(super) fn parse(json: &Value) -> Parsed {
                 }
             }
             "domain" => {
-                if let Some(d) = overlay::<DomainSpec>(value, &ptr, &mut errors) {
+                if let Some(d) = overlay::<DomainSpec>(value, &ptr, &[], &mut errors) {
                     s.domain = d;
                 }
             }
             "schedule" => {
-                if let Some(d) = overlay::<ScheduleSpec>(value, &ptr, &mut errors) {
+                if let Some(d) = overlay::<ScheduleSpec>(value, &ptr, &[], &mut errors) {
                     s.schedule = d;
                 }
             }
             "numerics" => {
-                if let Some(d) = overlay::<NumericsSpec>(value, &ptr, &mut errors) {
+                // `refinement` is left out of the defaults' JSON when it is "none".
+                if let Some(d) = overlay::<NumericsSpec>(value, &ptr, &["refinement"], &mut errors)
+                {
                     s.numerics = d;
                 }
             }
@@ -185,10 +187,12 @@ pub(super) fn parse(json: &Value) -> Parsed {
     }
 }
 
-/// A plain struct section: every field checked on its own over the section's defaults.
+/// A plain struct section: every field checked on its own over the section's defaults;
+/// `skipped` names the fields its defaults' JSON leaves out (skipped when at their default).
 fn overlay<T: Serialize + DeserializeOwned + Default>(
     value: &Value,
     ptr: &str,
+    skipped: &[&str],
     errors: &mut Vec<FieldError>,
 ) -> Option<T> {
     let obj = object(value, ptr, "see the documented fields", errors)?;
@@ -196,11 +200,12 @@ fn overlay<T: Serialize + DeserializeOwned + Default>(
     else {
         unreachable!("a struct serialises to an object")
     };
-    let names: Vec<&str> = base.keys().map(String::as_str).collect();
+    let mut names: Vec<&str> = base.keys().map(String::as_str).collect();
+    names.extend(skipped.iter().filter(|s| !base.contains_key(**s)));
     let before = errors.len();
     for (k, v) in obj {
         let field_ptr = format!("{ptr}/{}", escape_token(k));
-        if !base.contains_key(k) {
+        if !names.contains(&k.as_str()) {
             errors.push(err(
                 field_ptr,
                 format!("unknown field; expected one of {}", quoted(&names)),

@@ -1,5 +1,5 @@
 //! The subcycled step of a refined grid (Berger & Oliger 1984): one base step, two patch
-//! sub-steps of half its length, refluxing and averaging down (module notes in `mod.rs`).
+//! sub-steps of half its length, refluxing and averaging down (module notes in `solver/refine.rs`).
 
 use super::CellRect;
 use super::patch::{self, Patch};

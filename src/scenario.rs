@@ -153,7 +153,10 @@ pub struct NumericsSpec {
     /// result group. Absent in scenarios stored before it: they mean 1.
     pub convergence_levels: u32,
     /// Grid refinement (`refinement.rs`): `"none"` (the default) or `"obstacles"`. Absent in
-    /// scenarios stored before it: they mean `"none"`.
+    /// scenarios stored before it: they mean `"none"`; and left out of the canonical JSON when
+    /// it is `"none"`, so that a scenario's canonical text (its reuse key and hash) is the one
+    /// it had before refinement existed.
+    #[serde(skip_serializing_if = "RefinementSpec::is_none")]
     pub refinement: RefinementSpec,
 }
 

@@ -7,6 +7,7 @@ pub mod expand;
 pub mod member;
 pub mod plots;
 pub mod pointer;
+pub mod progress;
 pub mod report;
 pub mod report_html;
 pub mod search;
