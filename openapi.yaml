@@ -1954,8 +1954,11 @@ components:
             takes two steps of dt/2 per base step, with its ghost cells interpolated from the
             base grid and the base fluxes at its edges corrected to the fine ones, so volume
             is conserved to round-off and a static layer across an edge stays at rest. The
-            result fields, diagnostics and loads are still read on the base grid, whose
-            cells under a patch hold the average of their fine cells.
+            steady, deposit and time-series diagnostics are read on the finest grid, and
+            each obstacle's loads (force, peak force, run-up) on the patch that holds it with
+            2 base cells to spare (else on the base grid). Snapshots, field and peak-field
+            downloads and pictures are still on the base grid, whose cells under a patch
+            hold the average of their fine cells.
           oneOf:
             - type: string
               enum: [none, obstacles]

@@ -232,20 +232,28 @@ impl<R: Real> RunOf<R> {
 
     /// The flow diagnostics, on the finest grid where the run is refined.
     fn flow_diagnostics(&self) -> FlowDiagnostics {
+        self.flow_diagnostics_of(&self.solver.fields())
+    }
+
+    /// The flow diagnostics of the base grid's `fields`, or of the finest grid where the
+    /// run is refined.
+    fn flow_diagnostics_of(&self, fields: &Fields) -> FlowDiagnostics {
         let s = &self.solver;
         match (s.finest_fields(), s.finest_diagnostics_context()) {
             (Some(f), Some(ctx)) => diagnostics::flow(&f, &ctx),
-            _ => diagnostics::flow(&s.fields(), &s.diagnostics_context()),
+            _ => diagnostics::flow(fields, &s.diagnostics_context()),
         }
     }
 
-    /// A time-series sample of the current state, whose `fields` the caller already has.
+    /// A time-series sample of the current state, whose base-grid `fields` the caller
+    /// already has; its flow diagnostics on the finest grid where the run is refined.
     fn sample(&self, fields: &Fields) -> Sample {
         let b = self.solver.mass_budget();
+        let flow = self.flow_diagnostics_of(fields);
         Sample {
             time_s: self.solver.time_s(),
             step: self.solver.steps(),
-            flow: diagnostics::flow(fields, &self.solver.diagnostics_context()),
+            flow,
             in_domain_m3: b.in_domain_m3,
             inflow_m3: b.inflow_m3,
             outflow_m3: b.outflow_m3,
@@ -382,7 +390,8 @@ impl<R: Real> RunOf<R> {
                 // Of this attempt's steps (a resumed run's solver counts from the resume).
                 skipped_cell_fraction: if steps > self.steps_at_start {
                     self.solver.skipped_cell_steps() as f64
-                        / ((steps - self.steps_at_start) as f64 * cells as f64)
+                        / ((steps - self.steps_at_start) as f64
+                            * self.solver.cell_updates_per_step() as f64)
                 } else {
                     0.0
                 },

@@ -118,6 +118,16 @@ impl Grid {
     pub fn y_center(&self, j: usize) -> f64 {
         -0.5 * self.width_m + (j as f64 + 0.5) * self.dy
     }
+    /// The grid twice as fine each way (a refinement patch's cells are some of its cells).
+    pub fn refined(&self) -> Grid {
+        Grid {
+            cells_x: 2 * self.cells_x,
+            cells_y: 2 * self.cells_y,
+            dx: 0.5 * self.dx,
+            dy: 0.5 * self.dy,
+            width_m: self.width_m,
+        }
+    }
     /// Column whose centre is nearest to x (clamped to the grid).
     pub fn column_at(&self, x: f64) -> usize {
         ((x / self.dx - 0.5).round().max(0.0) as usize).min(self.cells_x - 1)

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::geometry::NO_OBSTACLE;
 use super::kernel::{Coeffs, FaceVelocities, Faces, face_fluxes};
 use super::layout::{Layout, State};
+use super::peaks::PeakFields;
 use super::real::Real;
 
 /// The force of the flow on one obstacle (N): x downslope, y across the slope.
@@ -115,6 +116,30 @@ impl WallFaces {
                 } else {
                     f.before + step
                 }
+            })
+    }
+
+    /// The run-up of obstacle `o` from the peak fields `peaks` of this grid (`layout`): the
+    /// thickest peak among the fluid cells beside its faces that held at least `grain_m`, at
+    /// `at(i, j)`, the centre of interior cell (i, j) ([x, y], m); `None` while none did.
+    pub fn run_up(
+        &self,
+        o: usize,
+        layout: Layout,
+        peaks: &PeakFields,
+        grain_m: f64,
+        at: impl Fn(usize, usize) -> [f64; 2],
+    ) -> Option<RunUp> {
+        self.fluid_cells(o, layout.stride)
+            .map(|k| {
+                let (i, j) = layout.cell_of(k);
+                (peaks.h[j * layout.nx + i] as f64, i, j)
+            })
+            .filter(|(h, _, _)| *h >= grain_m)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(h, i, j)| RunUp {
+                thickness_m: h,
+                at_m: at(i, j),
             })
     }
 

@@ -22,6 +22,7 @@ mod layout;
 pub mod loads;
 pub mod material;
 pub mod peaks;
+mod readings;
 mod real;
 pub mod refine;
 // The public face is `solver::Solver`; the file is named for what it holds.

@@ -8,8 +8,9 @@ use super::cpu::{CpuLevel, CpuLevelError};
 use super::diagnostics::{Context, ObstacleFrame};
 use super::geometry::Grid;
 use super::geometry::NO_OBSTACLE;
-use super::loads::{ObstacleForce, PeakForce, RunUp, WallFaces};
+use super::loads::{ObstacleForce, PeakForce, RunUp};
 use super::peaks::PeakFields;
+use super::readings::Readings;
 use super::real::Real;
 use super::refine::{CellRect, Refinement};
 use super::ssp_rk2::Engine;
@@ -23,11 +24,9 @@ pub struct Solver<R> {
     engine: Engine<R>,
     /// The refinement patches over the base grid `engine` (`None`: the uniform grid).
     refinement: Option<Refinement<R>>,
-    wall_faces: WallFaces,
-    /// Per obstacle: the force after the last step, the largest so far, and scratch.
-    forces: Vec<ObstacleForce>,
-    peak_forces: Vec<PeakForce>,
-    force_scratch: Vec<[f64; 2]>,
+    /// Per obstacle: the force after the last step and the largest so far, each on the
+    /// finest level that holds it.
+    readings: Readings,
     /// Where the diagnostics read each obstacle (fixed by the grid).
     frames: Vec<Option<ObstacleFrame>>,
     /// Whether steps update the peak fields and the forces (on; off only to measure them).
@@ -47,9 +46,7 @@ impl<R: Real> Solver<R> {
         let labels = grid.obstacle_labels(&config.obstacles);
         let solid: Vec<bool> = labels.iter().map(|l| *l != NO_OBSTACLE).collect();
         let mut engine = Engine::new(config, &solid, threads)?;
-        let obstacles = config.obstacles.len();
-        let wall_faces = WallFaces::new(&labels, engine.layout, grid.dx, grid.dy);
-        let frames = (0..obstacles)
+        let frames = (0..config.obstacles.len())
             .map(|o| ObstacleFrame::of(&grid, &labels, &config.obstacles, o))
             .collect();
         let (nx, ny) = (config.cells_x, config.cells_y);
@@ -74,11 +71,12 @@ impl<R: Real> Solver<R> {
                 a.n[k] = R::of(if fluid { h * v } else { 0.0 });
             }
         }
-        let refinement = if config.refinement.is_empty() {
+        let mut refinement = if config.refinement.is_empty() {
             None
         } else {
             Some(Refinement::new(config, &mut engine, threads)?)
         };
+        let readings = Readings::new(config, &labels, &engine, refinement.as_mut());
         engine.budget.initial_m3 = match &refinement {
             Some(r) => r.volume(&engine),
             None => engine.volume(),
@@ -88,38 +86,19 @@ impl<R: Real> Solver<R> {
             solid,
             engine,
             refinement,
-            wall_faces,
-            forces: vec![ObstacleForce::default(); obstacles],
-            peak_forces: vec![PeakForce::default(); obstacles],
-            force_scratch: vec![[0.0; 2]; obstacles],
+            readings,
             frames,
             observing: true,
         })
     }
 
-    /// After every step: the forces on the obstacles (one flux per obstacle face). The peak
-    /// fields are taken inside the step's second stage.
+    /// After every step: the forces on the obstacles (one flux per obstacle face), each on
+    /// the finest level that holds it. The peak fields are taken inside the step's second
+    /// stage.
     fn observe(&mut self) {
-        let e = &self.engine;
-        let t = e.time_s;
-        let scratch = &mut self.force_scratch;
-        self.wall_faces
-            .forces(e.coeffs(), e.state(), &e.mask, e.layout, scratch);
         let rho = self.config.material.bulk_density_kg_m3;
-        let observed = self.forces.iter_mut().zip(&mut self.peak_forces);
-        for ((force, peak), [fx, fy]) in observed.zip(scratch.iter()) {
-            *force = ObstacleForce {
-                force_x_n: rho * fx,
-                force_y_n: rho * fy,
-            };
-            if force.force_x_n > peak.force_x_n {
-                *peak = PeakForce {
-                    force_x_n: force.force_x_n,
-                    force_y_n: force.force_y_n,
-                    time_s: t,
-                };
-            }
-        }
+        self.readings
+            .observe(&self.engine, self.refinement.as_ref(), rho);
     }
 
     /// Turns the after-step observers (peak fields, obstacle forces) on or off. On by
@@ -127,24 +106,30 @@ impl<R: Real> Solver<R> {
     pub fn set_observing(&mut self, on: bool) {
         self.observing = on;
         self.engine.track_peaks = on;
+        if let Some(r) = &mut self.refinement {
+            r.set_track_peaks(on);
+        }
     }
 
     /// The force on each obstacle after the last step (N), in scenario order; zero before
     /// the first step.
     pub fn forces(&self) -> &[ObstacleForce] {
-        &self.forces
+        &self.readings.forces
     }
 
     /// The largest downslope force on each obstacle so far, in scenario order.
     pub fn peak_forces(&self) -> &[PeakForce] {
-        &self.peak_forces
+        &self.readings.peak_forces
     }
 
     /// Forgets the peak fields, the peak forces and the run-up: from now on they count
     /// from the current state (`schedule.peaks_from_s`).
     pub fn reset_peaks(&mut self) {
         self.engine.reset_peaks();
-        self.peak_forces.fill(PeakForce::default());
+        if let Some(r) = &mut self.refinement {
+            r.reset_peaks();
+        }
+        self.readings.peak_forces.fill(PeakForce::default());
     }
 
     /// The peak fields so far (every state counted, the current one included).
@@ -152,24 +137,19 @@ impl<R: Real> Solver<R> {
         self.engine.peaks()
     }
 
-    /// The thickest flow against obstacle `o`'s faces so far; `None` while no cell beside
-    /// them has held a grain diameter (the flow has not reached it).
+    /// The thickest flow against obstacle `o`'s faces so far, on the finest level that
+    /// holds it; `None` while no cell beside them has held a grain diameter (the flow has
+    /// not reached it).
     pub fn run_up(&self, o: usize) -> Option<RunUp> {
-        let (layout, grid) = (self.engine.layout, self.engine.grid);
         let grain = self.config.material.grain_diameter_m;
-        let peaks = self.peaks();
-        self.wall_faces
-            .fluid_cells(o, layout.stride)
-            .map(|k| {
-                let (i, j) = layout.cell_of(k);
-                (peaks.h[j * layout.nx + i] as f64, i, j)
-            })
-            .filter(|(h, _, _)| *h >= grain)
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .map(|(h, i, j)| RunUp {
-                thickness_m: h,
-                at_m: [grid.x_center(i), grid.y_center(j)],
-            })
+        self.readings
+            .run_up(o, &self.engine, self.refinement.as_ref(), grain)
+    }
+
+    /// Per obstacle: the refinement patch its loads and run-up are read on (`None`: the
+    /// base grid).
+    pub fn obstacle_levels(&self) -> &[Option<usize>] {
+        self.readings.holders()
     }
 
     pub fn config(&self) -> &SolverConfig {
@@ -237,8 +217,7 @@ impl<R: Real> Solver<R> {
     /// [`Solver::fields`]; `None` without such a patch.
     pub fn patch_fields(&self, p: usize) -> Option<Fields> {
         let r = self.refinement.as_ref()?;
-        let e = r.engines().nth(p)?;
-        Some(r.fields_of(e, self.config.numerics.desingularisation_m))
+        r.patch_fields(p, self.config.numerics.desingularisation_m)
     }
 
     /// `n` steps.
@@ -304,17 +283,17 @@ impl<R: Real> Solver<R> {
         (hu, hv)
     }
 
-    /// True when every fluid cell has exactly zero momentum.
+    /// True when every fluid cell has exactly zero momentum, on every level.
     pub fn all_static(&self) -> bool {
-        let layout = self.engine.layout;
-        let a = self.engine.state();
-        (0..layout.ny).all(|j| {
-            let row = layout.interior_row(j);
-            a.m[row.clone()]
-                .iter()
-                .chain(&a.n[row])
-                .all(|x| *x == R::ZERO)
-        })
+        let fine = self.refinement.iter().flat_map(|r| r.engines());
+        std::iter::once(&self.engine).chain(fine).all(at_rest)
+    }
+
+    /// Cell updates of one step on every level: the base cells, and each patch's fine
+    /// cells twice (two sub-steps); the uniform grid's cells.
+    pub fn cell_updates_per_step(&self) -> usize {
+        let fine = self.refinement.iter().flat_map(|r| r.engines());
+        self.cells() + fine.map(|e| 2 * e.layout.nx * e.layout.ny).sum::<usize>()
     }
 
     /// Fields of the current state (f32, row-major [cells_y][cells_x]).
@@ -344,66 +323,24 @@ impl<R: Real> Solver<R> {
         f
     }
 
-    /// The grid twice as fine as the base grid each way (the refinement patches' cells).
-    fn finest_grid(&self) -> Grid {
-        let g = self.grid();
-        Grid {
-            cells_x: 2 * g.cells_x,
-            cells_y: 2 * g.cells_y,
-            dx: 0.5 * g.dx,
-            dy: 0.5 * g.dy,
-            width_m: g.width_m,
-        }
-    }
-
     /// A refined run's fields on the finest grid everywhere (2 cells_x × 2 cells_y): the
     /// patches' fine cells, and each base cell elsewhere copied into its four fine cells.
     /// `None` on a uniform grid.
     pub fn finest_fields(&self) -> Option<Fields> {
-        let r = self.refinement.as_ref()?;
-        let base = self.fields();
-        let patches: Vec<(CellRect, Fields)> = r
-            .rects()
-            .zip(r.engines())
-            .map(|(rect, e)| {
-                (
-                    rect,
-                    r.fields_of(e, self.config.numerics.desingularisation_m),
-                )
-            })
-            .collect();
-        let g = self.finest_grid();
-        let (nx, ny) = (g.cells_x, g.cells_y);
-        let mut f = Fields {
-            cells_x: nx,
-            cells_y: ny,
-            h: Vec::with_capacity(nx * ny),
-            u: Vec::with_capacity(nx * ny),
-            v: Vec::with_capacity(nx * ny),
-            static_mask: Vec::with_capacity(nx * ny),
-            solid: Vec::with_capacity(nx * ny),
-        };
-        for fj in 0..ny {
-            for fi in 0..nx {
-                let (i, j) = (fi / 2, fj / 2);
-                let (src, c) = match patches.iter().find(|(rect, _)| rect.contains(i, j)) {
-                    Some((rect, p)) => (p, (fj - 2 * rect.j0) * p.cells_x + fi - 2 * rect.i0),
-                    None => (&base, j * base.cells_x + i),
-                };
-                f.h.push(src.h[c]);
-                f.u.push(src.u[c]);
-                f.v.push(src.v[c]);
-                f.static_mask.push(src.static_mask[c]);
-                f.solid.push(src.solid[c]);
-            }
-        }
-        Some(f)
+        let eps = self.config.numerics.desingularisation_m;
+        Some(self.refinement.as_ref()?.finest_fields(&self.fields(), eps))
+    }
+
+    /// A refined run's peak fields on the finest grid, composed as
+    /// [`Solver::finest_fields`]; `None` on a uniform grid.
+    pub fn finest_peaks(&self) -> Option<PeakFields> {
+        Some(self.refinement.as_ref()?.finest_peaks(&self.peaks()))
     }
 
     /// The diagnostics context of [`Solver::finest_fields`]; `None` on a uniform grid.
     pub fn finest_diagnostics_context(&self) -> Option<Context> {
         self.refinement.as_ref()?;
-        let grid = self.finest_grid();
+        let grid = self.grid().refined();
         let labels = grid.obstacle_labels(&self.config.obstacles);
         let frames = (0..self.config.obstacles.len())
             .map(|o| ObstacleFrame::of(&grid, &labels, &self.config.obstacles, o))
@@ -459,7 +396,7 @@ impl<R: Real> Solver<R> {
             time_s: self.engine.time_s,
             steps: self.engine.steps,
             budget: self.engine.budget,
-            peak_forces: self.peak_forces.clone(),
+            peak_forces: self.readings.peak_forces.clone(),
         };
         (state, bytes)
     }
@@ -469,13 +406,16 @@ impl<R: Real> Solver<R> {
     pub fn restore(&mut self, state: &SolverState, bytes: &[u8]) -> Result<(), SolverError> {
         let (nx, ny) = (self.config.cells_x, self.config.cells_y);
         let total = bytes.len();
-        let fine_len = self.refinement.as_ref().map_or(0, |r| r.saved_len());
+        let fine_len = self.refinement.as_ref().map_or([0; 2], |r| r.saved_len());
         let (bytes, fine) = match &self.refinement {
-            Some(_) if total == nx * ny * 40 + fine_len => bytes.split_at(nx * ny * 40),
+            Some(_) if fine_len.iter().any(|n| total == nx * ny * 40 + n) => {
+                bytes.split_at(nx * ny * 40)
+            }
             Some(_) => {
                 return Err(SolverError::Config(format!(
-                    "checkpoint holds {total} bytes, expected {} for {nx} x {ny} cells and the refinement patches",
-                    nx * ny * 40 + fine_len
+                    "checkpoint holds {total} bytes, expected {} (or {}, with the patches' peak fields) for {nx} x {ny} cells and the refinement patches",
+                    nx * ny * 40 + fine_len[0],
+                    nx * ny * 40 + fine_len[1]
                 )));
             }
             None => (bytes, &[][..]),
@@ -512,11 +452,23 @@ impl<R: Real> Solver<R> {
         }
         self.engine.steps = state.steps;
         self.engine.budget = state.budget;
-        if state.peak_forces.len() == self.peak_forces.len() {
-            self.peak_forces.clone_from(&state.peak_forces);
+        if state.peak_forces.len() == self.readings.peak_forces.len() {
+            self.readings.peak_forces.clone_from(&state.peak_forces);
         }
         Ok(())
     }
+}
+
+/// Does every interior cell of `e` have exactly zero momentum?
+fn at_rest<R: Real>(e: &Engine<R>) -> bool {
+    let (layout, a) = (e.layout, e.state());
+    (0..layout.ny).all(|j| {
+        let row = layout.interior_row(j);
+        a.m[row.clone()]
+            .iter()
+            .chain(&a.n[row])
+            .all(|x| *x == R::ZERO)
+    })
 }
 
 /// Structural checks the scenario validation should already have made; the solver refuses

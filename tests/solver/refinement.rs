@@ -246,8 +246,9 @@ fn dam_break_through_a_patch() {
 }
 
 /// A refined run resumed from a checkpoint steps exactly as the run that went on: base and
-/// patch fields bit for bit after 150 + 150 steps (the checkpoint carries the patches'
-/// fine states after the base grid's fields and peaks).
+/// patch fields and the patch's peak fields bit for bit after 150 + 150 steps (the
+/// checkpoint carries the patches' fine states and peak fields after the base grid's
+/// fields and peaks).
 #[test]
 fn refined_checkpoint_resumes_bit_for_bit() {
     let mut cfg = bump_box(48, 16);
@@ -261,7 +262,17 @@ fn refined_checkpoint_resumes_bit_for_bit() {
     b.run_steps(150).unwrap();
     assert_eq!(a.fields(), b.fields());
     assert_eq!(a.patch_fields(0), b.patch_fields(0));
+    assert_eq!(
+        a.finest_peaks(),
+        b.finest_peaks(),
+        "the patch's peak fields"
+    );
     assert_eq!(a.time_s(), b.time_s());
     // A checkpoint of another length is refused.
     assert!(b.restore(&state, &bytes[..bytes.len() - 8]).is_err());
+    // One made before the patches' peak fields were kept (16 bytes per fine cell) restores
+    // them as zero.
+    let fine_cells = 4 * 16 * 8;
+    b.restore(&state, &bytes[..bytes.len() - 16 * fine_cells])
+        .unwrap();
 }

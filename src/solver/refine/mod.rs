@@ -26,6 +26,7 @@
 mod interp;
 mod patch;
 mod plan;
+mod read;
 mod register;
 mod restrict;
 mod step;

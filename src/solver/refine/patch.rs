@@ -7,8 +7,9 @@ use super::register::Register;
 use super::{CellRect, MARGIN};
 use crate::solver::SolverError;
 use crate::solver::config::{EndBoundary, InitialState, SolverConfig};
-use crate::solver::geometry::Grid;
+use crate::solver::geometry::{Grid, NO_OBSTACLE, Obstacle};
 use crate::solver::layout::GHOST;
+use crate::solver::loads::WallFaces;
 use crate::solver::real::Real;
 use crate::solver::ssp_rk2::{Engine, GhostValues};
 
@@ -22,6 +23,15 @@ pub(super) struct Patch<R> {
     /// Per ghost cell of `engine.ghosts` (same order): where its value comes from.
     pub sources: Vec<GhostSource>,
     pub register: Register<R>,
+    /// The fine grid of the whole domain, whose cells the patch's are.
+    pub fine: Grid,
+    /// The forces per unit bulk density on the obstacles after the first sub-step of the
+    /// last base step, and its end time (s); kept only while `observed` (it holds an
+    /// obstacle whose peak force is read on it).
+    pub mid_forces: (Vec<[f64; 2]>, f64),
+    pub observed: bool,
+    /// The faces between its fluid cells and the obstacles (rasterised on the fine grid).
+    pub wall_faces: WallFaces,
     /// The ghost values at the end of the last base step, and whether they equalled those
     /// at its start (for the static-tile skipping near the edges).
     last_new: [Vec<R>; 3],
@@ -76,22 +86,23 @@ impl<R: Real> Patch<R> {
         let whole = rect == whole_grid(g.cells_x, g.cells_y);
         // The fine grid of the whole domain, whose cells the patch's are (obstacles are
         // rasterised at their centres, as on the base grid).
-        let fine = Grid {
-            cells_x: 2 * g.cells_x,
-            cells_y: 2 * g.cells_y,
-            dx: 0.5 * g.dx,
-            dy: 0.5 * g.dy,
-            width_m: g.width_m,
-        };
+        let fine = g.refined();
         let x_of = |gi: isize| (gi as f64 + 0.5) * fine.dx;
         let y_of = |gj: isize| -0.5 * fine.width_m + (gj as f64 + 0.5) * fine.dy;
-        let solid_at =
-            |gi: isize, gj: isize| cfg.obstacles.iter().any(|o| o.contains(x_of(gi), y_of(gj)));
+        let label_at = |gi: isize, gj: isize| {
+            let inside = |o: &Obstacle| o.contains(x_of(gi), y_of(gj));
+            cfg.obstacles
+                .iter()
+                .position(inside)
+                .map_or(NO_OBSTACLE, |o| o as u32)
+        };
+        let solid_at = |gi: isize, gj: isize| label_at(gi, gj) != NO_OBSTACLE;
         let (fi0, fj0) = (2 * rect.i0 as isize, 2 * rect.j0 as isize);
         let (nx, ny) = (2 * pw, 2 * ph);
-        let solid: Vec<bool> = (0..ny * nx)
-            .map(|c| solid_at(fi0 + (c % nx) as isize, fj0 + (c / nx) as isize))
+        let labels: Vec<u32> = (0..ny * nx)
+            .map(|c| label_at(fi0 + (c % nx) as isize, fj0 + (c / nx) as isize))
             .collect();
+        let solid: Vec<bool> = labels.iter().map(|l| *l != NO_OBSTACLE).collect();
         let mut fcfg = cfg.clone();
         fcfg.refinement.clear();
         (fcfg.cells_x, fcfg.cells_y) = (nx, ny);
@@ -110,6 +121,7 @@ impl<R: Real> Patch<R> {
         };
         let mut engine = Engine::with_grid(&fcfg, grid, &solid, threads, false)?;
         let layout = engine.layout;
+        let wall_faces = WallFaces::new(&labels, layout, fine.dx, fine.dy);
         let mut sources = Vec::new();
         if !whole {
             let (bl, bmask) = (base.layout, &base.mask);
@@ -146,6 +158,10 @@ impl<R: Real> Patch<R> {
             rect,
             whole,
             register: Register::new(rect, whole),
+            wall_faces,
+            fine,
+            mid_forces: (vec![[0.0; 2]; cfg.obstacles.len()], 0.0),
+            observed: false,
             sources,
             engine,
             last_new: std::array::from_fn(|_| vec![R::ZERO; n]),

@@ -6,7 +6,7 @@ use super::patch::{self, Patch};
 use crate::solver::config::SolverConfig;
 use crate::solver::real::Real;
 use crate::solver::ssp_rk2::Engine;
-use crate::solver::{Fields, MassBudget, SolverError};
+use crate::solver::{MassBudget, SolverError};
 
 /// The refinement patches of a base grid.
 pub(crate) struct Refinement<R> {
@@ -66,10 +66,20 @@ impl<R: Real> Refinement<R> {
             p.engine.swap_team(base);
             // The first sub-step's ghosts of `a` were filled by `begin_step` at w = 0.
             let Patch {
-                engine, register, ..
+                engine,
+                register,
+                wall_faces,
+                mid_forces,
+                observed,
+                ..
             } = p;
             let mut run = || -> Result<(), SolverError> {
                 engine.advance(half, &mut |input| register.record_fine(&input))?;
+                if *observed {
+                    let (e, out) = (&*engine, &mut mid_forces.0);
+                    wall_faces.forces(e.coeffs(), e.state(), &e.mask, e.layout, out);
+                    mid_forces.1 = e.time_s;
+                }
                 if let Some(g) = &mut engine.ghosts {
                     g.steady = constant;
                 }
@@ -117,7 +127,8 @@ impl<R: Real> Refinement<R> {
     }
 
     /// Appends every patch's fine state (thickness with its compensation, hu, hv as f64
-    /// little-endian, row by row) to a checkpoint.
+    /// little-endian, row by row), then every patch's peak fields
+    /// ([`PeakFields::to_bytes`](crate::solver::peaks::PeakFields::to_bytes)), to a checkpoint.
     pub fn save(&self, bytes: &mut Vec<u8>) {
         for e in self.engines() {
             let (l, st) = (e.layout, e.state());
@@ -129,18 +140,26 @@ impl<R: Real> Refinement<R> {
                 }
             }
         }
+        for e in self.engines() {
+            bytes.extend(e.peaks().to_bytes());
+        }
     }
 
-    /// Bytes [`Refinement::save`] writes.
-    pub fn saved_len(&self) -> usize {
-        self.engines().map(|e| 24 * e.layout.nx * e.layout.ny).sum()
+    /// Bytes [`Refinement::save`] writes: the fine states, and the fine peak fields
+    /// (absent from checkpoints made before the patches' peaks were read).
+    pub fn saved_len(&self) -> [usize; 2] {
+        let cells: usize = self.engines().map(|e| e.layout.nx * e.layout.ny).sum();
+        [24 * cells, 40 * cells]
     }
 
-    /// Restores the patches' fine states from [`Refinement::save`]'s bytes at time `t_s`.
+    /// Restores the patches' fine states (and peak fields, where given) from
+    /// [`Refinement::save`]'s bytes at time `t_s`.
     pub fn restore(&mut self, bytes: &[u8], t_s: f64) {
-        let mut values = bytes
+        let (states, peaks) = bytes.split_at(self.saved_len()[0].min(bytes.len()));
+        let mut values = states
             .chunks_exact(8)
             .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")));
+        let mut peaks = peaks;
         for p in &mut self.patches {
             let l = p.engine.layout;
             let st = p.engine.state_mut();
@@ -157,6 +176,12 @@ impl<R: Real> Refinement<R> {
                     }
                 }
             }
+            p.engine.reset_peaks();
+            if !peaks.is_empty() {
+                let (mine, rest) = peaks.split_at((16 * l.nx * l.ny).min(peaks.len()));
+                p.engine.read_peaks(mine);
+                peaks = rest;
+            }
             p.engine.time_s = t_s;
             p.forget_ghost_history();
         }
@@ -169,38 +194,5 @@ impl<R: Real> Refinement<R> {
 
     pub fn engines_mut(&mut self) -> impl Iterator<Item = &mut Engine<R>> {
         self.patches.iter_mut().map(|p| &mut p.engine)
-    }
-
-    /// The fields of a patch engine (f32, row-major over its fine cells), desingularised with
-    /// h_ε = `eps_m` as [`crate::solver::Solver::fields`].
-    pub fn fields_of(&self, e: &Engine<R>, eps_m: f64) -> Fields {
-        let l = e.layout;
-        let st = e.state();
-        let mut f = Fields {
-            cells_x: l.nx,
-            cells_y: l.ny,
-            h: Vec::with_capacity(l.nx * l.ny),
-            u: Vec::with_capacity(l.nx * l.ny),
-            v: Vec::with_capacity(l.nx * l.ny),
-            static_mask: Vec::with_capacity(l.nx * l.ny),
-            solid: Vec::with_capacity(l.nx * l.ny),
-        };
-        for j in 0..l.ny {
-            for k in l.interior_row(j) {
-                let (h, m, n) = (st.h[k].f64(), st.m[k].f64(), st.n[k].f64());
-                let w = crate::solver::kernel::inv_thickness(h, eps_m * eps_m);
-                let solid = e.mask[k] == R::ZERO;
-                f.h.push(h as f32);
-                f.u.push((m * w) as f32);
-                f.v.push((n * w) as f32);
-                f.static_mask.push(if !solid && m == 0.0 && n == 0.0 {
-                    1.0
-                } else {
-                    0.0
-                });
-                f.solid.push(solid);
-            }
-        }
-        f
     }
 }
