@@ -3,13 +3,14 @@
 //! the Kurganov–Tadmor (2000) central scheme, SSP-RK2 in time and a well-balanced friction
 //! projection inside every stage. Pure computation: no I/O, no async, no service types.
 //!
-//! Files: `solver.rs` the public [`Solver`]; `ssp_rk2.rs` the SSP-RK2 stepper and its time
-//! step; `sweep.rs` one stage as a parallel sweep over row chunks; `dispatch.rs` and `cpu.rs` the
-//! sweep compiled per CPU level and the run-time choice among them; `kernel/` the inner loops
-//! of a stage; `boundary.rs` the ghost cells; `layout.rs` the padded storage; `tiles.rs`
+//! Files: `solver.rs` the public [`Solver`] (its checkpoints in `solver/checkpoint.rs`);
+//! `ssp_rk2.rs` the SSP-RK2 stepper and its time step (one stage's sweep in
+//! `ssp_rk2/stage.rs`); `sweep.rs` one stage as a parallel sweep over row chunks;
+//! `dispatch.rs` and `cpu.rs` the sweep compiled per CPU level and the run-time choice among
+//! them; `kernel/` the inner loops of a stage; `boundary.rs` the ghost cells; `layout.rs` the padded storage; `tiles.rs`
 //! static-tile skipping and the chunk plan; `team.rs` the threads; `loads.rs` the forces on
-//! the obstacles (after every step) and `peaks.rs` the peak fields (inside every step's
-//! second stage).
+//! the obstacles (after every step), `readings.rs` where a refined run reads each
+//! obstacle's loads, and `peaks.rs` the peak fields (inside every step's second stage).
 
 mod boundary;
 pub mod config;
