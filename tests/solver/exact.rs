@@ -117,7 +117,7 @@ fn dam_break_converges_to_ritter() {
 /// Shock speed S (upstream, wall frame) and depth h1 of the shock reflected from a wall by a
 /// stream (h0, u0): in the shock frame the upstream velocity is u0 + S, the downstream one S,
 /// so (7.14) with Fr = (u0 + S)/√(g' h0) and mass h0 (u0 + S) = h1 S fix S (bisection).
-fn reflected_shock(h0: f64, u0: f64) -> (f64, f64) {
+pub(crate) fn reflected_shock(h0: f64, u0: f64) -> (f64, f64) {
     let g = g_normal();
     let residual = |s: f64| {
         let fr = (u0 + s) / (g * h0).sqrt();

@@ -1,8 +1,9 @@
 //! Block-structured refinement (`solver/refine/`): a patch over the whole grid is the
 //! uniform fine grid bit for bit; volume telescopes across coarse–fine faces to f64
 //! round-off with a front crossing them (f32 and f64 fields); a static layer across a
-//! coarse–fine face stays exactly static; a 1-D dam break (Ritter) through a patch is no
-//! worse than the uniform coarse grid and close to the uniform fine grid there.
+//! coarse–fine face stays exactly static; a 1-D dam break (Ritter) and the bore reflected
+//! from a wall ((7.14)) through a patch are no worse than the uniform coarse grid and as
+//! good as the uniform fine grid there.
 
 use crate::solver_common;
 
@@ -275,4 +276,110 @@ fn refined_checkpoint_resumes_bit_for_bit() {
     let fine_cells = 4 * 16 * 8;
     b.restore(&state, &bytes[..bytes.len() - 16 * fine_cells])
         .unwrap();
+}
+
+/// The stream of `exact.rs`'s reflected-shock test (h0 = 2.6 mm, Fr 2.35, frictionless,
+/// inviscid) into a full-width wall at x = 0.9 m on `nx` cells over 1 m (40 periodic rows),
+/// refined over the base columns `patch` (rows 3 .. 37) if given; the L1 error of h on a
+/// middle row over x in `window` at `t_end` (s) against the exact bore of (7.14) (h0
+/// upstream of x = 0.9 − S t, h1 behind it), relative to h1 · the window's length.
+fn reflected_bore_error(
+    nx: usize,
+    patch: Option<(usize, usize)>,
+    t_end: f64,
+    window: [f64; 2],
+) -> f64 {
+    let (ny, wall_x) = (40, 0.9);
+    let g = g_normal();
+    let (h0, fr0) = (2.6e-3, 2.35);
+    let u0 = fr0 * (g * h0).sqrt();
+    let (speed, h1) = crate::exact::reflected_shock(h0, u0);
+    let mut cfg = periodic_box(35.0, nx, ny, h0, u0);
+    cfg.length_m = 1.0;
+    cfg.width_m = ny as f64 / nx as f64;
+    cfg.ends = EndBoundary::Open;
+    cfg.numerics.sources = false;
+    cfg.numerics.viscosity = false;
+    cfg.numerics.max_time_step_s = None;
+    cfg.initial = InitialState::UniformFlow;
+    cfg.obstacles = vec![chuteflow::solver::geometry::Obstacle::Rectangle {
+        front_x_m: wall_x,
+        center_y_m: 0.0,
+        length_m: 0.05,
+        width_m: 2.0,
+    }];
+    cfg.refinement = patch
+        .map(|(i0, i1)| vec![rect(i0, 3, i1, ny - 3)])
+        .unwrap_or_default();
+    let mut s = Solver::<f64>::new(&cfg).unwrap();
+    while s.time_s() < t_end - 1e-12 {
+        s.step_until(t_end).unwrap();
+    }
+    let exact = |x: f64| if x < wall_x - speed * t_end { h0 } else { h1 };
+    let j = ny / 2;
+    let dx = 1.0 / nx as f64;
+    let in_window = |x: f64| (window[0]..window[1]).contains(&x);
+    let f = s.fields();
+    let mut err = 0.0;
+    for i in 0..nx {
+        let x = (i as f64 + 0.5) * dx;
+        match cfg.refinement.first().filter(|r| r.contains(i, j)) {
+            Some(r) => {
+                let p = s.patch_fields(0).unwrap();
+                let fj = 2 * (j - r.j0);
+                for a in 0..2 {
+                    let fx = x - 0.25 * dx + 0.5 * dx * a as f64;
+                    let h = p.h[fj * p.cells_x + 2 * (i - r.i0) + a] as f64;
+                    if in_window(fx) {
+                        err += 0.5 * dx * (h - exact(fx)).abs();
+                    }
+                }
+            }
+            None if in_window(x) => err += dx * (f.h[j * nx + i] as f64 - exact(x)).abs(),
+            None => {}
+        }
+    }
+    err / (h1 * (window[1] - window[0]))
+}
+
+/// The bore reflected from the wall (speed S = 0.14 m/s upstream) inside a patch over
+/// x in [0.6, 0.97] m (the wall and its obstacle inside too): at t = 1.5 s (bore at
+/// ~0.69 m) the L1 error over [0.62, 0.895] m is no worse than the uniform fine grid's
+/// (1 % allowed, as for the dam break; measured 9.015e-3 against 9.150e-3 fine and
+/// 1.514e-2 coarse); at t = 2.6 s it has crossed the patch's upstream edge into the base
+/// grid (at ~0.53 m) and the error over [0.4, 0.895] m is no worse than the uniform coarse
+/// grid's and within 2 % of the fine grid's (measured 5.735e-3 against 5.717e-3 fine and
+/// 1.034e-2 coarse: the bore keeps its fine-grid profile through the coarse–fine face).
+#[test]
+fn reflected_bore_through_a_patch() {
+    let nx = 100;
+    let patch = Some((60, 97));
+    let inside = [0.62, 0.895];
+    let coarse = reflected_bore_error(nx, None, 1.5, inside);
+    let fine = reflected_bore_error(2 * nx, None, 1.5, inside);
+    let refined = reflected_bore_error(nx, patch, 1.5, inside);
+    eprintln!("bore in the patch: L1 coarse {coarse:.4e}, refined {refined:.4e}, fine {fine:.4e}");
+    assert!(
+        refined <= 1.01 * fine,
+        "refined {refined:e} vs fine {fine:e}"
+    );
+    assert!(
+        refined <= coarse,
+        "refined {refined:e} vs coarse {coarse:e}"
+    );
+    let beyond = [0.4, 0.895];
+    let coarse = reflected_bore_error(nx, None, 2.6, beyond);
+    let fine = reflected_bore_error(2 * nx, None, 2.6, beyond);
+    let refined = reflected_bore_error(nx, patch, 2.6, beyond);
+    eprintln!(
+        "bore past the patch: L1 coarse {coarse:.4e}, refined {refined:.4e}, fine {fine:.4e}"
+    );
+    assert!(
+        refined <= coarse,
+        "refined {refined:e} vs coarse {coarse:e}"
+    );
+    assert!(
+        refined <= 1.02 * fine,
+        "refined {refined:e} vs fine {fine:e}"
+    );
 }
