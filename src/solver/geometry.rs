@@ -118,6 +118,16 @@ impl Grid {
     pub fn y_center(&self, j: usize) -> f64 {
         -0.5 * self.width_m + (j as f64 + 0.5) * self.dy
     }
+    /// The grid twice as fine each way (a refinement patch's cells are some of its cells).
+    pub fn refined(&self) -> Grid {
+        Grid {
+            cells_x: 2 * self.cells_x,
+            cells_y: 2 * self.cells_y,
+            dx: 0.5 * self.dx,
+            dy: 0.5 * self.dy,
+            width_m: self.width_m,
+        }
+    }
     /// Row whose centre is nearest to y (clamped to the grid).
     pub fn row_at(&self, y: f64) -> usize {
         (((y + 0.5 * self.width_m) / self.dy - 0.5).round().max(0.0) as usize).min(self.cells_y - 1)
