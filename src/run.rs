@@ -13,7 +13,8 @@ pub mod levels;
 pub mod report;
 pub mod stepper;
 
-pub use levels::{Convergence, LevelError, attach_convergence, overall_progress};
+pub use convergence::Convergence;
+pub use levels::{LevelError, attach_convergence, overall_progress};
 pub use report::{
     InflowResult, LoadResult, MassBalance, PEAK_FIELD_NAMES, PeakReport, Progress, RunResult,
     RunStats, Sample, Snapshot, series_table,

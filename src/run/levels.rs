@@ -12,48 +12,13 @@ use std::ops::ControlFlow;
 
 use serde::{Deserialize, Serialize};
 
-use super::convergence::{MetricConvergence, REFINEMENT_RATIO};
+use super::convergence::{
+    Convergence, ConvergenceMetrics, LevelResult, MetricConvergence, REFINEMENT_RATIO,
+};
 use super::report::{Progress, RunResult};
 use super::stepper::{Advance, Run};
 use crate::scenario::Scenario;
 use crate::solver::{CpuLevel, CpuLevelError, SolverError};
-
-/// One grid of a convergence study.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct LevelResult {
-    pub cells_x: usize,
-    pub cells_y: usize,
-    /// Cell size along x and y (m).
-    pub dx_m: f64,
-    pub dy_m: f64,
-    pub steps: u64,
-    /// Wall time of this grid's run (s; the fine grid's includes time before a resume).
-    pub wall_time_s: f64,
-}
-
-/// The four quantities whose grid uncertainty is reported, named as in the `steady` and
-/// `deposit` groups they come from.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ConvergenceMetrics {
-    /// `steady.dead_zone_length_m`.
-    pub dead_zone_length_m: MetricConvergence,
-    /// `steady.vacuum_length_m`.
-    pub vacuum_length_m: MetricConvergence,
-    /// `steady.stagnation_thickness_m`.
-    pub stagnation_thickness_m: MetricConvergence,
-    /// `deposit.far_field_thickness_m`.
-    pub far_field_thickness_m: MetricConvergence,
-}
-
-/// The `convergence` result group.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Convergence {
-    /// Cell-size ratio of successive grids (2).
-    pub refinement_ratio: f64,
-    /// The grids, finest (the scenario's own) first.
-    pub levels: Vec<LevelResult>,
-    pub metrics: ConvergenceMetrics,
-}
 
 /// The four quantities of one grid's result, in [`ConvergenceMetrics`] order.
 fn quantities(r: &RunResult) -> [Option<f64>; 4] {

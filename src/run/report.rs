@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::levels::Convergence;
+use super::convergence::Convergence;
 use crate::encodings::csv::{Cell, Table};
 use crate::scenario::PeaksWindow;
 use crate::scenario::plan::Resolution;
