@@ -861,11 +861,15 @@ paths:
             application/json:
               schema:
                 type: object
-                required: [scenarios]
+                required: [scenarios, grain_free_below_m]
                 properties:
                   scenarios:
                     type: object
                     additionalProperties: { $ref: "#/components/schemas/Scenario" }
+                  grain_free_below_m:
+                    type: object
+                    description: "By job id: the thickness (m) below which a cell is drawn grain-free, one grain diameter of the job's material (what the server's PNG figures use)."
+                    additionalProperties: { type: number, minimum: 0, exclusiveMinimum: true }
         "400": { $ref: "#/components/responses/BadRequest" }
         default: { $ref: "#/components/responses/Problem" }
 
@@ -1160,7 +1164,7 @@ components:
                   reason: { type: string }
     DashboardConfig:
       type: object
-      required: [version, studies, token_required, limits, grain_free_below_m, examples]
+      required: [version, studies, token_required, limits, examples]
       properties:
         version: { type: string }
         studies: { type: boolean, description: Whether this server offers the studies API. }
@@ -1176,7 +1180,6 @@ components:
             max_queued: { type: integer, minimum: 0 }
         workers: { type: integer, minimum: 1 }
         solver_threads_per_job: { type: integer, minimum: 1 }
-        grain_free_below_m: { type: number, description: Thickness (m) below which the dashboard draws a cell as grain-free. }
         examples:
           type: array
           items:

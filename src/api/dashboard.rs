@@ -92,9 +92,6 @@ const EXAMPLES: &[(&str, &str, &str)] = &[
     ),
 ];
 
-/// Below this thickness (m) the dashboard draws a cell as grain-free.
-const GRAIN_FREE_BELOW_M: f64 = 1e-4;
-
 /// Most job ids one `/dashboard/api/scenarios` request may ask for.
 const MAX_IDS: usize = 100;
 
@@ -204,7 +201,6 @@ pub async fn config(State(state): State<AppState>) -> Json<Value> {
         },
         "workers": c.workers,
         "solver_threads_per_job": state.threads_per_job(),
-        "grain_free_below_m": GRAIN_FREE_BELOW_M,
         "examples": examples(),
     }))
 }
@@ -234,6 +230,7 @@ pub async fn scenarios(
         )));
     }
     let mut found = BTreeMap::new();
+    let mut grain_free = BTreeMap::new();
     for raw in ids {
         let id = uuid::Uuid::parse_str(raw)
             .map_err(|_| ApiError::BadRequest(format!("{raw:?} is not a job id")))?
@@ -250,10 +247,16 @@ pub async fn scenarios(
             .await?
             .and_then(|s| serde_json::from_str::<Value>(&s).ok());
         if let Some(s) = scenario {
+            // The threshold the server's pictures draw grain-free cells below: one grain.
+            if let Ok(parsed) = serde_json::from_value::<crate::scenario::Scenario>(s.clone()) {
+                grain_free.insert(id.clone(), parsed.material.material().grain_diameter_m);
+            }
             found.insert(id, s);
         }
     }
-    Ok(Json(json!({ "scenarios": found })))
+    Ok(Json(
+        json!({ "scenarios": found, "grain_free_below_m": grain_free }),
+    ))
 }
 
 /// Wraps the landing page's handler: a client that prefers HTML to JSON (a browser) is sent

@@ -188,6 +188,7 @@ export function saveBlob(blob, filename) {
 }
 
 const scenarioCache = new Map();
+const grainFreeCache = new Map();
 
 /** The stored scenarios of jobs by id (one request for all the missing ones). */
 export async function scenarios(ids) {
@@ -195,8 +196,25 @@ export async function scenarios(ids) {
   for (let k = 0; k < missing.length; k += 100) {
     const chunk = missing.slice(k, k + 100);
     const doc = await getJSON(`/dashboard/api/scenarios?ids=${chunk.join(',')}`);
-    for (const id of chunk) scenarioCache.set(id, doc.scenarios[id] || null);
+    for (const id of chunk) {
+      scenarioCache.set(id, doc.scenarios[id] || null);
+      grainFreeCache.set(id, (doc.grain_free_below_m || {})[id] || null);
+    }
   }
   return Object.fromEntries(ids.map((id) => [id, scenarioCache.get(id) || null]));
+}
+
+/**
+ * The server's grain-free threshold of a job (m): one grain diameter of its material, as its
+ * PNG figures draw it; null before `scenarios([id])` has loaded it or when it is unknown.
+ */
+export function grainFreeBelow(id) {
+  return grainFreeCache.get(id) || null;
+}
+
+/** The legend's words for cells below `threshold` (m; null: unknown, none are marked). */
+export function grainFreeNote(threshold) {
+  if (!threshold) return 'threshold unknown';
+  return `h < ${Number((threshold * 1000).toPrecision(3))} mm, one grain`;
 }
 

@@ -1,17 +1,20 @@
 // Side-by-side deposits of 2–4 chosen study members on one colour scale, and the
 // difference map of two of them (its own symmetric diverging scale).
 
-import { getField, scenarios } from './api.js';
+import { getField, scenarios, grainFreeBelow, grainFreeNote } from './api.js';
 import { FieldPanel, FIELD_INFO, deriveField, differenceField, autoRange, colourBarLabel } from './field_viewer.js';
-import { el, fmt } from './util.js';
+import { el } from './util.js';
 
 /** Factor from the dashboard's unit of a stored field to its SI unit (h is shown in mm). */
 const TO_SI = { h: 1e-3, u: 1, v: 1 };
 
+/** The legend's words for a difference of two members with these thresholds (m). */
+function bothNote(a, b) {
+  return a === b ? grainFreeNote(a) : `${grainFreeNote(a)} / ${grainFreeNote(b)}`;
+}
+
 export class Comparison {
-  constructor({ grainFreeBelow, describe }) {
-    this.threshold = grainFreeBelow || 1e-4;
-    this.note = `h < ${fmt(this.threshold * 1000)} mm`;
+  constructor({ describe }) {
     this.describe = describe; // member → label
     this.members = [];
     this.kind = 'h';
@@ -61,7 +64,7 @@ export class Comparison {
       fields = await Promise.all(this.members.map(async (m) => {
         const raw = {};
         await Promise.all(info.needs.map(async (f) => { raw[f] = await getField(`/jobs/${m.jobID}/results/deposit?field=${f}`); }));
-        return deriveField(kind, raw, this.threshold);
+        return deriveField(kind, raw, grainFreeBelow(m.jobID) || 0);
       }));
     } catch (e) {
       if (seq === this.seq) this.status.textContent = `could not load the deposits: ${e.message}`;
@@ -78,7 +81,7 @@ export class Comparison {
       const s = scen[m.jobID];
       panel.render({
         field: fields[k], map: info.map, min, max, label: colourBarLabel(kind), unit: info.unit,
-        quantity: kind === 'speed' ? '|u|' : kind, obstacles: s && s.obstacles, grainFreeNote: this.note,
+        quantity: kind === 'speed' ? '|u|' : kind, obstacles: s && s.obstacles, grainFreeNote: grainFreeNote(grainFreeBelow(m.jobID)),
         title: `Deposit ${kind} · ${this.describe(m)}`,
       });
       // The server's PNG figure of the same field on this shared scale (vmin/vmax in SI).
@@ -104,7 +107,7 @@ export class Comparison {
     panel.render({
       field: diff, map: 'diverging', min: dmin, max: dmax,
       label: `Δ${kind}${info.unit ? ` (${info.unit})` : ''}`, unit: info.unit, quantity: `Δ${kind}`,
-      obstacles: [...((sa && sa.obstacles) || []), ...((sb && sb.obstacles) || [])], grainFreeNote: `${this.note} in both`,
+      obstacles: [...((sa && sa.obstacles) || []), ...((sb && sb.obstacles) || [])], grainFreeNote: `${bothNote(grainFreeBelow(this.members[a].jobID), grainFreeBelow(this.members[b].jobID))} in both`,
       title: `Difference #${this.members[a].index} − #${this.members[b].index}`,
     });
     this.element.dataset.rendered = String(this.members.length);

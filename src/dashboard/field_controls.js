@@ -3,17 +3,17 @@
 // set the colour range (automatic, shared over all times, or typed in), and download what
 // is shown.
 
-import { getField, download, saveBlob } from './api.js';
+import { getField, download, saveBlob, grainFreeNote } from './api.js';
 import { FieldPanel, FIELD_INFO, deriveField, autoRange, colourBarLabel } from './field_viewer.js';
-import { el, fmt } from './util.js';
+import { el } from './util.js';
 
 export class FieldViewer {
   /** sources: [{key, label, url(field)}]; obstacles from the scenario. */
   constructor({ jobId, obstacles, grainFreeBelow }) {
     this.jobId = jobId;
     this.obstacles = obstacles || [];
-    this.threshold = grainFreeBelow || 1e-4;
-    this.note = `h < ${fmt(this.threshold * 1000)} mm`;
+    this.threshold = grainFreeBelow || 0;
+    this.note = grainFreeNote(grainFreeBelow);
     this.sources = [];
     this.index = -1;
     this.kind = 'h';

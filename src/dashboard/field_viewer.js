@@ -134,7 +134,7 @@ export class FieldPanel {
     measure.font = '600 13px system-ui, sans-serif';
     const titleW = measure.measureText(title || '').width;
     measure.font = '11px system-ui, sans-serif';
-    const legendW = measure.measureText(`grain-free (${grainFreeNote || 'h < 0.1 mm'})obstacle`).width + 40;
+    const legendW = measure.measureText(`grain-free (${grainFreeNote || 'threshold unknown'})obstacle`).width + 40;
     const twoLines = titleW + legendW + 16 > plotW;
     const m = { ...M, top: twoLines ? 48 : M.top };
     this.m = m;
@@ -242,7 +242,7 @@ export class FieldPanel {
     ctx.font = '600 13px system-ui, sans-serif';
     ctx.fillText(title || '', m.left, twoLines ? 16 : m.top - 10);
     ctx.font = '11px system-ui, sans-serif';
-    const items = [[GRAIN_FREE_COLOUR, `grain-free (${grainFreeNote || 'h < 0.1 mm'})`], [OBSTACLE_FILL, 'obstacle']];
+    const items = [[GRAIN_FREE_COLOUR, `grain-free (${grainFreeNote || 'threshold unknown'})`], [OBSTACLE_FILL, 'obstacle']];
     let lx = m.left + plotW;
     ctx.textAlign = 'right';
     for (const [colour, text] of items.reverse()) {
@@ -274,7 +274,7 @@ export class FieldPanel {
     let what;
     const value = this.spec.field.values[k];
     if (inObstacle(this.spec.obstacles, x, y)) what = 'inside an obstacle';
-    else if (this.spec.field.free[k]) what = `grain-free (${this.spec.grainFreeNote || 'h < 0.1 mm'})`;
+    else if (this.spec.field.free[k]) what = `grain-free (${this.spec.grainFreeNote || 'threshold unknown'})`;
     else if (this.spec.map === 'static') what = value >= 0.5 ? 'material at rest' : 'material moving';
     else what = `${this.spec.quantity} = ${fmt(value)} ${this.spec.unit}`;
     this.readout.textContent = `${where}: ${what}`;

@@ -3,14 +3,14 @@
 // the downloads. Polls every 2 s while the job is queued or running (status, and while it
 // runs the time series and snapshot list: 1.5 requests/s), then stops.
 
-import { getJSON, getJSONOr404, quietCheck, scenarios, del, download, ApiError } from './api.js';
+import { getJSON, getJSONOr404, quietCheck, scenarios, grainFreeBelow, del, download, ApiError } from './api.js';
 import { FieldViewer } from './field_controls.js';
 import { timeSeriesPlots, theoryTable, resultGroups } from './job_results.js';
 import { summaryTable, scenarioSketch } from './scenario_view.js';
 import { jobName, etaText } from './jobs_page.js';
 import { el, fmt, fmtTime, fmtDuration, statusBadge, progressBar, Poller, ACTIVE, shortId, reportError, warningsBox } from './util.js';
 
-export async function jobPage(view, { id, config }) {
+export async function jobPage(view, { id }) {
   const [first, scenarioMap] = await Promise.all([getJSONOr404(`/jobs/${id}`), scenarios([id]).catch(() => ({}))]);
   if (!first) {
     view.append(el('h1', { text: 'No such job' }), el('p', {}, `The server knows no job ${id}. `, el('a', { href: '#/jobs' }, 'All jobs')));
@@ -19,7 +19,7 @@ export async function jobPage(view, { id, config }) {
   const scenario = scenarioMap[id] || null;
   const name = jobName(first, scenario);
   view.dataset.title = name;
-  const threshold = config.grain_free_below_m || 1e-4;
+  const threshold = grainFreeBelow(id);
 
   const badge = el('span');
   const bar = el('div');

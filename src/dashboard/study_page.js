@@ -59,7 +59,7 @@ export async function studyPage(view, { id, config }) {
   const plotsBox = el('div', { class: 'study-plots', id: 'study-plots' });
   const metricSelect = el('select', { 'aria-label': 'metric' });
   const paramSelect = el('select', { 'aria-label': 'parameter' });
-  const comparison = new Comparison({ grainFreeBelow: config.grain_free_below_m, describe: (m) => `#${m.index}: ${valuesText(m.values)}` });
+  const comparison = new Comparison({ describe: (m) => `#${m.index}: ${valuesText(m.values)}` });
   view.append(
     el('div', { class: 'card' }, el('h2', { text: 'Members' }), countsLine, searchBox, el('div', { class: 'table-wrap' }, el('table', { class: 'data', id: 'members-table' }, membersHead, membersBody))),
     el('div', { class: 'card', id: 'study-results-card' }, el('h2', {}, 'Results ',
