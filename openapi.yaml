@@ -974,11 +974,15 @@ components:
         little-endian float32 in the same order, a PNG (a figure by default, `style=bare` one
         pixel a cell; obstacle grey, grain-free light grey), an ESRI ASCII grid (header
         ncols, nrows, xllcorner, yllcorner, cellsize — `dx`/`dy` lines for non-square cells —,
-        NODATA_value; the row of largest y first; exact values), a GeoTIFF (float32, largest y
-        first, ModelPixelScale and ModelTiepoint in the local frame) or an .npz (the field
-        under its name with 1-D `x`, `y` cell centres), by the `Accept` header or `f`. The
-        local frame: x downslope from the inflow edge, y across from the centre line, metres
-        along the slope. Velocities u, v in m/s, thickness h in m, static 1 where the
+        NODATA_value; the northernmost row first; exact values), a GeoTIFF (float32, largest
+        y first; the band's description and unit in GDAL_METADATA, no data NaN in
+        GDAL_NODATA; ModelPixelScale and ModelTiepoint in the local frame, or with the
+        scenario's `georeference` its EPSG code and the rotation in ModelTransformation) or an
+        .npz (the field under its name with 1-D `x`, `y` cell centres), by the `Accept` header
+        or `f`. The local frame: x downslope from the inflow edge, y across from the centre
+        line, metres along the slope. With a georeference the ESRI ASCII grid is in map
+        coordinates for an azimuth of 0, 90, 180 or 270°; at any other the grid would need a
+        rotation the format lacks, and the answer is 406 (the detail points to the GeoTIFF). Velocities u, v in m/s, thickness h in m, static 1 where the
         material is at rest and 0 elsewhere.
       headers:
         X-Array-Shape: { $ref: "#/components/headers/ArrayShape" }
@@ -1054,7 +1058,7 @@ components:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
     NotAcceptable:
-      description: None of the offered media types is acceptable.
+      description: None of the offered media types is acceptable (or, for a field, an ESRI ASCII grid of a scenario whose georeference rotates the grid against the map).
       content:
         application/problem+json:
           schema: { $ref: "#/components/schemas/Problem" }
@@ -1601,6 +1605,10 @@ components:
           oneOf:
             - $ref: "#/components/schemas/Scenario/properties/numerics"
             - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/numerics" } } }]
+        georeference:
+          oneOf:
+            - $ref: "#/components/schemas/Scenario/properties/georeference"
+            - allOf: [{ $ref: "#/components/schemas/QualifiedValue" }, { properties: { value: { $ref: "#/components/schemas/Scenario/properties/georeference" } } }]
     QualifiedValue:
       type: object
       required: [value]
@@ -1706,6 +1714,40 @@ components:
         href: { type: string }
         type: { type: string }
         title: { type: string, description: The output id. }
+    Georeference:
+      type: object
+      nullable: true
+      default: null
+      additionalProperties: false
+      required: [epsg, origin]
+      description: |
+        Where the slope lies on a map (optional; null or absent: GeoTIFFs and ESRI ASCII grids
+        stay in the local slope frame). A map shows the slope's horizontal projection: the
+        slope point (x, y) lands at E = E0 + x cos ζ sin α − y cos α, N = N0 + x cos ζ cos α
+        + y sin α, with (E0, N0) the origin, α the azimuth and ζ the scenario's slope_deg.
+        The slope frame is right-handed with z the upward normal, so seen from above +y
+        points to the left of the downslope direction. GeoTIFFs carry the CRS and the rotated
+        transform; an ESRI ASCII grid cannot be rotated and is written in map coordinates
+        only for an azimuth of 0, 90, 180 or 270 (otherwise its download answers 406).
+      properties:
+        epsg:
+          type: integer
+          minimum: 1024
+          maximum: 32766
+          description: EPSG code of a projected CRS in metres (e.g. 2056, CH1903+ / LV95; a UTM zone such as 32632). The common geographic ones (4326, 4258, 4269, 4150) are refused with 422.
+        origin:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: { type: number }
+          description: Map position [easting, northing] (m, in the CRS) of the slope frame's origin, x = 0 (the inflow edge) and y = 0 (the centre line).
+        azimuth_deg:
+          type: number
+          minimum: 0
+          maximum: 360
+          exclusiveMaximum: true
+          default: 0
+          description: The downslope direction, degrees clockwise from grid north, in [0, 360).
     Scenario:
       type: object
       additionalProperties: false
@@ -1741,6 +1783,7 @@ components:
         schedule: { $ref: "#/components/schemas/Schedule" }
         initial: { $ref: "#/components/schemas/Initial" }
         numerics: { $ref: "#/components/schemas/Numerics" }
+        georeference: { $ref: "#/components/schemas/Georeference" }
     Material:
       description: A preset (Table 1 masonry sand, §2.1 glass beads) or a full custom parameter set.
       default: { preset: masonry_sand }

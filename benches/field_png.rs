@@ -63,10 +63,11 @@ fn encoders(c: &mut Criterion) {
         b.iter(|| encode_png(&h, grid.rows, grid.cols, &solid, scale))
     });
     group.bench_function("esri_ascii_1200x360", |b| {
-        b.iter(|| esri_ascii::encode_esri_ascii(&h, &grid))
+        b.iter(|| esri_ascii::encode_esri_ascii(&h, &grid, None).unwrap())
     });
+    let info = geotiff::FieldInfo::of_field("h", "final deposit", None);
     group.bench_function("geotiff_1200x360", |b| {
-        b.iter(|| geotiff::encode_geotiff(&h, &grid).unwrap())
+        b.iter(|| geotiff::encode_geotiff(&h, &grid, &info).unwrap())
     });
     group.finish();
 }

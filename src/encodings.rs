@@ -13,12 +13,14 @@ pub mod figure;
 pub mod geotiff;
 pub mod geotiff_stream;
 mod grid;
+pub mod map_frame;
 pub mod npz;
 pub mod plot;
 mod png_image;
 mod quantity;
 
-pub use grid::Grid;
+pub use grid::{Grid, cell_size};
+pub use map_frame::MapFrame;
 pub use png_image::{
     ColourScale, auto_scale, encode_png, encode_png_with_text, encode_rgb, encode_rgb_with_text,
 };

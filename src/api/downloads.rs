@@ -24,7 +24,7 @@ use super::jobs::{find, find_live};
 use super::negotiate::{self, ASC, FIELD_TYPES, NPY, NPZ, PNG, RAW, TIFF};
 use super::results::require_successful;
 use super::streamed;
-use crate::encodings::{self, Grid};
+use crate::encodings::{self, Grid, geotiff::FieldInfo};
 use crate::run::PEAK_FIELD_NAMES;
 use crate::scenario::Scenario;
 use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
@@ -225,7 +225,11 @@ async fn encode_field_with(
             .await
             .map_err(anyhow::Error::from)??
     } else {
-        tokio::task::spawn_blocking(move || encode(blob, &field, &grid, media))
+        let info = streamed::field_info(&scenario, kind, &field);
+        if media == ASC {
+            streamed::ascii_layout(&scenario, &grid)?;
+        }
+        tokio::task::spawn_blocking(move || encode(blob, &field, &grid, media, &info))
             .await
             .map_err(anyhow::Error::from)??
     };
@@ -393,14 +397,23 @@ fn checked_values(blob: FieldBlob, grid: &Grid) -> Result<Vec<f32>, ApiError> {
 }
 
 /// A field in a data format (every one but PNG).
-fn encode(blob: FieldBlob, field: &str, grid: &Grid, media: &str) -> Result<Vec<u8>, ApiError> {
+fn encode(
+    blob: FieldBlob,
+    field: &str,
+    grid: &Grid,
+    media: &str,
+    info: &FieldInfo,
+) -> Result<Vec<u8>, ApiError> {
     let values = checked_values(blob, grid)?;
     let internal = |e: &dyn std::fmt::Display| ApiError::Internal(anyhow::anyhow!("{media}: {e}"));
     Ok(match media {
         NPY => encodings::encode_npy(&values, grid.rows, grid.cols),
         RAW => encodings::encode_raw_le(&values),
-        ASC => encodings::esri_ascii::encode_esri_ascii(&values, grid),
-        TIFF => encodings::geotiff::encode_geotiff(&values, grid).map_err(|e| internal(&e))?,
+        ASC => encodings::esri_ascii::encode_esri_ascii(&values, grid, info.frame.as_ref())
+            .map_err(|e| ApiError::NotAcceptable(e.to_string()))?,
+        TIFF => {
+            encodings::geotiff::encode_geotiff(&values, grid, info).map_err(|e| internal(&e))?
+        }
         NPZ => encodings::npz::encode_npz(field, &values, grid).map_err(|e| internal(&e))?,
         other => return Err(internal(&format!("no encoder for {other}"))),
     })

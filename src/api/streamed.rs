@@ -19,7 +19,9 @@ use super::AppState;
 use super::downloads::EncodedField;
 use super::error::ApiError;
 use super::negotiate::{ASC, NPY, RAW, TIFF};
-use crate::encodings::{self, Grid, esri_ascii, geotiff_stream::geotiff_head};
+use crate::encodings::esri_ascii::{self, AsciiLayout};
+use crate::encodings::geotiff::FieldInfo;
+use crate::encodings::{self, Grid, MapFrame, geotiff_stream::geotiff_head};
 use crate::scenario::Scenario;
 use crate::storage::BlobKind;
 
@@ -31,6 +33,34 @@ pub(super) async fn stored_scenario(state: &AppState, seq: i64) -> Result<Scenar
         .await?
         .and_then(|s| serde_json::from_str(&s).ok())
         .ok_or_else(|| anyhow::anyhow!("the job's scenario is unreadable"))?)
+}
+
+/// The map frame of a georeferenced scenario (its `georeference` on its slope).
+pub(super) fn map_frame(scenario: &Scenario) -> Option<MapFrame> {
+    scenario.georeference.map(|g| MapFrame {
+        // Validation keeps the code within a GeoTIFF's SHORT.
+        epsg: u16::try_from(g.epsg).unwrap_or(u16::MAX),
+        slope_to_map: g.slope_to_map(scenario.zeta()),
+    })
+}
+
+/// What a GeoTIFF of `field` of `kind` says of it: band description, unit, map frame.
+pub(super) fn field_info(scenario: &Scenario, kind: BlobKind, field: &str) -> FieldInfo {
+    let what = match kind {
+        BlobKind::Snapshot(index) => format!("snapshot {index}"),
+        BlobKind::Deposit if scenario.schedule.drain_start_s.is_some() => "final deposit".into(),
+        BlobKind::Deposit => "final state".into(),
+        BlobKind::Peak => "peak over the run".into(),
+        BlobKind::Solid => "obstacles".into(),
+    };
+    FieldInfo::of_field(field, &what, map_frame(scenario))
+}
+
+/// The ESRI ASCII layout of a `grid` field of `scenario`: 406 for a rotated georeference
+/// (the format cannot carry the rotation; the message points to the GeoTIFF).
+pub(super) fn ascii_layout(scenario: &Scenario, grid: &Grid) -> Result<AsciiLayout, ApiError> {
+    AsciiLayout::of(grid, map_frame(scenario).as_ref())
+        .map_err(|e| ApiError::NotAcceptable(e.to_string()))
 }
 
 /// The download of a stored field as NPY, raw f32 or GeoTIFF (`media`), named `name`,
@@ -54,7 +84,8 @@ pub(super) async fn download(
         TIFF => {
             let d = &scenario.domain;
             let grid = Grid::of_domain(rows, cols, d.length_m, d.width_m);
-            Bytes::from(geotiff_head(&grid).map_err(anyhow::Error::from)?)
+            let info = field_info(&scenario, kind, field);
+            Bytes::from(geotiff_head(&grid, &info).map_err(anyhow::Error::from)?)
         }
         _ => Bytes::new(),
     };
@@ -78,30 +109,38 @@ pub(super) async fn ascii(
     field: &str,
     name: &str,
 ) -> Result<Response, ApiError> {
-    let shared = state.whole_fields().shared(state, seq, kind, field).await?;
     let scenario = stored_scenario(state, seq).await?;
+    let d = &scenario.domain;
+    // Refused before the field is decoded.
+    ascii_layout(
+        &scenario,
+        &Grid::of_domain(d.cells_y, d.cells_x, d.length_m, d.width_m),
+    )?;
+    let shared = state.whole_fields().shared(state, seq, kind, field).await?;
     let decoded = shared
         .get()
         .ok_or_else(|| anyhow::anyhow!("field not decoded"))?;
     let grid = decoded.grid;
-    let header = Bytes::from(esri_ascii::esri_ascii_header(&grid));
-    let rows_per_piece = (ASCII_PIECE_VALUES / grid.cols.max(1)).max(1);
-    // From the last stored row (the file's first line) down.
-    let pieces = futures_util::stream::unfold(grid.rows, move |end| {
+    let layout = ascii_layout(&scenario, &grid)?;
+    let header = Bytes::from(esri_ascii::esri_ascii_header(&grid, &layout));
+    let (lines, per_line) = layout.turn.shape(&grid);
+    let lines_per_piece = (ASCII_PIECE_VALUES / per_line.max(1)).max(1);
+    // The file's lines from the first (northernmost) on.
+    let pieces = futures_util::stream::unfold(0, move |start| {
         let shared = shared.clone();
         async move {
-            if end == 0 {
+            if start >= lines {
                 return None;
             }
-            let start = end.saturating_sub(rows_per_piece);
+            let end = (start + lines_per_piece).min(lines);
             let text = tokio::task::spawn_blocking(move || {
                 let d = shared.get().expect("decoded before streaming");
-                esri_ascii::esri_ascii_rows(&d.values, &d.grid, start..end)
+                esri_ascii::esri_ascii_lines(&d.values, &d.grid, layout.turn, start..end)
             })
             .await
             .map(Bytes::from)
             .map_err(std::io::Error::other);
-            Some((text, start))
+            Some((text, end))
         }
     });
     let body = futures_util::stream::once(async move { Ok(header) }).chain(pieces);

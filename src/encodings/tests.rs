@@ -2,6 +2,7 @@ use super::png_image::{GRAIN_FREE, SOLID};
 use super::*;
 
 mod figures;
+mod gis;
 
 fn ramp(rows: usize, cols: usize) -> Vec<f32> {
     (0..rows * cols).map(|k| k as f32 * 0.25 - 3.0).collect()
@@ -222,7 +223,7 @@ fn esri_ascii_round_trip_header_and_row_order() {
     let mut data: Vec<f32> = (0..rows * cols).map(|k| k as f32 / 3.0 + 1e-7).collect();
     data[1] = f32::NAN;
     let g = grid(rows, cols);
-    let text = String::from_utf8(esri_ascii::encode_esri_ascii(&data, &g)).unwrap();
+    let text = String::from_utf8(esri_ascii::encode_esri_ascii(&data, &g, None).unwrap()).unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines[0], "ncols        4");
     assert_eq!(lines[1], "nrows        3");
@@ -249,7 +250,8 @@ fn esri_ascii_round_trip_header_and_row_order() {
     }
     // Non-square cells: GDAL's dx/dy lines, no stretched cellsize.
     let oblong = Grid { dy: 0.5, ..g };
-    let text = String::from_utf8(esri_ascii::encode_esri_ascii(&data, &oblong)).unwrap();
+    let text =
+        String::from_utf8(esri_ascii::encode_esri_ascii(&data, &oblong, None).unwrap()).unwrap();
     assert!(!text.contains("cellsize"));
     assert!(text.contains("dx           0.25\ndy           0.5\n"));
     assert_eq!(
@@ -262,41 +264,6 @@ fn esri_ascii_round_trip_header_and_row_order() {
         ),
         Err(esri_ascii::EsriAsciiError::Count { actual: 1, .. })
     ));
-}
-
-#[test]
-fn geotiff_has_the_values_north_up_and_the_geo_tags() {
-    use tiff::decoder::{Decoder, DecodingResult};
-    use tiff::tags::Tag;
-    let (rows, cols) = (3, 5);
-    let data = ramp(rows, cols);
-    let g = grid(rows, cols);
-    let bytes = geotiff::encode_geotiff(&data, &g).unwrap();
-    let mut decoder = Decoder::new(std::io::Cursor::new(bytes)).unwrap();
-    assert_eq!(decoder.dimensions().unwrap(), (cols as u32, rows as u32));
-    let DecodingResult::F32(samples) = decoder.read_image().unwrap() else {
-        panic!("not f32 samples");
-    };
-    for j in 0..rows {
-        let line = &samples[(rows - 1 - j) * cols..(rows - j) * cols];
-        assert_eq!(line, &data[j * cols..(j + 1) * cols], "row {j}");
-    }
-    assert_eq!(
-        decoder.get_tag_f64_vec(Tag::ModelPixelScaleTag).unwrap(),
-        [0.25, 0.25, 0.0]
-    );
-    assert_eq!(
-        decoder.get_tag_f64_vec(Tag::ModelTiepointTag).unwrap(),
-        [0.0, 0.0, 0.0, 0.0, 0.375, 0.0]
-    );
-    let keys = decoder.get_tag_u16_vec(Tag::GeoKeyDirectoryTag).unwrap();
-    assert_eq!(&keys[..8], &[1, 1, 0, 4, 1024, 0, 1, 32767]);
-    assert_eq!(
-        decoder
-            .get_tag_ascii_string(Tag::GeoAsciiParamsTag)
-            .unwrap(),
-        geotiff::CITATION
-    );
 }
 
 #[test]

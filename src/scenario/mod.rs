@@ -4,6 +4,7 @@
 //! Parsing and validation live in [`validate`]; every problem is reported with the JSON
 //! pointer of the offending field.
 
+pub mod georeference;
 pub mod refinement;
 pub mod validate;
 
@@ -21,6 +22,7 @@ use crate::solver::geometry::Obstacle;
 use crate::solver::material::Material;
 use crate::theory::TheoryInput;
 
+pub use georeference::Georeference;
 pub use refinement::RefinementSpec;
 pub use validate::{FieldError, ValidationErrors, escape_token, parse_scenario};
 
@@ -41,6 +43,11 @@ pub struct Scenario {
     pub schedule: ScheduleSpec,
     pub initial: InitialSpec,
     pub numerics: NumericsSpec,
+    /// Where the slope lies on a map ([`georeference`]); `None` (the default): the exports
+    /// stay in the local slope frame. Left out of the JSON when `None`, so scenarios without
+    /// it keep their canonical form.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub georeference: Option<Georeference>,
 }
 
 /// `{"preset": "masonry_sand" | "glass_beads"}` or a full custom parameter set.
@@ -177,6 +184,7 @@ impl Default for Scenario {
             schedule: ScheduleSpec::default(),
             initial: InitialSpec::Precursor,
             numerics: NumericsSpec::default(),
+            georeference: None,
         }
     }
 }

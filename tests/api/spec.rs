@@ -7,10 +7,10 @@ use std::collections::BTreeSet;
 
 use chuteflow::api::OPENAPI_YAML;
 use chuteflow::api::route_table;
-use chuteflow::scenario::Scenario;
-use chuteflow::scenario::validate::{MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG};
+use chuteflow::scenario::validate::{EPSG_RANGE, MATERIAL_BOUNDS, MIN_ZETA_GAP_DEG};
+use chuteflow::scenario::{Georeference, Scenario};
 use chuteflow::solver::material::Material;
-use serde_json::Value;
+use serde_json::{Value, json};
 
 const METHODS: [&str; 8] = [
     "get", "put", "post", "delete", "patch", "head", "options", "trace",
@@ -134,8 +134,20 @@ fn assert_schema_matches(doc: &Value, schema: &str, value: &Value, check_default
 #[test]
 fn scenario_schema_lists_the_scenario_fields_and_defaults() {
     let doc = spec();
-    let s = serde_json::to_value(Scenario::default()).unwrap();
+    let mut s = serde_json::to_value(Scenario::default()).unwrap();
+    // Absent from a serialised scenario without one; documented as null by default.
+    s["georeference"] = Value::Null;
     assert_schema_matches(&doc, "Scenario", &s, true);
+    let placed = Georeference {
+        epsg: 2056,
+        origin: [0.0, 0.0],
+        azimuth_deg: 0.0,
+    };
+    let placed = serde_json::to_value(placed).unwrap();
+    assert_schema_matches(&doc, "Georeference", &placed, false);
+    let epsg = &doc["components"]["schemas"]["Georeference"]["properties"]["epsg"];
+    assert_eq!(epsg["minimum"], json!(EPSG_RANGE.start()));
+    assert_eq!(epsg["maximum"], json!(EPSG_RANGE.end()));
     assert_schema_matches(&doc, "Domain", &s["domain"], true);
     assert_schema_matches(&doc, "Schedule", &s["schedule"], true);
     assert_schema_matches(&doc, "Numerics", &s["numerics"], true);

@@ -32,7 +32,7 @@ pub(super) struct Parsed {
     pub obstacles: Vec<(usize, Obstacle)>,
 }
 
-const TOP_LEVEL: [&str; 9] = [
+const TOP_LEVEL: [&str; 10] = [
     "name",
     "slope_deg",
     "material",
@@ -42,6 +42,7 @@ const TOP_LEVEL: [&str; 9] = [
     "schedule",
     "initial",
     "numerics",
+    "georeference",
 ];
 const PRESETS: [(&str, MaterialPreset); 2] = [
     ("masonry_sand", MaterialPreset::MasonrySand),
@@ -152,6 +153,16 @@ pub(super) fn parse(json: &Value) -> Parsed {
                     s.initial = i;
                 }
             }
+            "georeference" => match value {
+                Value::Null => s.georeference = None,
+                Value::Object(_) => de(value, &ptr)
+                    .map(|g| s.georeference = Some(g))
+                    .unwrap_or_else(|e| errors.push(e)),
+                _ => errors.push(err(
+                    &ptr,
+                    "must be a JSON object {\"epsg\", \"origin\", \"azimuth_deg\"} or null",
+                )),
+            },
             "obstacles" => match value.as_array() {
                 Some(list) => {
                     obstacles = list
