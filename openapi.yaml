@@ -805,7 +805,7 @@ paths:
           type: string
           enum: [index.html, style.css, favicon.svg, app.js, api.js, util.js, colormap.js, field_viewer.js,
                  field_controls.js, plots.js, jobs_page.js, job_page.js, job_results.js, scenario_view.js,
-                 studies_page.js, study_page.js, compare.js, forms.js, scenario_form.js]
+                 studies_page.js, study_page.js, compare.js, forms.js, study_search_form.js, scenario_form.js]
     get:
       tags: [dashboard]
       operationId: getDashboardAsset

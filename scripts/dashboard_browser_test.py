@@ -11,7 +11,9 @@ job has finished, and checks that the field viewer's canvas is not blank, the ti
 plots are drawn, the results tables show the API's numbers (fetched here independently)
 and the browser console has no errors. When the server has the studies API (POST /studies
 is not 404) it also submits a 2 x 2 study through the form and checks its members, results
-table and plots; otherwise it says so and skips that part. Screenshots go to --screenshots.
+table and plots, and a search study (the answer, bracket and members shown, the question's
+warning as a badge); otherwise it says so and skips that part. Screenshots go to
+--screenshots.
 Ends with 'dashboard: N passed, M failed'; exit status 1 on any failure.
 """
 
@@ -33,6 +35,13 @@ from selenium.webdriver.common.by import By
 from selenium.webdriver.support.ui import Select, WebDriverWait
 
 PASSED, FAILED = [], []
+
+# The search the form submits (field id: value) on the tiny example (12.5 mm cells) run for
+# 1.5 s (the flow wraps around the block): the narrowest block in 2–10 cm whose vacuum is at
+# least 5 cm long, to 1 cm (finer than a cell, so the question warns): 2 + ⌈log2(8)⌉ = 5
+# members at most (the answer is 7 cm, of the cells of the 8 cm member).
+SEARCH = {"search-pointer": "/obstacles/0/width_m", "search-lo": 0.02, "search-hi": 0.1,
+          "search-metric": "vacuum_length_m", "search-target": 0.05, "search-tolerance": 0.01}
 
 
 def ok(name):
@@ -356,6 +365,57 @@ def test_study(driver, args, screens):
     test_report(driver, args, screens, study_id)
 
 
+def test_search_study(driver, args, screens):
+    """A one-parameter search through the form: its answer, bracket and members on the page,
+    the question's warning (a tolerance finer than the grid's cell) as a badge."""
+    base = args.base
+    print("== search study through the form", flush=True)
+    status, _ = api(base, "/studies", method="POST", body={}, token=args.token)
+    if status == 404:
+        print("  skip  the studies API is absent: search checks skipped", flush=True)
+        return
+    driver.get(base + f"/dashboard#/new/study?example={args.example}")
+    form = wait(driver, 15, "the study form", lambda d: d.find_element(By.ID, "study-form"))
+    Select(form.find_element(By.ID, "study-combine")).select_by_value("search")
+    check("search mode hides the vary axes", not form.find_element(By.ID, "vary-box").is_displayed())
+    check("search mode shows the search fields", form.find_element(By.ID, "search-fields").is_displayed())
+    name = f"{args.name or 'browser'} search {int(time.time())}"
+    set_input(driver, form.find_element(By.ID, "study-name"), name)
+    for field, value in SEARCH.items():
+        set_input(driver, form.find_element(By.ID, field), str(value))
+    Select(form.find_element(By.ID, "search-sense")).select_by_value("at_least")
+    set_input(driver, form.find_element(By.CSS_SELECTOR, 'input[name="/schedule/end_time_s"]'), "1.5")
+    count = form.find_element(By.ID, "member-count").text
+    check("the form counts the search's members", "at most 5 members" in count, count)
+    form.find_element(By.ID, "check-study").click()
+    wait(driver, 20, "the search dry run", lambda d: d.find_elements(By.CSS_SELECTOR, "#form-result .ok-box, #form-result .notice"))
+    check("the search dry run is valid", bool(driver.find_elements(By.CSS_SELECTOR, "#form-result .ok-box")), driver.find_element(By.ID, "form-result").text)
+    dry = [b.get_attribute("data-code") for b in driver.find_elements(By.CSS_SELECTOR, "#form-result .badge-warning")]
+    check("the dry run shows the search's warning as a badge", dry == ["search_tolerance_finer_than_cell"], dry)
+    shot(driver, screens, "search-form.png")
+    form.find_element(By.ID, "submit-study").click()
+    wait(driver, 20, "the search's page", lambda d: "#/studies/" in d.current_url)
+    study_id = driver.current_url.split("#/studies/")[1]
+    ok(f"submitted search study {study_id}")
+    wait(driver, args.timeout, "the search to finish on the page", lambda d: d.find_elements(By.CSS_SELECTOR, ".page-head .badge-successful, .page-head .badge-failed"))
+    status, study = api(base, f"/studies/{study_id}")
+    search = study.get("search") or {}
+    check("the search finished and found an answer", study.get("status") == "successful" and search.get("found"), search)
+    wait(driver, 20, "the answer on the page", lambda d: "answer:" in d.find_element(By.ID, "search-answer").text)
+    text = driver.find_element(By.ID, "search-answer").text
+    check("the page shows the answer", close_number(text.split("answer:")[1].split("=")[1].split("·")[0], search["answer"]), text)
+    lo, hi = search["bracket"]
+    check("the page shows the bracket", "bracket [" in text and (lo is None or close_number(text.split("bracket [")[1].split(",")[0], lo)), text)
+    members = driver.find_elements(By.CSS_SELECTOR, "#members-table tbody tr")
+    check("every evaluated member is listed", len(members) == len(study.get("members", [])) == search["evaluations"], f"{len(members)} rows, {search['evaluations']} evaluations")
+    codes = [w["code"] for w in study.get("warnings", [])]
+    check("the search warns that its tolerance is finer than a cell", "search_tolerance_finer_than_cell" in codes, codes)
+    badges = [b.get_attribute("data-code") for b in driver.find_elements(By.CSS_SELECTOR, "#search-answer .badge-warning")]
+    check("the question's warnings are shown as badges", sorted(badges) == sorted(codes), f"{badges} vs {codes}")
+    driver.execute_script("window.scrollTo(0, 0)")
+    shot(driver, screens, "search.png")
+
+
 def test_report(driver, args, screens, study_id):
     print("== the study report", flush=True)
     driver.get(args.base + f"/studies/{study_id}/report")
@@ -389,7 +449,8 @@ def main():
     driver = driver_for(args.screenshots)
     expected = set()
     try:
-        for part in (lambda: test_job(driver, args, args.screenshots, expected), lambda: test_study(driver, args, args.screenshots)):
+        for part in (lambda: test_job(driver, args, args.screenshots, expected), lambda: test_study(driver, args, args.screenshots),
+                     lambda: test_search_study(driver, args, args.screenshots)):
             try:
                 part()
             except AssertionError as e:

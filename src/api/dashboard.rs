@@ -60,6 +60,7 @@ const ASSETS: &[(&str, &str, &str)] = &[
     asset!("study_page.js", JS),
     asset!("compare.js", JS),
     asset!("forms.js", JS),
+    asset!("study_search_form.js", JS),
     asset!("scenario_form.js", JS),
 ];
 

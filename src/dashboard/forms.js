@@ -1,11 +1,13 @@
 // The submission forms. A job: an example or an earlier job's scenario, edited, checked
-// with POST /scenarios/validate and submitted. A study: a base scenario and vary axes
-// (pointer + comma-separated values, combined as a grid or zipped), checked with
-// POST /studies/validate and submitted. 422 errors are shown at the offending field.
+// with POST /scenarios/validate and submitted. A study: a base scenario and either vary axes
+// (pointer + comma-separated values, combined as a grid or zipped) or a one-parameter search
+// (study_search_form.js), checked with POST /studies/validate and submitted. 422 errors are
+// shown at the offending field.
 
 import { check, postJSON, scenarios, ApiError } from './api.js';
 import { ScenarioEditor, validationSummary } from './scenario_form.js';
-import { el, fmt } from './util.js';
+import { SearchFields } from './study_search_form.js';
+import { el, fmt, warningsBox } from './util.js';
 
 function exampleSelect(config, onPick) {
   const select = el('select', { 'aria-label': 'example scenario', id: 'example-select' },
@@ -102,7 +104,9 @@ export async function studyForm(view, { params, config }) {
   const editor = new ScenarioEditor({ prefix: '/base', scenario: base });
   const name = el('input', { type: 'text', value: `${base.name || 'study'} study`, 'data-pointer': '/name', size: 40, id: 'study-name' });
   const nameError = el('div', { class: 'field-error' });
-  const combine = el('select', { 'data-pointer': '/combine', id: 'study-combine' }, el('option', { value: 'grid', text: 'grid (every combination)' }), el('option', { value: 'zip', text: 'zip (k-th value of each axis together)' }));
+  const combine = el('select', { 'data-pointer': '/combine', id: 'study-combine' }, el('option', { value: 'grid', text: 'grid (every combination)' }), el('option', { value: 'zip', text: 'zip (k-th value of each axis together)' }),
+    el('option', { value: 'search', text: 'search (smallest value that meets a target)' }));
+  const search = new SearchFields();
   const rowsBox = el('div', { id: 'vary-rows' });
   const count = el('span', { class: 'muted', id: 'member-count' });
   const datalist = el('datalist', { id: 'vary-pointers' }, POINTERS.map((p) => el('option', { value: p })));
@@ -122,6 +126,10 @@ export async function studyForm(view, { params, config }) {
   }
 
   function updateCount() {
+    const searching = combine.value === 'search';
+    varyBox.hidden = searching;
+    search.element.hidden = !searching;
+    if (searching) { count.textContent = search.membersText(); return; }
     const lengths = rows.map((r) => parseValues(r.v.value).length);
     if (!lengths.length) { count.textContent = 'add at least one axis'; return; }
     count.textContent = combine.value === 'grid'
@@ -129,6 +137,10 @@ export async function studyForm(view, { params, config }) {
       : lengths.every((n) => n === lengths[0]) ? `${lengths[0]} members` : 'zip needs axes of equal length';
   }
   combine.addEventListener('change', updateCount);
+  for (const f of search.fields) f.addEventListener('input', updateCount);
+  const varyBox = el('div', { id: 'vary-box' },
+    el('p', { class: 'muted small', text: 'Each axis: a JSON pointer into the base scenario and its values, comma-separated. Numbers, true/false, null and words (glass_beads) are accepted.' }),
+    rowsBox, el('button', { type: 'button', onclick: () => addRow() }, 'add axis'));
   addRow('/slope_deg', '34, 36');
   addRow('/obstacles/0/width_m', '0.06, 0.08');
 
@@ -138,9 +150,8 @@ export async function studyForm(view, { params, config }) {
   const form = el('form', { class: 'card', id: 'study-form', novalidate: true },
     el('div', { class: 'controls' }, el('label', {}, 'Study name ', name), nameError),
     el('h3', { text: 'Vary' }),
-    el('p', { class: 'muted small', text: 'Each axis: a JSON pointer into the base scenario and its values, comma-separated. Numbers, true/false, null and words (glass_beads) are accepted.' }),
-    rowsBox, datalist,
-    el('div', { class: 'controls' }, el('button', { type: 'button', onclick: () => addRow() }, 'add axis'), el('label', {}, 'Combine ', combine), count),
+    el('div', { class: 'controls' }, el('label', {}, 'Mode ', combine), count),
+    varyBox, search.element, datalist,
     el('h3', { text: 'Base scenario' }),
     exampleSelect(config, (x) => { if (x) { editor.set(JSON.parse(JSON.stringify(x.scenario))); editor.clearErrors(); } }),
     editor.element,
@@ -148,21 +159,25 @@ export async function studyForm(view, { params, config }) {
     result);
   view.append(form);
 
-  const body = () => ({
-    name: name.value,
-    base: editor.value(),
-    vary: rows.map((r) => ({ pointer: r.p.value.trim(), values: parseValues(r.v.value) })),
-    combine: combine.value,
-  });
+  const body = () => (combine.value === 'search'
+    ? { name: name.value, base: editor.value(), search: search.value() }
+    : {
+      name: name.value,
+      base: editor.value(),
+      vary: rows.map((r) => ({ pointer: r.p.value.trim(), values: parseValues(r.v.value) })),
+      combine: combine.value,
+    });
   function clear() {
     editor.clearErrors();
     name.classList.remove('invalid');
     combine.classList.remove('invalid');
     nameError.textContent = '';
+    search.clear();
     for (const r of rows) { for (const x of [r.p, r.v]) x.classList.remove('invalid'); r.pe.textContent = ''; r.ve.textContent = ''; }
   }
   function place(errors) {
     editor.showErrors(errors);
+    search.place(errors);
     for (const { pointer, reason } of errors) {
       const m = pointer.match(/^\/vary\/(\d+)(?:\/(pointer|values)(?:\/(\d+))?)?/);
       if (pointer === '/name') { name.classList.add('invalid'); nameError.textContent = reason; }
@@ -184,8 +199,12 @@ export async function studyForm(view, { params, config }) {
     try {
       const r = await check('/studies/validate', body());
       const cost = r.body.cost || {};
-      outcome(result, 'ok', [`The study is valid: ${r.body.members} members.`,
-        cost.estimated_seconds !== undefined ? `Estimated solver time on this server: ${fmt(cost.estimated_seconds)} s.` : JSON.stringify(cost)]);
+      const time = cost.estimated_seconds !== undefined ? `${fmt(cost.estimated_seconds)} s` : JSON.stringify(cost);
+      outcome(result, 'ok', combine.value === 'search'
+        ? [`The search is valid: the ends of its range first (${r.body.members} members), then bisection; ${search.membersText()}.`,
+          `Estimated solver time of the ends on this server: ${time}.`]
+        : [`The study is valid: ${r.body.members} members.`, `Estimated solver time on this server: ${time}.`]);
+      result.append(warningsBox(r.body.warnings));
     } catch (e) { showFailure(e, result, place); }
   });
   form.addEventListener('submit', async (event) => {
