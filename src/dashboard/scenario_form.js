@@ -165,7 +165,7 @@ export function validationSummary(report) {
     const needed = res.dead_zone_cells_for_5_percent;
     const advice = Number.isFinite(needed)
       ? (res.dead_zone_cells >= needed ? `at least the ${fmt(needed)} that kept the paper's cases within 5 % with this flux` : `fewer than the ${fmt(needed)} that kept the paper's cases within 5 % with this flux: expect it short`)
-      : 'no count kept the paper\'s cases within 5 % with this flux on the grids measured (README, "Is the grid fine enough?")';
+      : 'no count kept the paper\'s cases within 5 % with this flux on the grids measured (docs/scenario.md, "Is the grid fine enough?")';
     lines.push(`Resolution: the dead zone spans ${fmt(res.dead_zone_cells)} cells, ${advice}.`);
   }
   if (cost.cells !== undefined) {

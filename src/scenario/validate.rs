@@ -153,10 +153,7 @@ impl Checker {
     fn push(&mut self, pointer: impl Into<String>, reason: impl Into<String>) {
         let pointer = pointer.into();
         if !self.broken.iter().any(|b| b == section(&pointer)) {
-            self.errors.push(FieldError {
-                pointer,
-                reason: reason.into(),
-            });
+            self.errors.push(FieldError::new(pointer, reason));
         }
     }
 

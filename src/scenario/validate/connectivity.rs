@@ -180,12 +180,12 @@ pub fn refusals(
                 0 => String::new(),
                 _ => format!(" together with {}", others.join(", ")),
             };
-            FieldError {
-                pointer: format!("/obstacles/{}", ids[*k]),
-                reason: format!(
+            FieldError::new(
+                format!("/obstacles/{}", ids[*k]),
+                format!(
                     "closes the chute{with}: no path of fluid cells leads from the inflow (x = 0) to the outflow (x = {length_m} m) around the obstacles ({sides}), so nothing could flow past them"
                 ),
-            }
+            )
         })
         .collect()
 }

@@ -51,10 +51,7 @@ const PRESETS: [(&str, MaterialPreset); 2] = [
 const INITIAL_TYPES: [&str; 2] = ["precursor", "uniform_flow"];
 
 fn err(pointer: impl Into<String>, reason: impl Into<String>) -> FieldError {
-    FieldError {
-        pointer: pointer.into(),
-        reason: reason.into(),
-    }
+    FieldError::new(pointer, reason)
 }
 
 fn quoted(names: &[&str]) -> String {
