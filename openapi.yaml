@@ -695,8 +695,17 @@ paths:
         pointers), the steady and deposit metrics beside the paper's predictions (7.16),
         (7.23), (8.8) and the simulated/theory ratios, the (7.23) length in cells
         (`dead_zone_cells`), the wall time, `warnings` (the codes of the member's warnings,
-        space-separated; docs/warnings.md) and `reused`. JSON (columns + rows)
-        or CSV (`Accept: text/csv`).
+        space-separated; docs/warnings.md) and `reused`. JSON (columns + rows),
+        CSV (`Accept: text/csv`) or an XLSX workbook (`Accept:
+        application/vnd.openxmlformats-officedocument.spreadsheetml.sheet`): the same cells,
+        numbers as numbers, headers with names and units, and a `provenance` sheet (version,
+        git revision, settings, each column's header, name and units). `f` overrides `Accept`.
+      parameters:
+        - name: f
+          in: query
+          required: false
+          description: "The format, overriding `Accept`: `json`, `csv` or `xlsx`."
+          schema: { type: string, enum: [json, csv, xlsx] }
       responses:
         "200":
           description: The table.
@@ -705,6 +714,8 @@ paths:
               schema: { $ref: "#/components/schemas/StudyTable" }
             text/csv:
               schema: { type: string }
+            application/vnd.openxmlformats-officedocument.spreadsheetml.sheet:
+              schema: { type: string, format: binary }
         "404": { $ref: "#/components/responses/NoSuchStudy" }
         "406": { $ref: "#/components/responses/NotAcceptable" }
         default: { $ref: "#/components/responses/Problem" }

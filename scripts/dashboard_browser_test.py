@@ -365,7 +365,10 @@ def test_report(driver, args, screens, study_id):
     check("the report has its sections", all(any(w in h for h in heads) for w in wanted), heads)
     images = driver.find_elements(By.TAG_NAME, "img")
     drawn = [driver.execute_script("return arguments[0].complete && arguments[0].naturalWidth", i) for i in images]
-    check("the report's plots are embedded and drawn", len(images) >= 2 and all(drawn), drawn)
+    # Four figures, each embedded or (nothing to plot, e.g. Fr the same in every member) a
+    # sentence that says why.
+    notes = driver.find_elements(By.XPATH, "//p[contains(., ': not drawn (')]")
+    check("the report's plots are embedded and drawn, or say why not", len(images) >= 1 and all(drawn) and len(images) + len(notes) == 4, f"{drawn}, {len(notes)} not drawn")
     pdf = driver.execute_cdp_cmd("Page.printToPDF", {"printBackground": True, "preferCSSPageSize": True})
     data = __import__("base64").b64decode(pdf["data"])
     with open(os.path.join(screens, "report.pdf"), "wb") as f:

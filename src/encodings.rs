@@ -7,6 +7,7 @@
 //! Fields are row-major `[rows = cells_y][cols = cells_x]`: element `j * cols + i` is the
 //! cell at column i (x increasing downslope) and row j (y increasing across the slope).
 
+mod colour_bar;
 pub mod csv;
 pub mod esri_ascii;
 pub mod figure;
@@ -14,15 +15,17 @@ pub mod geotiff;
 pub mod geotiff_stream;
 mod grid;
 pub mod npz;
+mod panels;
 pub mod plot;
 mod png_image;
 mod quantity;
+pub mod xlsx;
 
 pub use grid::Grid;
 pub use png_image::{
     ColourScale, auto_scale, encode_png, encode_png_with_text, encode_rgb, encode_rgb_with_text,
 };
-pub use quantity::Quantity;
+pub use quantity::{Quantity, significant};
 
 /// Errors of decoding field blobs.
 #[derive(Debug, thiserror::Error)]

@@ -28,6 +28,8 @@ const FIELD_FORMATS: [(&str, &str); 6] = [
 
 pub const JSON: &str = "application/json";
 pub const CSV: &str = "text/csv";
+/// An Excel workbook (Office Open XML spreadsheet).
+pub const XLSX: &str = "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet";
 
 /// The offered type the client prefers, or 406.
 pub fn choose(headers: &HeaderMap, offered: &[&'static str]) -> Result<&'static str, ApiError> {

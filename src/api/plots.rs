@@ -50,7 +50,7 @@ pub async fn plot(
     };
     let bytes = match name.as_str() {
         "deposits" => {
-            let figure = deposits(&state, &row).await?;
+            let (figure, _) = deposits(&state, &row).await?;
             tokio::task::spawn_blocking(move || figure.render(format)).await
         }
         _ => {
@@ -101,8 +101,12 @@ pub async fn plot(
         .into_response())
 }
 
-/// The first successful members' deposit thickness on one colour scale.
-pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMultiples, ApiError> {
+/// The first successful members' final thickness on one colour scale, and whether every
+/// one drains (a deposit) or not (the final state).
+pub(super) async fn deposits(
+    state: &AppState,
+    row: &StudyRow,
+) -> Result<(SmallMultiples, bool), ApiError> {
     let members = state.db().study_members(&row.id, false).await?;
     let parameters = super::studies::parameters(row);
     let mut panels = Vec::new();
@@ -129,14 +133,13 @@ pub(super) async fn deposits(state: &AppState, row: &StudyRow) -> Result<SmallMu
             .as_deref()
             .and_then(|v| serde_json::from_str(v).ok())
             .unwrap_or_default();
+        let index = m.job.study_index.unwrap_or(0) as usize;
         panels.push(plots::deposit_panel(
-            m.job.study_index.unwrap_or(0) as usize,
-            &parameters,
-            &values,
+            plots::member_label(&row.name, index, &parameters, &values, &scenario.name),
             &scenario,
             h.into_f32()?,
             solid.into_mask()?,
         ));
     }
-    Ok(plots::deposits(&row.name, panels, grain, drained))
+    Ok((plots::deposits(&row.name, panels, grain, drained), drained))
 }

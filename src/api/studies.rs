@@ -11,8 +11,9 @@ use serde_json::{Value, json};
 use super::auth::{Caller, Writer};
 use super::error::ApiError;
 use super::extract::{JsonBody, Query, paging};
-use super::negotiate::{self, CSV, JSON};
+use super::negotiate::{self, CSV, JSON, XLSX};
 use super::{AppState, PROCESS_ID};
+use crate::encodings::xlsx::table_xlsx;
 use crate::scenario::warnings::{self, Warning};
 use crate::storage::{JobStatus, MemberRow, NewMember, NewStudy, StudyRow};
 use crate::study::report::{Counts, MemberResult, results_table, table_json};
@@ -178,7 +179,9 @@ async fn study_info(state: &AppState, row: &StudyRow) -> Result<Value, ApiError>
         "links": [
             { "href": format!("/studies/{id}"), "rel": "self", "type": JSON, "title": "study status" },
             { "href": format!("/studies/{id}/results"), "rel": "related", "type": JSON, "title": "results table" },
-            { "href": format!("/studies/{id}/results"), "rel": "alternate", "type": CSV, "title": "results table (CSV)" },
+            { "href": format!("/studies/{id}/results?f=csv"), "rel": "alternate", "type": CSV, "title": "results table (CSV)" },
+            { "href": format!("/studies/{id}/results?f=xlsx"), "rel": "alternate", "type": XLSX, "title": "results table (XLSX)" },
+            { "href": format!("/studies/{id}/report"), "rel": "alternate", "type": "text/html", "title": "study report" },
         ],
     });
     if let Some(s) = search {
@@ -327,19 +330,72 @@ pub(super) async fn table(
     Ok(results_table(&parameters(row), &rows))
 }
 
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ResultsQuery {
+    /// `json`, `csv` or `xlsx`, overriding `Accept` (a link in a page cannot set it).
+    f: Option<String>,
+}
+
+/// The results table's formats: (`f`, media type).
+const TABLE_FORMATS: [(&str, &str); 3] = [("json", JSON), ("csv", CSV), ("xlsx", XLSX)];
+
 pub async fn results(
     State(state): State<AppState>,
     caller: Caller,
     Path(id): Path<String>,
+    Query(q): Query<ResultsQuery>,
     headers: HeaderMap,
 ) -> Result<Response, ApiError> {
     let row = find(&state, &caller, &id).await?;
-    let format = negotiate::choose(&headers, &[JSON, CSV])?;
+    let format = match q.f.as_deref() {
+        None => negotiate::choose(&headers, &TABLE_FORMATS.map(|(_, m)| m))?,
+        Some(f) => TABLE_FORMATS
+            .iter()
+            .find(|(name, _)| *name == f)
+            .map(|(_, m)| *m)
+            .ok_or_else(|| ApiError::BadRequest("f must be one of json, csv, xlsx".into()))?,
+    };
     let table = table(&state, &row).await?;
     if format == CSV {
         return Ok((
             [(header::CONTENT_TYPE, "text/csv; charset=utf-8")],
             table.to_csv(),
+        )
+            .into_response());
+    }
+    if format == XLSX {
+        let about = vec![
+            ("study".to_string(), row.name.clone()),
+            ("studyID".into(), row.id.clone()),
+            ("study created".into(), row.created.clone()),
+            ("chuteflow version".into(), env!("CARGO_PKG_VERSION").into()),
+            (
+                "git revision".into(),
+                crate::study::report_html::GIT_REVISION.into(),
+            ),
+            (
+                "solver threads per job".into(),
+                state.threads_per_job().to_string(),
+            ),
+            (
+                "generated".into(),
+                chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Secs, true),
+            ),
+        ];
+        let bytes = tokio::task::spawn_blocking(move || table_xlsx(&table, &about))
+            .await
+            .map_err(anyhow::Error::from)?
+            .map_err(anyhow::Error::from)?;
+        return Ok((
+            [
+                (header::CONTENT_TYPE, XLSX.to_string()),
+                (
+                    header::CONTENT_DISPOSITION,
+                    "attachment; filename=\"results.xlsx\"".to_string(),
+                ),
+            ],
+            bytes,
         )
             .into_response());
     }

@@ -11,7 +11,6 @@ use super::auth::Caller;
 use super::error::ApiError;
 use super::plots::deposits;
 use super::studies::{find, parameters, table};
-use crate::encodings::plot::{Chart, Format};
 use crate::study::plots;
 use crate::study::report_html::{GIT_REVISION, Provenance, ReportInput, ReportMember, render};
 use crate::study::search::Search;
@@ -36,7 +35,7 @@ pub async fn report(
             scenario_json: db.job_scenario(m.job.seq).await?,
         });
     }
-    let deposits = deposits(&state, &row).await?;
+    let (deposits, drained) = deposits(&state, &row).await?;
     let search: Option<Search> = row
         .search
         .as_deref()
@@ -49,6 +48,14 @@ pub async fn report(
         search,
         members,
         plots: Vec::new(),
+        downloads: ["csv", "xlsx"]
+            .map(|f| {
+                (
+                    f.to_uppercase(),
+                    format!("/studies/{}/results?f={f}", row.id),
+                )
+            })
+            .to_vec(),
         provenance: Provenance {
             version: env!("CARGO_PKG_VERSION").into(),
             git_revision: GIT_REVISION.into(),
@@ -68,23 +75,7 @@ pub async fn report(
     };
     let html = tokio::task::spawn_blocking(move || {
         let mut input = input;
-        let png = |c: Result<Chart, String>| {
-            c.and_then(|c| c.render(Format::Png).map_err(|e| e.to_string()))
-        };
-        input.plots = vec![
-            (
-                "Dead-zone length against the theory (7.23)".into(),
-                png(plots::dead_zone_collapse(&input.table)),
-            ),
-            (
-                "Vacuum length against the theory (8.8)".into(),
-                png(plots::vacuum(&input.table)),
-            ),
-            (
-                "Deposits of the members".into(),
-                deposits.render(Format::Png).map_err(|e| e.to_string()),
-            ),
-        ];
+        input.plots = plots::report_figures(&input.table, &deposits, drained);
         render(&input)
     })
     .await

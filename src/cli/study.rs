@@ -1,5 +1,6 @@
 //! `chuteflow study STUDY.json --out DIR`: a design study run locally, member after member,
-//! with the service's validation, results table (`results.csv`, `results.json`) and plots
+//! with the service's validation, results table (`results.csv`, `results.xlsx`,
+//! `results.json`) and plots
 //! (`plots/*.svg`, `plots/*.png`), with `--report` the print-ready `report.html`; each
 //! member's result and deposit under `members/NNNN/`.
 //! Identical members are solved once.
@@ -15,6 +16,7 @@ use super::run::{
 };
 use crate::config::CpuArgs;
 use crate::encodings::plot::Format;
+use crate::encodings::xlsx::table_xlsx;
 use crate::run::{Advance, Run};
 use crate::scenario::plan::Limits;
 use crate::scenario::validate::MAX_CELLS;
@@ -107,9 +109,13 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         )?;
         if panels.len() < plots::MAX_DEPOSIT_PANELS {
             panels.push(plots::deposit_panel(
-                k,
-                &study.parameters,
-                &values,
+                plots::member_label(
+                    &study.name,
+                    k,
+                    &study.parameters,
+                    &values,
+                    &member.scenario.name,
+                ),
                 &member.scenario,
                 fields.h,
                 fields.solid,
@@ -138,6 +144,17 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         .collect();
     let table = results_table(&study.parameters, &rows);
     std::fs::write(args.out.join("results.csv"), table.to_csv())?;
+    let about = [
+        ("study".to_string(), study.name.clone()),
+        ("chuteflow version".into(), env!("CARGO_PKG_VERSION").into()),
+        ("git revision".into(), GIT_REVISION.into()),
+        ("solver threads".into(), threads.to_string()),
+        (
+            "command".into(),
+            format!("chuteflow study {}", args.study.display()),
+        ),
+    ];
+    std::fs::write(args.out.join("results.xlsx"), table_xlsx(&table, &about)?)?;
     std::fs::write(
         args.out.join("results.json"),
         serde_json::to_string_pretty(&table_json(&table))?,
@@ -147,7 +164,14 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
         ("vacuum", plots::vacuum(&table)),
         ("vacuum-froude", plots::vacuum_froude(&table)),
     ];
-    for (name, chart) in figures {
+    // The force on the obstacle against the first varied parameter.
+    let force = study.parameters.first().map(|p| {
+        (
+            "metric-vs-parameter",
+            plots::metric_vs_parameter(&table, "force_x_n", p),
+        )
+    });
+    for (name, chart) in figures.into_iter().chain(force) {
         let chart = chart.map_err(anyhow::Error::msg)?;
         write_both(&plots_dir, name, |f| chart.render(f))?;
     }
@@ -174,27 +198,15 @@ pub fn study(args: StudyArgs) -> anyhow::Result<()> {
                 })
             })
             .collect::<Result<Vec<_>, serde_json::Error>>()?;
-        let png = |c: Result<crate::encodings::plot::Chart, String>| {
-            c.and_then(|c| c.render(Format::Png).map_err(|e| e.to_string()))
-        };
         let input = ReportInput {
             name: study.name.clone(),
             spec: body.clone(),
             parameters: study.parameters.clone(),
             search: None,
-            plots: vec![
-                (
-                    "Dead-zone length against the theory (7.23)".into(),
-                    png(plots::dead_zone_collapse(&table)),
-                ),
-                (
-                    "Vacuum length against the theory (8.8)".into(),
-                    png(plots::vacuum(&table)),
-                ),
-                (
-                    "Deposits of the members".into(),
-                    deposits.render(Format::Png).map_err(|e| e.to_string()),
-                ),
+            plots: plots::report_figures(&table, &deposits, drained),
+            downloads: vec![
+                ("CSV".into(), "results.csv".into()),
+                ("XLSX".into(), "results.xlsx".into()),
             ],
             table,
             members,

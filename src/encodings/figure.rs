@@ -8,7 +8,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plot::{ColourBar, PlotError, failed, register_font};
+use super::colour_bar::ColourBar;
+use super::plot::{PlotError, Raster, failed, register_font};
 use super::png_image::{ColourScale, SOLID, encode_rgb_with_text};
 use super::{Grid, Quantity};
 
@@ -171,13 +172,14 @@ impl FieldFigure<'_> {
         let body = self.plot_px.1.max(MIN_BODY_PX);
         let (width, height) = figure_size(self.plot_px);
         let mut rgb = vec![255u8; width as usize * height as usize * 3];
-        let (plot, swatch) = {
+        let (plot, swatch, bar) = {
             let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
             let drawn = self.draw_frame(&root, body)?;
             root.present().map_err(failed)?;
             drawn
         };
         self.paint_field(&mut rgb, width, plot);
+        bar.paint(&mut rgb, width);
         if let Some((x0, y0, side)) = swatch {
             for y in y0..y0 + side {
                 for x in x0..x0 + side {
@@ -188,14 +190,14 @@ impl FieldFigure<'_> {
         Ok(encode_rgb_with_text(&rgb, width, height, text))
     }
 
-    /// Title, axes, colour bar and legend; returns the plotting area (x, y, w, h) and the
-    /// grain-free swatch (x, y, side) to paint, in figure pixels.
+    /// Title, axes, colour bar and legend; returns the plotting area (x, y, w, h), the
+    /// grain-free swatch (x, y, side) to paint, in figure pixels, and the colour bar's ramp.
     #[allow(clippy::type_complexity)]
     fn draw_frame<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
         body: u32,
-    ) -> Result<((i64, i64, i64, i64), Option<(i64, i64, i64)>), PlotError> {
+    ) -> Result<((i64, i64, i64, i64), Option<(i64, i64, i64)>, Raster), PlotError> {
         let (pw, ph) = self.plot_px;
         root.fill(&WHITE).map_err(failed)?;
         let (title, rest) = root.split_vertically(TITLE_PX);
@@ -238,7 +240,7 @@ impl FieldFigure<'_> {
         );
         let (lo, hi) = self.scale.range();
         let (units, factor) = self.quantity.display_units(lo.abs().max(hi.abs()));
-        ColourBar {
+        let bar = ColourBar {
             scale: self.scale,
             range: (lo, hi),
             factor,
@@ -248,7 +250,7 @@ impl FieldFigure<'_> {
         }
         .draw(&bar)?;
         let swatch = self.draw_legend(&legend)?;
-        Ok((plot, swatch))
+        Ok((plot, swatch, bar))
     }
 
     /// The legend row: the hatch (painted later), the obstacle, the grid's resolution.

@@ -1,14 +1,18 @@
-//! Charts as SVG or PNG from one drawing code (plotters): line/point charts with titles,
-//! axis labels with units and legends, and small multiples of fields on one colour scale
-//! with a colour bar. Text is measured (and drawn in PNGs) with the embedded DejaVu Sans
-//! (its licence beside it).
+//! Charts as SVG or PNG from one drawing code (plotters): point and line charts with a
+//! title, axis labels with units, ticks to four significant digits and a legend beside the
+//! data (never over it), and small multiples of fields ([`super::panels`]). Raster parts
+//! (fields, colour bars) are painted as pixels into PNGs and embedded as one PNG
+//! `<image>` each into SVGs, not drawn cell by cell. Text is measured (and drawn in PNGs)
+//! with the embedded DejaVu Sans (its licence beside it).
 
 use std::sync::Once;
 
+use base64::Engine;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::png_image::{ColourScale, GRAIN_FREE, SOLID};
+pub use super::panels::{Panel, SmallMultiples};
+use super::quantity::significant;
 
 /// Picture formats of a chart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,39 +29,20 @@ pub struct Series {
     pub joined: bool,
 }
 
-/// A chart of series against one x axis.
+/// A chart of series against one x axis, or (with `message`) a panel that says why there
+/// is nothing to plot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chart {
     pub title: String,
     pub x_label: String,
     pub y_label: String,
+    /// What the series are told apart by (the legend's title), e.g. "slope angle ζ".
+    pub legend_title: String,
     pub series: Vec<Series>,
     /// Draw y = x (for simulated-against-theory charts).
     pub identity_line: bool,
-}
-
-/// One field of a small-multiples figure, row-major [rows][cols], y up.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Panel {
-    pub title: String,
-    pub values: Vec<f32>,
-    pub solid: Vec<bool>,
-    pub rows: usize,
-    pub cols: usize,
-    /// Domain extent (m): x from 0 to `length_m`, y from −width/2 to +width/2.
-    pub length_m: f64,
-    pub width_m: f64,
-}
-
-/// Fields on one shared colour scale.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SmallMultiples {
-    pub title: String,
-    pub panels: Vec<Panel>,
-    pub scale: ColourScale,
-    /// Colour-bar range and label (with units).
-    pub range: (f32, f32),
-    pub bar_label: String,
+    /// Instead of axes: why the chart is not drawn (a degenerate or empty plot).
+    pub message: Option<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -78,32 +63,95 @@ pub(super) fn register_font() {
     });
 }
 
-/// Draws onto any backend (one code for SVG and PNG).
-trait Drawing {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError>;
+/// The width of `text` in pixels at `size` in the embedded font.
+pub(super) fn text_width(text: &str, size: u32) -> u32 {
+    register_font();
+    ("sans-serif", size)
+        .into_font()
+        .box_size(text)
+        .map_or(text.len() as u32 * size / 2, |(w, _)| w)
+}
+
+/// Pixels painted after the vector drawing: `rgb` is `src` (w, h) pixels, row 0 at the top,
+/// stretched over the figure rectangle at (`x`, `y`) of `w` × `h` pixels.
+pub(super) struct Raster {
+    pub x: i32,
+    pub y: i32,
+    pub w: u32,
+    pub h: u32,
+    pub src: (u32, u32),
+    pub rgb: Vec<u8>,
+}
+
+impl Raster {
+    /// Paints the raster into an RGB buffer `width` pixels wide, nearest source pixel.
+    pub(super) fn paint(&self, buf: &mut [u8], width: u32) {
+        let (sw, sh) = (self.src.0 as usize, self.src.1 as usize);
+        for py in 0..self.h as usize {
+            let sy = (py * sh / self.h as usize).min(sh - 1);
+            for px in 0..self.w as usize {
+                let sx = (px * sw / self.w as usize).min(sw - 1);
+                let (x, y) = (self.x as usize + px, self.y as usize + py);
+                let k = 3 * (y * width as usize + x);
+                if x < width as usize
+                    && let Some(p) = buf.get_mut(k..k + 3)
+                {
+                    p.copy_from_slice(&self.rgb[3 * (sy * sw + sx)..3 * (sy * sw + sx) + 3]);
+                }
+            }
+        }
+    }
+
+    /// The raster as one SVG `<image>` with the PNG inline (pixels kept sharp).
+    fn svg_image(&self) -> String {
+        let png = super::png_image::encode_rgb(&self.rgb, self.src.0, self.src.1);
+        let data = base64::engine::general_purpose::STANDARD.encode(png);
+        format!(
+            "<image x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\" \
+             style=\"image-rendering:pixelated\" href=\"data:image/png;base64,{data}\"/>\n",
+            self.x, self.y, self.w, self.h
+        )
+    }
+}
+
+/// Draws onto any backend (one code for SVG and PNG); returns the rasters to paint.
+pub(super) trait Drawing {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<Vec<Raster>, PlotError>;
     fn size(&self) -> (u32, u32);
 }
 
-fn to_format<D: Drawing>(d: &D, format: Format) -> Result<Vec<u8>, PlotError> {
+pub(super) fn to_format<D: Drawing>(d: &D, format: Format) -> Result<Vec<u8>, PlotError> {
     // Both backends measure text with the registered font.
     register_font();
     let (w, h) = d.size();
     match format {
         Format::Svg => {
             let mut svg = String::new();
-            {
+            let rasters = {
                 let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                d.draw(&root)?;
+                let rasters = d.draw(&root)?;
                 root.present().map_err(failed)?;
-            }
+                rasters
+            };
+            // Beneath the axes and text: right after the background, the first element.
+            let images: String = rasters.iter().map(Raster::svg_image).collect();
+            let at = svg.find("/>").map_or(svg.len(), |e| e + 2);
+            svg.insert_str(at, &format!("\n{images}"));
             Ok(svg.into_bytes())
         }
         Format::Png => {
             let mut rgb = vec![0u8; (w * h * 3) as usize];
-            {
+            let rasters = {
                 let root = BitMapBackend::with_buffer(&mut rgb, (w, h)).into_drawing_area();
-                d.draw(&root)?;
+                let rasters = d.draw(&root)?;
                 root.present().map_err(failed)?;
+                rasters
+            };
+            for r in &rasters {
+                r.paint(&mut rgb, w);
             }
             Ok(super::png_image::encode_rgb(&rgb, w, h))
         }
@@ -115,12 +163,18 @@ impl Chart {
     pub fn render(&self, format: Format) -> Result<Vec<u8>, PlotError> {
         to_format(self, format)
     }
-}
 
-impl SmallMultiples {
-    /// The figure as SVG or PNG bytes.
-    pub fn render(&self, format: Format) -> Result<Vec<u8>, PlotError> {
-        to_format(self, format)
+    /// A chart that says why there is nothing to plot.
+    pub fn message(title: impl Into<String>, why: impl Into<String>) -> Chart {
+        Chart {
+            title: title.into(),
+            x_label: String::new(),
+            y_label: String::new(),
+            legend_title: String::new(),
+            series: Vec::new(),
+            identity_line: false,
+            message: Some(why.into()),
+        }
     }
 }
 
@@ -138,8 +192,7 @@ fn padded(xs: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - 0.05 * span, hi + 0.05 * span)
 }
 
-/// Okabe & Ito's colour-blind-safe palette (black last: the 1:1 line is grey). Beyond eight
-/// series the colours come from an even walk around the hue circle, so none repeats.
+/// Okabe & Ito's colour-blind-safe palette (black last: the 1:1 line is grey).
 const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(230, 159, 0),
@@ -151,31 +204,153 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 0, 0),
 ];
 
-/// The colour of series `k` of `n`: the palette's while it lasts, distinct hues beyond.
-fn series_colour(k: usize, n: usize) -> RGBColor {
-    if n <= PALETTE.len() {
-        return PALETTE[k];
+/// Marker shapes; series k has colour k mod 8 and shape k mod 5, so within 40 series no
+/// two look alike (and up to five differ in both, for grey print).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Marker {
+    Circle,
+    Square,
+    Triangle,
+    Diamond,
+    Ring,
+}
+
+const MARKERS: [Marker; 5] = [
+    Marker::Circle,
+    Marker::Square,
+    Marker::Triangle,
+    Marker::Diamond,
+    Marker::Ring,
+];
+
+/// Distinct (colour, marker) pairs.
+pub const DISTINCT_SERIES: usize = 40;
+
+fn style_of(k: usize) -> (RGBColor, Marker) {
+    (PALETTE[k % PALETTE.len()], MARKERS[k % MARKERS.len()])
+}
+
+/// Draws a marker centred at pixel `(x, y)`.
+fn draw_marker<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    marker: Marker,
+    (x, y): (i32, i32),
+    colour: RGBColor,
+) -> Result<(), PlotError> {
+    let fill = colour.filled();
+    match marker {
+        Marker::Circle => area.draw(&Circle::new((x, y), 4, fill)),
+        Marker::Square => area.draw(&Rectangle::new([(x - 4, y - 4), (x + 4, y + 4)], fill)),
+        Marker::Triangle => area.draw(&Polygon::new(
+            vec![(x, y - 5), (x - 5, y + 4), (x + 5, y + 4)],
+            fill,
+        )),
+        Marker::Diamond => area.draw(&Polygon::new(
+            vec![(x, y - 5), (x + 5, y), (x, y + 5), (x - 5, y)],
+            fill,
+        )),
+        Marker::Ring => area.draw(&Circle::new((x, y), 4, colour.stroke_width(2))),
     }
-    let h = k as f64 / n as f64 * 6.0;
-    let x = (1.0 - (h % 2.0 - 1.0).abs()) * 200.0;
-    let (r, g, b) = match h as u32 {
-        0 => (200.0, x, 0.0),
-        1 => (x, 200.0, 0.0),
-        2 => (0.0, 200.0, x),
-        3 => (0.0, x, 200.0),
-        4 => (x, 0.0, 200.0),
-        _ => (200.0, 0.0, x),
-    };
-    RGBColor(r as u8, g as u8, b as u8)
+    .map_err(failed)
+}
+
+// Chart layout (pixels).
+const PLOT_W: u32 = 760;
+const CHART_H: u32 = 560;
+const LEGEND_ROW: u32 = 22;
+const LEGEND_TOP: u32 = 56;
+
+/// A legend entry: its text, its colour and marker (None: the grey 1:1 line), and whether
+/// the series is a line.
+type LegendEntry = (String, Option<(RGBColor, Marker)>, bool);
+
+impl Chart {
+    /// The legend's entries.
+    fn legend(&self) -> Vec<LegendEntry> {
+        let mut entries = Vec::new();
+        if self.identity_line {
+            entries.push(("simulated = theory".to_string(), None, true));
+        }
+        for (k, s) in self.series.iter().enumerate() {
+            entries.push((s.label.clone(), Some(style_of(k)), s.joined));
+        }
+        entries
+    }
+
+    fn legend_width(&self) -> u32 {
+        let widest = self
+            .legend()
+            .iter()
+            .map(|e| text_width(&e.0, 14) + 40)
+            .chain([text_width(&self.legend_title, 14) + 16])
+            .max()
+            .unwrap_or(0);
+        widest.clamp(120, 340)
+    }
+
+    fn draw_message<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        why: &str,
+    ) -> Result<(), PlotError> {
+        let (w, h) = root.dim_in_pixel();
+        let title = TextStyle::from(("sans-serif", 22).into_font());
+        let tx = (w as i32 - text_width(&self.title, 22) as i32).max(0) / 2;
+        root.draw(&Text::new(self.title.clone(), (tx, 16), title))
+            .map_err(failed)?;
+        root.draw(&Rectangle::new(
+            [(40, 60), (w as i32 - 40, h as i32 - 40)],
+            BLACK.mix(0.3),
+        ))
+        .map_err(failed)?;
+        let style = TextStyle::from(("sans-serif", 16).into_font());
+        // Wrapped at words to the box.
+        let mut lines = vec![String::new()];
+        for word in why.split_whitespace() {
+            let last = lines.last_mut().expect("one line");
+            let wider = format!("{last} {word}");
+            if !last.is_empty() && text_width(&wider, 16) > w - 140 {
+                lines.push(word.to_string());
+            } else {
+                *last = wider.trim_start().to_string();
+            }
+        }
+        let top = h as i32 / 2 - 12 * lines.len() as i32;
+        for (k, line) in lines.iter().enumerate() {
+            let x = (w as i32 - text_width(line, 16) as i32) / 2;
+            root.draw(&Text::new(
+                line.clone(),
+                (x, top + 24 * k as i32),
+                style.clone(),
+            ))
+            .map_err(failed)?;
+        }
+        Ok(())
+    }
 }
 
 impl Drawing for Chart {
     fn size(&self) -> (u32, u32) {
-        (800, 560)
+        if self.message.is_some() {
+            return (PLOT_W, CHART_H);
+        }
+        let rows = self.legend().len() as u32 + 1;
+        (
+            PLOT_W + self.legend_width(),
+            CHART_H.max(LEGEND_TOP + rows * LEGEND_ROW + 20),
+        )
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<Vec<Raster>, PlotError> {
         root.fill(&WHITE).map_err(failed)?;
+        if let Some(why) = &self.message {
+            self.draw_message(root, why)?;
+            return Ok(Vec::new());
+        }
+        let (plot_area, legend_area) = root.split_horizontally(PLOT_W);
         let points = || self.series.iter().flat_map(|s| s.points.iter());
         let (mut x0, mut x1) = padded(points().map(|p| p.0));
         let (mut y0, mut y1) = padded(points().map(|p| p.1));
@@ -183,30 +358,34 @@ impl Drawing for Chart {
             (x0, x1) = (x0.min(y0), x1.max(y1));
             (y0, y1) = (x0, x1);
         }
-        let mut chart = ChartBuilder::on(root)
+        let mut chart = ChartBuilder::on(&plot_area)
             .caption(&self.title, ("sans-serif", 22))
             .margin(16)
             .x_label_area_size(50)
-            .y_label_area_size(76)
+            .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(failed)?;
+        let ticks = |v: &f64| significant(*v);
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&self.y_label)
+            .x_label_formatter(&ticks)
+            .y_label_formatter(&ticks)
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
+            .light_line_style(BLACK.mix(0.04))
+            .bold_line_style(BLACK.mix(0.1))
             .draw()
             .map_err(failed)?;
+        let grey = BLACK.mix(0.5);
         if self.identity_line {
             chart
-                .draw_series(LineSeries::new([(x0, x0), (x1, x1)], BLACK.mix(0.5)))
-                .map_err(failed)?
-                .label("simulated = theory")
-                .legend(|(x, y)| PathElement::new([(x, y), (x + 18, y)], BLACK.mix(0.5)));
+                .draw_series(LineSeries::new([(x0, x0), (x1, x1)], grey))
+                .map_err(failed)?;
         }
         for (k, s) in self.series.iter().enumerate() {
-            let colour = series_colour(k, self.series.len());
+            let (colour, marker) = style_of(k);
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()
@@ -218,164 +397,37 @@ impl Drawing for Chart {
                     .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(2)))
                     .map_err(failed)?;
             }
-            chart
-                .draw_series(pts.iter().map(|p| Circle::new(*p, 4, colour.filled())))
-                .map_err(failed)?
-                .label(&s.label)
-                .legend(move |(x, y)| Circle::new((x + 9, y), 4, colour.filled()));
+            for p in &pts {
+                draw_marker(root, marker, chart.backend_coord(p), colour)?;
+            }
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
+        // The legend, beside the plotting area.
+        let (lx, _) = legend_area.get_base_pixel();
+        let title = TextStyle::from(("sans-serif", 14).into_font());
+        root.draw(&Text::new(
+            self.legend_title.clone(),
+            (lx + 4, LEGEND_TOP as i32),
+            title.clone(),
+        ))
+        .map_err(failed)?;
+        for (k, (text, style, joined)) in self.legend().into_iter().enumerate() {
+            let y = (LEGEND_TOP + (k as u32 + 1) * LEGEND_ROW) as i32 + 8;
+            match style {
+                None => root.draw(&PathElement::new([(lx + 4, y), (lx + 26, y)], grey)),
+                Some((colour, _)) if joined => root.draw(&PathElement::new(
+                    [(lx + 4, y), (lx + 26, y)],
+                    colour.stroke_width(2),
+                )),
+                Some(_) => Ok(()),
+            }
             .map_err(failed)?;
-        Ok(())
-    }
-}
-
-impl Drawing for SmallMultiples {
-    fn size(&self) -> (u32, u32) {
-        let n = self.panels.len().max(1) as u32;
-        let cols = n.min(3);
-        let rows = n.div_ceil(cols);
-        (cols * 380 + 110, rows * 230 + 60)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        root.fill(&WHITE).map_err(failed)?;
-        let root = root
-            .titled(&self.title, ("sans-serif", 22))
-            .map_err(failed)?;
-        let (w, _) = root.dim_in_pixel();
-        let (panels, bar) = root.split_horizontally(w - 110);
-        let n = self.panels.len().max(1);
-        let cols = n.min(3);
-        let areas = panels.split_evenly((n.div_ceil(cols), cols));
-        for (panel, area) in self.panels.iter().zip(areas.iter()) {
-            self.draw_panel(panel, area)?;
-        }
-        self.draw_bar(&bar)
-    }
-}
-
-impl SmallMultiples {
-    fn draw_panel<DB: DrawingBackend>(
-        &self,
-        p: &Panel,
-        area: &DrawingArea<DB, Shift>,
-    ) -> Result<(), PlotError> {
-        let half = p.width_m / 2.0;
-        let mut chart = ChartBuilder::on(area)
-            .caption(&p.title, ("sans-serif", 14))
-            .margin(6)
-            .x_label_area_size(34)
-            .y_label_area_size(52)
-            .build_cartesian_2d(0.0..p.length_m, -half..half)
-            .map_err(failed)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("x (m)")
-            .y_desc("y (m)")
-            .label_style(("sans-serif", 11))
-            .x_labels(5)
-            .y_labels(3)
-            .draw()
-            .map_err(failed)?;
-        let (dx, dy) = (p.length_m / p.cols as f64, p.width_m / p.rows as f64);
-        let cells = (0..p.rows).flat_map(|j| (0..p.cols).map(move |i| (i, j)));
-        chart
-            .draw_series(cells.map(|(i, j)| {
-                let k = j * p.cols + i;
-                let [r, g, b] = if p.solid[k] {
-                    SOLID
-                } else {
-                    self.scale.colour(p.values[k])
-                };
-                let (x, y) = (i as f64 * dx, -half + j as f64 * dy);
-                Rectangle::new([(x, y), (x + dx, y + dy)], RGBColor(r, g, b).filled())
-            }))
-            .map_err(failed)?;
-        Ok(())
-    }
-
-    fn draw_bar<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        ColourBar {
-            scale: self.scale,
-            range: self.range,
-            factor: 1.0,
-            label: &self.bar_label,
-            grain_free_band: true,
-            margins: (30, 40),
-        }
-        .draw(area)
-    }
-}
-
-/// A vertical colour bar with a value axis: the one drawing of the study figures and the
-/// field figures ([`super::figure`]).
-pub(super) struct ColourBar<'a> {
-    pub scale: ColourScale,
-    /// The values at the bar's foot and head (SI).
-    pub range: (f32, f32),
-    /// Axis values are SI values × `factor` (e.g. 1e-3 for kPa).
-    pub factor: f64,
-    /// The axis title, with units.
-    pub label: &'a str,
-    /// Paint the thickness scale's grain-free values at the foot of the bar.
-    pub grain_free_band: bool,
-    /// Space above and below the bar (pixels).
-    pub margins: (u32, u32),
-}
-
-impl ColourBar<'_> {
-    pub fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
-        let (lo, hi) = (f64::from(self.range.0), f64::from(self.range.1));
-        let hi = hi.max(lo + 1e-9);
-        let k = self.factor;
-        let mut chart = ChartBuilder::on(area)
-            .margin_top(self.margins.0)
-            .margin_bottom(self.margins.1)
-            .margin_right(8)
-            .y_label_area_size(64)
-            .build_cartesian_2d(0.0..1.0, lo * k..hi * k)
-            .map_err(failed)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .disable_x_axis()
-            .y_desc(self.label)
-            .label_style(("sans-serif", 12))
-            .axis_desc_style(("sans-serif", 14))
-            .draw()
-            .map_err(failed)?;
-        let steps = 64;
-        chart
-            .draw_series((0..steps).map(|s| {
-                let a = lo + (hi - lo) * s as f64 / steps as f64;
-                let b = lo + (hi - lo) * (s + 1) as f64 / steps as f64;
-                let [r, g, bl] = self.scale.ramp((0.5 * (a + b)) as f32);
-                Rectangle::new([(0.0, a * k), (1.0, b * k)], RGBColor(r, g, bl).filled())
-            }))
-            .map_err(failed)?;
-        if let ColourScale::Thickness {
-            grain_free_below_m, ..
-        } = self.scale
-            && self.grain_free_band
-        {
-            let [r, g, b] = GRAIN_FREE;
-            let top = f64::from(grain_free_below_m).max(lo + 0.02 * (hi - lo));
-            chart
-                .draw_series([Rectangle::new(
-                    [(0.0, lo * k), (1.0, top * k)],
-                    RGBColor(r, g, b).filled(),
-                )])
+            if let Some((colour, marker)) = style {
+                draw_marker(root, marker, (lx + 15, y), colour)?;
+            }
+            root.draw(&Text::new(text, (lx + 34, y - 8), title.clone()))
                 .map_err(failed)?;
         }
-        Ok(())
+        Ok(Vec::new())
     }
 }
 
@@ -388,12 +440,14 @@ mod tests {
             title: "dead-zone length".into(),
             x_label: "theory (m)".into(),
             y_label: "simulated (m)".into(),
+            legend_title: "slope angle".into(),
             series: vec![Series {
                 label: "35°".into(),
                 points: vec![(0.1, 0.09), (0.2, 0.21), (f64::NAN, 1.0)],
                 joined: false,
             }],
             identity_line: true,
+            message: None,
         }
     }
 
@@ -406,21 +460,68 @@ mod tests {
             "theory (m)",
             "simulated (m)",
             "35°",
+            "slope angle",
             "simulated = theory",
         ] {
             assert!(svg.contains(text), "{text} missing");
         }
-        assert!(svg.matches("<circle").count() >= 2);
+        // Two points and the legend's marker.
+        assert_eq!(svg.matches("<circle").count(), 3);
+    }
+
+    #[test]
+    fn the_legend_is_beside_the_data() {
+        // Every marker of the data lies left of the legend column.
+        let c = chart();
+        let (w, _) = c.size();
+        assert!(w > PLOT_W);
+        let svg = String::from_utf8(c.render(Format::Svg).unwrap()).unwrap();
+        let xs: Vec<f64> = svg
+            .match_indices("<circle cx=\"")
+            .map(|(k, m)| {
+                let rest = &svg[k + m.len()..];
+                rest[..rest.find('"').unwrap()].parse().unwrap()
+            })
+            .collect();
+        assert_eq!(xs.iter().filter(|&&x| x >= f64::from(PLOT_W)).count(), 1);
+    }
+
+    #[test]
+    fn forty_series_look_different() {
+        let styles: std::collections::HashSet<_> = (0..DISTINCT_SERIES)
+            .map(|k| {
+                let (c, m) = style_of(k);
+                ((c.0, c.1, c.2), m as u8)
+            })
+            .collect();
+        assert_eq!(styles.len(), DISTINCT_SERIES);
+    }
+
+    #[test]
+    fn ticks_have_no_float_noise() {
+        let mut c = chart();
+        c.series[0].points = vec![(0.07, 0.09000000000000001), (0.09000000000000001, 0.1)];
+        let svg = String::from_utf8(c.render(Format::Svg).unwrap()).unwrap();
+        assert!(!svg.contains("0000000"), "float noise in the ticks");
+    }
+
+    #[test]
+    fn a_message_instead_of_axes() {
+        let c = Chart::message("vacuum against Fr", "Fr is 2.35 in every member");
+        let svg = String::from_utf8(c.render(Format::Svg).unwrap()).unwrap();
+        assert!(svg.contains("Fr is 2.35 in every member"));
+        assert_eq!(svg.matches("<circle").count(), 0);
     }
 
     #[test]
     fn png_is_a_picture_with_ink() {
-        let png = chart().render(Format::Png).unwrap();
+        let c = chart();
+        let png = c.render(Format::Png).unwrap();
         let decoder = png::Decoder::new(std::io::Cursor::new(png));
         let mut reader = decoder.read_info().unwrap();
         let mut buf = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut buf).unwrap();
-        assert_eq!((info.width, info.height), (800, 560));
+        assert_eq!((info.width, info.height), c.size());
         // Text and markers leave non-white pixels.
         let ink = buf.chunks(3).filter(|p| p.iter().any(|&c| c < 128)).count();
         assert!(ink > 1000, "{ink} dark pixels");

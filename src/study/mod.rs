@@ -4,10 +4,12 @@
 //! the study's figures, [`search`] the one-parameter search by bisection.
 
 pub mod expand;
+pub mod names;
 pub mod plots;
 pub mod pointer;
 pub mod report;
 pub mod report_html;
+mod report_members;
 pub mod search;
 
 pub use expand::{Member, Study, StudyLimits, expand};

@@ -1,12 +1,15 @@
 //! The figures of a study, from its results table: the dead-zone collapse (the paper's
 //! figure 20(b)), the vacuum length against (8.8) and against Fr (figure 22), any metric
 //! against a varied parameter, and (with the members' fields) the deposits side by side.
+//! Axis labels, legend titles and member labels come from the one table of quantities
+//! ([`Quantity::of_column`]); a plot with nothing to show says why instead.
 
 use serde_json::Value;
 
-use crate::encodings::ColourScale;
+use super::names;
 use crate::encodings::csv::{Cell, Table};
-use crate::encodings::plot::{Chart, Panel, Series, SmallMultiples};
+use crate::encodings::plot::{Chart, Format, Panel, Series, SmallMultiples};
+use crate::encodings::{ColourScale, Quantity, significant};
 use crate::scenario::Scenario;
 
 /// Most members shown side by side in `deposits`.
@@ -33,12 +36,14 @@ fn number(c: &Cell) -> Option<f64> {
     }
 }
 
-fn label(c: &Cell) -> String {
+/// A member's value of a column as a legend entry: `slope 35°`.
+fn entry(t: &Table, column: usize, c: &Cell) -> String {
+    let q = Quantity::of_column(&t.columns[column]);
     match c {
-        Cell::Number(x) => crate::study::report_html::number(*x),
-        Cell::Integer(i) => i.to_string(),
-        Cell::Text(s) => s.clone(),
-        Cell::Empty => "–".into(),
+        Cell::Number(x) => q.value_text(*x),
+        Cell::Integer(i) => q.value_text(*i as f64),
+        Cell::Text(s) => format!("{} {s}", q.short),
+        Cell::Empty => format!("{} –", q.short),
     }
 }
 
@@ -50,10 +55,7 @@ fn grouped(t: &Table, x: usize, y: usize, group: Option<usize>, all: &str) -> Ve
         let (Some(px), Some(py)) = (number(&row[x]), number(&row[y])) else {
             continue;
         };
-        let name = group.map_or_else(
-            || all.to_string(),
-            |g| format!("{} = {}", t.columns[g], label(&row[g])),
-        );
+        let name = group.map_or_else(|| all.to_string(), |g| entry(t, g, &row[g]));
         match series.iter_mut().find(|s| s.label == name) {
             Some(s) => s.points.push((px, py)),
             None => series.push(Series {
@@ -66,7 +68,7 @@ fn grouped(t: &Table, x: usize, y: usize, group: Option<usize>, all: &str) -> Ve
     series
 }
 
-/// The first varied parameter of the table (the columns between `status` and the metrics).
+/// The varied parameters of the table (the pointer columns after `status`).
 fn parameters(t: &Table) -> Vec<usize> {
     let first = column(t, "status").map_or(0, |s| s + 1);
     (first..t.columns.len())
@@ -74,35 +76,49 @@ fn parameters(t: &Table) -> Vec<usize> {
         .collect()
 }
 
+/// The legend's title for series told apart by `group`.
+fn legend_title(t: &Table, group: Option<usize>) -> String {
+    group.map_or_else(String::new, |g| Quantity::of_column(&t.columns[g]).label)
+}
+
+/// The chart, or a message when no member has a point to plot yet.
+fn or_empty(chart: Chart, what: &str) -> Chart {
+    if chart.message.is_none() && chart.series.iter().all(|s| s.points.is_empty()) {
+        let title = chart.title.clone();
+        return Chart::message(
+            title,
+            format!("No member has a value of {what} (yet): nothing to plot."),
+        );
+    }
+    chart
+}
+
 /// Simulated against theory, with y = x: `simulated` and `theory` are column names.
-fn collapse(
-    t: &Table,
-    title: &str,
-    simulated: &str,
-    theory: &str,
-    what: &str,
-) -> Result<Chart, String> {
+fn collapse(t: &Table, title: &str, simulated: &str, theory: &str) -> Result<Chart, String> {
     let (Some(y), Some(x)) = (column(t, simulated), column(t, theory)) else {
         return Err(format!("the results table has no {simulated} or {theory}"));
     };
     let group = parameters(t).first().copied();
-    Ok(Chart {
+    let q = Quantity::of_column(simulated);
+    let chart = Chart {
         title: title.into(),
-        x_label: format!("{what}, theory (m)"),
-        y_label: format!("{what}, simulated (m)"),
+        x_label: Quantity::of_column(theory).heading(),
+        y_label: format!("{}, simulated ({})", q.label, q.units),
+        legend_title: legend_title(t, group),
         series: grouped(t, x, y, group, "members"),
         identity_line: true,
-    })
+        message: None,
+    };
+    Ok(or_empty(chart, &q.label))
 }
 
 /// The simulated dead-zone length against (7.23): the paper's figure 20(b).
 pub fn dead_zone_collapse(t: &Table) -> Result<Chart, String> {
     collapse(
         t,
-        "Dead-zone length against theory (7.23)",
+        "Dead-zone length against the theory (7.23)",
         "dead_zone_length_m",
         "theory_dead_zone_length_m",
-        "dead-zone length L",
     )
 }
 
@@ -110,11 +126,33 @@ pub fn dead_zone_collapse(t: &Table) -> Result<Chart, String> {
 pub fn vacuum(t: &Table) -> Result<Chart, String> {
     collapse(
         t,
-        "Vacuum length against theory (8.8)",
+        "Vacuum length against the theory (8.8)",
         "vacuum_length_m",
         "theory_vacuum_length_m",
-        "vacuum length x_v",
     )
+}
+
+/// A message instead of a chart whose x values are all one: a vertical line tells nothing.
+fn flat_x(chart: Chart, x: &Quantity) -> Chart {
+    let xs: Vec<f64> = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.0))
+        .collect();
+    match xs.first() {
+        Some(&first) if xs.len() > 1 && xs.iter().all(|&v| v == first) => {
+            let title = chart.title.clone();
+            Chart::message(
+                title,
+                format!(
+                    "The {} is {} in every member: there is nothing to plot against it. Vary what sets it (the slope, the inflow or the material) to see how it matters.",
+                    x.label,
+                    significant(first)
+                ),
+            )
+        }
+        _ => chart,
+    }
 }
 
 /// The vacuum length against the inflow Froude number, simulated and (8.8).
@@ -133,13 +171,17 @@ pub fn vacuum_froude(t: &Table) -> Result<Chart, String> {
         s.joined = true;
     }
     series.append(&mut theory);
-    Ok(Chart {
+    let froude = Quantity::of_column("froude");
+    let chart = Chart {
         title: "Vacuum length against the inflow Froude number".into(),
-        x_label: "inflow Froude number Fr (–)".into(),
-        y_label: "vacuum length x_v (m)".into(),
+        x_label: froude.heading(),
+        y_label: Quantity::of_column("vacuum_length_m").heading(),
+        legend_title: String::new(),
         series,
         identity_line: false,
-    })
+        message: None,
+    };
+    Ok(or_empty(flat_x(chart, &froude), "the vacuum length"))
 }
 
 /// `metric` against the varied `parameter`, one line per value of another varied parameter.
@@ -161,48 +203,65 @@ pub fn metric_vs_parameter(t: &Table, metric: &str, parameter: &str) -> Result<C
         )
     })?;
     let group = parameters(t).into_iter().find(|&k| k != x);
-    let mut series = grouped(t, x, y, group, metric);
+    let (qy, qx) = (Quantity::of_column(metric), Quantity::of_column(parameter));
+    let mut series = grouped(t, x, y, group, &qy.label);
     for s in series.iter_mut() {
         s.points.sort_by(|a, b| a.0.total_cmp(&b.0));
         s.joined = true;
     }
-    Ok(Chart {
-        title: format!("{metric} against {parameter}"),
-        x_label: parameter.trim_start_matches('/').to_string(),
-        y_label: metric.to_string(),
+    let chart = Chart {
+        title: format!("{} against {}", capitalised(&qy.label), qx.label),
+        x_label: qx.heading(),
+        y_label: qy.heading(),
+        legend_title: legend_title(t, group),
         series,
         identity_line: false,
-    })
+        message: None,
+    };
+    Ok(or_empty(chart, &qy.label))
 }
 
-/// One member's final thickness as a panel of the `deposits` figure, titled by its index and
-/// its varied values in parameter order (`#3 slope_deg = 35, width_m = 0.06`).
-pub fn deposit_panel(
-    index: usize,
-    parameters: &[String],
-    values: &Value,
-    scenario: &Scenario,
-    h: Vec<f32>,
-    solid: Vec<bool>,
-) -> Panel {
-    let varied: Vec<String> = parameters
-        .iter()
-        .map(|p| {
-            let name = p.rsplit('/').next().unwrap_or(p);
-            match values.get(p).and_then(Value::as_f64) {
-                Some(x) => format!("{name} = {}", crate::study::report_html::number(x)),
-                None => format!("{name} = {}", values.get(p).unwrap_or(&Value::Null)),
-            }
-        })
-        .collect();
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map_or_else(String::new, |f| f.to_uppercase().chain(c).collect())
+}
+
+/// One member's final thickness as a panel of the `deposits` figure, titled by the
+/// member's name (`width_slope #3: slope 35°, width 0.06 m`).
+pub fn deposit_panel(name: String, scenario: &Scenario, h: Vec<f32>, solid: Vec<bool>) -> Panel {
     Panel {
-        title: format!("#{index} {}", varied.join(", ")),
+        title: name,
         values: h,
         solid,
         rows: scenario.domain.cells_y,
         cols: scenario.domain.cells_x,
         length_m: scenario.domain.length_m,
         width_m: scenario.domain.width_m,
+    }
+}
+
+/// A member's name for plots and the report: after the study and its varied values (a
+/// listed member's, varying nothing, after its own name `own`).
+pub fn member_label(
+    study: &str,
+    index: usize,
+    parameters: &[String],
+    values: &Value,
+    own: &str,
+) -> String {
+    if parameters.is_empty() {
+        return names::member_name(study, index, own);
+    }
+    names::member_name(study, index, &names::values_text(parameters, values))
+}
+
+/// The title of the deposits figure: a deposit only when every member drains.
+pub fn deposits_title(drained: bool) -> &'static str {
+    if drained {
+        "final deposit thickness h"
+    } else {
+        "final state (no drainage), thickness h"
     }
 }
 
@@ -223,11 +282,7 @@ pub fn deposits(
     SmallMultiples {
         title: format!(
             "{study_name}: {}, {} members",
-            if drained {
-                "final thickness (the deposit)"
-            } else {
-                "final thickness (the state at the end; no drainage)"
-            },
+            deposits_title(drained),
             panels.len()
         ),
         panels,
@@ -237,67 +292,47 @@ pub fn deposits(
             grain_free_below_m: grain_m as f32,
         },
         range: (0.0, max),
-        bar_label: "thickness h (m); grain-free light grey, obstacle grey".into(),
+        quantity: Quantity::of_field("h"),
+        grain_free_note: format!(
+            "grain-free (h < one grain, {} mm)",
+            significant(1e3 * grain_m)
+        ),
     }
+}
+
+/// The report's figures as PNGs (title, bytes or why not drawn): the collapses, the
+/// vacuum against Fr, and the deposits.
+pub fn report_figures(
+    t: &Table,
+    deposits: &SmallMultiples,
+    drained: bool,
+) -> Vec<(String, Result<Vec<u8>, String>)> {
+    // A chart with nothing to show is the report's sentence, not a picture of one.
+    let png = |c: Result<Chart, String>| match c {
+        Ok(Chart {
+            message: Some(why), ..
+        }) => Err(why),
+        c => c.and_then(|c| c.render(Format::Png).map_err(|e| e.to_string())),
+    };
+    vec![
+        (
+            "Dead-zone length against the theory (7.23)".into(),
+            png(dead_zone_collapse(t)),
+        ),
+        (
+            "Vacuum length against the theory (8.8)".into(),
+            png(vacuum(t)),
+        ),
+        (
+            "Vacuum length against the inflow Froude number".into(),
+            png(vacuum_froude(t)),
+        ),
+        (
+            format!("The members' {}", deposits_title(drained)),
+            deposits.render(Format::Png).map_err(|e| e.to_string()),
+        ),
+    ]
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn table() -> Table {
-        let mut t = Table::new(
-            [
-                "index",
-                "jobID",
-                "status",
-                "/slope_deg",
-                "/obstacles/0/width_m",
-                "dead_zone_length_m",
-                "theory_dead_zone_length_m",
-            ]
-            .map(String::from)
-            .to_vec(),
-        );
-        for (k, (slope, w, l)) in [
-            (34.0, 0.06, 0.1),
-            (34.0, 0.08, 0.12),
-            (35.0, 0.06, 0.08),
-            (35.0, 0.08, 0.1),
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            t.push(vec![
-                Cell::Integer(k as i64),
-                Cell::Text(format!("j{k}")),
-                Cell::Text("successful".into()),
-                Cell::Number(slope),
-                Cell::Number(w),
-                Cell::Number(l),
-                Cell::Number(l * 1.1),
-            ]);
-        }
-        t
-    }
-
-    #[test]
-    fn collapse_groups_by_the_first_parameter() {
-        let c = dead_zone_collapse(&table()).unwrap();
-        assert_eq!(c.series.len(), 2);
-        assert_eq!(c.series[0].label, "/slope_deg = 34");
-        assert_eq!(
-            c.series[0].points,
-            vec![(0.11000000000000001, 0.1), (0.132, 0.12)]
-        );
-    }
-
-    #[test]
-    fn metric_against_a_parameter_one_line_per_other_value() {
-        let c =
-            metric_vs_parameter(&table(), "dead_zone_length_m", "/obstacles/0/width_m").unwrap();
-        assert_eq!(c.series.len(), 2);
-        assert_eq!(c.series[1].points, vec![(0.06, 0.08), (0.08, 0.1)]);
-        assert!(metric_vs_parameter(&table(), "nope", "/slope_deg").is_err());
-    }
-}
+mod tests;

@@ -13,6 +13,8 @@ use serde_json::Value;
 use sha2::{Digest, Sha256};
 
 use super::search::Search;
+use super::{plots, report_members};
+use crate::encodings::Quantity;
 use crate::encodings::csv::{Cell, Table};
 
 /// One member as the report shows it.
@@ -39,6 +41,8 @@ pub struct ReportInput {
     pub members: Vec<ReportMember>,
     /// (title, PNG bytes, or why the plot was not drawn).
     pub plots: Vec<(String, Result<Vec<u8>, String>)>,
+    /// The table's downloads: (format, link), e.g. ("XLSX", "results.xlsx").
+    pub downloads: Vec<(String, String)>,
     pub provenance: Provenance,
 }
 
@@ -63,23 +67,23 @@ pub fn scenario_hash(json: &str) -> String {
         .collect()
 }
 
-/// The columns of the report's main table, with their labels and units, in order (those
-/// the table has).
-const MAIN_COLUMNS: [(&str, &str, &str); 11] = [
-    ("dead_zone_length_m", "dead zone L", "m"),
-    ("theory_dead_zone_length_m", "theory (7.23)", "m"),
-    ("dead_zone_ratio", "ratio", "–"),
-    ("dead_zone_cells", "cells along (7.23)", "–"),
-    ("vacuum_length_m", "vacuum x_v", "m"),
-    ("theory_vacuum_length_m", "theory (8.8)", "m"),
-    ("vacuum_ratio", "ratio", "–"),
-    ("stagnation_thickness_m", "stagnation h", "m"),
-    ("theory_stagnation_thickness_m", "theory (7.16)", "m"),
-    ("force_x_n", "force F_x", "N"),
-    ("warnings", "warnings", ""),
+/// The columns of the report's main table, in order (those the table has); headers from
+/// the table of quantities.
+const MAIN_COLUMNS: [&str; 11] = [
+    "dead_zone_length_m",
+    "theory_dead_zone_length_m",
+    "dead_zone_ratio",
+    "dead_zone_cells",
+    "vacuum_length_m",
+    "theory_vacuum_length_m",
+    "vacuum_ratio",
+    "stagnation_thickness_m",
+    "theory_stagnation_thickness_m",
+    "force_x_n",
+    "warnings",
 ];
 
-fn esc(s: &str) -> String {
+pub(super) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -88,20 +92,7 @@ fn esc(s: &str) -> String {
 
 /// A number to four significant digits (no float noise such as 0.09000000000000001).
 pub fn number(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let digits = (3 - x.abs().log10().floor() as i32).clamp(0, 12) as usize;
-    if x.abs() >= 1e-3 && x.abs() < 1e6 {
-        let s = format!("{x:.digits$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        format!("{x:.3e}")
-    }
+    crate::encodings::significant(x)
 }
 
 fn cell_text(c: &Cell) -> String {
@@ -113,7 +104,7 @@ fn cell_text(c: &Cell) -> String {
     }
 }
 
-fn value_text(v: &Value) -> String {
+pub(super) fn value_text(v: &Value) -> String {
     match v {
         Value::Number(n) => n.as_f64().map_or(n.to_string(), number),
         Value::Null => "—".into(),
@@ -122,16 +113,24 @@ fn value_text(v: &Value) -> String {
     }
 }
 
-/// The unit of a parameter from its pointer's last token.
+/// The units of a parameter (° for angles, – for pure numbers), from the table of
+/// quantities.
 fn pointer_unit(pointer: &str) -> &'static str {
-    let last = pointer.rsplit('/').next().unwrap_or("");
-    match last {
-        _ if last.ends_with("_deg") => "deg",
-        _ if last.ends_with("_m_s") => "m/s",
-        _ if last.ends_with("_m") => "m",
-        _ if last.ends_with("_s") => "s",
-        _ => "–",
+    match Quantity::of_column(pointer).units {
+        "" => "–",
+        units => units,
     }
+}
+
+/// A member's title: the study's name, the member's index and varied values.
+pub(super) fn member_title(r: &ReportInput, m: &ReportMember) -> String {
+    let own = m
+        .scenario_json
+        .as_deref()
+        .and_then(|s| serde_json::from_str::<Value>(s).ok())
+        .and_then(|s| s["name"].as_str().map(String::from))
+        .unwrap_or_default();
+    plots::member_label(&r.name, m.index, &r.parameters, &m.values, &own)
 }
 
 const STYLE: &str = "
@@ -168,9 +167,9 @@ pub fn render(r: &ReportInput) -> String {
     question(&mut h, r);
     main_table(&mut h, r);
     plots(&mut h, r);
-    members(&mut h, r);
-    theory(&mut h);
-    provenance(&mut h, r);
+    report_members::members(&mut h, r);
+    report_members::theory(&mut h);
+    report_members::provenance(&mut h, r);
     h.push_str("</body></html>\n");
     h
 }
@@ -179,16 +178,18 @@ fn question(h: &mut String, r: &ReportInput) {
     h.push_str("<h2>The question</h2>\n");
     if let Some(s) = &r.search {
         let t = &s.target;
+        let metric = Quantity::of_column(&t.metric);
         let goal = match (t.at_least, t.at_most) {
-            (Some(x), _) => format!("{} ≥ {}", t.metric, number(x)),
-            (_, Some(x)) => format!("{} ≤ {}", t.metric, number(x)),
-            _ => t.metric.clone(),
+            (Some(x), _) => format!("{} ≥ {}", metric.label, number(x)),
+            (_, Some(x)) => format!("{} ≤ {}", metric.label, number(x)),
+            _ => metric.label.clone(),
         };
         let unit = pointer_unit(&s.pointer);
         let _ = writeln!(
             h,
-            "<p>The smallest <b>{p}</b> ({unit}) in [{lo}, {hi}] for which <b>{goal}</b>, to within {tol} {unit}, by bisection.</p>",
-            p = esc(&s.pointer),
+            "<p>The smallest <b>{p}</b> ({unit}, <span class=\"mono\">{ptr}</span>) in [{lo}, {hi}] for which <b>{goal}</b>, to within {tol} {unit}, by bisection.</p>",
+            p = esc(&Quantity::of_column(&s.pointer).label),
+            ptr = esc(&s.pointer),
             lo = number(s.range[0]),
             hi = number(s.range[1]),
             goal = esc(&goal),
@@ -196,7 +197,11 @@ fn question(h: &mut String, r: &ReportInput) {
         );
         let answer = match (s.done, s.answer) {
             (false, _) => "still searching".to_string(),
-            (true, Some(a)) => format!("{} = {} {unit}", s.pointer, number(a)),
+            (true, Some(a)) => format!(
+                "{} = {} {unit}",
+                Quantity::of_column(&s.pointer).label,
+                number(a)
+            ),
             (true, None) => "no value in the range meets the target".into(),
         };
         let bracket: Vec<String> = s
@@ -228,9 +233,10 @@ fn question(h: &mut String, r: &ReportInput) {
                 .collect();
             let _ = write!(
                 h,
-                "<li><b>{}</b> ({}): {}</li>",
-                esc(p),
+                "<li><b>{}</b> ({}, <span class=\"mono\">{}</span>): {}</li>",
+                esc(&Quantity::of_column(p).label),
                 pointer_unit(p),
+                esc(p),
                 esc(&values.join(", "))
             );
         }
@@ -250,32 +256,23 @@ fn question(h: &mut String, r: &ReportInput) {
 fn main_table(h: &mut String, r: &ReportInput) {
     let t = &r.table;
     let col = |name: &str| t.columns.iter().position(|c| c == name);
-    let mut cols: Vec<(usize, String, String)> = Vec::new();
-    for name in ["index", "status"] {
-        if let Some(k) = col(name) {
-            cols.push((
-                k,
-                if name == "index" {
-                    "#".into()
-                } else {
-                    name.into()
-                },
-                String::new(),
-            ));
-        }
+    let names = ["index", "status"]
+        .iter()
+        .map(|n| n.to_string())
+        .chain(r.parameters.iter().cloned())
+        .chain(MAIN_COLUMNS.iter().map(|n| n.to_string()));
+    let cols: Vec<(usize, String, String)> = names
+        .filter_map(|name| {
+            let q = Quantity::of_column(&name);
+            col(&name).map(|k| (k, q.short, q.units.to_string()))
+        })
+        .collect();
+    h.push_str("<h2>Results</h2>\n<p class=\"muted\">Steady values (just before drainage, or at the end) beside the paper's theory; ratios simulated / theory. Every column is in the downloadable table:");
+    for (k, (label, href)) in r.downloads.iter().enumerate() {
+        let sep = if k == 0 { " " } else { " · " };
+        let _ = write!(h, "{sep}<a href=\"{}\">{}</a>", esc(href), esc(label));
     }
-    for p in &r.parameters {
-        if let Some(k) = col(p) {
-            let label = p.rsplit('/').next().unwrap_or(p).to_string();
-            cols.push((k, label, pointer_unit(p).to_string()));
-        }
-    }
-    for (name, label, unit) in MAIN_COLUMNS {
-        if let Some(k) = col(name) {
-            cols.push((k, label.into(), unit.into()));
-        }
-    }
-    h.push_str("<h2>Results</h2>\n<p class=\"muted\">Steady values (just before drainage, or at the end) beside the paper's theory; ratios simulated / theory. Every column is in the CSV (<span class=\"mono\">/results</span>).</p>\n<table class=\"main\"><thead><tr>");
+    h.push_str(".</p>\n<table class=\"main\"><thead><tr>");
     for (_, label, unit) in &cols {
         let unit = if unit.is_empty() {
             String::new()
@@ -330,128 +327,9 @@ fn plots(h: &mut String, r: &ReportInput) {
     }
 }
 
-fn members(h: &mut String, r: &ReportInput) {
-    h.push_str("<h2 class=\"page\">Members: warnings and grid convergence</h2>\n");
-    for m in &r.members {
-        let values: Vec<String> = m
-            .values
-            .as_object()
-            .into_iter()
-            .flatten()
-            .map(|(p, v)| {
-                format!(
-                    "{} = {} {}",
-                    p.rsplit('/').next().unwrap_or(p),
-                    value_text(v),
-                    pointer_unit(p)
-                )
-            })
-            .collect();
-        let _ = write!(
-            h,
-            "<div class=\"member\"><h3>#{} {} · {}</h3><p class=\"mono\">job {}</p>",
-            m.index,
-            esc(&values.join(", ")),
-            esc(&m.status),
-            esc(&m.job_id)
-        );
-        let warnings = m
-            .result
-            .as_ref()
-            .and_then(|r| r["warnings"].as_array())
-            .cloned()
-            .unwrap_or_default();
-        if warnings.is_empty() {
-            h.push_str("<p class=\"muted\">No warnings.</p>");
-        } else {
-            h.push_str("<ul>");
-            for w in &warnings {
-                let _ = write!(
-                    h,
-                    "<li><span class=\"badge\">{}</span> {}</li>",
-                    esc(w["code"].as_str().unwrap_or("")),
-                    esc(w["message"].as_str().unwrap_or(""))
-                );
-            }
-            h.push_str("</ul>");
-        }
-        match m.result.as_ref().map(|r| &r["convergence"]["metrics"]) {
-            Some(Value::Object(metrics)) => {
-                h.push_str("<table><thead><tr><th class=\"text\">quantity</th><th>values, finest first (m)</th><th>order</th><th>extrapolated (m)</th><th>GCI fine</th><th class=\"text\">status</th></tr></thead><tbody>");
-                for (name, c) in metrics {
-                    let vals: Vec<String> = c["values"].as_array().into_iter().flatten().map(value_text).collect();
-                    let gci = c["gci_fine"].as_f64().map_or("—".into(), |g| format!("{:.1} %", 100.0 * g));
-                    let _ = write!(
-                        h,
-                        "<tr><td class=\"text\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{gci}</td><td class=\"text\">{}</td></tr>",
-                        esc(name),
-                        esc(&vals.join(", ")),
-                        value_text(&c["order"]),
-                        value_text(&c["extrapolated"]),
-                        esc(c["status"].as_str().unwrap_or(""))
-                    );
-                }
-                h.push_str("</tbody></table>");
-            }
-            _ => h.push_str("<p class=\"muted\">No grid-convergence estimate (numerics.convergence_levels 1).</p>"),
-        }
-        h.push_str("</div>\n");
-    }
-}
-
-fn theory(h: &mut String) {
-    h.push_str("<h2 class=\"page\">The theory compared with, and where it does not apply</h2>\n<ul>\
-<li><b>Stagnation thickness (7.16)</b>: the thickness where the flow (behind the normal shock (7.14) for Fr &gt; 1) is brought to rest against the block's face.</li>\
-<li><b>Dead-zone length (7.23)</b>: the maximal static pile (the Eikonal equation, static friction μ_S = tan ζ3) partially submerged by a uniform flowing layer. It takes the <i>first rectangular</i> obstacle's width, a face normal to the flow; it predicts no length for ζ ≤ ζ3 (μ ≤ μ_S) and does not describe circles, wedges or several interacting obstacles. The paper shows it collapses its simulations over slopes, Froude numbers and widths (figure 20b).</li>\
-<li><b>Vacuum length (8.8)</b>, x_v = μ w² / (4 η0² h0), η0 ≈ −1.2385: a similarity solution for the wake far downstream with constant friction μ = tan ζ and |v/u| ≪ 1. It under-predicts the vacuum at low Froude numbers, where levees along the vacuum extend it (the paper, §8), and it is a far-field theory: for vacuums of a few block widths it is an estimate. A vacuum that does not close inside the domain has no simulated length (warning <span class=\"badge\">open_vacuum</span>).</li>\
-<li>Simulated values are read on the obstacle's centre line; their resolution and grid dependence are in each member's warnings and convergence table (docs/warnings.md, docs/validation.md).</li>\
-</ul>\n");
-}
-
-fn provenance(h: &mut String, r: &ReportInput) {
-    let p = &r.provenance;
-    h.push_str("<h2 class=\"page\">Provenance</h2>\n<table><tbody>");
-    let mut rows = vec![
-        ("chuteflow version".to_string(), p.version.clone()),
-        ("git revision".to_string(), p.git_revision.clone()),
-        ("CPU level of the solvers".to_string(), p.cpu_level.clone()),
-        ("generated".to_string(), p.generated.clone()),
-    ];
-    rows.extend(p.settings.iter().cloned());
-    for (k, v) in &rows {
-        let _ = write!(
-            h,
-            "<tr><td class=\"text\">{}</td><td class=\"text mono\">{}</td></tr>",
-            esc(k),
-            esc(v)
-        );
-    }
-    h.push_str("</tbody></table>\n<p>Each member's scenario as the service stored it (every default filled in), by its SHA-256; submitting that JSON reproduces the member.</p>\n<table><thead><tr><th>#</th><th class=\"text\">job</th><th class=\"text\">SHA-256 of the canonical scenario</th></tr></thead><tbody>");
-    for m in &r.members {
-        let hash = m.scenario_json.as_deref().map_or("—".into(), scenario_hash);
-        let _ = write!(
-            h,
-            "<tr><td>{}</td><td class=\"text mono\">{}</td><td class=\"text mono\">{}</td></tr>",
-            m.index,
-            esc(&m.job_id),
-            hash
-        );
-    }
-    h.push_str("</tbody></table>\n");
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn numbers_without_float_noise() {
-        assert_eq!(number(0.09000000000000001), "0.09");
-        assert_eq!(number(0.07125), "0.07125");
-        assert_eq!(number(35.0), "35");
-        assert_eq!(number(184.93), "184.9");
-        assert_eq!(number(2.5e-4), "2.500e-4");
-    }
 
     #[test]
     fn the_hash_is_sha256() {

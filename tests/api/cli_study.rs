@@ -61,9 +61,11 @@ fn study_writes_table_plots_and_members() {
             let len = std::fs::metadata(out.join("plots").join(format!("{name}.{ext}")))
                 .unwrap()
                 .len();
-            assert!(len > 1000, "{name}.{ext}: {len} bytes");
+            // A plot with nothing to show (this tiny domain's vacuums) is a message panel.
+            assert!(len > 500, "{name}.{ext}: {len} bytes");
         }
     }
+    same_numbers_in_xlsx_and_csv(&csv, &std::fs::read(out.join("results.xlsx")).unwrap());
     for k in 0..3 {
         assert!(out.join(format!("members/{k:04}/result.json")).exists());
     }
@@ -90,4 +92,45 @@ fn invalid_study_names_the_pointer() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stderr.contains("/vary/0/values/1"), "{stderr}");
     assert!(!out.exists());
+}
+
+/// The XLSX table has the CSV's cells: numbers as numbers, equal to the last bit; text as
+/// text; empty cells empty; headers with names and units (the CSV's numbers are parsed
+/// exactly, unlike serde_json's without `float_roundtrip`).
+pub(crate) fn same_numbers_in_xlsx_and_csv(csv: &str, xlsx: &[u8]) {
+    use calamine::{Data, Reader, Xlsx};
+    let mut book = Xlsx::new(std::io::Cursor::new(xlsx)).unwrap();
+    let sheet = book.worksheet_range("results").unwrap();
+    let rows: Vec<Vec<Data>> = sheet.rows().map(|r| r.to_vec()).collect();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows.len(), lines.len());
+    let header: Vec<&str> = lines[0].split(',').collect();
+    let force = header.iter().position(|c| *c == "force_x_n").unwrap();
+    assert_eq!(
+        rows[0][force],
+        Data::String("force on obstacle F_x (N)".into())
+    );
+    let mut numbers = 0;
+    for (line, row) in lines[1..].iter().zip(&rows[1..]) {
+        // No text cell of this table has a comma.
+        for (k, text) in line.split(',').enumerate() {
+            let cell = row.get(k).cloned().unwrap_or(Data::Empty);
+            match (text.parse::<f64>(), &cell) {
+                (Ok(x), Data::Float(y)) => {
+                    assert_eq!(x.to_bits(), y.to_bits(), "{} {x} {y}", header[k]);
+                    numbers += 1;
+                }
+                (Ok(_), other) => panic!("{}: {other:?} is not a number", header[k]),
+                (Err(_), Data::Empty) if text.is_empty() => {}
+                (Err(_), Data::Bool(b)) => assert_eq!(text, b.to_string()),
+                (Err(_), Data::String(s)) => assert_eq!(text, s),
+                (Err(_), other) => panic!("{}: {text:?} against {other:?}", header[k]),
+            }
+        }
+    }
+    assert!(
+        numbers >= 15 * (lines.len() - 1),
+        "{numbers} numbers compared"
+    );
+    assert!(book.worksheet_range("provenance").is_ok());
 }

@@ -137,6 +137,30 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     let r = app.get(&format!("/studies/{id}/plots/nope")).await;
     assert_eq!(r.status(), 404);
 
+    // The deposits as SVG: each member's field one embedded PNG, not a rect a cell.
+    let r = app
+        .get(&format!("/studies/{id}/plots/deposits?format=svg"))
+        .await;
+    let svg = r.text().await.unwrap();
+    let rects = svg.matches("<rect").count();
+    assert!(rects < 50, "{rects} <rect> elements");
+    assert_eq!(
+        svg.matches("<image").count(),
+        4 + 1,
+        "4 fields and the colour bar"
+    );
+    assert!(svg.contains("href=\"data:image/png;base64,"));
+
+    // The table as XLSX: the CSV's numbers, as numbers, headers with units.
+    let r = app.get(&format!("/studies/{id}/results?f=xlsx")).await;
+    assert_eq!(r.status(), 200);
+    assert_eq!(
+        r.headers()["content-type"],
+        "application/vnd.openxmlformats-officedocument.spreadsheetml.sheet"
+    );
+    let bytes = r.bytes().await.unwrap().to_vec();
+    crate::cli_study::same_numbers_in_xlsx_and_csv(&csv, &bytes);
+
     // Resubmitting costs nothing: every member reuses a finished job's results at once.
     let (code, again) = app.post_json("/studies", &grid_study()).await;
     assert_eq!(code, 201, "{again}");

@@ -49,13 +49,22 @@ async fn the_report_is_one_self_contained_page() {
     }
     assert!(html.contains("report &lt;check&gt;"), "the name is escaped");
     assert!(
-        html.contains("<b>/obstacles/0/width_m</b> (m): 0.06, 0.09"),
+        html.contains("<b>obstacle width w</b> (m, <span class=\"mono\">/obstacles/0/width_m</span>): 0.06, 0.09"),
         "values without float noise"
     );
+    // Four figures: each embedded, or (nothing to plot on this tiny grid, e.g. Fr the same
+    // in every member) the sentence that says why.
+    let drawn = html.matches("data:image/png;base64,").count();
+    let not_drawn = html.matches(": not drawn (").count();
+    assert!(drawn >= 1, "the deposits are embedded");
+    assert_eq!(drawn + not_drawn, 4, "{drawn} drawn, {not_drawn} not");
+    assert!(html.contains("Fr is 2.35 in every member"));
+    assert!(html.contains("final state (no drainage)"));
     assert!(
-        html.matches("data:image/png;base64,").count() >= 2,
-        "embedded plots"
+        html.contains("report &lt;check&gt; #1: width 0.09 m"),
+        "members named"
     );
+    assert!(html.contains("?f=xlsx"), "the XLSX link");
     assert!(
         !html.contains("src=\"http") && !html.contains("href=\"http"),
         "nothing fetched"
