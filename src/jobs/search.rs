@@ -13,7 +13,6 @@ use super::Shared;
 use crate::scenario::warnings;
 use crate::scenario::{Scenario, parse_scenario};
 use crate::storage::{Db, JobStatus, MemberRow, NewMember};
-use crate::study::names;
 use crate::study::report;
 use crate::study::search::{Search, scenario_at};
 
@@ -54,7 +53,7 @@ async fn advance_all(db: &Db, shared: &Shared) -> anyhow::Result<()> {
                 None
             }
         };
-        let member = match next.map(|x| member_at(&spec, &search.pointer, x, members.len())) {
+        let member = match next.map(|x| member_at(&spec, &search.pointer, x)) {
             Some(Err(why)) => {
                 search.fail(why);
                 None
@@ -153,13 +152,9 @@ fn evaluations(search: &Search, members: &[MemberRow]) -> Result<Vec<(f64, f64)>
         .collect()
 }
 
-/// Member `index`, with the searched parameter at `x`: the study's base with that value,
-/// named after the study and the value.
-fn member_at(spec: &str, pointer: &str, x: f64, index: usize) -> Result<NewMember, String> {
-    let mut scenario = scenario_with(spec, pointer, x)?;
-    let study: Value = serde_json::from_str(spec).map_err(|e| e.to_string())?;
-    let what = names::values_text(&[pointer.to_string()], &json!({ pointer: x }));
-    scenario.name = names::member_name(study["name"].as_str().unwrap_or("study"), index, &what);
+/// The member with the searched parameter at `x`: the study's base with that value.
+fn member_at(spec: &str, pointer: &str, x: f64) -> Result<NewMember, String> {
+    let scenario = scenario_with(spec, pointer, x)?;
     Ok(NewMember {
         job_id: uuid::Uuid::new_v4().to_string(),
         scenario_json: serde_json::to_string(&scenario).map_err(|e| e.to_string())?,

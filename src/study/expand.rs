@@ -5,8 +5,8 @@
 
 use serde_json::{Map, Value};
 
+use super::pointer;
 use super::search::{self, Search};
-use super::{names, pointer};
 use crate::scenario::plan::{self, CostEstimate, Limits};
 use crate::scenario::{FieldError, Scenario};
 
@@ -129,22 +129,11 @@ pub fn expand(body: &Value, limits: &StudyLimits) -> Result<Study, Vec<FieldErro
             "required: members (a list of scenarios) or base (a scenario) with vary",
         )]),
     };
-    let study = built.map(|(parameters, mut members)| {
-        // Varied and searched members are named after the study and their values (the
-        // job list shows the name); a listed member keeps its own.
-        if !parameters.is_empty() {
-            for (k, m) in members.iter_mut().enumerate() {
-                let values: Map<String, Value> = m.values.iter().cloned().collect();
-                let what = names::values_text(&parameters, &Value::Object(values));
-                m.scenario.name = names::member_name(&name, k, &what);
-            }
-        }
-        Study {
-            name,
-            parameters,
-            members,
-            search,
-        }
+    let study = built.map(|(parameters, members)| Study {
+        name,
+        parameters,
+        members,
+        search,
     });
     match study {
         Ok(study) if errors.is_empty() => {

@@ -84,16 +84,6 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         // The member is an ordinary job that knows its study.
         let (_, status) = app.get_json(&format!("/jobs/{job}")).await;
         assert_eq!(status["study"], json!({"studyID": id, "index": k}));
-        // Named after the study and its values (the job list shows the scenario's name).
-        let (_, scenarios) = app
-            .get_json(&format!("/dashboard/api/scenarios?ids={job}"))
-            .await;
-        let slope = values[k]["/slope_deg"].as_f64().unwrap();
-        let width = values[k]["/obstacles/0/width_m"].as_f64().unwrap();
-        assert_eq!(
-            scenarios["scenarios"][job]["name"],
-            format!("slope x width #{k}: slope {slope}°, width {width} m")
-        );
         // The `result` output: `/results` itself is raw multipart for a member (OGC default).
         let (_, result) = app.get_json(&format!("/jobs/{job}/results/result")).await;
         assert_eq!(row[slope_col], values[k]["/slope_deg"]);
