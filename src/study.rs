@@ -5,11 +5,13 @@
 
 pub mod expand;
 pub mod member;
+pub mod names;
 pub mod plots;
 pub mod pointer;
 pub mod progress;
 pub mod report;
 pub mod report_html;
+mod report_members;
 pub mod search;
 
 pub use expand::{Study, StudyLimits, expand};
