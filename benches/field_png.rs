@@ -7,7 +7,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 use chuteflow::encodings::figure::{CellSize, FieldFigure, plot_size};
 use chuteflow::encodings::{
-    ColourScale, Grid, Quantity, auto_scale, encode_png, esri_ascii, geotiff,
+    ColourScale, Grid, Quantity, auto_scale, encode_png, esri_ascii, geotiff, geotiff_stream,
 };
 
 fn field(grid: &Grid) -> (Vec<f32>, Vec<bool>) {
@@ -67,7 +67,7 @@ fn encoders(c: &mut Criterion) {
     });
     let info = geotiff::FieldInfo::of_field("h", "final deposit", None);
     group.bench_function("geotiff_1200x360", |b| {
-        b.iter(|| geotiff::encode_geotiff(&h, &grid, &info).unwrap())
+        b.iter(|| geotiff_stream::encode_geotiff(&h, &grid, &info).unwrap())
     });
     group.finish();
 }

@@ -11,6 +11,7 @@ pub mod pointer;
 pub mod progress;
 pub mod report;
 pub mod report_html;
+mod report_input;
 mod report_members;
 pub mod search;
 

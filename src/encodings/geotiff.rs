@@ -1,7 +1,8 @@
 //! GeoTIFF of a field: one band of 32-bit float samples (the stored f32 values exactly), the
 //! first image row the row of largest y. This file owns what the tags say
 //! ([`geo_tags`]); [`super::geotiff_stream`] lays the file out, for a whole download
-//! ([`encode_geotiff`]) and a streamed one alike, so the two cannot disagree.
+//! ([`super::geotiff_stream::encode_geotiff`]) and a streamed one alike, so the two cannot
+//! disagree.
 //!
 //! - Without a georeference, the raster is placed in the local slope frame (x downslope, y
 //!   across the slope, metres along the slope) by ModelPixelScale (33550: dx, dy, 0) and
@@ -16,9 +17,9 @@
 //!   keep their stored numbers (exactly), so the file is the field; the obstacles' footprint
 //!   is the scenario's, and grain-free is a threshold of the user's choice.
 
+use super::Grid;
 use super::map_frame::MapFrame;
 use super::quantity::Quantity;
-use super::{Grid, geotiff_stream};
 
 /// GeoKey ids and values (GeoTIFF 1.1, OGC 19-008r4).
 const GT_MODEL_TYPE: u16 = 1024;
@@ -154,25 +155,4 @@ fn xml_text(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
-}
-
-/// GeoTIFF bytes of a row-major field [rows][cols] (row 0 at the smallest y): the streamed
-/// layout's head, then the values in storage order.
-///
-/// # Panics
-/// If `data.len() != grid.rows * grid.cols`.
-pub fn encode_geotiff(
-    data: &[f32],
-    grid: &Grid,
-    info: &FieldInfo,
-) -> Result<Vec<u8>, geotiff_stream::TooLarge> {
-    assert_eq!(
-        data.len(),
-        grid.rows * grid.cols,
-        "field length does not match its grid"
-    );
-    let mut out = geotiff_stream::geotiff_head(grid, info)?;
-    out.reserve(4 * data.len());
-    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
-    Ok(out)
 }

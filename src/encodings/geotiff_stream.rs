@@ -2,7 +2,7 @@
 //! little-endian f32 values as they are, in storage order, so that a download never holds
 //! the field whole.
 //!
-//! The file of every GeoTIFF download, whole ([`super::geotiff::encode_geotiff`]) or
+//! The file of every GeoTIFF download, whole ([`encode_geotiff`]) or
 //! streamed: one band of f32 samples with the tags of [`super::geotiff::geo_tags`], laid
 //! out for streaming: one strip per image row, the IFD and its arrays first. The
 //! image is north up (its first row the field's last), which is the reverse of storage order;
@@ -154,5 +154,22 @@ pub fn geotiff_head(grid: &Grid, info: &FieldInfo) -> Result<Vec<u8>, TooLarge> 
         }
     }
     debug_assert_eq!(out.len(), data_start);
+    Ok(out)
+}
+
+/// GeoTIFF bytes of a row-major field [rows][cols] (row 0 at the smallest y): the streamed
+/// layout's head, then the values in storage order.
+///
+/// # Panics
+/// If `data.len() != grid.rows * grid.cols`.
+pub fn encode_geotiff(data: &[f32], grid: &Grid, info: &FieldInfo) -> Result<Vec<u8>, TooLarge> {
+    assert_eq!(
+        data.len(),
+        grid.rows * grid.cols,
+        "field length does not match its grid"
+    );
+    let mut out = geotiff_head(grid, info)?;
+    out.reserve(4 * data.len());
+    out.extend(data.iter().flat_map(|v| v.to_le_bytes()));
     Ok(out)
 }

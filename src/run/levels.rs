@@ -10,8 +10,6 @@
 
 use std::ops::ControlFlow;
 
-use serde::{Deserialize, Serialize};
-
 use super::convergence::{
     Convergence, ConvergenceMetrics, LevelResult, MetricConvergence, REFINEMENT_RATIO,
 };

@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use serde_json::Value;
 
-use super::report_html::{ReportInput, esc, member_title, scenario_hash, value_text};
+use super::report_input::{ReportInput, esc, member_title, scenario_hash, value_text};
 
 pub(super) fn members(h: &mut String, r: &ReportInput) {
     h.push_str("<h2 class=\"page\">Members: warnings and grid convergence</h2>\n");

@@ -366,9 +366,8 @@ fn encode(
         RAW => encodings::encode_raw_le(&values),
         ASC => encodings::esri_ascii::encode_esri_ascii(&values, grid, info.frame.as_ref())
             .map_err(|e| ApiError::NotAcceptable(e.to_string()))?,
-        TIFF => {
-            encodings::geotiff::encode_geotiff(&values, grid, info).map_err(|e| internal(&e))?
-        }
+        TIFF => encodings::geotiff_stream::encode_geotiff(&values, grid, info)
+            .map_err(|e| internal(&e))?,
         NPZ => encodings::npz::encode_npz(field, &values, grid).map_err(|e| internal(&e))?,
         other => return Err(internal(&format!("no encoder for {other}"))),
     })

@@ -6,6 +6,7 @@ use tiff::tags::Tag;
 
 use super::{grid, ramp};
 use crate::encodings::geotiff::{self, FieldInfo};
+use crate::encodings::geotiff_stream;
 use crate::encodings::{Grid, MapFrame, esri_ascii};
 
 /// A 38° slope's frame at a quarter-turn or other azimuth, origin (2 600 000, 1 200 000).
@@ -42,7 +43,7 @@ fn geotiff_in_the_local_frame_has_the_values_north_up_and_the_tags() {
     let (rows, cols) = (3, 5);
     let data = ramp(rows, cols);
     let g = grid(rows, cols);
-    let mut d = decoder(geotiff::encode_geotiff(&data, &g, &info(None)).unwrap());
+    let mut d = decoder(geotiff_stream::encode_geotiff(&data, &g, &info(None)).unwrap());
     assert_eq!(d.dimensions().unwrap(), (cols as u32, rows as u32));
     let s = samples(&mut d);
     for j in 0..rows {
@@ -72,7 +73,7 @@ fn geotiff_in_the_local_frame_has_the_values_north_up_and_the_tags() {
 #[test]
 fn geotiff_cell_sizes_are_the_decimal_ones() {
     let g = Grid::of_domain(48, 8, 0.1, 0.6);
-    let mut d = decoder(geotiff::encode_geotiff(&[0.0; 384], &g, &info(None)).unwrap());
+    let mut d = decoder(geotiff_stream::encode_geotiff(&[0.0; 384], &g, &info(None)).unwrap());
     let scale = d.get_tag_f64_vec(Tag::Unknown(33550)).unwrap();
     assert_eq!(scale[1], 0.0125);
 }
@@ -85,7 +86,7 @@ fn geotiff_in_a_map_frame_carries_the_crs_and_the_rotation() {
     let g = Grid::of_domain(rows, cols, 0.6, 0.2);
     let data = ramp(rows, cols);
     let f = frame(135);
-    let mut d = decoder(geotiff::encode_geotiff(&data, &g, &info(Some(f))).unwrap());
+    let mut d = decoder(geotiff_stream::encode_geotiff(&data, &g, &info(Some(f))).unwrap());
     let keys = d.get_tag_u16_vec(Tag::GeoKeyDirectoryTag).unwrap();
     assert_eq!(keys[4..8], [1024, 0, 1, 1], "GTModelType projected");
     assert_eq!(
