@@ -227,11 +227,14 @@ async fn a_dismissal_stops_the_job_on_another_process_within_two_seconds() {
         .await
         .unwrap();
     assert_eq!(r.status(), 200);
+    // The solver stops at the first write that finds the job no longer held: a progress
+    // write ("job stopped") or a fenced snapshot or checkpoint ("job left to its new state").
+    let stopped = [
+        "job stopped: dismissed or claimed again",
+        "job left to its new state",
+    ];
     loop {
-        if !workers[0]
-            .log_lines("job stopped: dismissed or claimed again")
-            .is_empty()
-        {
+        if stopped.iter().any(|l| !workers[0].log_lines(l).is_empty()) {
             break;
         }
         assert!(
