@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use common::Api;
 use faults_common::{Server, start, watch};
 use serde_json::json;
-use tokio::io::AsyncWriteExt;
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::{TcpSocket, TcpStream};
 
 /// The small scenario on a 2000 × 500 grid (1 M cells), a few steps.
@@ -127,7 +127,18 @@ async fn every_format_is_bounded_and_the_whole_encodings_are_limited() {
     // holds its field, and so the one permit: PNG and npz are refused, the same field's
     // ESRI ASCII and the streamed formats are not.
     let thickness = format!("/jobs/{id}/results/deposit?field=h&f=asc");
-    let held = stalled(&server, &thickness).await;
+    let mut held = stalled(&server, &thickness).await;
+    // Its answer has begun (so it holds the permit) before the others ask: a PNG asked for
+    // first would take the one permit and the ASCII download would be the one refused.
+    let mut head = [0u8; 12];
+    tokio::time::timeout(Duration::from_secs(30), held.read_exact(&mut head))
+        .await
+        .expect("the stalled download answers")
+        .unwrap();
+    assert_eq!(
+        &head, b"HTTP/1.1 200",
+        "the stalled ASCII download is served"
+    );
     let t = Instant::now();
     let refused = loop {
         let answer = status_of(&api, &path("png")).await;
