@@ -12,30 +12,55 @@ use anyhow::Context as _;
 
 use super::OfflineArgs;
 use crate::encodings::{self, encode_npy};
-use crate::run::{Advance, PeakReport, Progress, Run, RunResult, attach_convergence, series_table};
-use crate::scenario::{FieldError, parse_scenario};
+use crate::run::{
+    Advance, PeakReport, Progress, RunOf, RunResult, attach_convergence, series_table,
+};
+use crate::scenario::{FieldError, Scenario, parse_scenario};
 use crate::solver::config::SolverConfig;
-use crate::solver::{CpuLevel, Fields};
+use crate::solver::{CpuLevel, Fields, Real};
 
-/// `chuteflow run SCENARIO.json --out DIR [--threads N]`.
+/// `chuteflow run SCENARIO.json --out DIR [--threads N] [--precision f32|f64]`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
     /// Scenario JSON file.
     pub scenario: PathBuf,
     #[command(flatten)]
     pub output: OfflineArgs,
+    /// Precision of the solver's fields: `f32` (the service's, default) or `f64`, the
+    /// reference that f32 runs are checked against (docs/validation.md, "Robustness of the
+    /// default"). `f64` runs one grid only (no `numerics.convergence_levels`).
+    #[arg(long, value_enum, default_value_t = Precision::F32)]
+    pub precision: Precision,
+}
+
+/// The fields' floating-point precision of an offline run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Precision {
+    F32,
+    F64,
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let json = read_json(&args.scenario)?;
     let scenario = parse_scenario(&json).map_err(|e| invalid("scenario", &e.0))?;
+    match args.precision {
+        Precision::F32 => solve::<f32>(&args, &scenario),
+        Precision::F64 if scenario.numerics.convergence_levels > 1 => Err(anyhow::anyhow!(
+            "--precision f64 runs one grid: set numerics.convergence_levels to 1"
+        )),
+        Precision::F64 => solve::<f64>(&args, &scenario),
+    }
+}
+
+/// The run of `run` with fields of precision `R`.
+fn solve<R: Real>(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
     let threads = threads_or_all(args.output.threads);
     let level = args.output.cpu.resolve()?;
     let snapshots = args.output.out.join("snapshots");
     std::fs::create_dir_all(&snapshots)
         .with_context(|| format!("cannot create {}", snapshots.display()))?;
 
-    let mut run = Run::new(&scenario, threads)?;
+    let mut run = RunOf::<R>::new(scenario, threads)?;
     run.set_cpu_level(level)?;
     let grain = scenario.material.material().grain_diameter_m;
     let mut bar = ProgressLine::new();
@@ -76,8 +101,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
 
 /// The finished run's result with the `convergence` group of `numerics.convergence_levels`:
 /// its coarse grids are run here, with their progress on `bar`.
-pub(super) fn result_with_convergence(
-    run: &Run,
+pub(super) fn result_with_convergence<R: Real>(
+    run: &RunOf<R>,
     threads: usize,
     level: CpuLevel,
     bar: &mut ProgressLine,
