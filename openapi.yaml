@@ -1967,7 +1967,7 @@ components:
     Numerics:
       type: object
       additionalProperties: false
-      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, flux: kurganov_tadmor, convergence_levels: 1, refinement: none }
+      default: { cfl: 0.25, max_time_step_s: null, deposit_max_time_step_s: 0.0003, precursor_thickness_m: 0.0001, limiter_theta: 1.5, flux: central_upwind_contact, convergence_levels: 1, refinement: { mode: obstacles, margin_obstacle_widths: 0.5 } }
       properties:
         cfl: { type: number, exclusiveMinimum: true, minimum: 0, maximum: 0.5, default: 0.25, description: "CFL number." }
         max_time_step_s:
@@ -1989,22 +1989,22 @@ components:
         flux:
           type: string
           enum: [kurganov_tadmor, central_upwind, central_upwind_contact]
-          default: kurganov_tadmor
+          default: central_upwind_contact
           description: >-
-            The face flux: kurganov_tadmor (KT2000, the paper's, the default);
-            central_upwind_contact (central-upwind with the tangential momentum carried by the
-            mass flux from its upwind side, so shear layers such as a dead zone's edge are not
-            smeared: at 3.33 mm cells the dead zone is 7–12 % short of the 0.83 mm value where
-            kurganov_tadmor is 20–24 % short, but its f32 and f64 runs disagree more, by
-            2.8 % on the stagnation thickness of a 4.2 mm-cell case); central_upwind
-            (Kurganov, Noelle & Petrova 2001: one-sided local speeds only). All keep static
-            piles exactly at rest.
+            The face flux: central_upwind_contact (the default: central-upwind with the
+            tangential momentum carried by the mass flux from its upwind side, so shear layers
+            such as a dead zone's edge are not smeared; with the default refinement it reads the
+            paper's cases within 5 % of their 0.83 mm values from a 3.33 mm base grid,
+            docs/validation.md "The default numerics"); kurganov_tadmor (KT2000, the paper's:
+            at the same cells its dead zone is about twice as far from the fine-grid value);
+            central_upwind (Kurganov, Noelle & Petrova 2001: one-sided local speeds only). All
+            keep static piles exactly at rest. Scenarios stored without a flux ran with
+            kurganov_tadmor.
         refinement:
-          default: none
+          default: { mode: obstacles, margin_obstacle_widths: 0.5 }
           description: >-
-            Grid refinement. "none" (the default): the uniform grid of domain.cells_x ×
-            domain.cells_y. "obstacles" (or {"mode": "obstacles", "margin_obstacle_widths":
-            0.5}): one level of static patches of base cells refined by 2 in x and y around
+            Grid refinement. "obstacles" (the default; or {"mode": "obstacles",
+            "margin_obstacle_widths": 0.5}): one level of static patches of base cells refined by 2 in x and y around
             each obstacle, from the theory's dead-zone length (7.23) upstream (at least the
             obstacle's width, also to each side) and vacuum length (8.8) downstream, plus
             margin_obstacle_widths obstacle widths (default 0.5, in [0, 10]), kept 3 base
@@ -2016,7 +2016,8 @@ components:
             each obstacle's loads (force, peak force, run-up) on the patch that holds it with
             2 base cells to spare (else on the base grid). Snapshots, field and peak-field
             downloads and pictures are still on the base grid, whose cells under a patch
-            hold the average of their fine cells.
+            hold the average of their fine cells. "none": the uniform grid of
+            domain.cells_x × domain.cells_y (a stored scenario without this member ran on it).
           oneOf:
             - type: string
               enum: [none, obstacles]
@@ -2069,9 +2070,10 @@ components:
       description: >-
         The estimated wall time on this server: the scenario's own grid (cells, time step,
         steps) and, with numerics.convergence_levels > 1, its coarse grids.
-      required: [cells, time_step_s, deposit_time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
+      required: [cells, cell_updates_per_step, time_step_s, deposit_time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
       properties:
-        cells: { type: integer }
+        cells: { type: integer, description: "Base-grid cells." }
+        cell_updates_per_step: { type: integer, description: "Cell updates of one step: the base cells and, with numerics.refinement, each patch's 2 × 2 fine cells per base cell in its two sub-steps." }
         time_step_s: { type: number, description: "The step before drainage (s)." }
         deposit_time_step_s: { type: number, description: "The step from the drainage start on (s), under deposit_max_time_step_s." }
         estimated_steps: { type: number, description: "Steps to end_time_s: the fed phase at time_step_s, the deposit phase at deposit_time_step_s." }
@@ -2086,15 +2088,16 @@ components:
           items: { $ref: "#/components/schemas/LevelCost" }
     LevelCost:
       type: object
-      required: [cells_x, cells_y, time_step_s, deposit_time_step_s, estimated_steps, estimated_seconds, relative_cost]
+      required: [cells_x, cells_y, time_step_s, deposit_time_step_s, estimated_steps, estimated_seconds, relative_cost, cell_updates_per_step]
       properties:
         cells_x: { type: integer }
         cells_y: { type: integer }
+        cell_updates_per_step: { type: integer, description: "Cell updates of one step on this grid, its refinement patches' fine updates included." }
         time_step_s: { type: number, description: "The grid's own time step: a cap that binds on both grids keeps it equal to the fine grid's." }
         deposit_time_step_s: { type: number, description: "The grid's own step from the drainage start on." }
         estimated_steps: { type: number }
         estimated_seconds: { type: number }
-        relative_cost: { type: number, description: "Cell-steps over the fine grid's: 1/8 (1/64) when CFL-limited, 1/4 (1/16) under a binding cap." }
+        relative_cost: { type: number, description: "Cell updates over the fine grid's: 1/8 (1/64) on uniform grids when CFL-limited, 1/4 (1/16) under a binding cap." }
     ValidationReport:
       type: object
       required: [valid, warnings, peaks, scenario, inflow, theory, resolution, cost]
@@ -2121,8 +2124,9 @@ components:
       properties:
         cell_length_m: { type: number, description: "Cell size along the slope, Δx (m)." }
         cell_width_m: { type: number, description: "Cell size across the slope, Δy (m)." }
-        dead_zone_cells: { type: number, nullable: true, description: "The dead-zone length (7.23) over Δx; null where the theory predicts none." }
-        vacuum_cells: { type: number, nullable: true, description: "The vacuum length (8.8) over Δx; null where the theory predicts none." }
+        refined_cell_length_m: { type: number, description: "With numerics.refinement, the cell size along the slope on the patches round the obstacles (Δx/2), where the dead zone and vacuum are read; absent on a uniform grid." }
+        dead_zone_cells: { type: number, nullable: true, description: "The dead-zone length (7.23) over the cell size it is read on (Δx, or refined_cell_length_m); null where the theory predicts none." }
+        vacuum_cells: { type: number, nullable: true, description: "The vacuum length (8.8) over the cell size it is read on; null where the theory predicts none." }
         dead_zone_cells_for_5_percent:
           type: number
           nullable: true

@@ -153,17 +153,26 @@ pub struct NumericsSpec {
     pub deposit_max_time_step_s: Option<f64>,
     pub precursor_thickness_m: f64,
     pub limiter_theta: f64,
-    /// The face flux (numerics notes §3.3); Kurganov–Tadmor, the paper's, by default.
+    /// The face flux (numerics notes §3.3); by default the contact-preserving central-upwind
+    /// flux, chosen with the refinement in place (docs/validation.md, "The default
+    /// numerics"). Absent in scenarios stored before the flux was a setting: they ran with
+    /// Kurganov–Tadmor, so that is what absence means when a stored scenario is read back.
+    #[serde(default = "stored_before_flux")]
     pub flux: FluxScheme,
     /// Grids the scenario is solved on for its grid-convergence estimate: 1 = this grid
     /// only; 2 or 3 also solve it on grids coarser by 2 (and 4) and report the `convergence`
     /// result group. Absent in scenarios stored before it: they mean 1.
     pub convergence_levels: u32,
-    /// Grid refinement (`refinement.rs`): `"none"` (the default) or `"obstacles"`. Absent in
-    /// scenarios stored before it: they mean `"none"`; and left out of the canonical JSON when
-    /// it is `"none"`, so that a scenario's canonical text (its reuse key and hash) is the one
-    /// it had before refinement existed.
-    #[serde(skip_serializing_if = "RefinementSpec::is_none")]
+    /// Grid refinement (`refinement.rs`): `"obstacles"` (the default for a submitted
+    /// scenario) or `"none"`. Left out of the canonical JSON when it is `"none"`, so that a
+    /// uniform scenario's canonical text (its reuse key and hash) is the one it had before
+    /// refinement existed; so absence in a stored scenario means `"none"` (a submission's
+    /// absent member takes the default instead: `validate::parse` overlays it on
+    /// [`NumericsSpec::default`]).
+    #[serde(
+        default = "RefinementSpec::uniform",
+        skip_serializing_if = "RefinementSpec::is_none"
+    )]
     pub refinement: RefinementSpec,
 }
 
@@ -231,12 +240,12 @@ impl Default for ScheduleSpec {
 pub const PAPER_MAX_TIME_STEP_S: f64 = 1e-4;
 
 impl Default for NumericsSpec {
-    /// The solver's defaults, but CFL-limited steps: the static balance is exact here, so
-    /// the paper's cap is not needed (issue 13; the solver's own `Numerics` keeps the paper's
-    /// set-up, which its tests against the paper use). The face flux stays the paper's
-    /// Kurganov–Tadmor: the contact-preserving one is more faithful at coarse cells, but its
-    /// f32 and f64 runs disagree beyond `tests/solver_precision.rs`'s 0.5 % (docs/validation.md,
-    /// "Face fluxes").
+    /// The solver's defaults, but CFL-limited steps (the static balance is exact here, so
+    /// the paper's cap is not needed: issue 13), the contact-preserving flux and refinement
+    /// around the obstacles (issue 29): on the paper's cases a 600 × 180 base grid so reads
+    /// the dead zone, vacuum, stagnation thickness and force within 5 % of the 0.83 mm values
+    /// (docs/validation.md, "The default numerics"). The solver's own `Numerics` keeps the
+    /// paper's set-up, which its tests against the paper use.
     fn default() -> Self {
         let n = Numerics::default();
         NumericsSpec {
@@ -245,11 +254,16 @@ impl Default for NumericsSpec {
             deposit_max_time_step_s: n.deposit_max_time_step_s,
             precursor_thickness_m: n.precursor_thickness_m,
             limiter_theta: n.limiter_theta,
-            flux: n.flux,
+            flux: FluxScheme::CentralUpwindContact,
             convergence_levels: 1,
-            refinement: RefinementSpec::None,
+            refinement: RefinementSpec::Obstacles(Default::default()),
         }
     }
+}
+
+/// The flux of a stored scenario without a `flux` member (stored before it was a setting).
+fn stored_before_flux() -> FluxScheme {
+    FluxScheme::KurganovTadmor
 }
 
 impl Scenario {

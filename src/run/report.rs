@@ -50,10 +50,11 @@ impl From<MassBudget> for MassBalance {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RunStats {
     pub steps: u64,
+    /// Base-grid cells.
     pub cells: usize,
     pub wall_time_s: f64,
-    /// Solver throughput: grid cells × steps per wall-clock second (all cells, the skipped
-    /// static tiles included).
+    /// Solver throughput: cell updates per wall-clock second (every cell, the skipped static
+    /// tiles included; a refined run's patches count their fine cells in each sub-step).
     pub cell_steps_per_s: f64,
     /// Share of the cell-steps skipped as exactly static (static-tile skipping).
     #[serde(default)]

@@ -288,7 +288,7 @@ impl<R: Real> RunOf<R> {
         let wall = self.started.elapsed().as_secs_f64();
         let steps_here = self.solver.steps() - self.steps_at_start;
         let rate = if wall > 0.0 {
-            steps_here as f64 * self.solver.cells() as f64 / wall
+            steps_here as f64 * self.solver.cell_updates_per_step() as f64 / wall
         } else {
             0.0
         };
@@ -304,7 +304,7 @@ impl<R: Real> RunOf<R> {
             percent: (100.0 * t / end).clamp(0.0, 100.0),
             cell_steps_per_s: rate,
             eta_s: (sim_rate > 0.0).then(|| (end - t).max(0.0) / sim_rate),
-            cell_steps: steps_here * self.solver.cells() as u64,
+            cell_steps: steps_here * self.solver.cell_updates_per_step() as u64,
         }
     }
 
@@ -382,7 +382,7 @@ impl<R: Real> RunOf<R> {
                 cells,
                 wall_time_s: wall,
                 cell_steps_per_s: if wall > 0.0 {
-                    steps as f64 * cells as f64 / wall
+                    steps as f64 * self.solver.cell_updates_per_step() as f64 / wall
                 } else {
                     0.0
                 },

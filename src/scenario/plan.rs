@@ -76,6 +76,8 @@ impl TimeSteps {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CostEstimate {
     pub cells: usize,
+    /// Cell updates of one step: `cells` and, with refinement, the patches' fine updates.
+    pub cell_updates_per_step: usize,
     /// The step before drainage (s).
     pub time_step_s: f64,
     /// The step from the drainage start on (s), under `deposit_max_time_step_s`.
@@ -108,6 +110,9 @@ pub struct LevelCost {
     pub estimated_seconds: f64,
     /// Its cell-steps over the fine grid's.
     pub relative_cost: f64,
+    /// Cell updates of one step: the cells and a refined grid's fine updates (2 × 2 fine
+    /// cells per patch cell, two sub-steps).
+    pub cell_updates_per_step: usize,
 }
 
 /// Rasterising the obstacles at the start of a run on `s`'s grid (cells × obstacle edges).
@@ -123,19 +128,21 @@ impl LevelCost {
         // Finite even for degenerate inputs (JSON has no infinity).
         let steps = dt.steps_to_end(s).ceil().min(f64::MAX);
         let setup = setup_seconds(s);
+        let updates = s.cell_updates_per_step();
         LevelCost {
             cells_x: s.domain.cells_x,
             cells_y: s.domain.cells_y,
             time_step_s: dt.dt_s,
             deposit_time_step_s: dt.deposit_dt_s,
             estimated_steps: steps,
-            estimated_seconds: (setup + s.cells() as f64 * steps / throughput).min(f64::MAX),
+            estimated_seconds: (setup + updates as f64 * steps / throughput).min(f64::MAX),
             relative_cost: 1.0,
+            cell_updates_per_step: updates,
         }
     }
 
     fn cell_steps(&self) -> f64 {
-        (self.cells_x * self.cells_y) as f64 * self.estimated_steps
+        self.cell_updates_per_step as f64 * self.estimated_steps
     }
 }
 
@@ -160,6 +167,7 @@ impl CostEstimate {
         let cells = s.cells();
         CostEstimate {
             cells,
+            cell_updates_per_step: fine.cell_updates_per_step,
             time_step_s: fine.time_step_s,
             deposit_time_step_s: fine.deposit_time_step_s,
             estimated_steps: fine.estimated_steps,

@@ -1,5 +1,5 @@
-//! `numerics.refinement`: `"none"` (the uniform grid, the default) or the `"obstacles"`
-//! refinement, one level of patches refined by 2 around each obstacle
+//! `numerics.refinement`: the `"obstacles"` refinement (the default) or `"none"` (the
+//! uniform grid): the former is one level of patches refined by 2 around each obstacle
 //! (`solver::refine::patches_around`), sized from the theory's dead-zone (7.23) and vacuum
 //! (8.8) lengths plus a margin. JSON: `"none"`, `"obstacles"` (default settings) or
 //! `{"mode": "obstacles", "margin_obstacle_widths": 0.5}`.
@@ -12,10 +12,9 @@ use crate::solver::refine::{RefinementSettings, TheoryLengths, patches_around};
 use super::Scenario;
 
 /// How the grid is refined.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RefinementSpec {
     /// The uniform grid of `domain.cells_x` × `domain.cells_y`.
-    #[default]
     None,
     /// Patches around every obstacle.
     Obstacles(RefinementSettings),
@@ -24,6 +23,11 @@ pub enum RefinementSpec {
 impl RefinementSpec {
     pub fn is_none(&self) -> bool {
         *self == RefinementSpec::None
+    }
+
+    /// The uniform grid: what a stored scenario without a `refinement` member ran on.
+    pub fn uniform() -> Self {
+        RefinementSpec::None
     }
 }
 
@@ -82,6 +86,13 @@ impl<'de> Deserialize<'de> for RefinementSpec {
 }
 
 impl Scenario {
+    /// Cell updates of one base step: the base cells and every patch's fine updates (what a
+    /// run's cost and throughput count).
+    pub fn cell_updates_per_step(&self) -> usize {
+        let fine = self.refinement_patches();
+        self.cells() + fine.iter().map(CellRect::fine_updates_per_base_step).sum::<usize>()
+    }
+
     /// The refinement patches of this scenario's base grid (empty for `"none"`).
     pub fn refinement_patches(&self) -> Vec<CellRect> {
         let RefinementSpec::Obstacles(settings) = self.numerics.refinement else {
@@ -131,21 +142,35 @@ mod tests {
     }
 
     /// The canonical JSON of a uniform-grid scenario is what it was before refinement
-    /// existed (no `refinement` member: stored results are reused, hashes unchanged), and a
-    /// refined one keeps its setting; both parse back to themselves.
+    /// existed (no `refinement` member: stored results are reused, hashes unchanged); a
+    /// stored scenario without the member reads back as uniform, while a submission without
+    /// it takes the default (`"obstacles"`), which the canonical JSON then names; each parses
+    /// back to itself.
     #[test]
     fn the_canonical_json_names_refinement_only_when_there_is_one() {
-        let uniform = crate::scenario::parse_scenario(&serde_json::json!({})).unwrap();
+        let asked = serde_json::json!({ "numerics": { "refinement": "none" } });
+        let uniform = crate::scenario::parse_scenario(&asked).unwrap();
         let text = serde_json::to_string(&uniform).unwrap();
         assert!(!text.contains("refinement"), "{text}");
+        let stored: Scenario = serde_json::from_str(&text).unwrap();
+        assert_eq!(stored, uniform);
         let back: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert_eq!(crate::scenario::parse_scenario(&back).unwrap(), uniform);
-        let asked = serde_json::json!({ "numerics": { "refinement": "obstacles" } });
-        let refined = crate::scenario::parse_scenario(&asked).unwrap();
+        assert_eq!(
+            crate::scenario::parse_scenario(&back).unwrap().numerics.refinement,
+            RefinementSpec::Obstacles(RefinementSettings::default()),
+            "a submission without the member takes the default"
+        );
+        let refined = crate::scenario::parse_scenario(&serde_json::json!({})).unwrap();
+        assert_eq!(
+            refined.numerics.refinement,
+            RefinementSpec::Obstacles(RefinementSettings::default())
+        );
         let text = serde_json::to_string(&refined).unwrap();
         assert!(text.contains("\"refinement\""), "{text}");
         let back: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(crate::scenario::parse_scenario(&back).unwrap(), refined);
+        let stored: Scenario = serde_json::from_str(&text).unwrap();
+        assert_eq!(stored, refined);
     }
 
     #[test]

@@ -61,6 +61,13 @@ impl CellRect {
         (self.i0..self.i1).contains(&i) && (self.j0..self.j1).contains(&j)
     }
 
+    /// Cell updates of one base step on this patch: its 2 × 2 fine cells per base cell, each
+    /// updated in the two sub-steps of dt/2.
+    pub fn fine_updates_per_base_step(&self) -> usize {
+        let (nx, ny) = self.size();
+        8 * nx * ny
+    }
+
     /// Are the two at least `gap` cells apart (in x or in y)?
     pub fn apart(&self, o: &CellRect, gap: usize) -> bool {
         self.i1 + gap <= o.i0

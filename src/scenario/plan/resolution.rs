@@ -36,9 +36,16 @@ pub struct Resolution {
     pub cell_length_m: f64,
     /// Cell size across the slope, Δy (m).
     pub cell_width_m: f64,
-    /// L_deadzone (7.23) / Δx; `null` where the theory predicts no dead-zone length.
+    /// With `numerics.refinement`, the cell size along the slope on the patches round the
+    /// obstacles (Δx/2), where the dead zone and vacuum are read; absent on a uniform grid
+    /// (and in results stored before refinement).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refined_cell_length_m: Option<f64>,
+    /// L_deadzone (7.23) over the cell size it is read on (Δx, or Δx/2 when refined);
+    /// `null` where the theory predicts no dead-zone length.
     pub dead_zone_cells: Option<f64>,
-    /// x_v (8.8) / Δx; `null` where the theory predicts no vacuum.
+    /// x_v (8.8) over the cell size it is read on; `null` where the theory predicts no
+    /// vacuum.
     pub vacuum_cells: Option<f64>,
     /// Cells along L_deadzone with which the paper's cases were within 5 % of the 0.83 mm
     /// values with this scenario's flux; `null` for `kurganov_tadmor` and `central_upwind`,
@@ -50,11 +57,15 @@ impl Resolution {
     /// From the scenario's grid and flux and its theory predictions.
     pub fn of(s: &Scenario, theory: &Predictions) -> Resolution {
         let (dx, dy) = s.domain.cell_size_m();
+        // The patches are sized from these lengths (`solver::refine::patches_around`).
+        let refined = (!s.refinement_patches().is_empty()).then_some(0.5 * dx);
+        let read_on = refined.unwrap_or(dx);
         Resolution {
             cell_length_m: dx,
             cell_width_m: dy,
-            dead_zone_cells: theory.dead_zone_length_m.map(|l| l / dx),
-            vacuum_cells: theory.vacuum_length_m.map(|l| l / dx),
+            refined_cell_length_m: refined,
+            dead_zone_cells: theory.dead_zone_length_m.map(|l| l / read_on),
+            vacuum_cells: theory.vacuum_length_m.map(|l| l / read_on),
             dead_zone_cells_for_5_percent: match s.numerics.flux {
                 FluxScheme::CentralUpwindContact => Some(CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT),
                 FluxScheme::KurganovTadmor | FluxScheme::CentralUpwind => None,
@@ -69,23 +80,29 @@ mod tests {
     use crate::theory::predict;
 
     /// The paper's supercritical case on the flux study's 3.33 mm grid: (7.23) is 7.05 cm,
-    /// so 21 cells, the count docs/validation.md tabulates.
+    /// so 21 cells, the count docs/validation.md tabulates, uniform; refined (the default),
+    /// the lengths are read on 1.67 mm cells, 42.
     #[test]
     fn counts_cells_along_the_predicted_lengths() {
         let mut s = Scenario::default();
         s.domain.cells_x = (s.domain.length_m * 300.0).round() as usize;
         s.domain.cells_y = (s.domain.width_m * 300.0).round() as usize;
+        s.numerics.refinement = crate::scenario::RefinementSpec::None;
+        s.numerics.flux = FluxScheme::KurganovTadmor;
         let theory = predict(&s.theory_input());
         let r = Resolution::of(&s, &theory);
         assert!((r.cell_length_m - 1.0 / 300.0).abs() < 1e-12);
+        assert_eq!(r.refined_cell_length_m, None);
         let cells = r.dead_zone_cells.unwrap();
         assert!((cells - 21.1).abs() < 0.2, "{cells}");
         let l = theory.vacuum_length_m.unwrap();
         assert!((r.vacuum_cells.unwrap() - l * 300.0).abs() < 1e-9);
-        assert_eq!(r.dead_zone_cells_for_5_percent, None, "KT is the default");
-        s.numerics.flux = FluxScheme::CentralUpwindContact;
+        assert_eq!(r.dead_zone_cells_for_5_percent, None);
+        s.numerics = crate::scenario::NumericsSpec::default();
         let r = Resolution::of(&s, &theory);
-        assert_eq!(r.dead_zone_cells_for_5_percent, Some(50.0));
+        assert_eq!(r.dead_zone_cells_for_5_percent, Some(50.0), "contact is the default");
+        assert!((r.refined_cell_length_m.unwrap() - 0.5 / 300.0).abs() < 1e-12);
+        assert!((r.dead_zone_cells.unwrap() - 2.0 * cells).abs() < 1e-9);
     }
 
     /// Without an obstacle the theory has no lengths, so there is nothing to count.

@@ -3,11 +3,32 @@
 use super::*;
 use crate::scenario::PAPER_MAX_TIME_STEP_S;
 
-/// The paper's supercritical case with the paper's time-step cap.
+/// The paper's supercritical case with the paper's time-step cap, on the uniform grid.
 fn paper() -> Scenario {
     let mut s = Scenario::default();
     s.numerics.max_time_step_s = Some(PAPER_MAX_TIME_STEP_S);
+    s.numerics.refinement = crate::scenario::RefinementSpec::None;
     s
+}
+
+/// Refined (the default), a step also updates each patch's 2 × 2 fine cells per base cell
+/// twice: the estimate counts them, and the steps stay the base grid's.
+#[test]
+fn refined_estimate_counts_the_fine_updates() {
+    let uniform = CostEstimate::of(&paper(), 2);
+    let mut s = paper();
+    s.numerics.refinement = crate::scenario::NumericsSpec::default().refinement;
+    let patches = s.refinement_patches();
+    assert_eq!(patches.len(), 1, "{patches:?}");
+    let (nx, ny) = patches[0].size();
+    let e = CostEstimate::of(&s, 2);
+    assert_eq!(e.cells, uniform.cells);
+    assert_eq!(e.cell_updates_per_step, uniform.cells + 8 * nx * ny);
+    assert_eq!(e.estimated_steps, uniform.estimated_steps);
+    let ratio = (e.estimated_seconds - e.setup_seconds)
+        / (uniform.estimated_seconds - uniform.setup_seconds);
+    let expected = e.cell_updates_per_step as f64 / uniform.cells as f64;
+    assert!((ratio - expected).abs() < 1e-12, "{ratio} vs {expected}");
 }
 
 #[test]

@@ -24,8 +24,9 @@ fn codes_round_trip_and_are_unique() {
     assert_eq!(Code::parse("nothing"), None);
 }
 
-/// README's first job (12.5 mm cells): the dead zone spans 5.6 cells, the vacuum 22; its
-/// vacuum (0.28 m) closes inside the 0.6 m domain, a 0.12 m wide block's (0.63 m) does not.
+/// README's first job (12.5 mm cells, refined by 2 round the block by default): the dead
+/// zone spans 11.2 fine cells (5.6 base cells), the vacuum 45; its vacuum (0.28 m) closes
+/// inside the 0.6 m domain, a 0.12 m wide block's (0.63 m) does not.
 #[test]
 fn a_coarse_short_domain_warns() {
     let s = parse_scenario(&serde_json::json!({
@@ -39,7 +40,7 @@ fn a_coarse_short_domain_warns() {
         .iter()
         .find(|w| w.code == Code::UnderResolvedDeadZone)
         .unwrap();
-    assert!((dz.values["dead_zone_cells"] - 5.6).abs() < 0.1, "{dz:?}");
+    assert!((dz.values["dead_zone_cells"] - 11.2).abs() < 0.1, "{dz:?}");
     assert_eq!(dz.pointer, "/domain");
     assert!(w.iter().any(|w| w.code == Code::UnderResolvedVacuum));
     assert!(!w.iter().any(|w| w.code == Code::OpenVacuum));
