@@ -85,6 +85,15 @@ impl<'de> Deserialize<'de> for RefinementSpec {
     }
 }
 
+/// How far behind an obstacle its patch reaches, in vacuum lengths (8.8): the simulated
+/// vacuum is 0.9–1.1 × (8.8) for supercritical inflow but 1.3–1.8 × for subcritical
+/// (docs/collapse.md, paper figure 22), and a vacuum that closes on the base grid beyond the
+/// patch is read there, on coarse cells (the subcritical case at 600 × 180 with the patch
+/// at 1 × (8.8): 19.3 cm against 24.1 cm at 0.83 mm).
+fn vacuum_reach(froude: f64) -> f64 {
+    if froude < 1.0 { 2.0 } else { 1.25 }
+}
+
 impl Scenario {
     /// Cell updates of one base step: the base cells and every patch's fine updates (what a
     /// run's cost and throughput count).
@@ -109,7 +118,9 @@ impl Scenario {
         };
         let lengths = TheoryLengths {
             dead_zone_m: theory.dead_zone_length_m,
-            vacuum_m: theory.vacuum_length_m,
+            vacuum_m: theory
+                .vacuum_length_m
+                .map(|l| l * vacuum_reach(theory.froude)),
             shock_standoff_m: None,
         };
         patches_around(&grid, &self.obstacles, lengths, &settings)
