@@ -316,10 +316,7 @@ impl<R: Real> Engine<R> {
     pub fn begin_step(&mut self, t_target: f64) -> Result<f64, SolverError> {
         let t = self.time_s;
         let maxima = self.prepare(t)?;
-        let mut dt = self.time_step(t, maxima);
-        if t_target > t {
-            dt = dt.min(t_target - t);
-        }
+        let dt = land_on_target(t, t_target, self.time_step(t, maxima));
         if !dt.is_finite() || dt <= 1e-12 {
             return Err(SolverError::TimeStepCollapsed {
                 step: self.steps,
@@ -374,5 +371,24 @@ impl<R: Real> Engine<R> {
         self.steps += 1;
         self.last_dt = dt;
         Ok(dt)
+    }
+}
+
+/// Remaining time (s, relative to the target's magnitude, at least 1 s) below which a step
+/// is stretched to land on its target: the clock's round-off, e.g. 10⁴ capped steps of
+/// 3e-4 s, leaves ~5e-13 s that a separate step would take (and report as a collapsed step).
+const LAND_ON_TARGET_RELATIVE: f64 = 1e-10;
+
+/// `dt` clipped so that a step from `t` does not pass `t_target` (if ahead), and stretched to
+/// reach it when it would otherwise end within round-off of it.
+pub(crate) fn land_on_target(t: f64, t_target: f64, dt: f64) -> f64 {
+    if t_target <= t {
+        return dt;
+    }
+    let rest = t_target - t;
+    if dt >= rest - LAND_ON_TARGET_RELATIVE * t_target.abs().max(1.0) {
+        rest
+    } else {
+        dt
     }
 }

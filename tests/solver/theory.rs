@@ -57,7 +57,7 @@ fn steady_state(slope_deg: f64, froude: f64, end_time_s: f64, flux: &str) -> (Ru
         "obstacles": [{"type": "rectangle", "front_x_m": 0.5, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08}],
         "schedule": {"end_time_s": end_time_s, "drain_start_s": null, "snapshot_interval_s": end_time_s},
         "initial": {"type": "uniform_flow"},
-        "numerics": {"max_time_step_s": null, "flux": flux}
+        "numerics": {"max_time_step_s": null, "flux": flux, "refinement": "none"}
     });
     let scenario: Scenario = parse_scenario(&json).unwrap();
     assert_eq!(scenario.initial, InitialSpec::UniformFlow);

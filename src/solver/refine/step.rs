@@ -5,7 +5,7 @@ use super::CellRect;
 use super::patch::{self, Patch};
 use crate::solver::config::SolverConfig;
 use crate::solver::real::Real;
-use crate::solver::ssp_rk2::Engine;
+use crate::solver::ssp_rk2::{Engine, land_on_target};
 use crate::solver::{MassBudget, SolverError};
 
 /// The refinement patches of a base grid.
@@ -53,6 +53,7 @@ impl<R: Real> Refinement<R> {
             p.engine.swap_team(base);
             dt = dt.min(2.0 * fine?);
         }
+        let dt = land_on_target(t, t_target, dt);
         let patches = &mut self.patches;
         base.advance(dt, &mut |input| {
             for p in patches.iter_mut() {
