@@ -1368,11 +1368,23 @@ components:
         study:
           type: object
           nullable: true
-          description: The study this job is a member of, with its index there.
-          required: [studyID, index]
+          description: The study this job is a member of, with its index there and its label.
+          required: [studyID, index, label]
           properties:
             studyID: { type: string, format: uuid }
             index: { type: integer, minimum: 0 }
+            label:
+              type: string
+              nullable: true
+              maxLength: 200
+              description: |
+                The member's name after the study and its varied values
+                (`width_slope #4: slope 35°, width 0.08 m`), or for a listed member after its own
+                scenario name (`study #2: paper case`); at most 200 characters (a longer one ends
+                in `…`). Every member's scenario keeps the base's name (the canonical scenario,
+                name included, is what identical runs are recognised and reused by), so this is
+                what tells the members apart in the job list. Null for members stored before
+                labels were.
         links: { $ref: "#/components/schemas/Links" }
     StudyRequest:
       type: object

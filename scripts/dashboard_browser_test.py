@@ -11,7 +11,7 @@ job has finished, and checks that the field viewer's canvas is not blank, the ti
 plots are drawn, the results tables show the API's numbers (fetched here independently)
 and the browser console has no errors. When the server has the studies API (POST /studies
 is not 404) it also submits a 2 x 2 study through the form and checks its members, results
-table and plots, and a search study (the answer, bracket and members shown, the question's
+table, plots and labels on the jobs page, and a search study (the answer, bracket and members shown, the question's
 warning as a badge); otherwise it says so and skips that part. Screenshots go to
 --screenshots.
 Ends with 'dashboard: N passed, M failed'; exit status 1 on any failure.
@@ -362,7 +362,29 @@ def test_study(driver, args, screens):
     check("the results table shows each member's warnings as badges", badges == expected_badges, f"{badges} badges, {expected_badges} warnings")
     driver.execute_script("window.scrollTo(0, 0)")
     shot(driver, screens, "study.png")
+    test_member_labels(driver, args, screens, study)
     test_report(driver, args, screens, study_id)
+
+
+def test_member_labels(driver, args, screens, study):
+    """The jobs page names each member by its label from the API (`name #k: slope 34°, …`),
+    the scenario's own name (the base's) beside it, not the base's name alone."""
+    members = study.get("members", [])
+    labels = {m["jobID"]: api(args.base, f"/jobs/{m['jobID']}")[1].get("study", {}).get("label") for m in members}
+    check("the API gives every member a label after the study",
+          len(labels) == 4 and all(l and l.startswith(f"{study['name']} #") for l in labels.values()), labels)
+    driver.get(args.base + "/dashboard#/jobs")
+    wait(driver, 15, "the members in the jobs list", lambda d: all(
+        d.find_elements(By.CSS_SELECTOR, f'#jobs-table tr[data-job-id="{j}"] .job-name') for j in labels))
+    problems = []
+    for job_id, label in labels.items():
+        row = driver.find_element(By.CSS_SELECTOR, f'#jobs-table tr[data-job-id="{job_id}"]')
+        shown = row.find_element(By.CSS_SELECTOR, ".job-name").text
+        beside = row.find_elements(By.CSS_SELECTOR, ".scenario-name")
+        if shown != label or not beside or not beside[0].text:
+            problems.append(f"{job_id}: {shown!r} (beside: {[b.text for b in beside]}) vs {label!r}")
+    check("the jobs page shows each member's label, its scenario's name beside it", not problems, problems)
+    shot(driver, screens, "jobs-study.png")
 
 
 def test_search_study(driver, args, screens):

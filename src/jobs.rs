@@ -36,15 +36,19 @@ use crate::solver::CpuLevel;
 use crate::storage::{Db, LeaseSettings, NewMember, WorkerInfo};
 use crate::study::Member;
 
-/// A study member as queued: a new job id, its canonical scenario and its values. The one
+/// A study member as queued: a new job id, its canonical scenario, its values and what it is
+/// called beside its study (its values in words, or a listed member's own name). The one
 /// translation of a [`Member`], for a study's creation and a search's later members alike.
 pub(crate) fn new_member(m: &Member) -> Result<NewMember, serde_json::Error> {
     let values: serde_json::Map<String, serde_json::Value> = m.values.iter().cloned().collect();
+    let parameters: Vec<String> = m.values.iter().map(|(p, _)| p.clone()).collect();
+    let values = serde_json::Value::Object(values);
     Ok(NewMember {
         job_id: uuid::Uuid::new_v4().to_string(),
         scenario_json: serde_json::to_string(&m.scenario)?,
         end_time_s: m.scenario.schedule.end_time_s,
-        values_json: serde_json::Value::Object(values).to_string(),
+        what: crate::study::names::member_what(&parameters, &values, &m.scenario.name),
+        values_json: values.to_string(),
     })
 }
 

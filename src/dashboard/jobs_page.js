@@ -13,10 +13,18 @@ const FILTERS = [
   ['dismissed', 'dismissed'],
 ];
 
-/** The name and grid of a job from its scenario. */
+/** The name of a job: a study member's label (`study #4: slope 35°, width 0.08 m`: every
+ * member's scenario has the base's name), else its scenario's name, else its short id. */
 export function jobName(job, scenario) {
-  if (scenario) return scenario.name || shortId(job.jobID);
+  if (job.study && job.study.label) return job.study.label;
+  if (scenario && scenario.name) return scenario.name;
   return shortId(job.jobID);
+}
+
+/** A member's scenario name, shown smaller beside its label ('' where the name is the label). */
+function scenarioBeside(job, scenario) {
+  if (!(job.study && job.study.label && scenario && scenario.name)) return '';
+  return el('span', { class: 'muted small scenario-name', title: "the scenario's own name (the study's base)", text: scenario.name });
 }
 
 export function gridOf(scenario) {
@@ -74,7 +82,7 @@ export async function jobsPage(view, { params }) {
 }
 
 function jobRow(job, scenario, changed) {
-  const link = el('a', { href: `#/jobs/${job.jobID}` }, jobName(job, scenario));
+  const link = el('a', { href: `#/jobs/${job.jobID}`, class: 'job-name' }, jobName(job, scenario));
   const study = job.study ? el('a', { href: `#/studies/${job.study.studyID}` }, `${shortId(job.study.studyID)} #${job.study.index}`) : '';
   const dismiss = ACTIVE.has(job.status)
     ? el('button', {
@@ -87,7 +95,7 @@ function jobRow(job, scenario, changed) {
     }, 'dismiss')
     : '';
   return el('tr', { 'data-job-id': job.jobID, 'data-status': job.status },
-    el('td', {}, link, el('div', { class: 'muted small mono', text: shortId(job.jobID) })),
+    el('td', {}, link, scenarioBeside(job, scenario), el('div', { class: 'muted small mono', text: shortId(job.jobID) })),
     el('td', {}, statusBadge(job.status)),
     el('td', {}, progressBar(job.progress, job.status)),
     el('td', { class: 'num', text: `${fmt(job.simulated_time_s)} / ${fmt(job.end_time_s)} s` }),

@@ -10,6 +10,7 @@ use serde_json::Value;
 use tokio_util::sync::CancellationToken;
 
 use super::Shared;
+use crate::encodings::significant;
 use crate::scenario::plan::Limits;
 use crate::scenario::warnings;
 use crate::scenario::{Scenario, parse_scenario};
@@ -176,7 +177,8 @@ fn search_member(spec: &str, pointer: &str, x: f64) -> Result<Member, String> {
             .map(|p| format!("{}: {}", p.pointer, p.reason))
             .collect();
         format!(
-            "{pointer} = {x} gives an invalid scenario: {}",
+            "{pointer} = {} gives an invalid scenario: {}",
+            significant(x),
             problems.join("; ")
         )
     })

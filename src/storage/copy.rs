@@ -73,6 +73,7 @@ pub(super) const JOBS: Table = Table {
         ("study_id", Text),
         ("study_index", Int),
         ("study_values", Text),
+        ("study_label", Text),
         ("reused_from", Text),
         ("lease", Text),
         ("owner", Text),

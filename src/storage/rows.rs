@@ -7,7 +7,7 @@ macro_rules! status_columns {
     () => {
         "seq, id, process_id, status, message, created, started, finished, updated, progress, \
          simulated_time_s, end_time_s, step, eta_s, cell_steps_per_s, resumed_from_s, study_id, \
-         study_index, owner, attempts, worker, attempt_workers"
+         study_index, study_label, owner, attempts, worker, attempt_workers"
     };
 }
 pub(super) use status_columns;
@@ -34,6 +34,10 @@ pub struct JobRow {
     /// The study this job is a member of, and its index there.
     pub study_id: Option<String>,
     pub study_index: Option<i64>,
+    /// The member's name after the study and its values (`width_slope #4: slope 35°, width
+    /// 0.08 m`, [`crate::study::names`]); `None` outside studies and for members stored
+    /// before labels were (sqlite 0011, postgres 0003).
+    pub study_label: Option<String>,
     /// The client that submitted the job (a name of the tokens file), if a named one did.
     pub owner: Option<String>,
     /// Claims of the job by a worker so far, the worker of the latest (`host/pid`) and of

@@ -10,6 +10,7 @@ use super::jobs::dismiss_in;
 use super::rows::JobRow;
 use super::status::Flag;
 use super::{Db, JobStatus, StorageError, now};
+use crate::study::names;
 
 /// A study's row.
 #[derive(Debug, Clone, PartialEq, sqlx::FromRow, Serialize)]
@@ -37,6 +38,9 @@ pub struct NewMember {
     pub end_time_s: f64,
     /// pointer → value (JSON object).
     pub values_json: String,
+    /// What the member is beside its study ([`crate::study::names::member_what`]): with the
+    /// study's name and the member's index, its stored label.
+    pub what: String,
 }
 
 /// A study to insert.
@@ -92,7 +96,8 @@ impl Db {
         .fetch_one(&mut *tx)
         .await?;
         for (index, m) in s.members.iter().enumerate() {
-            insert_member(&mut tx, s.id, s.process_id, index, m, &t).await?;
+            let label = names::member_name(s.name, index, &m.what);
+            insert_member(&mut tx, s.id, s.process_id, (index, &label), m, &t).await?;
         }
         tx.commit().await?;
         Ok(row)
@@ -140,13 +145,16 @@ impl Db {
             return Ok(false);
         }
         if let Some(m) = next {
-            let (index,): (i64,) = sqlx::query_as(
-                "SELECT COALESCE(MAX(study_index) + 1, 0) FROM jobs WHERE study_id = $1",
+            let (index, name): (i64, String) = sqlx::query_as(
+                "SELECT (SELECT COALESCE(MAX(study_index) + 1, 0) FROM jobs WHERE study_id = $1), \
+                 name FROM studies WHERE id = $1",
             )
             .bind(study_id)
             .fetch_one(&mut *tx)
             .await?;
-            insert_member(&mut tx, study_id, process_id, index as usize, &m, &now()).await?;
+            let index = index as usize;
+            let label = names::member_name(&name, index, &m.what);
+            insert_member(&mut tx, study_id, process_id, (index, &label), &m, &now()).await?;
         }
         tx.commit().await?;
         Ok(true)
@@ -249,13 +257,13 @@ impl Db {
     }
 }
 
-/// Inserts member `index` (owned by the study's owner): reusing a successful job with the
-/// same scenario, or queued.
+/// Inserts member `index` with its `label` (owned by the study's owner): reusing a successful
+/// job with the same scenario, or queued.
 async fn insert_member(
     tx: &mut AnyConnection,
     study_id: &str,
     process_id: &str,
-    index: usize,
+    (index, label): (usize, &str),
     m: &NewMember,
     t: &str,
 ) -> sqlx::Result<()> {
@@ -277,8 +285,8 @@ async fn insert_member(
     };
     let (seq,): (i64,) = sqlx::query_as(
         "INSERT INTO jobs (id, process_id, status, scenario, message, created, updated, end_time_s, \
-         study_id, study_index, study_values, owner) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, (SELECT owner FROM studies WHERE id = $9)) \
+         study_id, study_index, study_values, study_label, owner) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12, (SELECT owner FROM studies WHERE id = $9)) \
          RETURNING seq",
     )
     .bind(&m.job_id)
@@ -292,6 +300,7 @@ async fn insert_member(
     .bind(study_id)
     .bind(index as i64)
     .bind(&m.values_json)
+    .bind(label)
     .fetch_one(&mut *tx)
     .await?;
     let Some((from_seq, from_id, result)) = source else {

@@ -27,6 +27,16 @@ pub fn values_text(parameters: &[String], values: &Value) -> String {
         .join(", ")
 }
 
+/// What a member is beside its study and index: its varied values in words, or, for a listed
+/// member (a study varying nothing), its own scenario name `own`.
+pub fn member_what(parameters: &[String], values: &Value, own: &str) -> String {
+    if parameters.is_empty() {
+        own.to_string()
+    } else {
+        values_text(parameters, values)
+    }
+}
+
 /// A member's name: `study #index: what` (`what` the varied values, or a listed member's
 /// own name), within the scenario name's limit of characters.
 pub fn member_name(study: &str, index: usize, what: &str) -> String {
@@ -55,6 +65,11 @@ mod tests {
         assert_eq!(
             member_name("width_slope", 4, &values_text(&parameters, &values)),
             "width_slope #4: slope 35°, width 0.08 m"
+        );
+        assert_eq!(member_what(&[], &json!({}), "paper case"), "paper case");
+        assert_eq!(
+            member_name("listed", 0, &member_what(&[], &json!({}), "paper case")),
+            "listed #0: paper case"
         );
         let long = "x".repeat(250);
         assert_eq!(member_name(&long, 1, "").chars().count(), MAX_NAME_CHARS);

@@ -250,10 +250,7 @@ pub fn member_label(
     values: &Value,
     own: &str,
 ) -> String {
-    if parameters.is_empty() {
-        return names::member_name(study, index, own);
-    }
-    names::member_name(study, index, &names::values_text(parameters, values))
+    names::member_name(study, index, &names::member_what(parameters, values, own))
 }
 
 /// The title of the deposits figure: a deposit only when every member drains.

@@ -15,6 +15,7 @@ use serde_json::Value;
 
 use super::member::Member;
 use super::{pointer, report};
+use crate::encodings::significant;
 use crate::scenario::FieldError;
 use crate::scenario::plan::{self, Limits};
 
@@ -145,6 +146,7 @@ impl Search {
             (Some(a), Some(b)) if b - a <= self.tolerance * (1.0 + SLACK) => {
                 let snapped = self.snapped.iter().any(|[x, _]| *x == a || *x == b);
                 let why = if snapped {
+                    let (a, b) = (significant(a), significant(b));
                     format!(
                         "the bracket [{a}, {b}] is within the tolerance and within one cell of the obstacle's geometry: every value in it covers the same cells as one of its ends, so the grid cannot tell them apart; {b} is the smallest value covering the cells of the member that meets the target"
                     )
@@ -282,7 +284,12 @@ pub fn parse(
             Err(problems) => errors.extend(problems.into_iter().map(|p| {
                 FieldError::new(
                     format!("/search/range/{i}"),
-                    format!("{pointer} = {x} gives {}: {}", p.pointer, p.reason),
+                    format!(
+                        "{pointer} = {} gives {}: {}",
+                        significant(x),
+                        p.pointer,
+                        p.reason
+                    ),
                 )
             })),
         }
@@ -390,6 +397,26 @@ mod tests {
         assert_eq!(s.update(&s.with_snapped(&[(2.0, 2.0), (6.0, 6.0)])), None);
         assert!(s.found && s.message.as_deref().unwrap().contains("one cell"));
         assert_eq!(s.answer, Some(3.5));
+    }
+
+    /// The bisection's first midpoint of [0.02, 0.1] is 0.060000000000000005 in f64; the
+    /// message writes it as the tables do, 0.06.
+    #[test]
+    fn messages_write_values_without_float_noise() {
+        let target = Target {
+            metric: "vacuum_length_m".into(),
+            at_least: Some(0.05),
+            at_most: None,
+        };
+        let mut s = Search::new("/obstacles/0/width_m".into(), [0.02, 0.1], target, 0.04);
+        let ends = [(0.02, 0.0), (0.1, 0.2)];
+        let mid = s.update(&ends).unwrap();
+        assert_eq!(mid, 0.060000000000000005);
+        s.snapped.push([mid, 0.02]);
+        assert_eq!(s.update(&s.with_snapped(&ends)), None);
+        let message = s.message.unwrap();
+        assert!(message.starts_with("the bracket [0.06, 0.1] is within"), "{message}");
+        assert!(!message.contains("0.060000000000000005"), "{message}");
     }
 
     #[test]

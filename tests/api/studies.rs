@@ -23,6 +23,14 @@ fn grid_study() -> Value {
     })
 }
 
+/// The labels of [`grid_study`]'s members, by index: the study's name and the values.
+const LABELS: [&str; 4] = [
+    "slope x width #0: slope 34°, width 0.06 m",
+    "slope x width #1: slope 34°, width 0.08 m",
+    "slope x width #2: slope 35°, width 0.06 m",
+    "slope x width #3: slope 35°, width 0.08 m",
+];
+
 /// Polls the study until its status is `want`.
 async fn wait_study(api: &Api, id: &str, want: &str) -> Value {
     let start = std::time::Instant::now();
@@ -83,7 +91,10 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         let job = row[job_col].as_str().unwrap();
         // The member is an ordinary job that knows its study.
         let (_, status) = app.get_json(&format!("/jobs/{job}")).await;
-        assert_eq!(status["study"], json!({"studyID": id, "index": k}));
+        assert_eq!(
+            status["study"],
+            json!({"studyID": id, "index": k, "label": LABELS[k]})
+        );
         // The `result` output: `/results` itself is raw multipart for a member (OGC default).
         let (_, result) = app.get_json(&format!("/jobs/{job}/results/result")).await;
         assert_eq!(row[slope_col], values[k]["/slope_deg"]);
@@ -109,6 +120,29 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
             );
         }
     }
+    // The job list names each member after the study and its values (its scenario keeps
+    // the base's name), as statusInfo does.
+    let (code, list) = app.get_json("/jobs?limit=10").await;
+    assert_eq!(code, 200, "{list}");
+    let mut labels: Vec<(i64, String)> = list["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|j| j["study"]["studyID"] == id)
+        .map(|j| {
+            let s = &j["study"];
+            (s["index"].as_i64().unwrap(), s["label"].as_str().unwrap().into())
+        })
+        .collect();
+    labels.sort();
+    assert_eq!(
+        labels,
+        LABELS
+            .iter()
+            .enumerate()
+            .map(|(k, l)| (k as i64, l.to_string()))
+            .collect::<Vec<_>>()
+    );
     // The same table as CSV: a header and one line per member.
     let csv = app.get_csv(&format!("/studies/{id}/results")).await;
     assert_eq!(csv.lines().count(), 5);

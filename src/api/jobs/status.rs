@@ -13,8 +13,10 @@ use crate::scenario::warnings::{self, Warning};
 use crate::storage::{JobRow, JobStatus};
 use crate::theory;
 
-/// OGC `statusInfo` of a job, plus the solver's progress figures. The OGC members without a
-/// value yet (`message`, `started`, `finished`) are left out: their schema has no null.
+/// OGC `statusInfo` of a job, plus the solver's progress figures and, for a study member, its
+/// study, index and label (the member's name after the study and its values: every member
+/// has the base scenario's name). The OGC members without a value yet (`message`, `started`,
+/// `finished`) are left out: their schema has no null.
 pub fn status_info(row: &JobRow) -> Value {
     let id = &row.id;
     let status = row.status();
@@ -51,7 +53,7 @@ pub fn status_info(row: &JobRow) -> Value {
         "owner": row.owner,
         "worker": row.worker,
         "attempts": row.attempt_workers.as_deref().map_or_else(Vec::new, |w| w.split(", ").collect()),
-        "study": row.study_id.as_ref().map(|s| json!({ "studyID": s, "index": row.study_index })),
+        "study": row.study_id.as_ref().map(|s| json!({ "studyID": s, "index": row.study_index, "label": row.study_label })),
         "links": links,
     });
     if let Some(members) = info.as_object_mut() {

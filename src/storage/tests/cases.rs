@@ -211,6 +211,7 @@ pub(super) fn member(id: &str, scenario: &str) -> NewMember {
         scenario_json: scenario.into(),
         end_time_s: 1.0,
         values_json: format!("{{\"/x\":\"{id}\"}}"),
+        what: format!("x {id}"),
     }
 }
 

@@ -1,0 +1,6 @@
+-- A study member's name after the study and its varied values (`width_slope #4: slope 35°,
+-- width 0.08 m`), written with the member: the job list shows it where the scenario's own name
+-- (the base's, the same for every member, and part of the canonical hash results are reused
+-- by) would not tell the members apart. NULL outside studies and for members stored before.
+-- The same column as migrations/sqlite/0011_study_label.sql.
+ALTER TABLE jobs ADD COLUMN study_label TEXT;
