@@ -415,7 +415,10 @@ mod tests {
         s.snapped.push([mid, 0.02]);
         assert_eq!(s.update(&s.with_snapped(&ends)), None);
         let message = s.message.unwrap();
-        assert!(message.starts_with("the bracket [0.06, 0.1] is within"), "{message}");
+        assert!(
+            message.starts_with("the bracket [0.06, 0.1] is within"),
+            "{message}"
+        );
         assert!(!message.contains("0.060000000000000005"), "{message}");
     }
 

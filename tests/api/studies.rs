@@ -131,7 +131,10 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
         .filter(|j| j["study"]["studyID"] == id)
         .map(|j| {
             let s = &j["study"];
-            (s["index"].as_i64().unwrap(), s["label"].as_str().unwrap().into())
+            (
+                s["index"].as_i64().unwrap(),
+                s["label"].as_str().unwrap().into(),
+            )
         })
         .collect();
     labels.sort();

@@ -113,13 +113,21 @@ async fn search_finds_the_width_where_the_theory_vacuum_length_reaches_a_thresho
         .filter(|j| j["study"]["studyID"] == id)
         .map(|j| {
             let s = &j["study"];
-            (s["index"].as_i64().unwrap(), s["label"].as_str().unwrap().into())
+            (
+                s["index"].as_i64().unwrap(),
+                s["label"].as_str().unwrap().into(),
+            )
         })
         .collect();
     labels.sort();
     let widths = ["0.04", "0.12", "0.08", "0.1", "0.09", "0.095"];
     let want: Vec<(i64, String)> = (0..6)
-        .map(|k| (k, format!("width for a vacuum #{k}: width {} m", widths[k as usize])))
+        .map(|k| {
+            (
+                k,
+                format!("width for a vacuum #{k}: width {} m", widths[k as usize]),
+            )
+        })
         .collect();
     assert_eq!(labels, want);
 
