@@ -6,7 +6,7 @@
 
 Submits examples/supercritical.json (1200 x 360 cells) without its time-step cap
 (CFL-limited), for 40 s with snapshots every 0.5 s, opens the job's page in headless Chromium
-(as scripts/dashboard_browser_test.py does), waits until the job has simulated --until seconds
+(as scripts/dashboard_browser_test.py does, with its helpers in dashboard_common.py), waits until the job has simulated --until seconds
 (the flow has met the block, the time series have a few points), saves DIR/running.png and
 dismisses the job. A picture, not a test: it checks nothing.
 """
@@ -16,7 +16,7 @@ import json
 import os
 import time
 
-from dashboard_browser_test import api, driver_for, shot
+from dashboard_common import api, driver_for, shot
 
 EXAMPLE = os.path.join(os.path.dirname(__file__), "..", "examples", "supercritical.json")
 
