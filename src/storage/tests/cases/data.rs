@@ -256,6 +256,13 @@ pub async fn search_state_advances_once(db: Db) {
     let ids: Vec<&str> = members.iter().map(|m| m.job.id.as_str()).collect();
     assert_eq!(ids, ["a0", "a1"]);
     assert_eq!(members[1].job.study_index, Some(1));
+    // Labelled with the study's name and the index the insert gave it (the member's `what`
+    // is `x <id>` in these cases).
+    let labels: Vec<Option<&str>> = members
+        .iter()
+        .map(|m| m.job.study_label.as_deref())
+        .collect();
+    assert_eq!(labels, [Some("search #0: x a0"), Some("search #1: x a1")]);
     let now = &db.active_searches().await.unwrap()[0].2;
     assert!(
         db.advance_search("se", "obstacle-flow", now, "{\"done\":true}", None)
