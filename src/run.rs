@@ -10,11 +10,13 @@
 pub mod checkpoint;
 pub mod convergence;
 pub mod levels;
+pub mod patches;
 pub mod report;
 pub mod stepper;
 
 pub use convergence::Convergence;
 pub use levels::{LevelError, attach_convergence, overall_progress};
+pub use patches::{FieldPatch, PatchGeometry, PeakPatch};
 pub use report::{
     InflowResult, LoadResult, MassBalance, PEAK_FIELD_NAMES, PeakReport, Progress, RunResult,
     RunStats, Sample, Snapshot, series_table,

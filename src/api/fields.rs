@@ -3,6 +3,7 @@
 //! ([`whole`]), and pictures ([`picture`]) with the options of [`query`].
 
 pub(super) mod downloads;
+pub(super) mod finest;
 pub(super) mod picture;
 pub(super) mod query;
 pub(super) mod response;

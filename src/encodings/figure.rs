@@ -35,6 +35,11 @@ pub(super) const MIN_BODY_PX: u32 = 240;
 pub(super) const OUTLINE: [u8; 3] = [20, 20, 20];
 pub(super) const HATCH_INK: [u8; 3] = [175, 175, 175];
 pub(super) const HATCH_PAPER: [u8; 3] = [238, 238, 238];
+/// The two colours of a refinement patch's dashed outline (visible on every colour map).
+pub const PATCH_DASH: [[u8; 3]; 2] = [[0, 0, 0], [255, 255, 255]];
+/// Pixels of one dash of a patch outline, and the outline's width.
+const DASH_PX: i64 = 5;
+const PATCH_LINE_PX: i64 = 2;
 
 /// The hatch of grain-free cells at pixel (x, y) of the figure: thin diagonal lines.
 fn hatch(x: i64, y: i64) -> [u8; 3] {
@@ -157,6 +162,9 @@ pub struct FieldFigure<'a> {
     pub grain_free_note: &'a str,
     /// Pixels of the field's drawing, from [`plot_size`].
     pub plot_px: (u32, u32),
+    /// The refinement patches to outline, each [x0, y0, x1, y1] (m) on the grid's axes
+    /// (empty: a uniform run).
+    pub patches: &'a [[f64; 4]],
 }
 
 impl FieldFigure<'_> {
@@ -179,6 +187,7 @@ impl FieldFigure<'_> {
             drawn
         };
         self.paint_field(&mut rgb, width, plot);
+        self.paint_patches(&mut rgb, width, plot);
         bar.paint(&mut rgb, width);
         if let Some((x0, y0, side)) = swatch {
             for y in y0..y0 + side {
@@ -291,6 +300,13 @@ impl FieldFigure<'_> {
             x += SIDE + 6;
             x += self.legend_text(legend, "obstacle", x)? + 28;
         }
+        if !self.patches.is_empty() {
+            legend
+                .draw(&Rectangle::new([(x, 6), (x + SIDE, 6 + SIDE)], BLACK))
+                .map_err(failed)?;
+            x += SIDE + 6;
+            x += self.legend_text(legend, "refinement patch (dashed)", x)? + 28;
+        }
         let g = &self.grid;
         let cells = if g.square_cells() {
             format!("{} × {} cells of {:.3} mm", g.cols, g.rows, 1e3 * g.dx)
@@ -358,6 +374,33 @@ impl FieldFigure<'_> {
                     self.scale.colour(self.values[k])
                 };
                 put(rgb, width, x0 + px, y0 + py, colour);
+            }
+        }
+    }
+}
+
+impl FieldFigure<'_> {
+    /// Outlines each refinement patch in the plotting area (x, y, w, h): a dashed line of
+    /// [`PATCH_DASH`] [`PATCH_LINE_PX`] pixels wide just inside its edge.
+    fn paint_patches(&self, rgb: &mut [u8], width: u32, (x0, y0, w, h): (i64, i64, i64, i64)) {
+        let g = &self.grid;
+        let px_of = |x: f64| ((x - g.x_min) / (g.x_max() - g.x_min) * w as f64).round() as i64;
+        // Pixel rows go down from the largest y.
+        let py_of = |y: f64| ((g.y_max() - y) / (g.y_max() - g.y_min) * h as f64).round() as i64;
+        for &[xa, ya, xb, yb] in self.patches {
+            let (left, right) = (px_of(xa).clamp(0, w), px_of(xb).clamp(0, w));
+            let (top, bottom) = (py_of(yb).clamp(0, h), py_of(ya).clamp(0, h));
+            for py in top..bottom {
+                for px in left..right {
+                    let inside = px - left >= PATCH_LINE_PX
+                        && right - 1 - px >= PATCH_LINE_PX
+                        && py - top >= PATCH_LINE_PX
+                        && bottom - 1 - py >= PATCH_LINE_PX;
+                    if !inside {
+                        let dash = PATCH_DASH[((px + py) / DASH_PX % 2) as usize];
+                        put(rgb, width, x0 + px, y0 + py, dash);
+                    }
+                }
             }
         }
     }

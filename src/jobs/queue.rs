@@ -256,6 +256,7 @@ impl WorkerLoop {
             result_json: result.to_string(),
             series: done.series,
             deposit: done.deposit,
+            deposit_patches: done.deposit_patches,
             peaks: done.peaks,
             new_cell_steps: new_cell_steps(stats.cell_steps_recorded, done.progress.cell_steps),
             end_progress: done.progress,

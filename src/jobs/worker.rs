@@ -14,8 +14,8 @@ use tokio_util::sync::CancellationToken;
 
 use super::writer::WriterMsg;
 use crate::run::{
-    Advance, LevelError, PeakReport, Progress, Run, RunResult, Sample, attach_convergence,
-    overall_progress,
+    Advance, FieldPatch, LevelError, PeakReport, Progress, Run, RunResult, Sample,
+    attach_convergence, overall_progress,
 };
 use crate::scenario::Scenario;
 use crate::scenario::plan::CostEstimate;
@@ -41,6 +41,8 @@ pub struct JobRun {
 pub struct Finished {
     pub result: RunResult,
     pub deposit: Fields,
+    /// The deposit on each refinement patch's fine cells (empty on a uniform grid).
+    pub deposit_patches: Vec<FieldPatch>,
     pub peaks: PeakReport,
     pub series: Vec<Sample>,
     pub progress: Progress,
@@ -165,6 +167,7 @@ fn run_inner(job: JobRun) -> Outcome {
     Outcome::Finished(Box::new(Finished {
         result,
         deposit: run.fields(),
+        deposit_patches: run.field_patches(),
         peaks: run.peaks(),
         series: run.series().to_vec(),
         progress: run.progress(),

@@ -4,6 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::convergence::Convergence;
+use super::patches::{FieldPatch, PeakPatch};
 use crate::encodings::csv::{Cell, Table};
 use crate::scenario::PeaksWindow;
 use crate::scenario::plan::Resolution;
@@ -145,6 +146,8 @@ pub const PEAK_FIELD_NAMES: [&str; 6] = [
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeakReport {
     pub arrays: Vec<(&'static str, Vec<f32>)>,
+    /// A refined run's peak fields on each patch's fine cells (empty on a uniform grid).
+    pub patches: Vec<PeakPatch>,
 }
 
 impl PeakReport {
@@ -163,6 +166,7 @@ impl PeakReport {
         ];
         PeakReport {
             arrays: PEAK_FIELD_NAMES.into_iter().zip(arrays).collect(),
+            patches: Vec::new(),
         }
     }
 
@@ -180,7 +184,10 @@ impl PeakReport {
 pub struct Snapshot {
     pub index: usize,
     pub time_s: f64,
+    /// On the base grid (under a patch: the average of its fine cells).
     pub fields: Fields,
+    /// A refined run's fields on each patch's fine cells (empty on a uniform grid).
+    pub patches: Vec<FieldPatch>,
 }
 
 /// Progress of a run, for status reports.

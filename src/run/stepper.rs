@@ -7,9 +7,9 @@ use std::time::{Duration, Instant};
 use serde::{Deserialize, Serialize};
 
 use super::checkpoint;
-use super::report::{
-    InflowResult, LoadResult, PeakReport, Progress, RunResult, RunStats, Sample, Snapshot,
-};
+
+mod fine;
+use super::report::{InflowResult, LoadResult, Progress, RunResult, RunStats, Sample, Snapshot};
 use crate::scenario::Scenario;
 use crate::scenario::plan::Resolution;
 use crate::scenario::warnings::{self, Warning};
@@ -269,6 +269,7 @@ impl<R: Real> RunOf<R> {
             index: self.state.next_snapshot_index,
             time_s: self.solver.time_s(),
             fields,
+            patches: self.field_patches(),
         };
         self.state.next_snapshot_index += 1;
         self.state.next_snapshot_time_s =
@@ -306,12 +307,6 @@ impl<R: Real> RunOf<R> {
             eta_s: (sim_rate > 0.0).then(|| (end - t).max(0.0) / sim_rate),
             cell_steps: steps_here * self.solver.cells() as u64,
         }
-    }
-
-    /// The peak fields so far, in SI units.
-    pub fn peaks(&self) -> PeakReport {
-        let rho = self.solver.config().material.bulk_density_kg_m3;
-        PeakReport::of(&self.solver.peaks(), rho)
     }
 
     /// The final state's fields (the deposit at the end of a run).

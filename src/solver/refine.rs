@@ -32,9 +32,13 @@ mod restrict;
 mod step;
 
 pub use plan::{RefinementSettings, TheoryLengths, patches_around};
+pub use read::compose_finest;
 pub(crate) use step::Refinement;
 
 use serde::{Deserialize, Serialize};
+
+/// The refinement ratio: a patch's fine cells per base cell along x and along y.
+pub const RATIO: usize = 2;
 
 /// Base cells a partial patch keeps from every domain edge: one for its ghost cells, one for
 /// their slopes, one of buffer (proper nesting).

@@ -223,6 +223,12 @@ impl<R: Real> Solver<R> {
         r.patch_fields(p, self.config.numerics.desingularisation_m)
     }
 
+    /// Peak fields of refinement patch `p` on its fine grid, as [`Solver::peaks`]; `None`
+    /// without such a patch.
+    pub fn patch_peaks(&self, p: usize) -> Option<PeakFields> {
+        self.refinement.as_ref()?.patch_peaks(p)
+    }
+
     /// `n` steps.
     pub fn run_steps(&mut self, n: u64) -> Result<(), SolverError> {
         for _ in 0..n {

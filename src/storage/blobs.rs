@@ -12,10 +12,9 @@ use sqlx::AnyConnection;
 use super::chunks;
 use super::compress::{compress, decompress};
 use super::fence::Lease;
+use super::packed::PackedFields;
 use super::{Db, StorageError};
-use crate::encodings;
-use crate::run::{PeakReport, Sample, Snapshot};
-use crate::solver::Fields;
+use crate::run::{Sample, Snapshot};
 
 /// Blobs larger than this (bytes) are compressed at rest.
 pub const COMPRESS_ABOVE: usize = 16 * 1024;
@@ -117,65 +116,8 @@ pub struct FieldStream {
     pub bytes: futures_util::stream::BoxStream<'static, Result<bytes::Bytes, StorageError>>,
 }
 
-/// The fields of one state, packed for storage: (name, blob) in [`FIELD_NAMES`] order, and
-/// the solid mask.
-pub struct PackedFields {
-    pub fields: Vec<(&'static str, FieldBlob)>,
-    pub solid: FieldBlob,
-}
-
-impl PackedFields {
-    /// Encodes and compresses (CPU work: call it off the async threads).
-    pub fn pack(f: &Fields) -> PackedFields {
-        let arrays: [&[f32]; 4] = [&f.h, &f.u, &f.v, &f.static_mask];
-        Self::pack_arrays(FIELD_NAMES.iter().copied().zip(arrays), f)
-    }
-
-    /// The peak fields of a run, with the solid mask of its final `fields`.
-    pub fn pack_peaks(peaks: &PeakReport, f: &Fields) -> PackedFields {
-        let arrays = peaks.arrays.iter().map(|(name, a)| (*name, &a[..]));
-        Self::pack_arrays(arrays, f)
-    }
-
-    fn pack_arrays<'a>(
-        arrays: impl Iterator<Item = (&'static str, &'a [f32])>,
-        f: &Fields,
-    ) -> PackedFields {
-        let (rows, cols) = (f.cells_y, f.cells_x);
-        let fields = arrays
-            .map(|(name, data)| {
-                let raw = encodings::encode_raw_le(data);
-                (name, FieldBlob::pack(raw, rows, cols))
-            })
-            .collect();
-        let mask = f.solid.iter().map(|s| u8::from(*s)).collect();
-        PackedFields {
-            fields,
-            solid: FieldBlob::pack(mask, rows, cols),
-        }
-    }
-
-    /// Stored bytes (after compression).
-    pub fn stored_bytes(&self) -> usize {
-        self.solid.data.len() + self.fields.iter().map(|(_, b)| b.data.len()).sum::<usize>()
-    }
-
-    /// Writes the fields under `kind` and the job's solid mask.
-    pub(super) async fn write(
-        &self,
-        conn: &mut AnyConnection,
-        job_seq: i64,
-        kind: BlobKind,
-    ) -> sqlx::Result<()> {
-        for (name, blob) in &self.fields {
-            put_blob(conn, job_seq, kind, name, blob).await?;
-        }
-        put_blob(conn, job_seq, BlobKind::Solid, "solid", &self.solid).await
-    }
-}
-
 /// Stores one array: in `blobs.data` when small, else in pieces ([`chunks`]).
-async fn put_blob(
+pub(super) async fn put_blob(
     conn: &mut AnyConnection,
     job_seq: i64,
     kind: BlobKind,
@@ -273,6 +215,7 @@ pub(super) async fn delete_job_data(conn: &mut AnyConnection, job_seq: i64) -> s
     for sql in [
         "DELETE FROM blobs WHERE job_seq = $1",
         "DELETE FROM blob_chunks WHERE job_seq = $1",
+        "DELETE FROM field_patches WHERE job_seq = $1",
         "DELETE FROM snapshots WHERE job_seq = $1",
         "DELETE FROM samples WHERE job_seq = $1",
         "DELETE FROM checkpoints WHERE job_seq = $1",
@@ -308,7 +251,8 @@ impl Db {
         let (index, time_s) = (snapshot.index as i64, snapshot.time_s);
         let t = Instant::now();
         let packed = if keep_fields {
-            Some(tokio::task::spawn_blocking(move || PackedFields::pack(&snapshot.fields)).await?)
+            let pack = move || PackedFields::pack(&snapshot.fields, &snapshot.patches);
+            Some(tokio::task::spawn_blocking(pack).await?)
         } else {
             None
         };

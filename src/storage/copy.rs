@@ -86,7 +86,7 @@ pub(super) const JOBS: Table = Table {
 };
 
 /// The tables of a job's rows, each keyed by `job_seq`.
-pub(super) const JOB_ROWS: [Table; 6] = [
+pub(super) const JOB_ROWS: [Table; 7] = [
     Table {
         name: "snapshots",
         columns: &[("idx", Int), ("time_s", Real)],
@@ -113,6 +113,21 @@ pub(super) const JOB_ROWS: [Table; 6] = [
             ("field", Text),
             ("chunk", Int),
             ("data", Bytes),
+        ],
+    },
+    Table {
+        name: "field_patches",
+        columns: &[
+            ("patch", Int),
+            ("i0", Int),
+            ("j0", Int),
+            ("i1", Int),
+            ("j1", Int),
+            ("ratio", Int),
+            ("x0_m", Real),
+            ("y0_m", Real),
+            ("dx_m", Real),
+            ("dy_m", Real),
         ],
     },
     Table {

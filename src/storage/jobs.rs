@@ -5,13 +5,14 @@
 
 use chrono::{DateTime, Utc};
 
-use super::blobs::{self, BlobKind, PackedFields};
+use super::blobs::{self, BlobKind};
 use super::checkpoints;
 use super::executions;
 use super::fence::Lease;
+use super::packed::PackedFields;
 use super::rows::{JobRow, status_columns};
 use super::{Db, JobStatus, StorageError, now, stamp};
-use crate::run::{PeakReport, Progress, Sample};
+use crate::run::{FieldPatch, PeakReport, Progress, Sample};
 use crate::solver::Fields;
 
 /// A job to insert: its scenario and its execute request (JSON), and whether that names a
@@ -47,6 +48,9 @@ pub struct Completion {
     pub result_json: String,
     pub series: Vec<Sample>,
     pub deposit: Fields,
+    /// The deposit on each refinement patch's fine cells (empty on a uniform grid).
+    pub deposit_patches: Vec<FieldPatch>,
+    /// The peak fields, with each patch's ([`PeakReport::patches`]).
     pub peaks: PeakReport,
     pub end_progress: Progress,
     /// Cell updates solved since the last progress write.
@@ -211,7 +215,7 @@ impl Db {
         let samples = blobs::sample_rows(&c.series)?;
         let packing = c.clone();
         let (deposit, peaks) = tokio::task::spawn_blocking(move || {
-            let deposit = PackedFields::pack(&packing.deposit);
+            let deposit = PackedFields::pack(&packing.deposit, &packing.deposit_patches);
             (
                 deposit,
                 PackedFields::pack_peaks(&packing.peaks, &packing.deposit),

@@ -314,6 +314,8 @@ async fn insert_member(
          SELECT $1, kind, idx, field, rows, cols, compressed, raw_len, data, chunks FROM blobs WHERE job_seq = $2",
         "INSERT INTO blob_chunks (job_seq, kind, idx, field, chunk, data) \
          SELECT $1, kind, idx, field, chunk, data FROM blob_chunks WHERE job_seq = $2",
+        "INSERT INTO field_patches (job_seq, patch, i0, j0, i1, j1, ratio, x0_m, y0_m, dx_m, dy_m) \
+         SELECT $1, patch, i0, j0, i1, j1, ratio, x0_m, y0_m, dx_m, dy_m FROM field_patches WHERE job_seq = $2",
         "INSERT INTO snapshots (job_seq, idx, time_s) SELECT $1, idx, time_s FROM snapshots WHERE job_seq = $2",
         "INSERT INTO samples (job_seq, idx, data) SELECT $1, idx, data FROM samples WHERE job_seq = $2",
     ] {

@@ -97,4 +97,5 @@ suite!(
     workers_heartbeats,
     competing_claims_never_double,
     copy_store_moves_everything,
+    patch_fields_beside_the_base,
 );

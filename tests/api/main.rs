@@ -10,6 +10,7 @@ mod callbacks;
 mod callbacks_tls;
 mod cli_study;
 mod convergence;
+mod finest;
 mod fleet;
 mod jobs;
 mod loads;

@@ -1,7 +1,8 @@
 //! Stored snapshots and field downloads: NPY (default), raw little-endian f32 with shape
 //! and grid headers, a PNG picture (a figure, or bare for programs: [`field_picture`]), an
 //! ESRI ASCII grid, a GeoTIFF or an `.npz` with coordinates, chosen by the `Accept` header
-//! or named by `?f=` (the links of the results do). Bodies stream in chunks.
+//! or named by `?f=` (the links of the results do), on the grid `?grid=` names (`base`, the
+//! default, or `finest`: [`finest`]). Bodies stream in chunks.
 
 use axum::Json;
 
@@ -16,6 +17,7 @@ use crate::api::AppState;
 use crate::api::auth::Caller;
 use crate::api::error::ApiError;
 use crate::api::extract::Query;
+use crate::api::fields::finest::{self, Layered};
 use crate::api::fields::picture::{self, Picture};
 use crate::api::fields::query::{FieldQuery, PictureOptions, Style};
 use crate::api::fields::response::{field_response, stream};
@@ -23,9 +25,9 @@ use crate::api::fields::{stored, streamed};
 use crate::api::jobs::status::{find, find_live, require_successful};
 use crate::api::negotiate::{self, ASC, FIELD_TYPES, NPY, NPZ, PNG, RAW, TIFF};
 use crate::encodings::{self, Grid, geotiff::FieldInfo};
-use crate::run::PEAK_FIELD_NAMES;
+use crate::run::{PEAK_FIELD_NAMES, PatchGeometry};
 use crate::scenario::Scenario;
-use crate::storage::{BlobKind, FIELD_NAMES, FieldBlob, JobRow};
+use crate::storage::{BlobKind, FIELD_NAMES, JobRow};
 
 fn field_links(id: &str, index: i64) -> Vec<Value> {
     FIELD_NAMES
@@ -43,9 +45,11 @@ fn field_links(id: &str, index: i64) -> Vec<Value> {
         .collect()
 }
 
-/// The snapshot index of a job: each stored snapshot with links to its fields.
+/// The snapshot index of a job: each stored snapshot with links to its fields, and where
+/// the refinement patches of its fields lie (`grid=finest`).
 pub async fn snapshot_list(state: &AppState, row: &JobRow) -> Result<Value, ApiError> {
     let stored = state.db().list_snapshots(row.seq).await?;
+    let patches = state.db().field_patches(row.seq).await?;
     let list: Vec<Value> = stored
         .iter()
         .map(|(index, time_s)| json!({ "index": index, "time_s": time_s, "fields": FIELD_NAMES, "links": field_links(&row.id, *index) }))
@@ -53,6 +57,7 @@ pub async fn snapshot_list(state: &AppState, row: &JobRow) -> Result<Value, ApiE
     Ok(json!({
         "jobID": row.id,
         "snapshots": list,
+        "patches": finest::patches_json(&patches),
         "links": [{ "href": format!("/jobs/{}/snapshots", row.id), "rel": "self", "type": "application/json", "title": "stored snapshots" }],
     }))
 }
@@ -87,6 +92,7 @@ pub async fn snapshot_field(
         ));
     }
     let options = q.picture()?;
+    let grid = q.grid()?;
     if !FIELD_NAMES.contains(&field.as_str()) || !state.db().snapshot_exists(row.seq, index).await?
     {
         return Err(missing());
@@ -94,7 +100,13 @@ pub async fn snapshot_field(
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
     let name = format!("{}-snapshot{index}-{field}", row.id);
     let kind = BlobKind::Snapshot(index);
-    deliver(&state, (row.seq, kind, &field), media, options, &name).await
+    let layers = finest::layers(&state, row.seq, grid).await?;
+    let asked = Asked {
+        media,
+        options,
+        layers,
+    };
+    deliver(&state, (row.seq, kind, &field), asked, &name).await
 }
 
 pub async fn deposit(
@@ -138,30 +150,49 @@ async fn result_field(
         )));
     }
     let options = q.picture()?;
+    let grid = q.grid()?;
     require_successful(&row)?;
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
     let name = format!("{}-{label}-{field}", row.id);
-    deliver(&state, (row.seq, kind, &field), media, options, &name).await
+    let layers = finest::layers(&state, row.seq, grid).await?;
+    let asked = Asked {
+        media,
+        options,
+        layers,
+    };
+    deliver(&state, (row.seq, kind, &field), asked, &name).await
+}
+
+/// What a download asks for: the media type, the picture options, and the patches its
+/// grid composes (empty: the base grid, as stored).
+struct Asked {
+    media: &'static str,
+    options: PictureOptions,
+    layers: Vec<PatchGeometry>,
 }
 
 /// The download of a stored field: NPY, raw f32 and GeoTIFF streamed from storage as it
 /// decodes them ([`streamed::download`]), ESRI ASCII streamed from the field decoded once
 /// ([`streamed::ascii`]), PNG and `.npz` encoded whole (a picture's colour scale and the
-/// zip's CRC need every value), each holding a permit of [`crate::api::fields::whole`] until sent.
+/// zip's CRC need every value), each holding a permit of [`crate::api::fields::whole`] until
+/// sent. A field composed on the finest grid is encoded whole in every format
+/// ([`finest`]).
 async fn deliver(
     state: &AppState,
     (seq, kind, field): (i64, BlobKind, &str),
-    media: &'static str,
-    options: PictureOptions,
+    asked: Asked,
     name: &str,
 ) -> Result<Response, ApiError> {
-    if media == NPY || media == RAW || media == TIFF {
-        return streamed::download(state, seq, kind, field, media, name).await;
+    let media = asked.media;
+    if asked.layers.is_empty() {
+        if media == NPY || media == RAW || media == TIFF {
+            return streamed::download(state, seq, kind, field, media, name).await;
+        }
+        if media == ASC {
+            return streamed::ascii(state, seq, kind, field, name).await;
+        }
     }
-    if media == ASC {
-        return streamed::ascii(state, seq, kind, field, name).await;
-    }
-    let encoded = encode_field_with(state, seq, kind, field, media, options).await?;
+    let encoded = encode_field_with(state, (seq, kind, field), asked).await?;
     encoded.into_response(name)
 }
 
@@ -182,40 +213,49 @@ pub async fn encode_field(
     field: &str,
     media: &'static str,
 ) -> Result<EncodedField, ApiError> {
-    encode_field_with(state, seq, kind, field, media, PictureOptions::default()).await
+    let asked = Asked {
+        media,
+        options: PictureOptions::default(),
+        layers: Vec::new(),
+    };
+    encode_field_with(state, (seq, kind, field), asked).await
 }
 
-/// Encodes a stored field as `media`, a PNG drawn as `options` say, holding a permit of
-/// whole-field work (503 when none is free); decoding and encoding run off the runtime.
+/// Encodes a stored field as `asked.media` on the grid of `asked.layers`, a PNG drawn as
+/// `asked.options` say, holding a permit of whole-field work (503 when none is free);
+/// decoding, composing and encoding run off the runtime.
 async fn encode_field_with(
     state: &AppState,
-    seq: i64,
-    kind: BlobKind,
-    field: &str,
-    media: &'static str,
-    options: PictureOptions,
+    (seq, kind, field): (i64, BlobKind, &str),
+    asked: Asked,
 ) -> Result<EncodedField, ApiError> {
-    let db = state.db();
+    let Asked {
+        media,
+        options,
+        layers,
+    } = asked;
     let gone = || ApiError::NotFound(format!("field {field} is no longer stored"));
     let scenario = stored::scenario(state, seq).await?;
     let d = &scenario.domain;
     if media == PNG {
         // Refused before a permit is taken (the fields are on the scenario's grid).
-        let grid = Grid::of_domain(d.cells_y, d.cells_x, d.length_m, d.width_m);
+        let grid = finest::grid_of(d, (d.cells_y, d.cells_x), &layers);
         picture::check_size(&grid, &options)?;
     }
     let permit = state.whole_fields().permit()?;
-    let blob = db.field_blob(seq, kind, field).await?.ok_or_else(gone)?;
-    let grid = Grid::of_domain(
-        blob.rows as usize,
-        blob.cols as usize,
-        d.length_m,
-        d.width_m,
-    );
+    let blob = Layered::read(state, seq, (kind, field), &layers)
+        .await?
+        .ok_or_else(gone)?;
+    let grid = finest::grid_of(d, blob.base_shape(), &layers);
     let field = field.to_string();
     let bytes = if media == PNG {
         picture::check_size(&grid, &options)?;
-        let parts = picture(state, seq, kind, field, blob, grid, &scenario, options).await?;
+        let drawn = Drawn {
+            grid,
+            options,
+            layers,
+        };
+        let parts = picture(state, (seq, kind), field, blob, &scenario, drawn).await?;
         tokio::task::spawn_blocking(move || parts.assemble()?.encode())
             .await
             .map_err(anyhow::Error::from)??
@@ -236,17 +276,26 @@ async fn encode_field_with(
     })
 }
 
+/// How a picture is drawn: on `grid` (that of `layers`), as `options` say.
+struct Drawn {
+    grid: Grid,
+    options: PictureOptions,
+    layers: Vec<PatchGeometry>,
+}
+
 /// What a picture needs, as stored: decoded off the runtime ([`PictureParts::assemble`]).
 struct PictureParts {
     field: String,
-    blob: FieldBlob,
+    blob: Layered,
     grid: Grid,
-    solid: Option<FieldBlob>,
+    solid: Option<Layered>,
     /// The thickness of a figure of another field than `h`.
-    thickness: Option<FieldBlob>,
+    thickness: Option<Layered>,
     grain_diameter_m: f64,
     when: String,
     options: PictureOptions,
+    /// Every refinement patch of the job, outlined on either grid.
+    outlines: Vec<[f64; 4]>,
 }
 
 impl PictureParts {
@@ -255,11 +304,11 @@ impl PictureParts {
             Some(b) => b.into_mask()?,
             None => Vec::new(),
         };
-        let values = checked_values(self.blob, &self.grid)?;
+        let values = checked(self.blob.into_f32()?, &self.grid)?;
         let thickness = match (self.options.style, self.field.as_str(), self.thickness) {
             (Style::Bare, _, _) => None,
             (Style::Figure, "h", _) => Some(values.clone()),
-            (Style::Figure, _, Some(h)) => Some(checked_values(h, &self.grid)?),
+            (Style::Figure, _, Some(h)) => Some(checked(h.into_f32()?, &self.grid)?),
             (Style::Figure, _, None) => None,
         };
         Ok(Picture {
@@ -271,28 +320,34 @@ impl PictureParts {
             grain_diameter_m: self.grain_diameter_m,
             when: self.when,
             options: self.options,
+            patches: self.outlines,
         })
     }
 }
 
 /// What a picture of `blob` needs from storage: the obstacles, the thickness (for the
-/// grain-free cells of a figure) and the time the field is of.
+/// grain-free cells of a figure), both on the picture's grid, the time the field is of and
+/// the refinement patches to outline.
 async fn picture(
     state: &AppState,
-    seq: i64,
-    kind: BlobKind,
+    (seq, kind): (i64, BlobKind),
     field: String,
-    blob: FieldBlob,
-    grid: Grid,
+    blob: Layered,
     scenario: &Scenario,
-    options: PictureOptions,
+    drawn: Drawn,
 ) -> Result<PictureParts, ApiError> {
     let db = state.db();
-    let solid = db.field_blob(seq, BlobKind::Solid, "solid").await?;
+    let Drawn {
+        grid,
+        options,
+        layers,
+    } = drawn;
+    let solid = Layered::read(state, seq, (BlobKind::Solid, "solid"), &layers).await?;
     let thickness = match (options.style, field.as_str()) {
-        (Style::Figure, f) if f != "h" => db.field_blob(seq, kind, "h").await?,
+        (Style::Figure, f) if f != "h" => Layered::read(state, seq, (kind, "h"), &layers).await?,
         _ => None,
     };
+    let outlines = finest::outlines(&db.field_patches(seq).await?);
     let when = match kind {
         BlobKind::Snapshot(index) => {
             let time = db
@@ -325,6 +380,7 @@ async fn picture(
         grain_diameter_m: scenario.material.material().grain_diameter_m,
         when,
         options,
+        outlines,
     })
 }
 
@@ -337,9 +393,8 @@ impl EncodedField {
     }
 }
 
-/// The blob's values, checked against the grid.
-fn checked_values(blob: FieldBlob, grid: &Grid) -> Result<Vec<f32>, ApiError> {
-    let values = blob.into_f32()?;
+/// A field's values, checked against the grid.
+fn checked(values: Vec<f32>, grid: &Grid) -> Result<Vec<f32>, ApiError> {
     if values.len() != grid.rows * grid.cols {
         return Err(ApiError::Internal(anyhow::anyhow!(
             "stored field has {} values, expected {} × {}",
@@ -353,13 +408,13 @@ fn checked_values(blob: FieldBlob, grid: &Grid) -> Result<Vec<f32>, ApiError> {
 
 /// A field in a data format (every one but PNG).
 fn encode(
-    blob: FieldBlob,
+    blob: Layered,
     field: &str,
     grid: &Grid,
     media: &str,
     info: &FieldInfo,
 ) -> Result<Vec<u8>, ApiError> {
-    let values = checked_values(blob, grid)?;
+    let values = checked(blob.into_f32()?, grid)?;
     let internal = |e: &dyn std::fmt::Display| ApiError::Internal(anyhow::anyhow!("{media}: {e}"));
     Ok(match media {
         NPY => encodings::encode_npy(&values, grid.rows, grid.cols),

@@ -20,6 +20,8 @@ pub struct Picture {
     /// What the picture shows, e.g. "final deposit, t = 12.40 s".
     pub when: String,
     pub options: PictureOptions,
+    /// The refinement patches to outline, [x0, y0, x1, y1] (m) (empty: a uniform run).
+    pub patches: Vec<[f64; 4]>,
 }
 
 /// What a picture of a finished run's field shows, for its title: the peak fields' time
@@ -127,6 +129,7 @@ impl Picture {
             grain_free_note: &note,
             plot_px: figure::plot_size(&self.grid, self.options.cell_size())
                 .map_err(|e| ApiError::BadRequest(e.to_string()))?,
+            patches: &self.patches,
         };
         figure
             .render_png(&text)

@@ -1,6 +1,7 @@
 //! The query of a field download: `f` (the media type, overriding `Accept`) and, for PNG
 //! pictures, `style` (`figure`, the default, or `bare`), `vmin`/`vmax` (a fixed colour
-//! range, so that pictures compare) and `scale` (pixels a cell). Values are parsed here, not
+//! range, so that pictures compare) and `scale` (pixels a cell); `grid` (`base`, the default,
+//! or `finest`: the uniform finest grid of a refined run, issue 29) for every format. Values are parsed here, not
 //! by serde, so that every refusal names its parameter.
 
 use serde::Deserialize;
@@ -18,6 +19,19 @@ pub struct FieldQuery {
     vmax: Option<String>,
     scale: Option<String>,
     style: Option<String>,
+    grid: Option<String>,
+}
+
+/// Which grid a download gives a field on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GridChoice {
+    /// The base grid (under a refinement patch: the average of its fine cells): the bytes
+    /// every download gave before refinement.
+    #[default]
+    Base,
+    /// The uniform finest grid: each patch's fine cells, each base cell elsewhere copied
+    /// into its ratio² fine cells; the base grid for a uniform run.
+    Finest,
 }
 
 /// How a PNG is drawn.
@@ -46,6 +60,17 @@ impl PictureOptions {
 }
 
 impl FieldQuery {
+    /// The grid asked for, or 400 naming `grid`.
+    pub fn grid(&self) -> Result<GridChoice, ApiError> {
+        match self.grid.as_deref() {
+            None | Some("base") => Ok(GridChoice::Base),
+            Some("finest") => Ok(GridChoice::Finest),
+            Some(other) => Err(ApiError::BadRequest(format!(
+                "grid must be base or finest, not {other:?}"
+            ))),
+        }
+    }
+
     /// The picture options, or 400 naming the first bad parameter.
     pub fn picture(&self) -> Result<PictureOptions, ApiError> {
         let style = match self.style.as_deref() {
@@ -167,5 +192,17 @@ mod tests {
             assert!(refusal(&[("scale", s)]).starts_with("scale"), "{s}");
         }
         assert!(refusal(&[("style", "fancy")]).starts_with("style"));
+        for g in ["fine", "BASE", ""] {
+            match query(&[("grid", g)]).grid() {
+                Err(ApiError::BadRequest(m)) => assert!(m.starts_with("grid must be"), "{m}"),
+                other => panic!("grid={g:?} accepted: {other:?}"),
+            }
+        }
+        assert_eq!(query(&[]).grid().unwrap(), GridChoice::Base);
+        assert_eq!(query(&[("grid", "base")]).grid().unwrap(), GridChoice::Base);
+        assert_eq!(
+            query(&[("grid", "finest")]).grid().unwrap(),
+            GridChoice::Finest
+        );
     }
 }

@@ -206,6 +206,8 @@ async fn result_value(state: &AppState, row: &JobRow) -> Result<Value, ApiError>
         }
     }
     result["links"] = Value::Array(links);
+    let patches = state.db().field_patches(row.seq).await?;
+    result["patches"] = crate::api::fields::finest::patches_json(&patches);
     Ok(result)
 }
 

@@ -49,6 +49,11 @@ fn plot_size_follows_scale_within_bounds() {
 /// A 40 × 20-cell thickness field: its first 10 columns grain-free, the rest at the top of
 /// the scale, a 4 × 4-cell obstacle in the upper half.
 fn figure_png(scale: u32) -> (Vec<u8>, (u32, u32)) {
+    figure_png_with(scale, &[])
+}
+
+/// [`figure_png`] with refinement `patches` outlined.
+fn figure_png_with(scale: u32, patches: &[[f64; 4]]) -> (Vec<u8>, (u32, u32)) {
     let (rows, cols) = (20, 40);
     let g = square(rows, cols);
     let mut h = vec![0.01f32; rows * cols];
@@ -80,6 +85,7 @@ fn figure_png(scale: u32) -> (Vec<u8>, (u32, u32)) {
         title: "thickness h, final deposit, t = 1.00 s",
         grain_free_note: "grain-free: h < 1.00 mm",
         plot_px,
+        patches,
     };
     let text = vec![("vmin".to_string(), "0".to_string())];
     (figure.render_png(&text).unwrap(), plot_px)
@@ -126,4 +132,26 @@ fn figure_draws_field_outline_hatch_and_frame() {
     // One more pixel a cell: 40 columns wider.
     let (bigger, _) = figure_png(5);
     assert_eq!(decode_png(&bigger).0, w + 40);
+}
+
+#[test]
+fn figure_outlines_refinement_patches() {
+    // A patch over cells 28..36 × 2..8 of the 1 mm cells (x 28–36 mm, y −8 to −2 mm): at 4
+    // pixels a cell, pixels 112..144 across and 48..72 down from the top.
+    let patch = [28e-3, -8e-3, 36e-3, -2e-3];
+    let (png, _) = figure_png_with(4, &[patch]);
+    let (w, _, rgb) = decode_png(&png);
+    let (x0, y0) = (LEFT_PX, TITLE_PX + TOP_PX);
+    let at = |px: u32, py: u32| pixel(&rgb, w, x0 + px, y0 + py);
+    for (px, py) in [(112, 60), (113, 60), (143, 60), (128, 48), (128, 71)] {
+        assert!(PATCH_DASH.contains(&at(px, py)), "edge ({px}, {py})");
+    }
+    // Inside and outside it: the field (top of viridis), unchanged.
+    for (px, py) in [(128, 60), (114, 60), (110, 60), (128, 46), (128, 74)] {
+        assert_eq!(at(px, py), [253, 231, 37], "({px}, {py})");
+    }
+    // Without the patch those edge pixels are the field too.
+    let (plain, _) = figure_png(4);
+    let (_, _, plain) = decode_png(&plain);
+    assert_eq!(pixel(&plain, w, x0 + 112, y0 + 60), [253, 231, 37]);
 }

@@ -3,8 +3,8 @@
 //! composed on the uniform finest grid (the patches' fine cells; each base cell elsewhere
 //! copied into its four fine cells).
 
-use super::CellRect;
 use super::step::Refinement;
+use super::{CellRect, RATIO};
 use crate::solver::Fields;
 use crate::solver::geometry::{Grid, Obstacle};
 use crate::solver::loads::RunUp;
@@ -128,26 +128,45 @@ impl<R: Real> Refinement<R> {
         Some(fields_of(&self.patches.get(p)?.engine, eps_m))
     }
 
-    /// One array on the finest grid (row-major, 2 nx × 2 ny): patch `p`'s cells from
-    /// `patches[p]` (row-major over its fine cells), elsewhere the base cell's value of
-    /// `base` (row-major nx × ny).
+    /// The peak fields of patch `p` on its fine cells (row-major over them).
+    pub fn patch_peaks(&self, p: usize) -> Option<PeakFields> {
+        Some(self.patches.get(p)?.engine.peaks().into_owned())
+    }
+
+    /// One array on the finest grid: [`compose_finest`] with this run's patches.
     fn compose<T: Copy>(&self, nx: usize, ny: usize, base: &[T], patches: &[&[T]]) -> Vec<T> {
         let rects: Vec<CellRect> = self.rects().collect();
-        let mut out = Vec::with_capacity(4 * nx * ny);
-        for fj in 0..2 * ny {
-            for fi in 0..2 * nx {
-                let (i, j) = (fi / 2, fj / 2);
-                out.push(match rects.iter().position(|r| r.contains(i, j)) {
-                    Some(p) => {
-                        let r = rects[p];
-                        patches[p][(fj - 2 * r.j0) * 2 * r.size().0 + fi - 2 * r.i0]
-                    }
-                    None => base[j * nx + i],
-                });
-            }
-        }
-        out
+        compose_finest(nx, ny, base, &rects, patches)
     }
+}
+
+/// One array on the uniform finest grid (row-major, [`RATIO`] nx × [`RATIO`] ny): patch
+/// `p`'s cells from `patches[p]` (row-major over its fine cells), elsewhere the value of the
+/// base cell of `base` (row-major nx × ny) that holds the fine cell, copied into its
+/// [`RATIO`]² fine cells. The one composition of the finest grid: the diagnostics read it
+/// here, and the downloads compose the stored base and patch fields with it on read.
+pub fn compose_finest<T: Copy>(
+    nx: usize,
+    ny: usize,
+    base: &[T],
+    rects: &[CellRect],
+    patches: &[&[T]],
+) -> Vec<T> {
+    let mut out = Vec::with_capacity(RATIO * RATIO * nx * ny);
+    for fj in 0..RATIO * ny {
+        for fi in 0..RATIO * nx {
+            let (i, j) = (fi / RATIO, fj / RATIO);
+            out.push(match rects.iter().position(|r| r.contains(i, j)) {
+                Some(p) => {
+                    let r = rects[p];
+                    let row = fj - RATIO * r.j0;
+                    patches[p][row * RATIO * r.size().0 + fi - RATIO * r.i0]
+                }
+                None => base[j * nx + i],
+            });
+        }
+    }
+    out
 }
 
 /// The fields of a patch engine (f32, row-major over its fine cells), desingularised with

@@ -11,9 +11,11 @@ use crate::storage::{
 
 mod copy;
 mod data;
+mod patches;
 
 pub use copy::*;
 pub use data::*;
+pub use patches::*;
 
 pub(super) const LEASES: LeaseSettings = LeaseSettings {
     lease: Duration::from_secs(30),
@@ -168,6 +170,7 @@ pub async fn fencing_after_loss(db: Db) {
         index: 0,
         time_s: 0.5,
         fields: fields(4, 3, 0.0),
+        patches: Vec::new(),
     });
     fn lost<T>(r: Result<T, StorageError>) -> bool {
         matches!(r, Err(StorageError::Lost(_)))

@@ -20,7 +20,7 @@ async fn stored_fields(db: &Db, seq: i64) -> Vec<(String, Vec<f32>)> {
     let mut out = Vec::new();
     let kinds = [BlobKind::Snapshot(0), BlobKind::Deposit, BlobKind::Peak];
     for kind in kinds {
-        for field in ["h", "u", "v", "speed"] {
+        for field in ["h", "u", "v", "speed", "p0:h"] {
             if let Some(blob) = db.field_blob(seq, kind, field).await.unwrap() {
                 out.push((format!("{kind:?}/{field}"), blob.into_f32().unwrap()));
             }
@@ -48,6 +48,7 @@ async fn source() -> (Db, tempfile::TempDir) {
         index: 0,
         time_s: 0.25,
         fields: fields(700, 500, 0.5),
+        patches: vec![super::patches::fine_patch(2.5)],
     });
     src.store_snapshot(&done, snap, true, 0, &[]).await.unwrap();
     let deposit = fields(8, 5, 0.0);
@@ -55,8 +56,10 @@ async fn source() -> (Db, tempfile::TempDir) {
         result_json: "{\"ok\":true}".into(),
         series: Vec::new(),
         deposit: deposit.clone(),
+        deposit_patches: Vec::new(),
         peaks: PeakReport {
             arrays: vec![("h", deposit.h.clone()), ("speed", deposit.u.clone())],
+            patches: Vec::new(),
         },
         end_progress: progress(1.0),
         new_cell_steps: 0,
@@ -84,6 +87,7 @@ pub async fn copy_store_moves_everything(db: Db) {
     assert!(counts.rows["blob_chunks"] > 0, "{counts:?}");
     assert_eq!(counts.rows["checkpoints"], 1);
     assert_eq!(counts.rows["snapshots"], 1);
+    assert_eq!(counts.rows["field_patches"], 1, "the snapshot's one patch");
 
     for id in ["m1", "m2", "done", "queued"] {
         let (a, b) = (src.job(id).await.unwrap(), db.job(id).await.unwrap());
@@ -101,6 +105,10 @@ pub async fn copy_store_moves_everything(db: Db) {
             db.list_snapshots(b.seq).await.unwrap()
         );
         assert_eq!(
+            src.field_patches(a.seq).await.unwrap(),
+            db.field_patches(b.seq).await.unwrap()
+        );
+        assert_eq!(
             unsequenced(a),
             unsequenced(b),
             "job {id} reads back as stored"
@@ -112,7 +120,12 @@ pub async fn copy_store_moves_everything(db: Db) {
         .into_iter()
         .map(|f| f.0)
         .collect();
-    for expected in ["Snapshot(0)/h", "Deposit/h", "Peak/speed"] {
+    for expected in [
+        "Snapshot(0)/h",
+        "Snapshot(0)/p0:h",
+        "Deposit/h",
+        "Peak/speed",
+    ] {
         assert!(
             names.iter().any(|n| n == expected),
             "{expected} copied: {names:?}"

@@ -17,6 +17,7 @@ pub async fn snapshots_blobs_and_chunks(db: Db) {
         index: 0,
         time_s: 0.25,
         fields: big.clone(),
+        patches: Vec::new(),
     });
     db.store_snapshot(&c.lease, snap, true, 0, &[])
         .await
@@ -54,6 +55,7 @@ pub async fn snapshots_blobs_and_chunks(db: Db) {
         index: 0,
         time_s: 0.3,
         fields: fields(300, 250, 1.5),
+        patches: Vec::new(),
     });
     db.store_snapshot(&c.lease, again, true, 0, &[])
         .await
@@ -101,11 +103,13 @@ pub async fn complete_and_dismiss(db: Db) {
     let deposit = fields(8, 5, 0.0);
     let peaks = PeakReport {
         arrays: vec![("h", deposit.h.clone()), ("speed", deposit.u.clone())],
+        patches: Vec::new(),
     };
     let completion = Arc::new(Completion {
         result_json: "{\"ok\":true}".into(),
         series: Vec::new(),
         deposit: deposit.clone(),
+        deposit_patches: Vec::new(),
         peaks,
         end_progress: progress(1.0),
         new_cell_steps: 0,
@@ -158,7 +162,11 @@ pub async fn studies_members_and_reuse(db: Db) {
         result_json: "{\"r\":1}".into(),
         series: Vec::new(),
         deposit: fields(4, 4, 0.0),
-        peaks: PeakReport { arrays: Vec::new() },
+        deposit_patches: Vec::new(),
+        peaks: PeakReport {
+            arrays: Vec::new(),
+            patches: Vec::new(),
+        },
         end_progress: progress(1.0),
         new_cell_steps: 0,
     });
