@@ -477,6 +477,7 @@ paths:
         - $ref: "#/components/parameters/vmin"
         - $ref: "#/components/parameters/vmax"
         - $ref: "#/components/parameters/pictureScale"
+        - $ref: "#/components/parameters/fieldGrid"
       responses:
         "200": { $ref: "#/components/responses/Field" }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -504,6 +505,7 @@ paths:
           required: false
           schema: { $ref: "#/components/schemas/PeakFieldName" }
         - $ref: "#/components/parameters/fieldFormat"
+        - $ref: "#/components/parameters/fieldGrid"
       responses:
         "200": { $ref: "#/components/responses/Field" }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -566,6 +568,7 @@ paths:
         - $ref: "#/components/parameters/vmin"
         - $ref: "#/components/parameters/vmax"
         - $ref: "#/components/parameters/pictureScale"
+        - $ref: "#/components/parameters/fieldGrid"
       responses:
         "200": { $ref: "#/components/responses/Field" }
         "400": { $ref: "#/components/responses/BadRequest" }
@@ -957,6 +960,12 @@ components:
       required: false
       description: "PNG only: pixels a cell side, 1 to 16. The field's drawing may be at most 4096 pixels a side (a bare image at one pixel a cell always works); larger is 400. Default: a figure about 1100 pixels wide (downsampled for grids over 4096 cells long), a bare image one pixel a cell."
       schema: { type: integer, minimum: 1, maximum: 16 }
+    fieldGrid:
+      name: grid
+      in: query
+      required: false
+      description: "The grid the field is given on, in every format: `base` (the default: the scenario's cells_y × cells_x grid; under a refinement patch each base cell is the mean of its fine cells; the bytes a download gave before refinement) or `finest` (a refined run's uniform finest grid, ratio × cells_y by ratio × cells_x: each patch's fine cells, and each base cell elsewhere copied into its ratio × ratio fine cells; the headers, the GeoTIFF's pixel scale and the ESRI ASCII cellsize give the fine cell size; a PNG draws it at fine resolution). For a uniform run `finest` is `base`, byte for byte. Where the patches lie: `patches` of the snapshot list and of the result. A figure outlines the patches (dashed) on either grid. A `finest` download of a refined run is composed on read and encoded whole, so it takes one of the whole-field permits (503 when none is free). Another value is 400."
+      schema: { type: string, enum: [base, finest], default: base }
   headers:
     ArrayShape:
       description: "`rows,cols` = `cells_y,cells_x`."
@@ -2149,6 +2158,10 @@ components:
       required: [inflow, deposit, theory, mass_balance, run]
       properties:
         inflow: { $ref: "#/components/schemas/InflowState" }
+        patches:
+          description: Where the refinement patches of the deposit and peak fields lie (`grid=finest`); empty for a uniform run. Absent where the result is not the job's own document (an OGC value without links).
+          allOf:
+            - $ref: "#/components/schemas/FieldPatches"
         steady:
           description: Flow diagnostics at steady state (just before drainage, or at the end).
           nullable: true
@@ -2334,11 +2347,42 @@ components:
           type: array
           items: { $ref: "#/components/schemas/Sample" }
         links: { $ref: "#/components/schemas/Links" }
+    FieldPatches:
+      type: array
+      description: "The refinement patches of a job's stored fields (the same for every snapshot, the deposit and the peak fields), in patch order; empty for a uniform run. Coordinates in the local frame of every download: x downslope from the inflow edge, y across from the centre line (m)."
+      items:
+        type: object
+        required: [index, base_cells, ratio, x0_m, y0_m, x1_m, y1_m, cells, dx_m, dy_m]
+        properties:
+          index: { type: integer, minimum: 0 }
+          base_cells:
+            type: object
+            description: "The base cells it refines: columns i0 ≤ i < i1 (along x), rows j0 ≤ j < j1 (along y), 0-based, row 0 at the smallest y."
+            required: [i0, j0, i1, j1]
+            properties:
+              i0: { type: integer, minimum: 0 }
+              j0: { type: integer, minimum: 0 }
+              i1: { type: integer, minimum: 0 }
+              j1: { type: integer, minimum: 0 }
+          ratio: { type: integer, minimum: 2, description: Fine cells per base cell along x and along y. }
+          x0_m: { type: number, description: "Outer edge of its first fine column (m): ratio × i0 × dx_m." }
+          y0_m: { type: number, description: "Outer edge of its first fine row (m): −width/2 + ratio × j0 × dy_m." }
+          x1_m: { type: number, description: Outer edge of its last fine column (m). }
+          y1_m: { type: number, description: Outer edge of its last fine row (m). }
+          cells:
+            type: array
+            description: "Its fine cells, [columns, rows] = [ratio × (i1 − i0), ratio × (j1 − j0)]."
+            items: { type: integer, minimum: 1 }
+            minItems: 2
+            maxItems: 2
+          dx_m: { type: number, description: "Fine cell size along x (m): the finest download's first X-Grid-Spacing value." }
+          dy_m: { type: number, description: "Fine cell size along y (m)." }
     SnapshotList:
       type: object
-      required: [jobID, snapshots, links]
+      required: [jobID, snapshots, patches, links]
       properties:
         jobID: { type: string, format: uuid }
+        patches: { $ref: "#/components/schemas/FieldPatches" }
         snapshots:
           type: array
           items:
