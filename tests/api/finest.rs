@@ -107,7 +107,8 @@ async fn finest_grid_downloads_of_a_refined_run() {
     );
     assert_eq!(p["ratio"], 2);
     assert_eq!(p["cells"], json!([2 * (r.i1 - r.i0), 2 * (r.j1 - r.j0)]));
-    let (dx, dy) = (0.6 / 96.0, 0.2 / 32.0);
+    // The decimal quotients 0.6 m / 96 and 0.2 m / 32, as every header states cell sizes.
+    let (dx, dy) = (0.00625, 0.00625);
     let near = |v: &Value, e: f64| (v.as_f64().unwrap() - e).abs() < 1e-12;
     assert!(near(&p["dx_m"], dx) && near(&p["dy_m"], dy), "{p}");
     assert!(near(&p["x0_m"], 2.0 * r.i0 as f64 * dx), "{p}");
