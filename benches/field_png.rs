@@ -51,6 +51,7 @@ fn encoders(c: &mut Criterion) {
         title: "thickness h, final deposit, t = 20.00 s",
         grain_free_note: "grain-free: h < 0.35 mm (one grain)",
         plot_px: plot_size(&grid, CellSize::Auto).unwrap(),
+        patches: &[],
     };
     let bytes = figure.render_png(&[]).unwrap();
     eprintln!("figure PNG: {} bytes", bytes.len());
