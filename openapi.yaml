@@ -2159,7 +2159,7 @@ components:
       properties:
         inflow: { $ref: "#/components/schemas/InflowState" }
         patches:
-          description: Where the refinement patches of the deposit and peak fields lie (`grid=finest`); empty for a uniform run. Absent where the result is not the job's own document (an OGC value without links).
+          description: Where the refinement patches of the deposit and peak fields lie (`grid=finest`); empty for a uniform run.
           allOf:
             - $ref: "#/components/schemas/FieldPatches"
         steady:
