@@ -2035,9 +2035,10 @@ components:
             is conserved to round-off and a static layer across an edge stays at rest. The
             steady, deposit and time-series diagnostics are read on the finest grid, and
             each obstacle's loads (force, peak force, run-up) on the patch that holds it with
-            2 base cells to spare (else on the base grid). Snapshots, field and peak-field
-            downloads and pictures are still on the base grid, whose cells under a patch
-            hold the average of their fine cells. "none": the uniform grid of
+            2 base cells to spare (else on the base grid). Field and peak-field downloads
+            and pictures give the base grid (whose cells under a patch hold the average of
+            their fine cells) or, with `grid=finest`, the uniform finest grid; the results and
+            the snapshot list name each patch with its coordinates (`patches`). "none": the uniform grid of
             domain.cells_x × domain.cells_y (a stored scenario without this member ran on it).
           oneOf:
             - type: string

@@ -1,7 +1,8 @@
 //! `chuteflow run SCENARIO.json --out DIR`: one scenario to completion, with a progress line
 //! on stderr, writing `result.json`, `timeseries.csv`, every snapshot field and the final
-//! deposit as `.npy` (little-endian f32, C order, shape [cells_y, cells_x]) and PNG pictures,
-//! and the peak fields as `peak_*.npy`.
+//! deposit as `.npy` (little-endian f32, C order, shape [cells_y, cells_x]) and PNG pictures
+//! (a refined run's deposit also on the uniform finest grid, `deposit_finest_*`), and the peak
+//! fields as `peak_*.npy`.
 
 use std::io::{IsTerminal, Write};
 use std::ops::ControlFlow;
@@ -77,6 +78,11 @@ fn solve<R: Real>(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
     bar.finish(&run.progress());
     let result = result_with_convergence(&run, threads, level, &mut bar)?;
     write_fields(&args.output.out, "deposit_", &run.fields(), grain)?;
+    // A refined run's deposit also on the uniform finest grid (the patches' fine cells, each
+    // base cell elsewhere repeated), which its diagnostics read.
+    if let Some(finest) = run.solver().finest_fields() {
+        write_fields(&args.output.out, "deposit_finest_", &finest, grain)?;
+    }
     write_peaks(&args.output.out, &run.peaks(), run.solver().config())?;
     std::fs::write(
         args.output.out.join("result.json"),
