@@ -694,8 +694,12 @@ paths:
         One row per member: index, job id, status, the varied values (columns named by their
         pointers), the steady and deposit metrics beside the paper's predictions (7.16),
         (7.23), (8.8) and the simulated/theory ratios, the (7.23) length in cells
-        (`dead_zone_cells`), the wall time, `warnings` (the codes of the member's warnings,
-        space-separated; docs/warnings.md) and `reused`. JSON (columns + rows),
+        (`dead_zone_cells`), the wall time, when some member ran with
+        numerics.convergence_levels 2 or 3 the grid convergence indices `gci_dead_zone_length`,
+        `gci_vacuum_length`, `gci_stagnation_thickness`, `gci_deposit_far_field_thickness`,
+        `gci_force_x`, `gci_peak_force`, `gci_run_up` (fractions, 0.05 = 5 %; the first
+        obstacle's loads; empty for members without levels), `warnings` (the codes of the
+        member's warnings, space-separated; docs/warnings.md) and `reused`. JSON (columns + rows),
         CSV (`Accept: text/csv`) or an XLSX workbook (`Accept:
         application/vnd.openxmlformats-officedocument.spreadsheetml.sheet`): the same cells,
         numbers as numbers, headers with names and units, and a `provenance` sheet (version,
@@ -2227,9 +2231,10 @@ components:
       type: object
       description: >-
         The grid-convergence estimate (absent with numerics.convergence_levels 1): the
-        scenario also solved on grids coarser by 2 (and 4), and for four results their value
-        on each grid, the observed order, the Richardson-extrapolated value and Roache's grid
-        convergence index (GCI) of the fine value (Celik et al. 2008, J. Fluids Eng. 130).
+        scenario also solved on grids coarser by 2 (and 4), and for four results and each
+        obstacle's steady and peak force and run-up their value on each grid, the observed
+        order, the Richardson-extrapolated value and Roache's grid convergence index (GCI) of
+        the fine value (Celik et al. 2008, J. Fluids Eng. 130).
       required: [refinement_ratio, levels, metrics]
       properties:
         refinement_ratio: { type: number, enum: [2], description: "Cell-size ratio of successive grids." }
@@ -2256,6 +2261,32 @@ components:
             vacuum_length_m: { $ref: "#/components/schemas/MetricConvergence" }
             stagnation_thickness_m: { $ref: "#/components/schemas/MetricConvergence" }
             far_field_thickness_m: { $ref: "#/components/schemas/MetricConvergence" }
+        obstacles:
+          type: array
+          description: >-
+            One entry per obstacle, scenario order: its loads and run-up with the same
+            procedure. Absent in results stored before the loads had an uncertainty.
+          items: { $ref: "#/components/schemas/ObstacleConvergence" }
+    ObstacleConvergence:
+      type: object
+      description: >-
+        One obstacle's loads and run-up on every grid (named as in its loads entry); a run-up
+        the flow did not reach on some grid is status missing.
+      required: [index, force_x_n, force_magnitude_n, peak_force_x_n, max_run_up_m]
+      properties:
+        index: { type: integer, description: "The obstacle's index in the scenario." }
+        force_x_n:
+          description: The steady downslope force (N).
+          allOf: [{ $ref: "#/components/schemas/MetricConvergence" }]
+        force_magnitude_n:
+          description: The steady force's magnitude |(force_x_n, force_y_n)| (N).
+          allOf: [{ $ref: "#/components/schemas/MetricConvergence" }]
+        peak_force_x_n:
+          description: The largest downslope force over the run (N).
+          allOf: [{ $ref: "#/components/schemas/MetricConvergence" }]
+        max_run_up_m:
+          description: The largest thickness beside the obstacle's faces (m).
+          allOf: [{ $ref: "#/components/schemas/MetricConvergence" }]
     MetricConvergence:
       type: object
       description: >-

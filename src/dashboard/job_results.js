@@ -110,17 +110,30 @@ function loadsCard(loads) {
     el('table', { class: 'kv' }, el('thead', {}, head), el('tbody', {}, rows)));
 }
 
-/** The convergence group (numerics.convergence_levels 2 or 3): per quantity its value on each
- * grid (finest first), the observed order, the Richardson-extrapolated value and the GCI. */
+/** The loads and run-up whose grid uncertainty the convergence group gives per obstacle. */
+const OBSTACLE_CONVERGENCE = [['force_x_n', 'F_x steady', 'N'], ['force_magnitude_n', '|F| steady', 'N'],
+  ['peak_force_x_n', 'peak F_x', 'N'], ['max_run_up_m', 'max run-up', 'm']];
+
+/** The convergence group (numerics.convergence_levels 2 or 3): per quantity (the four
+ * metrics, then each obstacle's loads and run-up) its value on each grid (finest first), the
+ * observed order, the Richardson-extrapolated value and the GCI. */
 function convergenceCard(conv) {
   const levels = conv.levels || [];
   const head = el('tr', {}, el('th', { text: 'quantity' }),
     ...levels.map((l) => el('th', { class: 'num', text: `${l.cells_x} × ${l.cells_y}` })),
     ...['order', 'extrapolated', 'GCI', 'status'].map((h) => el('th', { text: h })));
-  const rows = Object.entries(conv.metrics).map(([key, m]) => {
+  const quantities = Object.entries(conv.metrics).map(([key, m]) => {
     const [name, unit] = keyAndUnit(key);
+    return [key, `${name} (${unit})`, m];
+  });
+  for (const o of conv.obstacles || []) {
+    for (const [key, name, unit] of OBSTACLE_CONVERGENCE) {
+      if (o[key]) quantities.push([`loads.${o.index}.${key}`, `obstacle ${o.index}: ${name} (${unit})`, o[key]]);
+    }
+  }
+  const rows = quantities.map(([key, label, m]) => {
     const gci = Number.isFinite(m.gci_fine) ? `${(100 * m.gci_fine).toFixed(1)} %` : '—';
-    return el('tr', { 'data-key': key, title: m.reason || '' }, el('td', { text: `${name} (${unit})` }),
+    return el('tr', { 'data-key': key, title: m.reason || '' }, el('td', { text: label }),
       ...m.values.map((v) => el('td', { class: 'num', text: fmt(v) })),
       el('td', { class: 'num', text: fmt(m.order) }), el('td', { class: 'num', text: fmt(m.extrapolated) }),
       el('td', { class: 'num', 'data-value': m.gci_fine === null ? 'null' : String(m.gci_fine), text: gci }),

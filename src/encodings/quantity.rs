@@ -12,7 +12,7 @@ pub struct Quantity {
 
 /// The study table's columns: (column, label, short name, units). Parameters (JSON
 /// pointers) are named by their last token through [`PARAMETERS`].
-const COLUMNS: [(&str, &str, &str, &str); 31] = [
+const COLUMNS: [(&str, &str, &str, &str); 38] = [
     ("index", "member", "#", ""),
     ("jobID", "job", "job", ""),
     ("status", "status", "status", ""),
@@ -135,6 +135,49 @@ const COLUMNS: [(&str, &str, &str, &str); 31] = [
         "deposit_drained_ratio",
         "deposit far-field thickness / drained theory",
         "deposit / theory",
+        "",
+    ),
+    // Grid convergence indices: fractions (0.05 = 5 %), no units.
+    (
+        "gci_dead_zone_length",
+        "grid convergence index of L",
+        "GCI L",
+        "",
+    ),
+    (
+        "gci_vacuum_length",
+        "grid convergence index of x_v",
+        "GCI x_v",
+        "",
+    ),
+    (
+        "gci_stagnation_thickness",
+        "grid convergence index of h_s",
+        "GCI h_s",
+        "",
+    ),
+    (
+        "gci_deposit_far_field_thickness",
+        "grid convergence index of the deposit far-field thickness",
+        "GCI deposit h",
+        "",
+    ),
+    (
+        "gci_force_x",
+        "grid convergence index of F_x",
+        "GCI F_x",
+        "",
+    ),
+    (
+        "gci_peak_force",
+        "grid convergence index of the peak F_x",
+        "GCI peak F_x",
+        "",
+    ),
+    (
+        "gci_run_up",
+        "grid convergence index of the run-up",
+        "GCI run-up",
         "",
     ),
     ("warnings", "warnings", "warnings", ""),

@@ -79,6 +79,34 @@ pub struct ConvergenceMetrics {
     pub far_field_thickness_m: MetricConvergence,
 }
 
+/// What one obstacle carries and how high the flow runs up it, named as in its `loads`
+/// entry: the barrier's design loads, with the same procedure as [`ConvergenceMetrics`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleConvergence {
+    /// The obstacle's index in the scenario (that of its `loads` entry).
+    pub index: usize,
+    /// `loads[k].force_x_n`: the steady downslope force (N).
+    pub force_x_n: MetricConvergence,
+    /// The steady force's magnitude |(force_x_n, force_y_n)| (N).
+    pub force_magnitude_n: MetricConvergence,
+    /// `loads[k].peak_force_x_n`: the largest downslope force over the run (N).
+    pub peak_force_x_n: MetricConvergence,
+    /// `loads[k].max_run_up_m`: the largest thickness beside the obstacle's faces (m).
+    pub max_run_up_m: MetricConvergence,
+}
+
+impl ObstacleConvergence {
+    /// The quantities with their member names, in field order.
+    pub fn quantities(&self) -> [(&'static str, &MetricConvergence); 4] {
+        [
+            ("force_x_n", &self.force_x_n),
+            ("force_magnitude_n", &self.force_magnitude_n),
+            ("peak_force_x_n", &self.peak_force_x_n),
+            ("max_run_up_m", &self.max_run_up_m),
+        ]
+    }
+}
+
 /// The `convergence` result group.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Convergence {
@@ -87,6 +115,31 @@ pub struct Convergence {
     /// The grids, finest (the scenario's own) first.
     pub levels: Vec<LevelResult>,
     pub metrics: ConvergenceMetrics,
+    /// One entry per obstacle, scenario order (empty in results stored before the loads had
+    /// an uncertainty, and without obstacles).
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleConvergence>,
+}
+
+impl Convergence {
+    /// Every assessed quantity by its result name, the four metrics first
+    /// (`steady.dead_zone_length_m`, …, `deposit.far_field_thickness_m`), then each
+    /// obstacle's (`loads.k.force_x_n`, …): the names the `high_gci` warning gives.
+    pub fn named(&self) -> Vec<(String, &MetricConvergence)> {
+        let m = &self.metrics;
+        let metrics = [
+            ("steady.dead_zone_length_m", &m.dead_zone_length_m),
+            ("steady.vacuum_length_m", &m.vacuum_length_m),
+            ("steady.stagnation_thickness_m", &m.stagnation_thickness_m),
+            ("deposit.far_field_thickness_m", &m.far_field_thickness_m),
+        ]
+        .map(|(name, c)| (name.to_string(), c));
+        let obstacles = self.obstacles.iter().flat_map(|o| {
+            o.quantities()
+                .map(|(name, c)| (format!("loads.{}.{name}", o.index), c))
+        });
+        metrics.into_iter().chain(obstacles).collect()
+    }
 }
 
 /// The `convergence` entry of one quantity.

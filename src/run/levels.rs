@@ -11,9 +11,10 @@
 use std::ops::ControlFlow;
 
 use super::convergence::{
-    Convergence, ConvergenceMetrics, LevelResult, MetricConvergence, REFINEMENT_RATIO,
+    Convergence, ConvergenceMetrics, LevelResult, MetricConvergence, ObstacleConvergence,
+    REFINEMENT_RATIO,
 };
-use super::report::{Progress, RunResult};
+use super::report::{LoadResult, Progress, RunResult};
 use super::stepper::{Advance, Run};
 use crate::scenario::Scenario;
 use crate::solver::{CpuLevel, CpuLevelError, SolverError};
@@ -27,6 +28,30 @@ fn quantities(r: &RunResult) -> [Option<f64>; 4] {
         steady.and_then(|s| s.stagnation_thickness_m),
         r.deposit.far_field_thickness_m,
     ]
+}
+
+/// Each obstacle's loads and run-up assessed over the grids (issue 29: the design loads get an
+/// uncertainty like the flow's lengths): `loads` holds every grid's `loads` entries, finest
+/// first. An obstacle absent on a grid, or a run-up the flow never reached there, is a
+/// missing value (status `missing`).
+pub fn obstacle_convergence(loads: &[&[LoadResult]]) -> Vec<ObstacleConvergence> {
+    let obstacles = loads.iter().map(|l| l.len()).max().unwrap_or(0);
+    (0..obstacles)
+        .map(|k| {
+            let assess = |of: fn(&LoadResult) -> Option<f64>| {
+                let values: Vec<Option<f64>> =
+                    loads.iter().map(|l| l.get(k).and_then(of)).collect();
+                MetricConvergence::assess(&values)
+            };
+            ObstacleConvergence {
+                index: loads[0].get(k).map_or(k, |l| l.index),
+                force_x_n: assess(|l| Some(l.force_x_n)),
+                force_magnitude_n: assess(|l| Some(l.force_x_n.hypot(l.force_y_n))),
+                peak_force_x_n: assess(|l| Some(l.peak_force_x_n)),
+                max_run_up_m: assess(|l| l.max_run_up_m),
+            }
+        })
+        .collect()
 }
 
 impl Convergence {
@@ -49,6 +74,7 @@ impl Convergence {
             })
             .collect();
         let per_grid: Vec<[Option<f64>; 4]> = results.iter().map(|r| quantities(r)).collect();
+        let loads: Vec<&[LoadResult]> = results.iter().map(|r| &r.loads[..]).collect();
         let metric = |q: usize| {
             let values: Vec<Option<f64>> = per_grid.iter().map(|v| v[q]).collect();
             MetricConvergence::assess(&values)
@@ -62,6 +88,7 @@ impl Convergence {
                 stagnation_thickness_m: metric(2),
                 far_field_thickness_m: metric(3),
             },
+            obstacles: obstacle_convergence(&loads),
         }
     }
 }
@@ -130,19 +157,10 @@ pub fn attach_convergence(
     let coarse = run_coarse(scenario, threads, cpu_level, tick)?;
     let all: Vec<&RunResult> = std::iter::once(&*fine).chain(&coarse).collect();
     let convergence = Convergence::of(scenario, &all);
-    let m = &convergence.metrics;
-    fine.warnings.extend(crate::scenario::warnings::of_gci([
-        ("steady.dead_zone_length_m", m.dead_zone_length_m.gci_fine),
-        ("steady.vacuum_length_m", m.vacuum_length_m.gci_fine),
-        (
-            "steady.stagnation_thickness_m",
-            m.stagnation_thickness_m.gci_fine,
-        ),
-        (
-            "deposit.far_field_thickness_m",
-            m.far_field_thickness_m.gci_fine,
-        ),
-    ]));
+    let named = convergence.named();
+    let gcis = named.iter().map(|(name, c)| (name.as_str(), c.gci_fine));
+    fine.warnings
+        .extend(crate::scenario::warnings::of_gci(gcis));
     fine.convergence = Some(convergence);
     Ok(())
 }
@@ -170,67 +188,4 @@ pub fn overall_progress(shares: &[f64], level: usize, p: Progress) -> Progress {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::scenario::parse_scenario;
-
-    /// A server restart while the coarse grids run resumes the finished fine run from its
-    /// checkpoint and runs them again: the group comes out the same.
-    #[test]
-    fn a_resumed_finished_run_gives_the_same_group() {
-        let s = parse_scenario(&serde_json::json!({
-            "domain": { "length_m": 0.6, "width_m": 0.2, "cells_x": 64, "cells_y": 32 },
-            "obstacles": [{ "type": "rectangle", "front_x_m": 0.2, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08 }],
-            "schedule": { "end_time_s": 0.6, "drain_start_s": 0.4, "snapshot_interval_s": 0.3 },
-            "numerics": { "max_time_step_s": null, "convergence_levels": 3 }
-        }))
-        .unwrap();
-        let mut run = Run::new(&s, 1).unwrap();
-        while !matches!(run.advance().unwrap(), Advance::Finished) {}
-        let group = |run: &Run| {
-            let mut result = run.finish();
-            let go = |_, _: &Progress| ControlFlow::Continue(());
-            attach_convergence(&s, &mut result, 1, CpuLevel::Generic, go).unwrap();
-            let mut group = result.convergence.expect("three levels: a group");
-            group.levels.iter_mut().for_each(|l| l.wall_time_s = 0.0);
-            group
-        };
-        let first = group(&run);
-        let resumed = Run::resume(&s, 1, &run.checkpoint()).unwrap();
-        assert_eq!(group(&resumed), first);
-        assert_eq!(first.levels.len(), 3);
-        assert_eq!((first.levels[2].cells_x, first.levels[2].cells_y), (16, 8));
-        let stop = |_, _: &Progress| ControlFlow::Break(());
-        let mut result = run.finish();
-        let stopped = attach_convergence(&s, &mut result, 1, CpuLevel::Generic, stop);
-        assert!(matches!(stopped, Err(LevelError::Stopped)) && result.convergence.is_none());
-    }
-
-    fn progress(percent: f64, eta_s: Option<f64>) -> Progress {
-        Progress {
-            time_s: 0.0,
-            end_time_s: 1.0,
-            step: 0,
-            percent,
-            cell_steps_per_s: 1.0,
-            eta_s,
-            cell_steps: 0,
-        }
-    }
-
-    #[test]
-    fn overall_progress_weighs_each_grid_by_its_share() {
-        let shares = [0.8, 0.15, 0.05];
-        let p = overall_progress(&shares, 0, progress(50.0, Some(10.0)));
-        assert!((p.percent - 40.0).abs() < 1e-12);
-        // 0.4 of the fine share is left in 10 s; 0.6 of all work is left: 15 s.
-        assert!((p.eta_s.unwrap() - 15.0).abs() < 1e-9, "{p:?}");
-        let p = overall_progress(&shares, 2, progress(100.0, Some(0.0)));
-        assert!(
-            (p.percent - 100.0).abs() < 1e-9 && p.eta_s.is_none(),
-            "{p:?}"
-        );
-        let alone = progress(30.0, Some(3.0));
-        assert_eq!(overall_progress(&[1.0], 0, alone), alone);
-    }
-}
+mod tests;

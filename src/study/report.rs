@@ -167,6 +167,63 @@ const RATIOS: [(&str, &str, &str); 5] = [
     ),
 ];
 
+/// The grid convergence index columns, present when a member ran with
+/// `numerics.convergence_levels` 2 or 3: each the `gci_fine` of a quantity of the `convergence`
+/// group (the first obstacle's loads, like the load columns). A relative uncertainty as a
+/// fraction (0.05 = 5 %), like `mass_balance_relative_error`: the table's one rule for
+/// relative numbers.
+const GCI_COLUMNS: [Metric; 7] = [
+    m(
+        "gci_dead_zone_length",
+        &["convergence", "metrics", "dead_zone_length_m", "gci_fine"],
+    ),
+    m(
+        "gci_vacuum_length",
+        &["convergence", "metrics", "vacuum_length_m", "gci_fine"],
+    ),
+    m(
+        "gci_stagnation_thickness",
+        &[
+            "convergence",
+            "metrics",
+            "stagnation_thickness_m",
+            "gci_fine",
+        ],
+    ),
+    m(
+        "gci_deposit_far_field_thickness",
+        &[
+            "convergence",
+            "metrics",
+            "far_field_thickness_m",
+            "gci_fine",
+        ],
+    ),
+    m(
+        "gci_force_x",
+        &["convergence", "obstacles", "0", "force_x_n", "gci_fine"],
+    ),
+    m(
+        "gci_peak_force",
+        &[
+            "convergence",
+            "obstacles",
+            "0",
+            "peak_force_x_n",
+            "gci_fine",
+        ],
+    ),
+    m(
+        "gci_run_up",
+        &["convergence", "obstacles", "0", "max_run_up_m", "gci_fine"],
+    ),
+];
+
+/// The GCI column names, in table order.
+pub fn gci_columns() -> impl Iterator<Item = &'static str> {
+    GCI_COLUMNS.iter().map(|m| m.column)
+}
+
 /// The metric and ratio column names.
 pub fn metric_columns() -> impl Iterator<Item = &'static str> {
     METRICS
@@ -231,11 +288,17 @@ pub struct MemberResult<'a> {
     pub reused: bool,
 }
 
-/// The results table of a study with `parameters` varied: a row per member, in order.
+/// The results table of a study with `parameters` varied: a row per member, in order; the
+/// [`GCI_COLUMNS`] when some member has a `convergence` group (empty in the others' rows).
 pub fn results_table(parameters: &[String], members: &[MemberResult]) -> Table {
+    let with_levels = members
+        .iter()
+        .any(|m| m.result.is_some_and(|r| r["convergence"].is_object()));
+    let gci = if with_levels { &GCI_COLUMNS[..] } else { &[] };
     let mut columns: Vec<String> = ["index", "jobID", "status"].map(String::from).to_vec();
     columns.extend(parameters.iter().cloned());
     columns.extend(metric_columns().map(String::from));
+    columns.extend(gci.iter().map(|m| m.column.to_string()));
     columns.push("warnings".into());
     columns.push("reused".into());
     let mut table = Table::new(columns);
@@ -263,7 +326,16 @@ pub fn results_table(parameters: &[String], members: &[MemberResult]) -> Table {
                 _ => None,
             })
             .collect();
-        row.extend(metrics.into_iter().chain(ratios).map(Cell::from));
+        let gcis = gci
+            .iter()
+            .map(|m| member.result.and_then(|r| number_at(r, m.path)));
+        row.extend(
+            metrics
+                .into_iter()
+                .chain(ratios)
+                .chain(gcis)
+                .map(Cell::from),
+        );
         row.push(warning_codes(member.result));
         row.push(Cell::Text(member.reused.to_string()));
         table.push(row);
@@ -321,61 +393,4 @@ pub fn table_json(table: &Table) -> Value {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use serde_json::json;
-
-    #[test]
-    fn status_from_counts() {
-        let c = |s: &[&str]| Counts::of(s.iter().copied());
-        assert_eq!(
-            c(&["accepted", "accepted"]).status(false),
-            StudyStatus::Accepted
-        );
-        assert_eq!(
-            c(&["successful", "accepted"]).status(false),
-            StudyStatus::Running
-        );
-        assert_eq!(
-            c(&["successful", "successful"]).status(false),
-            StudyStatus::Successful
-        );
-        assert_eq!(
-            c(&["successful", "failed"]).status(false),
-            StudyStatus::Failed
-        );
-        assert_eq!(c(&["successful"]).status(true), StudyStatus::Dismissed);
-    }
-
-    #[test]
-    fn rows_carry_values_metrics_and_ratios() {
-        let result = json!({
-            "warnings": [{"code": "thin_inflow"}, {"code": "not_steady"}],
-            "steady": {"dead_zone_length_m": 0.2, "vacuum_length_m": null},
-            "theory": {"dead_zone_length_m": 0.25, "vacuum_length_m": 0.3},
-        });
-        let values = json!({"/slope_deg": 34.0});
-        let t = results_table(
-            &["/slope_deg".into()],
-            &[MemberResult {
-                index: 0,
-                job_id: "j",
-                status: "successful",
-                values: &values,
-                result: Some(&result),
-                reused: false,
-            }],
-        );
-        let col = |name: &str| t.columns.iter().position(|c| c == name).unwrap();
-        let row = &t.rows[0];
-        assert_eq!(row[col("/slope_deg")], Cell::Number(34.0));
-        assert_eq!(row[col("dead_zone_length_m")], Cell::Number(0.2));
-        assert_eq!(row[col("dead_zone_ratio")], Cell::Number(0.2 / 0.25));
-        assert_eq!(row[col("vacuum_ratio")], Cell::Empty);
-        assert_eq!(
-            row[col("warnings")],
-            Cell::Text("thin_inflow not_steady".into())
-        );
-        assert_eq!(row.len(), t.columns.len());
-    }
-}
+mod tests;

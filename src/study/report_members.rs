@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 use serde_json::Value;
 
 use super::report_input::{ReportInput, esc, member_title, scenario_hash, value_text};
+use crate::encodings::Quantity;
 
 pub(super) fn members(h: &mut String, r: &ReportInput) {
     h.push_str("<h2 class=\"page\">Members: warnings and grid convergence</h2>\n");
@@ -38,28 +39,56 @@ pub(super) fn members(h: &mut String, r: &ReportInput) {
             }
             h.push_str("</ul>");
         }
-        match m.result.as_ref().map(|r| &r["convergence"]["metrics"]) {
-            Some(Value::Object(metrics)) => {
-                h.push_str("<table><thead><tr><th class=\"text\">quantity</th><th>values, finest first (m)</th><th>order</th><th>extrapolated (m)</th><th>GCI fine</th><th class=\"text\">status</th></tr></thead><tbody>");
-                for (name, c) in metrics {
-                    let vals: Vec<String> = c["values"].as_array().into_iter().flatten().map(value_text).collect();
-                    let gci = c["gci_fine"].as_f64().map_or("—".into(), |g| format!("{:.1} %", 100.0 * g));
-                    let _ = write!(
-                        h,
-                        "<tr><td class=\"text\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{gci}</td><td class=\"text\">{}</td></tr>",
-                        esc(name),
-                        esc(&vals.join(", ")),
-                        value_text(&c["order"]),
-                        value_text(&c["extrapolated"]),
-                        esc(c["status"].as_str().unwrap_or(""))
-                    );
-                }
-                h.push_str("</tbody></table>");
-            }
+        match m.result.as_ref().map(|r| &r["convergence"]) {
+            Some(c @ Value::Object(_)) => convergence_table(h, c),
             _ => h.push_str("<p class=\"muted\">No grid-convergence estimate (numerics.convergence_levels 1).</p>"),
         }
         h.push_str("</div>\n");
     }
+}
+
+/// A member's `convergence` group as a table: the four metrics, then each obstacle's loads
+/// and run-up (`obstacles`, absent in results stored before them), one row per quantity
+/// with its name and units from the table of quantities.
+fn convergence_table(h: &mut String, group: &Value) {
+    let metrics = group["metrics"].as_object().into_iter().flatten();
+    let mut rows: Vec<(String, &Value)> = metrics
+        .map(|(key, c)| (Quantity::of_column(key).heading(), c))
+        .collect();
+    for o in group["obstacles"].as_array().into_iter().flatten() {
+        let index = o["index"].as_u64().unwrap_or(0);
+        for (key, c) in o
+            .as_object()
+            .into_iter()
+            .flatten()
+            .filter(|(_, c)| c.is_object())
+        {
+            let name = format!("obstacle {index}: {}", Quantity::of_column(key).heading());
+            rows.push((name, c));
+        }
+    }
+    h.push_str("<table><thead><tr><th class=\"text\">quantity</th><th>values, finest first</th><th>order</th><th>extrapolated</th><th>GCI fine</th><th class=\"text\">status</th></tr></thead><tbody>");
+    for (name, c) in rows {
+        let vals: Vec<String> = c["values"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(value_text)
+            .collect();
+        let gci = c["gci_fine"]
+            .as_f64()
+            .map_or("—".into(), |g| format!("{:.1} %", 100.0 * g));
+        let _ = write!(
+            h,
+            "<tr><td class=\"text\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{gci}</td><td class=\"text\">{}</td></tr>",
+            esc(&name),
+            esc(&vals.join(", ")),
+            value_text(&c["order"]),
+            value_text(&c["extrapolated"]),
+            esc(c["status"].as_str().unwrap_or(""))
+        );
+    }
+    h.push_str("</tbody></table>");
 }
 
 pub(super) fn theory(h: &mut String) {

@@ -1,8 +1,9 @@
 //! Grid convergence through the API (issue 13): `numerics.convergence_levels` 2 and 3 run
 //! the scenario on grids coarser by 2 and 4 and report the `convergence` group; its values
 //! on the coarse grids are those of separate jobs on those grids, its fine values the job's
-//! own `steady`/`deposit` values; bad levels and grids that do not nest are 422 with their
-//! pointers; the cost estimate grows by the coarse grids' share.
+//! own `steady`/`deposit` values, and each obstacle's loads and run-up likewise (issue 29);
+//! bad levels and grids that do not nest are 422 with their pointers; the cost estimate
+//! grows by the coarse grids' share.
 
 use crate::common;
 
@@ -130,6 +131,74 @@ async fn three_levels_report_the_values_of_separate_coarse_jobs() {
             );
         }
         eprintln!("{metric}: {m}");
+    }
+    // Each obstacle's loads and run-up: the separate jobs' `loads` values on every grid,
+    // Roache's arithmetic on them, Fs = 3 and the formal order with two grids.
+    let obstacles = group["obstacles"].as_array().expect("obstacles");
+    assert_eq!(obstacles.len(), 1, "{group}");
+    let o = &obstacles[0];
+    assert_eq!(o["index"], 0);
+    for key in [
+        "force_x_n",
+        "force_magnitude_n",
+        "peak_force_x_n",
+        "max_run_up_m",
+    ] {
+        let m = &o[key];
+        let values = m["values"].as_array().expect("values");
+        assert_eq!(values.len(), 3, "{key}: {m}");
+        for k in 0..3 {
+            let load = &alone[k]["loads"][0];
+            if key == "force_magnitude_n" {
+                // From the parsed components: within a few ulps of the service's own
+                // hypot of the unrounded ones (JSON parsing need not round-trip the last bit).
+                let magnitude = num(&load["force_x_n"]).hypot(num(&load["force_y_n"]));
+                assert!(
+                    (num(&values[k]) - magnitude).abs() <= 1e-14 * magnitude,
+                    "grid {k}"
+                );
+            } else {
+                assert_eq!(values[k], load[key], "{key} on grid {k}");
+            }
+        }
+        assert_eq!(m["safety_factor"], 1.25, "{key}");
+        check_arithmetic(key, m);
+        let m2 = &two["convergence"]["obstacles"][0][key];
+        assert_eq!(m2["values"].as_array().unwrap()[..], values[..2], "{key}");
+        assert_eq!(m2["safety_factor"], 3.0, "{key}");
+        if values[..2].iter().all(Value::is_number) && values[0] != values[1] {
+            let f: Vec<f64> = values[..2].iter().map(num).collect();
+            assert_eq!(m2["status"], "assumed_order", "{key}: {m2}");
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1.0);
+            assert!(
+                close(num(&m2["extrapolated"]), f[0] + (f[0] - f[1]) / 3.0),
+                "{key}: {m2}"
+            );
+            let gci = 3.0 * ((f[0] - f[1]) / f[0]).abs() / 3.0;
+            assert!(close(num(&m2["gci_fine"]), gci), "{key}: {m2}");
+        }
+        eprintln!("obstacle 0 {key}: {m}");
+    }
+    // A GCI above 10 % is a high_gci warning naming the quantity and the obstacle.
+    for (result, levels) in [(&three, 3), (&two, 2)] {
+        let o = &result["convergence"]["obstacles"][0];
+        for key in [
+            "force_x_n",
+            "force_magnitude_n",
+            "peak_force_x_n",
+            "max_run_up_m",
+        ] {
+            let name = format!("loads.0.{key}");
+            let warned = result["warnings"].as_array().unwrap().iter().any(|w| {
+                w["code"] == "high_gci"
+                    && w["message"]
+                        .as_str()
+                        .unwrap()
+                        .contains(&format!("of {name} is"))
+            });
+            let high = o[key]["gci_fine"].as_f64().is_some_and(|g| g > 0.10);
+            assert_eq!(warned, high, "{levels} levels, {name}: {}", o[key]);
+        }
     }
     // The fine result itself is the single-grid job's.
     for (metric, group_name) in METRICS {

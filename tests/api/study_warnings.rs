@@ -197,5 +197,64 @@ async fn run_codes_reach_the_result_the_status_and_the_table() {
     for (row, codes) in table["rows"].as_array().unwrap().iter().zip(&per_member) {
         assert_eq!(row[col].as_str().unwrap(), codes.join(" "));
     }
+    // The member with levels brings the GCI columns: its gci_fine values, empty elsewhere.
+    let gci_columns = [
+        (
+            "gci_dead_zone_length",
+            "/convergence/metrics/dead_zone_length_m/gci_fine",
+        ),
+        (
+            "gci_vacuum_length",
+            "/convergence/metrics/vacuum_length_m/gci_fine",
+        ),
+        (
+            "gci_stagnation_thickness",
+            "/convergence/metrics/stagnation_thickness_m/gci_fine",
+        ),
+        (
+            "gci_deposit_far_field_thickness",
+            "/convergence/metrics/far_field_thickness_m/gci_fine",
+        ),
+        ("gci_force_x", "/convergence/obstacles/0/force_x_n/gci_fine"),
+        (
+            "gci_peak_force",
+            "/convergence/obstacles/0/peak_force_x_n/gci_fine",
+        ),
+        (
+            "gci_run_up",
+            "/convergence/obstacles/0/max_run_up_m/gci_fine",
+        ),
+    ];
+    let columns = table["columns"].as_array().unwrap();
+    let rows = table["rows"].as_array().unwrap();
+    let (_, with_levels) = app
+        .get_json(&format!(
+            "/jobs/{}/results/result",
+            done["members"][1]["jobID"].as_str().unwrap()
+        ))
+        .await;
+    for (name, pointer) in gci_columns {
+        let k = columns
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no {name}"));
+        let expected = with_levels
+            .pointer(pointer)
+            .unwrap_or_else(|| panic!("{pointer}"));
+        assert_eq!(&rows[1][k], expected, "{name}");
+        assert_eq!(
+            (&rows[0][k], &rows[2][k]),
+            (&Value::Null, &Value::Null),
+            "{name}"
+        );
+    }
+    assert!(rows[1][columns.iter().position(|c| c == "gci_force_x").unwrap()].is_number());
+    let csv = app
+        .get(&format!("/studies/{id}/results?f=csv"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert!(csv.lines().next().unwrap().contains("gci_run_up"), "{csv}");
     app.stop().await;
 }

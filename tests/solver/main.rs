@@ -17,6 +17,7 @@ mod material_bounds;
 mod peaks_window;
 mod precision;
 mod reference;
+mod refined_gci;
 mod refined_loads;
 mod refinement;
 mod skipping;
