@@ -70,6 +70,13 @@ async fn the_report_is_one_self_contained_page() {
         "nothing fetched"
     );
     assert!(html.contains("GCI fine"), "the convergence figures");
+    for row in [
+        "obstacle 0: force on obstacle F_x (N)",
+        "obstacle 0: peak force on obstacle F_x (N)",
+        "obstacle 0: largest run-up on the obstacle (m)",
+    ] {
+        assert!(html.contains(row), "the loads' convergence: {row}");
+    }
     assert!(
         html.contains("under_resolved_dead_zone"),
         "the members' warnings"
