@@ -2041,6 +2041,8 @@ components:
             the `convergence` result group. cells_x and cells_y must then be multiples of 2
             (4) with at least 4 cells on the coarsest grid, and the obstacles must be seen
             on it. The coarse runs are added to the cost estimate and the job-time limit.
+            The group covers the steady and deposit lengths and each obstacle's steady and
+            peak force and run-up; a study's table then has the gci_* columns.
     InflowState:
       type: object
       required: [thickness_m, velocity_m_s, froude]

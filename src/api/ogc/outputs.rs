@@ -12,7 +12,7 @@ use crate::api::negotiate::{FIELD_TYPES, JSON, field_format};
 #[serde(rename_all = "lowercase")]
 pub enum Output {
     /// The result groups (inflow, steady, deposit, theory, mass_balance, loads, run, storage,
-    /// and convergence with `numerics.convergence_levels` > 1).
+    /// and convergence with `numerics.convergence_levels` > 1, per obstacle its loads too).
     Result,
     /// The final deposit thickness h.
     Deposit,
