@@ -10,8 +10,8 @@ runs in f64, with the CFL number moved by 1e-3 and with the precursor twice as t
   python3 scripts/default_study.py report DIR
 
 `run` skips runs whose result.json exists (resumable); `--only` runs the named variants
-(`default`, `kt_refined`, `uniform_kt`, `f64`, `cfl_up`, `cfl_down`, `precursor`) of both
-cases. Interleave the timed pairs in one sitting: the machine's speed drifts.
+(`default`, `kt_refined`, `uniform_kt`, `f64`, `cfl_up`, `cfl_down`, `precursor`, and
+`kt_f64`, `kt_cfl_up`, `kt_precursor`) of both cases. Interleave the timed pairs in one sitting: the machine's speed drifts.
 """
 import argparse
 import json
@@ -41,6 +41,12 @@ VARIANTS = {
     "cfl_up": ({"cfl": 0.251}, (600, 180), "f32"),
     "cfl_down": ({"cfl": 0.249}, (600, 180), "f32"),
     "precursor": ({"precursor_thickness_m": 2e-4}, (600, 180), "f32"),
+    # The same perturbations of Kurganov-Tadmor on the refined grid: is a sensitivity the
+    # flux's or the material's (the static pile is what the impact left)?
+    "kt_f64": ({"flux": "kurganov_tadmor"}, (600, 180), "f64"),
+    "kt_cfl_up": ({"flux": "kurganov_tadmor", "cfl": 0.251}, (600, 180), "f32"),
+    "kt_precursor": ({"flux": "kurganov_tadmor", "precursor_thickness_m": 2e-4}, (600, 180),
+                     "f32"),
 }
 # Reported readings: (group, key, label, scale to the unit shown, a length read in cells).
 READINGS = [
@@ -102,11 +108,13 @@ def report(args):
         results = {}
         for v in VARIANTS:
             p = Path(args.dir) / f"{case}_{v}" / "result.json"
-            if p.exists():
-                results[v] = json.loads(p.read_text())
+            if p.exists() and "run" in (r := json.loads(p.read_text())):
+                results[v] = r
         if not results:
             continue
         print(f"\n### {case}\n")
+        print("Each perturbation against its unperturbed run (`kt_*` against `kt_refined`); "
+              "`kt_refined` against `default`.\n")
         print("| reading | " + " | ".join(results) + " |")
         print("|---" * (len(results) + 1) + "|")
         base = results.get("default")
@@ -118,8 +126,9 @@ def report(args):
                     row.append("—")
                     continue
                 text = f"{x * scale:.4g}"
-                b = base and reading(base, group, key)
-                if v != "default" and b:
+                ref = "kt_refined" if v.startswith("kt_") and v != "kt_refined" else "default"
+                b = ref in results and reading(results[ref], group, key)
+                if v != ref and b:
                     dx = 2.0 / 1200  # the finest cell of the default (600 x 180, refined by 2)
                     text += (f" ({(x - b) / dx:+.1f} cells)" if cells
                              else f" ({100 * (x / b - 1):+.2f} %)")

@@ -99,7 +99,11 @@ impl Scenario {
     /// run's cost and throughput count).
     pub fn cell_updates_per_step(&self) -> usize {
         let fine = self.refinement_patches();
-        self.cells() + fine.iter().map(CellRect::fine_updates_per_base_step).sum::<usize>()
+        self.cells()
+            + fine
+                .iter()
+                .map(CellRect::fine_updates_per_base_step)
+                .sum::<usize>()
     }
 
     /// The refinement patches of this scenario's base grid (empty for `"none"`).
@@ -167,7 +171,10 @@ mod tests {
         assert_eq!(stored, uniform);
         let back: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(
-            crate::scenario::parse_scenario(&back).unwrap().numerics.refinement,
+            crate::scenario::parse_scenario(&back)
+                .unwrap()
+                .numerics
+                .refinement,
             RefinementSpec::Obstacles(RefinementSettings::default()),
             "a submission without the member takes the default"
         );

@@ -302,7 +302,11 @@ impl<R: Real> Solver<R> {
     /// cells twice (two sub-steps); the uniform grid's cells.
     pub fn cell_updates_per_step(&self) -> usize {
         let fine = self.refinement_patches();
-        self.cells() + fine.iter().map(CellRect::fine_updates_per_base_step).sum::<usize>()
+        self.cells()
+            + fine
+                .iter()
+                .map(CellRect::fine_updates_per_base_step)
+                .sum::<usize>()
     }
 
     /// Fields of the current state (f32, row-major [cells_y][cells_x]).

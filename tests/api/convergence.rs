@@ -279,17 +279,26 @@ async fn bad_levels_and_grids_that_do_not_nest_are_422_with_their_pointers() {
 async fn the_cost_estimate_grows_by_the_coarse_levels() {
     let (_dir, db) = temp_db();
     let app = spawn(config(&db)).await;
-    let one = dry_run(&app, &scenario(64, 32, 1)).await["cost"].clone();
+    // On the uniform grid: refinement patches snap to each grid's cells and its nesting
+    // margin, so refined levels cost about, not exactly, 1/8^k.
+    let uniform = |levels| {
+        let mut s = scenario(64, 32, levels);
+        s["numerics"]["refinement"] = json!("none");
+        s
+    };
+    let one = dry_run(&app, &uniform(1)).await["cost"].clone();
     assert_eq!(one["convergence_levels"], json!([]));
     assert_eq!(one["convergence_seconds"], 0.0);
-    let three = dry_run(&app, &scenario(64, 32, 3)).await["cost"].clone();
+    assert_eq!(one["cell_updates_per_step"], one["cells"]);
+    let three = dry_run(&app, &uniform(3)).await["cost"].clone();
     // The fine grid's own figures are unchanged.
     for key in ["cells", "time_step_s", "estimated_steps", "setup_seconds"] {
         assert_eq!(three[key], one[key], "{key}");
     }
     let coarse = three["convergence_levels"].as_array().expect("levels");
     assert_eq!(coarse.len(), 2, "{three}");
-    let fine_cell_steps = num(&one["cells"]) * num(&one["estimated_steps"]);
+    // Refined (the default), a step's cost counts the patches' fine updates too.
+    let fine_cell_steps = num(&one["cell_updates_per_step"]) * num(&one["estimated_steps"]);
     let mut added = 0.0;
     for (k, level) in coarse.iter().enumerate() {
         let factor = 2u64.pow(k as u32 + 1);
@@ -298,8 +307,7 @@ async fn the_cost_estimate_grows_by_the_coarse_levels() {
         // CFL-limited: the step grows with the cell size, so a level costs about 1/8^k.
         let dt_ratio = num(&level["time_step_s"]) / num(&one["time_step_s"]);
         assert!((dt_ratio - factor as f64).abs() < 1e-9, "{level}");
-        let cell_steps =
-            num(&level["cells_x"]) * num(&level["cells_y"]) * num(&level["estimated_steps"]);
+        let cell_steps = num(&level["cell_updates_per_step"]) * num(&level["estimated_steps"]);
         let relative = num(&level["relative_cost"]);
         assert!(
             (relative - cell_steps / fine_cell_steps).abs() < 1e-12,

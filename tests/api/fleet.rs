@@ -133,9 +133,31 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
         assert_ne!(status["status"], "failed", "{status}");
         tokio::time::sleep(Duration::from_millis(100)).await;
     };
+    // Refined by default: each step also updates every patch's 2 × 2 fine cells per base cell
+    // in two sub-steps, named with the patch in the result.
+    let result: serde_json::Value = client
+        .get(app.api.url(&format!("/jobs/{id}/results/result")))
+        .bearer_auth(token)
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let fine: u64 = result["patches"]
+        .as_array()
+        .expect("patches")
+        .iter()
+        .map(|p| {
+            let b = &p["base_cells"];
+            let n = |k: &str| b[k].as_u64().unwrap();
+            8 * (n("i1") - n("i0")) * (n("j1") - n("j0"))
+        })
+        .sum();
+    assert!(fine > 0, "{result}");
     let cells = scenario["domain"]["cells_x"].as_u64().unwrap()
         * scenario["domain"]["cells_y"].as_u64().unwrap();
-    let expected = done["step"].as_u64().expect("steps") * cells;
+    let expected = done["step"].as_u64().expect("steps") * (cells + fine);
     let text = client
         .get(format!("{metrics}/metrics"))
         .send()

@@ -170,9 +170,10 @@ async fn results_present_the_declared_outputs_as_asked() {
     assert_eq!(got[1].1, npy);
     let result: Value = serde_json::from_slice(&got[0].1).unwrap();
     assert!(result["theory"].is_object());
+    // Counted on the refined cells (half the base cell) round the block.
     let cells = result["resolution"]["vacuum_cells"].as_f64().unwrap();
     let vacuum = result["theory"]["vacuum_length_m"].as_f64().unwrap();
-    assert!((cells - vacuum * 48.0 / 0.6).abs() < 1e-9, "{result}");
+    assert!((cells - vacuum * 2.0 * 48.0 / 0.6).abs() < 1e-9, "{result}");
 
     // Raw, one output by value: the output itself, in the format asked for.
     let r = results(3).await;

@@ -341,8 +341,7 @@ async fn dry_run_reports_inflow_theory_and_cost() {
     assert!(steps >= 1.0, "{report}");
     assert!(report["cost"]["estimated_seconds"].as_f64().unwrap() > 0.0);
     assert_eq!(report["scenario"]["domain"]["cells_x"], 48);
-    // 0.6 m over 48 cells: Δx = 12.5 mm, so the (7.23) dead zone spans L / Δx cells; the
-    // default flux (KT) has no measured count for 5 %.
+    // 0.6 m over 48 cells: Δx = 12.5 mm, refined by 2 round the block (the default).
     let res = &report["resolution"];
     assert!(
         (res["cell_length_m"].as_f64().unwrap() - 0.0125).abs() < 1e-12,
@@ -352,14 +351,20 @@ async fn dry_run_reports_inflow_theory_and_cost() {
         (res["cell_width_m"].as_f64().unwrap() - 0.0125).abs() < 1e-12,
         "{res}"
     );
+    // Refined by default: the dead zone is read on the patch's 6.25 mm cells.
+    assert!(
+        (res["refined_cell_length_m"].as_f64().unwrap() - 0.00625).abs() < 1e-12,
+        "{res}"
+    );
     let dead_zone = report["theory"]["dead_zone_length_m"].as_f64().unwrap();
     let cells = res["dead_zone_cells"].as_f64().unwrap();
-    assert!((cells - dead_zone / 0.0125).abs() < 1e-9, "{res}");
+    assert!((cells - dead_zone / 0.00625).abs() < 1e-9, "{res}");
     assert!(
-        cells < 10.0,
+        cells < 20.0,
         "a 12.5 mm grid resolves the 7 cm dead zone coarsely: {res}"
     );
-    assert!(res["dead_zone_cells_for_5_percent"].is_null(), "{res}");
+    // The contact flux, the default, was within 5 % from 50 cells along (7.23).
+    assert_eq!(res["dead_zone_cells_for_5_percent"], 50.0, "{res}");
     app.stop().await;
 }
 

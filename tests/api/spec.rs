@@ -137,9 +137,6 @@ fn scenario_schema_lists_the_scenario_fields_and_defaults() {
     let mut s = serde_json::to_value(Scenario::default()).unwrap();
     // Absent from a serialised scenario without one; documented as null by default.
     s["georeference"] = Value::Null;
-    // Left out of the canonical JSON when "none" (scenarios keep the text they had before
-    // refinement existed); documented with its default.
-    s["numerics"]["refinement"] = Value::from("none");
     assert_schema_matches(&doc, "Scenario", &s, true);
     let placed = Georeference {
         epsg: 2056,

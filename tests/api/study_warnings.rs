@@ -57,7 +57,8 @@ async fn each_scenario_code_is_raised_by_a_scenario_made_to_trigger_it() {
     );
     assert_eq!(w[0]["pointer"], "/domain");
     let cells = w[0]["values"]["dead_zone_cells"].as_f64().unwrap();
-    assert!((cells - 5.64).abs() < 0.05, "{cells}");
+    // 5.64 base cells of 12.5 mm: 11.28 of the patch's 6.25 mm cells, where it is read.
+    assert!((cells - 11.28).abs() < 0.05, "{cells}");
     assert_eq!(w[0]["values"]["cells_for_5_percent"], 42.0);
 
     let mut thin = json!({});

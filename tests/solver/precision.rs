@@ -3,19 +3,30 @@
 //! far-field deposit; the dead-zone and vacuum lengths agree to within one cell (the static /
 //! moving switch at the dead-zone tip and the grain-free threshold amplify round-off by one
 //! cell), the maximum thickness within 2 %; both close the mass balance.
+//!
+//! Issue 29: the same with the service's default numerics (the contact flux, refined by 2
+//! round the block). Every reading keeps the promise except the vacuum lengths, which part by
+//! 1 (steady) and 3 (deposit) fine cells of 2.08 mm: where the two streams meet behind the
+//! block the centre line's thickness ramps up over some 15 cells, and round-off moves the
+//! whole ramp by a few cells; Kurganov–Tadmor on the same refined grid parts by 5 fine cells
+//! on the paper's plane (docs/validation.md, "The default numerics"). The test holds the
+//! measured spread, 3 fine cells, so that a larger one fails.
 
 use chuteflow::run::{Advance, RunOf, RunResult};
 use chuteflow::scenario::parse_scenario;
 use chuteflow::solver::Real;
 
-fn run<R: Real>() -> RunResult {
+/// The case with `numerics` (the time step is CFL-limited in both).
+fn run<R: Real>(numerics: serde_json::Value) -> RunResult {
+    let mut numerics = numerics;
+    numerics["max_time_step_s"] = serde_json::Value::Null;
     let json = serde_json::json!({
         "slope_deg": 35.0,
         "inflow": {"froude": 2.35},
         "domain": {"length_m": 1.0, "width_m": 0.3, "cells_x": 240, "cells_y": 72},
         "obstacles": [{"type": "rectangle", "front_x_m": 0.4, "center_y_m": 0.0, "length_m": 0.03, "width_m": 0.08}],
         "schedule": {"end_time_s": 9.0, "drain_start_s": 6.0, "drain_duration_s": 0.5, "snapshot_interval_s": 9.0},
-        "numerics": {"max_time_step_s": null}
+        "numerics": numerics
     });
     let scenario = parse_scenario(&json).unwrap();
     let mut run = RunOf::<R>::new(&scenario, 2).unwrap();
@@ -25,7 +36,20 @@ fn run<R: Real>() -> RunResult {
 
 #[test]
 fn f32_fields_agree_with_f64_reference() {
-    let (a, b) = (run::<f32>(), run::<f64>());
+    let uniform = serde_json::json!({"flux": "kurganov_tadmor", "refinement": "none"});
+    agree(uniform, 1.0 / 240.0, 1.0 / 240.0);
+}
+
+#[test]
+fn f32_fields_agree_with_f64_reference_with_the_default_numerics() {
+    let fine_cell_m = 0.5 / 240.0;
+    agree(serde_json::json!({}), fine_cell_m, 3.0 * fine_cell_m);
+}
+
+/// f32 against f64 with `numerics`: lengths within `cell_m` (the cell they are read on), the
+/// vacuum lengths within `vacuum_m`.
+fn agree(numerics: serde_json::Value, cell_m: f64, vacuum_m: f64) {
+    let (a, b) = (run::<f32>(numerics.clone()), run::<f64>(numerics));
     let (sa, sb) = (a.steady.unwrap(), b.steady.unwrap());
     eprintln!(
         "f32 steady {sa:?}\nf64 steady {sb:?}\nf32 deposit {:?}\nf64 deposit {:?}",
@@ -41,18 +65,27 @@ fn f32_fields_agree_with_f64_reference() {
             "{what}: f32 {x} vs f64 {y}"
         )
     };
-    let dx = 1.0 / 240.0;
     let within_cell = |x: Option<f64>, y: Option<f64>, what: &str| {
         let (x, y) = (x.unwrap(), y.unwrap());
-        assert!((x - y).abs() <= dx + 1e-12, "{what}: f32 {x} vs f64 {y}");
+        assert!(
+            (x - y).abs() <= cell_m + 1e-12,
+            "{what}: f32 {x} vs f64 {y}"
+        );
     };
     within_cell(
         sa.dead_zone_length_m,
         sb.dead_zone_length_m,
         "dead-zone length",
     );
-    within_cell(sa.vacuum_length_m, sb.vacuum_length_m, "vacuum length");
-    within_cell(
+    let within_vacuum = |x: Option<f64>, y: Option<f64>, what: &str| {
+        let (x, y) = (x.unwrap(), y.unwrap());
+        assert!(
+            (x - y).abs() <= vacuum_m + 1e-12,
+            "{what}: f32 {x} vs f64 {y}"
+        );
+    };
+    within_vacuum(sa.vacuum_length_m, sb.vacuum_length_m, "vacuum length");
+    within_vacuum(
         a.deposit.vacuum_length_m,
         b.deposit.vacuum_length_m,
         "deposit vacuum length",

@@ -100,7 +100,11 @@ mod tests {
         assert_eq!(r.dead_zone_cells_for_5_percent, None);
         s.numerics = crate::scenario::NumericsSpec::default();
         let r = Resolution::of(&s, &theory);
-        assert_eq!(r.dead_zone_cells_for_5_percent, Some(50.0), "contact is the default");
+        assert_eq!(
+            r.dead_zone_cells_for_5_percent,
+            Some(50.0),
+            "contact is the default"
+        );
         assert!((r.refined_cell_length_m.unwrap() - 0.5 / 300.0).abs() < 1e-12);
         assert!((r.dead_zone_cells.unwrap() - 2.0 * cells).abs() < 1e-9);
     }
