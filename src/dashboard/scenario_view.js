@@ -40,6 +40,9 @@ export function summaryRows(s) {
   rows.push(['time step', num.max_time_step_s === null ? `CFL ${fmt(num.cfl)}, no cap` : `CFL ${fmt(num.cfl)}, capped at ${fmt(num.max_time_step_s)} s`]);
   const fluxNames = { kurganov_tadmor: 'Kurganov–Tadmor (the paper’s)', central_upwind: 'central-upwind', central_upwind_contact: 'central-upwind, contact-preserving' };
   if (num.flux) rows.push(['face flux', fluxNames[num.flux] || num.flux]);
+  // The canonical scenario leaves `refinement` out when it is "none".
+  const refined = num.refinement && num.refinement !== 'none' && num.refinement.mode !== 'none';
+  rows.push(['grid', refined ? 'refined by 2 round the obstacles' : 'uniform']);
   return rows;
 }
 
