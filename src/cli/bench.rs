@@ -60,6 +60,8 @@ pub fn bench_scenario(cells_x: usize, cells_y: usize) -> Scenario {
     s.initial = InitialSpec::UniformFlow;
     // The paper's step, as every throughput figure in docs/performance.md was measured.
     s.numerics.max_time_step_s = Some(PAPER_MAX_TIME_STEP_S);
+    // The uniform grid's kernel, which the throughput figures (and PyClaw's) measure.
+    s.numerics.refinement = crate::scenario::RefinementSpec::None;
     s
 }
 

@@ -168,7 +168,10 @@ pub fn vacuum_froude(t: &Table) -> Result<Chart, String> {
     let mut theory = grouped(t, fr, th, None, "theory (8.8)");
     for s in theory.iter_mut() {
         s.points.sort_by(|a, b| a.0.total_cmp(&b.0));
-        s.joined = true;
+        // A line only where (8.8) is a curve in Fr over the members: with other parameters
+        // varied too (slope, width), members of one Fr have several theory values, and a
+        // line through them would zigzag.
+        s.joined = s.points.windows(2).all(|w| w[0].0 != w[1].0);
     }
     series.append(&mut theory);
     let froude = Quantity::of_column("froude");

@@ -92,6 +92,11 @@ fn froude_that_does_not_vary_gives_a_message() {
     let c = vacuum_froude(&t).unwrap();
     assert!(c.message.is_none());
     assert_eq!(c.series.len(), 2);
+    // Several members share Fr = 2.35 (other parameters vary): the theory is drawn as points,
+    // not a line zigzagging through them.
+    let theory = c.series.iter().find(|s| s.label.contains("(8.8)")).unwrap();
+    assert!(theory.points.len() > 2, "{theory:?}");
+    assert!(!theory.joined);
 }
 
 #[test]
