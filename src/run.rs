@@ -16,9 +16,9 @@ pub mod stepper;
 
 pub use convergence::Convergence;
 pub use levels::{LevelError, attach_convergence, overall_progress};
-pub use patches::{FieldPatch, PatchGeometry, PeakPatch};
+pub use patches::PatchGeometry;
 pub use report::{
-    InflowResult, LoadResult, MassBalance, PEAK_FIELD_NAMES, PeakReport, Progress, RunResult,
-    RunStats, Sample, Snapshot, series_table,
+    FieldPatch, InflowResult, LoadResult, MassBalance, PEAK_FIELD_NAMES, PeakPatch, PeakReport,
+    Progress, RunResult, RunStats, Sample, Snapshot, series_table,
 };
 pub use stepper::{Advance, Run, RunOf};

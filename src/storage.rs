@@ -29,6 +29,7 @@ mod leases;
 mod open;
 mod packed;
 mod rows;
+mod snapshots;
 mod sql;
 mod status;
 mod studies;

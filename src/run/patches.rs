@@ -5,10 +5,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::report::PeakReport;
 use crate::encodings::cell_size;
 use crate::scenario::DomainSpec;
-use crate::solver::Fields;
 use crate::solver::refine::{CellRect, RATIO};
 
 pub use crate::solver::refine::compose_finest as compose_cells;
@@ -60,22 +58,6 @@ impl PatchGeometry {
     pub fn y1_m(&self) -> f64 {
         self.y0_m + self.fine_cells().1 as f64 * self.dy_m
     }
-}
-
-/// One patch of a state's fields: where it is and its fields on its fine cells.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FieldPatch {
-    pub geometry: PatchGeometry,
-    pub fields: Fields,
-}
-
-/// One patch of a run's peak fields: where it is, its peak fields on its fine cells
-/// ([`crate::run::PEAK_FIELD_NAMES`]) and its obstacle cells.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PeakPatch {
-    pub geometry: PatchGeometry,
-    pub peaks: PeakReport,
-    pub solid: Vec<bool>,
 }
 
 /// One array on the uniform finest grid of a base grid of `nx` × `ny` cells: the patches'

@@ -4,7 +4,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::convergence::Convergence;
-use super::patches::{FieldPatch, PeakPatch};
+use super::patches::PatchGeometry;
 use crate::encodings::csv::{Cell, Table};
 use crate::scenario::PeaksWindow;
 use crate::scenario::plan::Resolution;
@@ -178,6 +178,22 @@ impl PeakReport {
             .find(|(n, _)| *n == name)
             .map(|(_, a)| &a[..])
     }
+}
+
+/// One patch of a state's fields: where it is and its fields on its fine cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldPatch {
+    pub geometry: PatchGeometry,
+    pub fields: Fields,
+}
+
+/// One patch of a run's peak fields: where it is, its peak fields on its fine cells
+/// ([`PEAK_FIELD_NAMES`]) and its obstacle cells.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeakPatch {
+    pub geometry: PatchGeometry,
+    pub peaks: PeakReport,
+    pub solid: Vec<bool>,
 }
 
 /// A stored snapshot of the fields.

@@ -2,8 +2,9 @@
 //! and peak fields, beside the base grid's (issue 29).
 
 use super::RunOf;
-use crate::run::patches::{FieldPatch, PatchGeometry, PeakPatch};
+use crate::run::patches::PatchGeometry;
 use crate::run::report::PeakReport;
+use crate::run::report::{FieldPatch, PeakPatch};
 use crate::solver::Real;
 
 impl<R: Real> RunOf<R> {
