@@ -98,12 +98,7 @@ impl Scenario {
     /// Cell updates of one base step: the base cells and every patch's fine updates (what a
     /// run's cost and throughput count).
     pub fn cell_updates_per_step(&self) -> usize {
-        let fine = self.refinement_patches();
-        self.cells()
-            + fine
-                .iter()
-                .map(CellRect::fine_updates_per_base_step)
-                .sum::<usize>()
+        crate::solver::refine::cell_updates_per_step(self.cells(), &self.refinement_patches())
     }
 
     /// The refinement patches of this scenario's base grid (empty for `"none"`).

@@ -44,6 +44,16 @@ pub const RATIO: usize = 2;
 /// their slopes, one of buffer (proper nesting).
 pub const MARGIN: usize = 3;
 
+/// Cell updates of one base step on a grid of `base_cells` refined by `patches`: the base
+/// cells and each patch's fine updates (what a run's cost and throughput count).
+pub fn cell_updates_per_step(base_cells: usize, patches: &[CellRect]) -> usize {
+    base_cells
+        + patches
+            .iter()
+            .map(CellRect::fine_updates_per_base_step)
+            .sum::<usize>()
+}
+
 /// A refinement patch: the base cells `i0 .. i1` × `j0 .. j1` (columns along x, rows along
 /// y), refined by 2.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

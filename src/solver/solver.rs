@@ -301,12 +301,7 @@ impl<R: Real> Solver<R> {
     /// Cell updates of one step on every level: the base cells, and each patch's fine
     /// cells twice (two sub-steps); the uniform grid's cells.
     pub fn cell_updates_per_step(&self) -> usize {
-        let fine = self.refinement_patches();
-        self.cells()
-            + fine
-                .iter()
-                .map(CellRect::fine_updates_per_base_step)
-                .sum::<usize>()
+        super::refine::cell_updates_per_step(self.cells(), &self.refinement_patches())
     }
 
     /// Fields of the current state (f32, row-major [cells_y][cells_x]).

@@ -124,20 +124,7 @@ async fn grid_study_runs_and_its_table_matches_the_member_jobs() {
     // the base's name), as statusInfo does.
     let (code, list) = app.get_json("/jobs?limit=10").await;
     assert_eq!(code, 200, "{list}");
-    let mut labels: Vec<(i64, String)> = list["jobs"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|j| j["study"]["studyID"] == id)
-        .map(|j| {
-            let s = &j["study"];
-            (
-                s["index"].as_i64().unwrap(),
-                s["label"].as_str().unwrap().into(),
-            )
-        })
-        .collect();
-    labels.sort();
+    let labels = member_labels(&list, &id);
     assert_eq!(
         labels,
         LABELS
@@ -341,4 +328,23 @@ async fn dismissing_a_study_dismisses_its_members_and_single_jobs_are_not_starve
         .await;
     assert_eq!(code, 404);
     app.stop().await;
+}
+
+/// The (index, label) of each member of study `id` in a job list, by index.
+pub fn member_labels(list: &Value, id: &str) -> Vec<(i64, String)> {
+    let mut labels: Vec<(i64, String)> = list["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|j| j["study"]["studyID"] == id)
+        .map(|j| {
+            let s = &j["study"];
+            (
+                s["index"].as_i64().unwrap(),
+                s["label"].as_str().unwrap().into(),
+            )
+        })
+        .collect();
+    labels.sort();
+    labels
 }

@@ -106,20 +106,7 @@ async fn search_finds_the_width_where_the_theory_vacuum_length_reaches_a_thresho
     // Every member, the midpoints queued by the search driver too, is labelled after the
     // study and its width in the job list.
     let (_, list) = app.get_json("/jobs?limit=20").await;
-    let mut labels: Vec<(i64, String)> = list["jobs"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|j| j["study"]["studyID"] == id)
-        .map(|j| {
-            let s = &j["study"];
-            (
-                s["index"].as_i64().unwrap(),
-                s["label"].as_str().unwrap().into(),
-            )
-        })
-        .collect();
-    labels.sort();
+    let labels = crate::studies::member_labels(&list, &id);
     let widths = ["0.04", "0.12", "0.08", "0.1", "0.09", "0.095"];
     let want: Vec<(i64, String)> = (0..6)
         .map(|k| {

@@ -19,7 +19,7 @@ use crate::api::error::ApiError;
 use crate::api::extract::Query;
 use crate::api::fields::finest::{self, Layered};
 use crate::api::fields::picture::{self, Picture};
-use crate::api::fields::query::{FieldQuery, PictureOptions, Style};
+use crate::api::fields::query::{FieldQuery, GridChoice, PictureOptions, Style};
 use crate::api::fields::response::{field_response, stream};
 use crate::api::fields::{stored, streamed};
 use crate::api::jobs::status::{find, find_live, require_successful};
@@ -100,12 +100,7 @@ pub async fn snapshot_field(
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
     let name = format!("{}-snapshot{index}-{field}", row.id);
     let kind = BlobKind::Snapshot(index);
-    let layers = finest::layers(&state, row.seq, grid).await?;
-    let asked = Asked {
-        media,
-        options,
-        layers,
-    };
+    let asked = (media, options, grid);
     deliver(&state, (row.seq, kind, &field), asked, &name).await
 }
 
@@ -154,13 +149,13 @@ async fn result_field(
     require_successful(&row)?;
     let media = negotiate::choose_field(q.f.as_deref(), &headers)?;
     let name = format!("{}-{label}-{field}", row.id);
-    let layers = finest::layers(&state, row.seq, grid).await?;
-    let asked = Asked {
-        media,
-        options,
-        layers,
-    };
-    deliver(&state, (row.seq, kind, &field), asked, &name).await
+    deliver(
+        &state,
+        (row.seq, kind, &field),
+        (media, options, grid),
+        &name,
+    )
+    .await
 }
 
 /// What a download asks for: the media type, the picture options, and the patches its
@@ -180,10 +175,15 @@ struct Asked {
 async fn deliver(
     state: &AppState,
     (seq, kind, field): (i64, BlobKind, &str),
-    asked: Asked,
+    (media, options, grid): (&'static str, PictureOptions, GridChoice),
     name: &str,
 ) -> Result<Response, ApiError> {
-    let media = asked.media;
+    let layers = finest::layers(state, seq, grid).await?;
+    let asked = Asked {
+        media,
+        options,
+        layers,
+    };
     if asked.layers.is_empty() {
         if media == NPY || media == RAW || media == TIFF {
             return streamed::download(state, seq, kind, field, media, name).await;
