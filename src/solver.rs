@@ -93,4 +93,8 @@ pub struct SolverState {
     /// Per obstacle (absent in checkpoints made before loads existed).
     #[serde(default)]
     pub peak_forces: Vec<loads::PeakForce>,
+    /// The base grid's wave-speed maxima for the next step (a refined run's are widened by
+    /// the reflux and averaging down, not recomputed; absent: recomputed from the state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_maxima: Option<[f64; 3]>,
 }

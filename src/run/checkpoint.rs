@@ -32,6 +32,17 @@ pub fn decode<M: DeserializeOwned>(bytes: &[u8]) -> Result<(M, &[u8]), String> {
 mod tests {
     use super::*;
 
+    /// Every f64 of the metadata comes back bit for bit (serde_json's `float_roundtrip`): a
+    /// resumed run steps on the restored peak forces and wave-speed maxima. This peak force
+    /// came back one ulp low with the default, approximate float parser.
+    #[test]
+    fn floats_round_trip_exactly() {
+        let values = [0.048513781016978924, 1e-300, 0.1 + 0.2, f64::MAX, 5e-324];
+        let (back, _): (Vec<f64>, &[u8]) = decode(&encode(&values, &[])).unwrap();
+        let bits: Vec<u64> = back.iter().map(|x| x.to_bits()).collect();
+        assert_eq!(bits, values.map(f64::to_bits).to_vec());
+    }
+
     #[test]
     fn round_trip_and_truncation() {
         let bytes = encode(&("runner", 42u64), &[1, 2, 3]);

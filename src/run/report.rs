@@ -57,6 +57,10 @@ pub struct RunStats {
     /// Solver throughput: cell updates per wall-clock second (every cell, the skipped static
     /// tiles included; a refined run's patches count their fine cells in each sub-step).
     pub cell_steps_per_s: f64,
+    /// Cell updates of the whole run (every level; a patch's fine cells once per sub-step,
+    /// two per base step); absent in results stored before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell_updates: Option<u64>,
     /// Share of the cell-steps skipped as exactly static (static-tile skipping).
     #[serde(default)]
     pub skipped_cell_fraction: f64,

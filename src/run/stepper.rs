@@ -59,6 +59,8 @@ pub struct RunOf<R> {
     state: RunnerState,
     started: Instant,
     steps_at_start: u64,
+    /// [`Solver::cell_updates`] at this attempt's start.
+    updates_at_start: u64,
     time_at_start_s: f64,
     threads: usize,
 }
@@ -90,6 +92,7 @@ impl<R: Real> RunOf<R> {
             state,
             started: Instant::now(),
             steps_at_start: 0,
+            updates_at_start: 0,
             time_at_start_s: 0.0,
             threads,
         })
@@ -107,6 +110,7 @@ impl<R: Real> RunOf<R> {
         let mut run = Self::new(scenario, threads)?;
         run.solver.restore(&solver_state, fields)?;
         run.steps_at_start = run.solver.steps();
+        run.updates_at_start = run.solver.cell_updates();
         run.time_at_start_s = run.solver.time_s();
         run.state = runner;
         Ok(run)
@@ -287,9 +291,9 @@ impl<R: Real> RunOf<R> {
         let t = self.solver.time_s();
         let end = self.end_time_s();
         let wall = self.started.elapsed().as_secs_f64();
-        let steps_here = self.solver.steps() - self.steps_at_start;
+        let updates_here = self.solver.cell_updates() - self.updates_at_start;
         let rate = if wall > 0.0 {
-            steps_here as f64 * self.solver.cell_updates_per_step() as f64 / wall
+            updates_here as f64 / wall
         } else {
             0.0
         };
@@ -305,7 +309,7 @@ impl<R: Real> RunOf<R> {
             percent: (100.0 * t / end).clamp(0.0, 100.0),
             cell_steps_per_s: rate,
             eta_s: (sim_rate > 0.0).then(|| (end - t).max(0.0) / sim_rate),
-            cell_steps: steps_here * self.solver.cell_updates_per_step() as u64,
+            cell_steps: updates_here,
         }
     }
 
@@ -376,8 +380,9 @@ impl<R: Real> RunOf<R> {
                 steps,
                 cells,
                 wall_time_s: wall,
+                cell_updates: Some(self.solver.cell_updates()),
                 cell_steps_per_s: if wall > 0.0 {
-                    steps as f64 * self.solver.cell_updates_per_step() as f64 / wall
+                    self.solver.cell_updates() as f64 / wall
                 } else {
                     0.0
                 },
@@ -386,8 +391,7 @@ impl<R: Real> RunOf<R> {
                 // Of this attempt's steps (a resumed run's solver counts from the resume).
                 skipped_cell_fraction: if steps > self.steps_at_start {
                     self.solver.skipped_cell_steps() as f64
-                        / ((steps - self.steps_at_start) as f64
-                            * self.solver.cell_updates_per_step() as f64)
+                        / (self.solver.cell_updates() - self.updates_at_start) as f64
                 } else {
                     0.0
                 },

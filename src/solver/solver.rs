@@ -298,10 +298,14 @@ impl<R: Real> Solver<R> {
         std::iter::once(&self.engine).chain(fine).all(at_rest)
     }
 
-    /// Cell updates of one step on every level: the base cells, and each patch's fine
-    /// cells twice (two sub-steps); the uniform grid's cells.
-    pub fn cell_updates_per_step(&self) -> usize {
-        super::refine::cell_updates_per_step(self.cells(), &self.refinement_patches())
+    /// Cell updates so far on every level: each engine's steps times its cells (a patch's
+    /// steps are its sub-steps, two per base step).
+    pub fn cell_updates(&self) -> u64 {
+        let fine = self.refinement.iter().flat_map(|r| r.engines());
+        std::iter::once(&self.engine)
+            .chain(fine)
+            .map(|e| e.steps * (e.layout.nx * e.layout.ny) as u64)
+            .sum()
     }
 
     /// Fields of the current state (f32, row-major [cells_y][cells_x]).

@@ -49,6 +49,9 @@ pub(crate) struct Engine<R> {
     /// [max |u| + c, max |v| + c, max h] over the interior of `a`, from the second stage that
     /// wrote it; `None` when `a` was set from outside (its velocities are then recomputed).
     interior_maxima: Option<[f64; 3]>,
+    /// The interior maxima a checkpoint carried, for the first step after a restore
+    /// ([`Engine::restore_maxima`]).
+    restored_maxima: Option<[f64; 3]>,
     /// Fluid mask with ghosts: 1 fluid, 0 solid.
     pub mask: Vec<R>,
     /// Per padded row: does it hold a solid cell? Rows without take the unmasked fast path.
@@ -173,17 +176,22 @@ impl<R: Real> Engine<R> {
             vel: std::array::from_fn(|_| [vec![R::ZERO; len], vec![R::ZERO; len]]),
             speed: [vec![R::ZERO; len], vec![R::ZERO; len]],
             interior_maxima: None,
+            restored_maxima: None,
             mask,
             scratch: (0..threads).map(|_| Mutex::new(Scratch::new(nx))).collect(),
             mass_fluxes: Vec::new(),
-            tiles: StaticTiles::new(
-                nx,
-                ny,
-                chunk_rows,
-                cfg.numerics.static_face_switch,
-                [cfg.ends == EndBoundary::Periodic, cfg.periodic_sides],
-                cfg.ends == EndBoundary::Open,
-            ),
+            tiles: {
+                let mut t = StaticTiles::new(
+                    nx,
+                    ny,
+                    chunk_rows,
+                    cfg.numerics.static_face_switch,
+                    [cfg.ends == EndBoundary::Periodic, cfg.periodic_sides],
+                    cfg.ends == EndBoundary::Open,
+                );
+                t.set_members(threads);
+                t
+            },
             last_step_start_s: f64::NEG_INFINITY,
             team,
             level: CpuLevel::best(),
@@ -260,6 +268,7 @@ impl<R: Real> Engine<R> {
     pub fn state_mut(&mut self) -> &mut State<R> {
         self.a.h_lo.fill(R::ZERO);
         self.interior_maxima = None;
+        self.restored_maxima = None;
         self.tiles.invalidate();
         self.last_step_start_s = f64::NEG_INFINITY;
         self.peaks_pending = true;

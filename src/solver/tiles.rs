@@ -31,6 +31,9 @@ use super::real::Real;
 pub(crate) const TILE_W: usize = 16;
 /// Tile height (rows).
 pub(crate) const TILE_H: usize = 4;
+/// The smallest piece a run of tiles is cut into for balance (cells): each piece costs a
+/// face row more and a claim.
+const MIN_PIECE_CELLS: usize = 16 * TILE_W * TILE_H;
 /// How far (cells) one SSP-RK2 step reads: two cells per Euler stage (limited slopes of the
 /// neighbours of a face's cells).
 const STEP_REACH: usize = 4;
@@ -105,6 +108,8 @@ pub(crate) struct StaticTiles {
     next_open: Vec<usize>,
     /// Cells per chunk the work is cut into (load balance across threads).
     chunk_cells: usize,
+    /// Team members that claim the chunks (see `build_chunks`).
+    members: usize,
     /// The chunks are the whole-grid ones (nothing skipped).
     whole_grid: bool,
     /// Cells skipped in this step, and over the run.
@@ -149,6 +154,7 @@ impl StaticTiles {
             open: Vec::new(),
             next_open: Vec::new(),
             chunk_cells: chunk_rows.max(1) * nx,
+            members: 1,
             whole_grid: false,
             skipped_cells: 0,
             skipped_cell_steps: 0,
@@ -325,10 +331,25 @@ impl StaticTiles {
         m
     }
 
+    /// The team members that sweep this grid's chunks.
+    pub fn set_members(&mut self, members: usize) {
+        self.members = members.max(1);
+    }
+
     /// Chunks over the tiles not skipped: runs of tiles along x, merged down the rows while
-    /// the run keeps its columns, each cut into pieces of about `chunk_cells` cells. With
-    /// nothing skipped this is the whole-grid cut into chunks of `chunk_rows` rows.
+    /// the run keeps its columns, each cut into pieces of about `chunk_cells` cells, or, with
+    /// tiles skipped and several members, of at most 1/(2 × members) of the cells swept: the
+    /// runs left between static tiles are of any size, and one piece per member of half the
+    /// grid each left a member idle while the other swept the large run. With nothing
+    /// skipped this is the whole-grid cut into chunks of `chunk_rows` rows.
     fn build_chunks(&mut self) {
+        let piece_cells = if self.skipped_cells > 0 && self.members > 1 {
+            let swept = self.nx * self.ny - self.skipped_cells;
+            let share = swept.div_ceil(2 * self.members).max(MIN_PIECE_CELLS);
+            self.chunk_cells.min(share)
+        } else {
+            self.chunk_cells
+        };
         let chunks = &mut self.chunks.0;
         chunks.clear();
         self.open.clear();
@@ -375,9 +396,7 @@ impl StaticTiles {
         let runs = chunks.len();
         for k in 0..runs {
             let run = chunks[k];
-            let pieces = (run.rows * (run.i1 - run.i0))
-                .div_ceil(self.chunk_cells)
-                .max(1);
+            let pieces = (run.rows * (run.i1 - run.i0)).div_ceil(piece_cells).max(1);
             let rows = run.rows.div_ceil(pieces);
             chunks[k].rows = rows.min(run.rows);
             let mut j = run.j0 + rows;

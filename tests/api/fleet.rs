@@ -134,7 +134,8 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
         tokio::time::sleep(Duration::from_millis(100)).await;
     };
     // Refined by default: each step also updates every patch's 2 × 2 fine cells per base cell
-    // in two sub-steps, named with the patch in the result.
+    // in two sub-steps, named with the patch in the result; the metric and the result's
+    // `cell_updates` count them.
     let result: serde_json::Value = client
         .get(app.api.url(&format!("/jobs/{id}/results/result")))
         .bearer_auth(token)
@@ -158,6 +159,7 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
     let cells = scenario["domain"]["cells_x"].as_u64().unwrap()
         * scenario["domain"]["cells_y"].as_u64().unwrap();
     let expected = done["step"].as_u64().expect("steps") * (cells + fine);
+    assert_eq!(result["run"]["cell_updates"], expected, "{result}");
     let text = client
         .get(format!("{metrics}/metrics"))
         .send()

@@ -249,33 +249,40 @@ fn dam_break_through_a_patch() {
 /// A refined run resumed from a checkpoint steps exactly as the run that went on: base and
 /// patch fields and the patch's peak fields bit for bit after 150 + 150 steps (the
 /// checkpoint carries the patches' fine states and peak fields after the base grid's
-/// fields and peaks).
+/// fields and peaks, and the base grid's wave-speed maxima as the reflux and averaging down
+/// widened them), with CFL-limited steps and under a cap.
 #[test]
 fn refined_checkpoint_resumes_bit_for_bit() {
-    let mut cfg = bump_box(48, 16);
-    cfg.refinement = vec![rect(18, 4, 34, 12)];
-    let mut a = Solver::<f32>::with_threads(&cfg, 2).unwrap();
-    a.run_steps(150).unwrap();
-    let (state, bytes) = a.save();
-    let mut b = Solver::<f32>::with_threads(&cfg, 2).unwrap();
-    b.restore(&state, &bytes).unwrap();
-    a.run_steps(150).unwrap();
-    b.run_steps(150).unwrap();
-    assert_eq!(a.fields(), b.fields());
-    assert_eq!(a.patch_fields(0), b.patch_fields(0));
-    assert_eq!(
-        a.finest_peaks(),
-        b.finest_peaks(),
-        "the patch's peak fields"
-    );
-    assert_eq!(a.time_s(), b.time_s());
-    // A checkpoint of another length is refused.
-    assert!(b.restore(&state, &bytes[..bytes.len() - 8]).is_err());
-    // One made before the patches' peak fields were kept (16 bytes per fine cell) restores
-    // them as zero.
-    let fine_cells = 4 * 16 * 8;
-    b.restore(&state, &bytes[..bytes.len() - 16 * fine_cells])
-        .unwrap();
+    for cap in [None, Some(2e-5)] {
+        let mut cfg = bump_box(48, 16);
+        cfg.numerics.max_time_step_s = cap;
+        cfg.refinement = vec![rect(18, 4, 34, 12)];
+        let mut a = Solver::<f32>::with_threads(&cfg, 2).unwrap();
+        a.run_steps(150).unwrap();
+        let (state, bytes) = a.save();
+        let mut b = Solver::<f32>::with_threads(&cfg, 2).unwrap();
+        b.restore(&state, &bytes).unwrap();
+        a.run_steps(150).unwrap();
+        b.run_steps(150).unwrap();
+        assert_eq!(a.fields(), b.fields(), "{cap:?}");
+        assert_eq!(a.patch_fields(0), b.patch_fields(0), "{cap:?}");
+        assert_eq!(
+            a.finest_peaks(),
+            b.finest_peaks(),
+            "{cap:?}: the patch's peak fields"
+        );
+        assert_eq!(a.time_s(), b.time_s());
+        // Two sub-steps per base step, counted on across the restore.
+        let (base, fine) = (48 * 16, 4 * 16 * 8);
+        assert_eq!(a.cell_updates(), 300 * (base + 2 * fine) as u64, "{cap:?}");
+        assert_eq!(a.cell_updates(), b.cell_updates());
+        // A checkpoint of another length is refused.
+        assert!(b.restore(&state, &bytes[..bytes.len() - 8]).is_err());
+        // One made before the patches' peak fields were kept (16 bytes per fine cell)
+        // restores them as zero.
+        b.restore(&state, &bytes[..bytes.len() - 16 * fine])
+            .unwrap();
+    }
 }
 
 /// The stream of `exact.rs`'s reflected-shock test (h0 = 2.6 mm, Fr 2.35, frictionless,

@@ -97,9 +97,9 @@ impl<R: Real> Refinement<R> {
             p.reflux(base, dt);
             p.average_down(base);
         }
-        // The base maxima are recomputed from the state, not widened cell by cell, so that a
-        // resumed run steps exactly as this one.
-        base.forget_maxima();
+        // The base maxima stay those of its step widened by the reflux and averaging down
+        // (`Engine::set_cell`; a checkpoint keeps them, `Engine::restore_maxima`), rather than
+        // recomputed over the whole base grid in a serial pass every step.
         Ok(dt)
     }
 

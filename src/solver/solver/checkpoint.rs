@@ -31,6 +31,7 @@ impl<R: Real> Solver<R> {
             steps: self.engine.steps,
             budget: self.engine.budget,
             peak_forces: self.readings.peak_forces.clone(),
+            base_maxima: self.refinement.as_ref().and(self.engine.interior_maxima()),
         };
         (state, bytes)
     }
@@ -83,8 +84,13 @@ impl<R: Real> Solver<R> {
         self.engine.time_s = state.time_s;
         if let Some(r) = &mut self.refinement {
             r.restore(fine, state.time_s);
+            // Two sub-steps per base step.
+            for e in r.engines_mut() {
+                e.steps = 2 * state.steps;
+            }
         }
         self.engine.steps = state.steps;
+        self.engine.restore_maxima(state.base_maxima);
         self.engine.budget = state.budget;
         if state.peak_forces.len() == self.readings.peak_forces.len() {
             self.readings.peak_forces.clone_from(&state.peak_forces);

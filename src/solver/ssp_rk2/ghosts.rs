@@ -72,7 +72,9 @@ impl<R: Real> Engine<R> {
             return Err(self.non_finite());
         }
         let m = [m[0].f64(), m[1].f64(), m[2].f64()];
-        Ok(match interior {
+        // Restored maxima are taken only where the whole state was just recomputed.
+        let restored = self.restored_maxima.take();
+        Ok(match interior.or(restored) {
             Some(i) => [0, 1, 2].map(|k| m[k].max(i[k])),
             None => m,
         })

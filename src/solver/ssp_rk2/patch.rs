@@ -152,10 +152,19 @@ impl<R: Real> Engine<R> {
         true
     }
 
-    /// Recomputes the velocities and wave-speed maxima of the whole state at the next step,
-    /// as after a restore (so that a refined run and its resumed copy take the same steps).
-    pub(crate) fn forget_maxima(&mut self) {
-        self.interior_maxima = None;
+    /// The interior's wave-speed maxima for the next step: the last stage's, widened by
+    /// [`Engine::set_cell`] (a refined base grid's reflux and averaging down); `None` after the
+    /// state was set from outside. A checkpoint keeps them.
+    pub(crate) fn interior_maxima(&self) -> Option<[f64; 3]> {
+        self.interior_maxima
+    }
+
+    /// After a restore ([`Engine::state_mut`]): the maxima the checkpoint kept. The next step
+    /// recomputes the velocities of the whole state and takes the larger of its maxima and
+    /// these, which is exactly what the run that went on takes: its widened maxima bound the
+    /// state's own from above.
+    pub(crate) fn restore_maxima(&mut self, maxima: Option<[f64; 3]>) {
+        self.restored_maxima = maxima;
     }
 
     /// Adds `dv_m3` (m³) to the clamp volume of the budget (a reflux that went negative).
