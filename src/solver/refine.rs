@@ -37,7 +37,8 @@ pub(crate) use step::Refinement;
 
 use serde::{Deserialize, Serialize};
 
-/// The refinement ratio: a patch's fine cells per base cell along x and along y.
+/// The refinement ratio: a patch's fine cells per base cell along x and along y, and its
+/// sub-steps per base step (`step.rs`).
 pub const RATIO: usize = 2;
 
 /// Base cells a partial patch keeps from every domain edge: one for its ghost cells, one for
@@ -79,7 +80,7 @@ impl CellRect {
     /// updated in the two sub-steps of dt/2.
     pub fn fine_updates_per_base_step(&self) -> usize {
         let (nx, ny) = self.size();
-        8 * nx * ny
+        RATIO * RATIO * RATIO * nx * ny
     }
 
     /// Are the two at least `gap` cells apart (in x or in y)?

@@ -84,9 +84,9 @@ impl<R: Real> Solver<R> {
         self.engine.time_s = state.time_s;
         if let Some(r) = &mut self.refinement {
             r.restore(fine, state.time_s);
-            // Two sub-steps per base step.
+            // A patch takes `RATIO` sub-steps per base step.
             for e in r.engines_mut() {
-                e.steps = 2 * state.steps;
+                e.steps = crate::solver::refine::RATIO as u64 * state.steps;
             }
         }
         self.engine.steps = state.steps;

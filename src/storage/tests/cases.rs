@@ -3,7 +3,7 @@
 use std::sync::Arc;
 use std::time::Duration;
 
-use crate::run::{Progress, Snapshot};
+use crate::run::{FieldPatch, Progress, Snapshot};
 use crate::solver::Fields;
 use crate::storage::{
     Db, JobStatus, LeaseSettings, NewJob, NewMember, NewStudy, StorageError, WorkerInfo,
@@ -42,6 +42,21 @@ pub(super) async fn insert(db: &Db, id: &str) -> i64 {
         .unwrap()
         .expect("stored")
         .seq
+}
+
+/// Snapshot `index` at `time_s` of `fields`, with a refined run's `patches`.
+pub(super) fn snapshot(
+    index: usize,
+    time_s: f64,
+    fields: Fields,
+    patches: Vec<FieldPatch>,
+) -> Arc<Snapshot> {
+    Arc::new(Snapshot {
+        index,
+        time_s,
+        fields,
+        patches,
+    })
 }
 
 /// A `nx` × `ny` state whose values encode their position (so a mix-up shows).
@@ -166,12 +181,7 @@ pub async fn fencing_after_loss(db: Db) {
             .await
             .unwrap()
     );
-    let snap = Arc::new(Snapshot {
-        index: 0,
-        time_s: 0.5,
-        fields: fields(4, 3, 0.0),
-        patches: Vec::new(),
-    });
+    let snap = snapshot(0, 0.5, fields(4, 3, 0.0), Vec::new());
     fn lost<T>(r: Result<T, StorageError>) -> bool {
         matches!(r, Err(StorageError::Lost(_)))
     }

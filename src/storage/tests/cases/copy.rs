@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use super::{LEASES, fields, insert, progress, study};
-use crate::run::{PeakReport, Snapshot};
+use super::{LEASES, fields, insert, progress, snapshot, study};
+use crate::run::PeakReport;
 use crate::storage::copy::{JOB_ROWS, JOBS, NOT_COPIED, STUDIES};
 use crate::storage::{BlobKind, Completion, Db, JobRow, JobStatus, Lease};
 
@@ -44,12 +44,12 @@ async fn source() -> (Db, tempfile::TempDir) {
     let (src, dir) = crate::storage::tests::sqlite().await;
     insert(&src, "done").await;
     let done = claim(&src, "done").await;
-    let snap = Arc::new(Snapshot {
-        index: 0,
-        time_s: 0.25,
-        fields: fields(700, 500, 0.5),
-        patches: vec![super::patches::fine_patch(2.5)],
-    });
+    let snap = snapshot(
+        0,
+        0.25,
+        fields(700, 500, 0.5),
+        vec![super::patches::fine_patch(2.5)],
+    );
     src.store_snapshot(&done, snap, true, 0, &[]).await.unwrap();
     let deposit = fields(8, 5, 0.0);
     let completion = Arc::new(Completion {

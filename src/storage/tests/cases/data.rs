@@ -3,8 +3,8 @@
 
 use std::sync::Arc;
 
-use super::{LEASES, fields, insert, job, member, progress};
-use crate::run::{PeakReport, Snapshot};
+use super::{LEASES, fields, insert, job, member, progress, snapshot};
+use crate::run::PeakReport;
 use crate::storage::{BlobKind, Completion, Db, JobFilter, JobStatus, NewStudy, StorageError};
 
 pub async fn snapshots_blobs_and_chunks(db: Db) {
@@ -13,12 +13,7 @@ pub async fn snapshots_blobs_and_chunks(db: Db) {
     // 300 × 250 cells: 300 kB per field, stored in several 256 KiB pieces (incompressible
     // enough that zlib does not fit them in one).
     let big = fields(300, 250, 0.5);
-    let snap = Arc::new(Snapshot {
-        index: 0,
-        time_s: 0.25,
-        fields: big.clone(),
-        patches: Vec::new(),
-    });
+    let snap = snapshot(0, 0.25, big.clone(), Vec::new());
     db.store_snapshot(&c.lease, snap, true, 0, &[])
         .await
         .unwrap();
@@ -51,12 +46,7 @@ pub async fn snapshots_blobs_and_chunks(db: Db) {
         .unwrap();
     assert_eq!(solid.into_mask().unwrap(), big.solid);
     // Storing the same index again replaces it.
-    let again = Arc::new(Snapshot {
-        index: 0,
-        time_s: 0.3,
-        fields: fields(300, 250, 1.5),
-        patches: Vec::new(),
-    });
+    let again = snapshot(0, 0.3, fields(300, 250, 1.5), Vec::new());
     db.store_snapshot(&c.lease, again, true, 0, &[])
         .await
         .unwrap();

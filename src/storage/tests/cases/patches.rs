@@ -4,8 +4,8 @@
 
 use std::sync::Arc;
 
-use super::{LEASES, fields, insert, progress};
-use crate::run::{FieldPatch, PatchGeometry, PeakPatch, PeakReport, Snapshot};
+use super::{LEASES, fields, insert, progress, snapshot};
+use crate::run::{FieldPatch, PatchGeometry, PeakPatch, PeakReport};
 use crate::scenario::DomainSpec;
 use crate::solver::refine::CellRect;
 use crate::storage::{BlobKind, Completion, Db, patch_field};
@@ -40,12 +40,7 @@ pub async fn patch_fields_beside_the_base(db: Db) {
     // A uniform run: no patch rows, no patch blobs.
     insert(&db, "uniform").await;
     let u = db.claim_next_job("w/1", &LEASES).await.unwrap().unwrap();
-    let snap = Arc::new(Snapshot {
-        index: 0,
-        time_s: 0.25,
-        fields: fields(220, 170, 0.5),
-        patches: Vec::new(),
-    });
+    let snap = snapshot(0, 0.25, fields(220, 170, 0.5), Vec::new());
     db.store_snapshot(&u.lease, snap, true, 0, &[])
         .await
         .unwrap();
@@ -60,12 +55,7 @@ pub async fn patch_fields_beside_the_base(db: Db) {
     let c = db.claim_next_job("w/1", &LEASES).await.unwrap().unwrap();
     let seq = c.lease.seq;
     let (base, fine) = (fields(220, 170, 0.5), fine_patch(2.5));
-    let snap = Arc::new(Snapshot {
-        index: 0,
-        time_s: 0.25,
-        fields: base.clone(),
-        patches: vec![fine.clone()],
-    });
+    let snap = snapshot(0, 0.25, base.clone(), vec![fine.clone()]);
     db.store_snapshot(&c.lease, snap, true, 0, &[])
         .await
         .unwrap();
