@@ -1,7 +1,8 @@
 //! `chuteflow run SCENARIO.json --out DIR`: one scenario to completion, with a progress line
 //! on stderr, writing `result.json`, `timeseries.csv`, every snapshot field and the final
 //! deposit as `.npy` (little-endian f32, C order, shape [cells_y, cells_x]) and PNG pictures
-//! (a refined run's deposit also on the uniform finest grid, `deposit_finest_*`), and the peak
+//! (a refined run's snapshots and deposit also on the uniform finest grid, `NNNN_finest_*`
+//! and `deposit_finest_*`), and the peak
 //! fields as `peak_*.npy`.
 
 use std::io::{IsTerminal, Write};
@@ -70,6 +71,10 @@ fn solve<R: Real>(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
             Advance::Running => bar.show(&run.progress()),
             Advance::Snapshot(s) => {
                 write_fields(&snapshots, &format!("{:04}_", s.index), &s.fields, grain)?;
+                if let Some(finest) = run.solver().finest_fields() {
+                    let prefix = format!("{:04}_finest_", s.index);
+                    write_fields(&snapshots, &prefix, &finest, grain)?;
+                }
                 bar.show(&run.progress());
             }
             Advance::Finished => break,

@@ -21,5 +21,6 @@ mod refined_gci;
 mod refined_loads;
 mod refinement;
 mod skipping;
+mod symmetry;
 mod theory;
 mod viscous;

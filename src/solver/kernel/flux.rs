@@ -200,13 +200,20 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool, const FLUX: u8>(
         // limit (`viscous_step_limit_s`). None through a face touching a solid cell
         // (free-slip, stress-free walls).
         let mean = R::HALF * (h1[f] + h2[f]);
-        let mut k = c.nu * h1[f] * h2[f] / mean.max(eps2).sqrt();
+        // ν (h₁ h₂): the product of the two sides first, so that the mirror (sides swapped)
+        // rounds alike.
+        let mut k = c.nu * (h1[f] * h2[f]) / mean.max(eps2).sqrt();
         if MASKED {
             k = k * s1[f] * s2[f];
         }
         let d_nn = (a2[f] - a1[f]) * inv_dn;
         let d_tn = (b2[f] - b1[f]) * inv_dn;
-        let d_na = (ahead1[f] + ahead2[f] - behind1[f] - behind2[f]) * quarter_inv_da;
+        // Differences first: exactly zero for a flow uniform along the faces, and exactly
+        // odd under the mirror that swaps `ahead` and `behind`, so a flow symmetric about a
+        // centre line stays symmetric bit for bit (((a₁ + a₂) − b₁) − b₂ leaves the rounding
+        // of a₁ + a₂: in f32 a seed of ~1e-11 m/s that the dead zone and the levees grew to
+        // a 0.2 mm asymmetry behind the block, docs/validation.md).
+        let d_na = ((ahead1[f] - behind1[f]) + (ahead2[f] - behind2[f])) * quarter_inv_da;
         let viscous_n = k * d_nn;
         let viscous_t = k * R::HALF * (d_na + d_tn);
         let (pressure_l, pressure_r) = (half_g * hl2 * hl2, half_g * hr2 * hr2);
@@ -214,8 +221,9 @@ fn face_loop<R: Real, const MASKED: bool, const GIVEN: bool, const FLUX: u8>(
             let a = (ul.abs() + cl).max(ur.abs() + cr);
             let a = R::select(rigid, R::ZERO, a);
             out_h[f] = R::HALF * (ql + qr - a * (hr2 - hl2));
-            out_n[f] =
-                R::HALF * (ql * ul + pressure_l + qr * ur + pressure_r - a * (qr - ql)) - viscous_n;
+            // Each side's flux summed on its own first: mirror-exact (sides swapped).
+            out_n[f] = R::HALF * ((ql * ul + pressure_l) + (qr * ur + pressure_r) - a * (qr - ql))
+                - viscous_n;
             out_t[f] = R::HALF * (ql * vl + qr * vr - a * (pr - pl)) - viscous_t;
         } else {
             // One-sided local speeds (KNP 2001): H = w⁻F(U⁻) + w⁺F(U⁺) + d (U⁺ − U⁻) with

@@ -123,12 +123,15 @@ impl<R: Real> Register<R> {
         }
         let mut out = std::mem::take(&mut self.second);
         self.edge_fluxes(input, rect, &mut out);
-        for (q, (f1, f2)) in self.first_fine.iter().zip(&out).enumerate() {
-            let sum = heun(f1, f2);
-            let cq = self.coarse_face(q);
-            let acc = &mut self.fine[cq];
-            for (a, s) in acc.iter_mut().zip(sum) {
-                *a += s;
+        // The two fine faces of a base face (consecutive: every edge has an even count) are
+        // summed with each other before the sub-step's sum is added, so that a mirror,
+        // which swaps them, rounds alike (`tests/solver/symmetry.rs`).
+        let pairs = self.first_fine.chunks_exact(2).zip(out.chunks_exact(2));
+        for (q, (f1, f2)) in pairs.enumerate() {
+            let (a, b) = (heun(&f1[0], &f2[0]), heun(&f1[1], &f2[1]));
+            let cq = self.coarse_face(2 * q);
+            for (k, acc) in self.fine[cq].iter_mut().enumerate() {
+                *acc += a[k] + b[k];
             }
         }
         self.second = out;
