@@ -5,12 +5,12 @@
 //! cell), the maximum thickness within 2 %; both close the mass balance.
 //!
 //! Issue 29: the same with the service's default numerics (the contact flux, refined by 2
-//! round the block). Every reading keeps the promise except the vacuum lengths, which part by
-//! 1 (steady) and 3 (deposit) fine cells of 2.08 mm: where the two streams meet behind the
-//! block the centre line's thickness ramps up over some 15 cells, and round-off moves the
-//! whole ramp by a few cells; Kurganov–Tadmor on the same refined grid parts by 5 fine cells
-//! on the paper's plane (docs/validation.md, "The default numerics"). The test holds the
-//! measured spread, 3 fine cells, so that a larger one fails.
+//! round the block), every reading within one fine cell (2.08 mm) or 0.5 %, the vacuum
+//! lengths included (measured: 1 and 1 fine cells). Before the floor for rest
+//! (`kernel::update::REST_SPEED_M_S`) the deposit vacuum parted by 3 fine cells: f32
+//! rounding brought cells to exact rest that f64 kept crawling far below any resolved
+//! speed, and the two left different static tongues behind the block (docs/validation.md,
+//! "A floor for rest").
 
 use chuteflow::run::{Advance, RunOf, RunResult};
 use chuteflow::scenario::parse_scenario;
@@ -43,7 +43,7 @@ fn f32_fields_agree_with_f64_reference() {
 #[test]
 fn f32_fields_agree_with_f64_reference_with_the_default_numerics() {
     let fine_cell_m = 0.5 / 240.0;
-    agree(serde_json::json!({}), fine_cell_m, 3.0 * fine_cell_m);
+    agree(serde_json::json!({}), fine_cell_m, fine_cell_m);
 }
 
 /// f32 against f64 with `numerics`: lengths within `cell_m` (the cell they are read on), the

@@ -14,6 +14,19 @@ use super::reduce::reduce_lanes;
 use super::velocity::{cell_velocity, wave_speeds};
 use crate::solver::real::Real;
 
+/// A cell whose new momentum is below this speed (|hu| + |hv| < h · 1e-12 m/s: 3 cm in a
+/// thousand years) is set exactly at rest. The friction law's hysteresis (μ_S,max for a cell
+/// at rest at the stage start, (2.5)–(2.8)) and the static-face switch act on exact rest,
+/// and without a floor of its own rest fell where each float format's rounding leaves an
+/// exact zero: f32 resolves a momentum to ~1e-7 of the terms it is summed from, f64 to
+/// ~1e-16, so an f32 run stopped cells that an f64 run kept crawling (at the supercritical
+/// steady state the f64 run had cells at 7e-16 m/s, the f32 run none below 1.8e-5 m/s), and
+/// the two left different static piles: their forces 2.7 % apart, 0.03 % with the floor
+/// (docs/validation.md, "A floor for rest"). The floor lies far below every speed the model
+/// resolves (the dead zone's creep is 4e-6 m/s and more, the reported static threshold
+/// 1 mm/s).
+pub const REST_SPEED_M_S: f64 = 1e-12;
+
 /// Inputs of the cell update of one row.
 pub struct RowUpdate<'a, R> {
     /// Stage-start state of the row's interior cells.
@@ -150,6 +163,7 @@ fn update_row_slices<
     // ½ dt/dx, ½ dt/dy: the second stage applies the two stages' summed mass fluxes.
     let (half_lx, half_ly) = (0.5 * c.mass_dt_over_dx, 0.5 * c.mass_dt_over_dy);
     let g_dt = c.g_normal * dt * c.friction_scale;
+    let rest_speed = R::of(REST_SPEED_M_S);
     let slope_dt = c.g_slope * dt;
     for i in 0..len {
         let (hs, ms, ns) = (h[i], m[i], n[i]);
@@ -208,6 +222,13 @@ fn update_row_slices<
         } else {
             (m_out, n_out)
         };
+        // At rest below `REST_SPEED_M_S`: the next stage's friction threshold is then μ_S,max
+        // in every float format.
+        let at_rest = m_out.abs() + n_out.abs() < h_out * rest_speed;
+        let (m_out, n_out) = (
+            R::select(at_rest, R::ZERO, m_out),
+            R::select(at_rest, R::ZERO, n_out),
+        );
         out_h[i] = h_out;
         out_m[i] = m_out;
         out_n[i] = n_out;
