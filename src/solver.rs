@@ -97,4 +97,8 @@ pub struct SolverState {
     /// the reflux and averaging down, not recomputed; absent: recomputed from the state).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base_maxima: Option<[f64; 3]>,
+    /// Each refinement patch's sub-steps so far (one or two per base step, `refine/step.rs`;
+    /// absent in checkpoints made when every base step took two).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub patch_steps: Option<Vec<u64>>,
 }

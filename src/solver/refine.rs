@@ -12,7 +12,9 @@
 //!    patch's edge faces (Heun's weights: ½ (F₁ + F₂));
 //! 4. the ghost values at the step's end; two SSP-RK2 steps of dt/2 on each patch, with its
 //!    ghosts linear in time between them (exactly the old values where the base state did
-//!    not change), the registers summing the fine fluxes through the patch's edge;
+//!    not change), the registers summing the fine fluxes through the patch's edge; or one
+//!    step of dt where the patch's own CFL step is at least dt (a capped step, as under the
+//!    deposit cap: the step a uniform fine grid takes there, at half the fine updates);
 //! 5. refluxing (`restrict.rs`): each base cell outside a patch edge has its base fluxes
 //!    replaced by the fine ones' sum, mass in f64 on the compensated thickness, so that
 //!    volume telescopes across the levels to f64 round-off; then the base cells under a
@@ -38,7 +40,7 @@ pub(crate) use step::Refinement;
 use serde::{Deserialize, Serialize};
 
 /// The refinement ratio: a patch's fine cells per base cell along x and along y, and its
-/// sub-steps per base step (`step.rs`).
+/// sub-steps per CFL-limited base step (`step.rs`).
 pub const RATIO: usize = 2;
 
 /// Base cells a partial patch keeps from every domain edge: one for its ghost cells, one for
@@ -76,8 +78,8 @@ impl CellRect {
         (self.i0..self.i1).contains(&i) && (self.j0..self.j1).contains(&j)
     }
 
-    /// Cell updates of one base step on this patch: its 2 × 2 fine cells per base cell, each
-    /// updated in the two sub-steps of dt/2.
+    /// Cell updates of one CFL-limited base step on this patch: its 2 × 2 fine cells per base
+    /// cell, each updated in the two sub-steps of dt/2 (a capped step may take one).
     pub fn fine_updates_per_base_step(&self) -> usize {
         let (nx, ny) = self.size();
         RATIO * RATIO * RATIO * nx * ny

@@ -38,13 +38,14 @@ fn run_to<R: Real>(s: &mut Solver<R>, t_end: f64) {
 }
 
 /// A patch over the whole grid of a 40 × 16 chute (the block at x = 0.105 m) steps as the
-/// uniform 80 × 32 grid (steps fixed by the caps, base 2 × fine): after 0.5 s (2 500 base
-/// steps) its force and peak force, the run-up (thickness and where), the peak fields on
-/// the finest grid and the flow diagnostics on the finest grid are the uniform fine run's
-/// bit for bit, in f32 and f64. Tolerance zero: the same engine, wall faces and peak
-/// sweeps run on the same states. Only the peak force's time differs, by f64 round-off of
-/// the clock (1e-12 s allowed; measured 1.6e-14 s): the refined run's clock adds dt, the
-/// fine run's dt/2 twice.
+/// uniform 80 × 32 grid (steps fixed by a 2e-4 s cap on both, which the fine grid's CFL
+/// step allows: one patch sub-step per base step): after 0.5 s (2 500 steps) its force and
+/// peak force, the run-up (thickness and where), the peak fields on the finest grid and
+/// the flow diagnostics on the finest grid are the uniform fine run's bit for bit, in f32
+/// and f64. Tolerance zero: the same engine, wall faces and peak sweeps run on the same
+/// states. The peak force's time may differ by f64 round-off of the clock (1e-12 s
+/// allowed). Two sub-steps per base step are held to the uniform fine grid bit for bit by
+/// `refinement::whole_grid_patch_is_the_uniform_fine_grid`.
 #[test]
 fn whole_grid_patch_reads_the_uniform_fine_loads() {
     fn run<R: Real>() {
@@ -52,7 +53,7 @@ fn whole_grid_patch_reads_the_uniform_fine_loads() {
         let mut cfg = block_chute(nx, ny, 1.0);
         cfg.numerics.max_time_step_s = Some(2e-4);
         let mut fine = block_chute(2 * nx, 2 * ny, 0.5);
-        fine.numerics.max_time_step_s = Some(1e-4);
+        fine.numerics.max_time_step_s = Some(2e-4);
         cfg.refinement = vec![CellRect {
             i0: 0,
             j0: 0,
@@ -63,7 +64,7 @@ fn whole_grid_patch_reads_the_uniform_fine_loads() {
         let mut uniform = Solver::<R>::with_threads(&fine, 2).unwrap();
         assert_eq!(refined.obstacle_levels(), &[Some(0)]);
         refined.run_steps(2_500).unwrap();
-        uniform.run_steps(5_000).unwrap();
+        uniform.run_steps(2_500).unwrap();
         let name = R::NAME;
         assert!(
             uniform.forces()[0].force_x_n > 0.0,

@@ -37,20 +37,20 @@ fn bump_box(nx: usize, ny: usize) -> SolverConfig {
 }
 
 /// A patch covering the whole grid steps exactly as the uniform grid of twice the cells
-/// each way: with the time step fixed by the cap (base cap 2 × the fine one's, so that each
-/// sub-step is the fine run's step), the patch's fields after 200 base steps are those of
-/// 400 fine steps, bit for bit (f32 and f64). Tolerance zero: the patch is the same engine
-/// with the same boundaries and states; only the base level above it is extra.
+/// each way, with the time step fixed by the cap: under a cap of 1.5 × the fine grid's CFL
+/// step the patch takes two sub-steps of half the cap per base step, and its fields after
+/// 200 base steps are those of 400 fine steps at half the cap; under a cap that the fine
+/// CFL step allows it takes one sub-step, and after 200 base steps they are those of 200
+/// fine steps at the cap. Bit for bit, f32 and f64. Tolerance zero: the patch is the same
+/// engine with the same boundaries and states; only the base level above it is extra.
 #[test]
 fn whole_grid_patch_is_the_uniform_fine_grid() {
     fn run<R: Real>() {
         let (nx, ny) = (24, 12);
         let mut cfg = bump_box(nx, ny);
-        cfg.numerics.max_time_step_s = Some(2e-4);
         // The uniform fine grid with the base cells' initial fields.
         let mut fine = cfg.clone();
         (fine.cells_x, fine.cells_y) = (2 * nx, 2 * ny);
-        fine.numerics.max_time_step_s = Some(1e-4);
         if let InitialState::Fields { h, u, v } = &cfg.initial {
             let inject = |f: &Vec<f64>| -> Vec<f64> {
                 (0..4 * nx * ny)
@@ -63,17 +63,27 @@ fn whole_grid_patch_is_the_uniform_fine_grid() {
                 v: inject(v),
             };
         }
+        fine.numerics.max_time_step_s = None;
+        let fine_cfl_s = Solver::<R>::with_threads(&fine, 1).unwrap().step().unwrap();
         cfg.refinement = vec![rect(0, 0, nx, ny)];
-        let mut refined = Solver::<R>::with_threads(&cfg, 2).unwrap();
-        let mut uniform = Solver::<R>::with_threads(&fine, 2).unwrap();
-        refined.run_steps(200).unwrap();
-        uniform.run_steps(400).unwrap();
-        let (a, b) = (refined.patch_fields(0).unwrap(), uniform.fields());
-        assert_eq!(a.h, b.h, "{}: thickness", R::NAME);
-        assert_eq!(a.u, b.u, "{}: u", R::NAME);
-        assert_eq!(a.v, b.v, "{}: v", R::NAME);
-        // Still moving: the comparison was made on flow.
-        assert!(b.static_mask.contains(&0.0));
+        for (cap_s, sub_steps) in [(1.5 * fine_cfl_s, 2), (0.5 * fine_cfl_s, 1)] {
+            cfg.numerics.max_time_step_s = Some(cap_s);
+            fine.numerics.max_time_step_s = Some(cap_s / sub_steps as f64);
+            let mut refined = Solver::<R>::with_threads(&cfg, 2).unwrap();
+            let mut uniform = Solver::<R>::with_threads(&fine, 2).unwrap();
+            refined.run_steps(200).unwrap();
+            uniform.run_steps(200 * sub_steps).unwrap();
+            let name = format!("{}, {sub_steps} sub-steps", R::NAME);
+            let (a, b) = (refined.patch_fields(0).unwrap(), uniform.fields());
+            assert_eq!(a.h, b.h, "{name}: thickness");
+            assert_eq!(a.u, b.u, "{name}: u");
+            assert_eq!(a.v, b.v, "{name}: v");
+            // The sub-steps taken: the updates of the base and the fine cells.
+            let updates = 200 * (nx * ny + sub_steps as usize * 4 * nx * ny) as u64;
+            assert_eq!(refined.cell_updates(), updates, "{name}");
+            // Still moving: the comparison was made on flow.
+            assert!(b.static_mask.contains(&0.0));
+        }
     }
     run::<f32>();
     run::<f64>();
@@ -272,9 +282,15 @@ fn refined_checkpoint_resumes_bit_for_bit() {
             "{cap:?}: the patch's peak fields"
         );
         assert_eq!(a.time_s(), b.time_s());
-        // Two sub-steps per base step, counted on across the restore.
+        // Two sub-steps per CFL-limited base step, one under the cap (which the fine grid's
+        // CFL step allows), counted on across the restore.
         let (base, fine) = (48 * 16, 4 * 16 * 8);
-        assert_eq!(a.cell_updates(), 300 * (base + 2 * fine) as u64, "{cap:?}");
+        let sub_steps = if cap.is_some() { 1 } else { 2 };
+        assert_eq!(
+            a.cell_updates(),
+            300 * (base + sub_steps * fine) as u64,
+            "{cap:?}"
+        );
         assert_eq!(a.cell_updates(), b.cell_updates());
         // A checkpoint of another length is refused.
         assert!(b.restore(&state, &bytes[..bytes.len() - 8]).is_err());

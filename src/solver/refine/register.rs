@@ -12,7 +12,7 @@
 //! Faces are listed edge by edge: left (x = i0, one per row), right (x = i1), bottom
 //! (y = j0, one per column), top (y = j1); fine faces in the same order at twice the count.
 
-use super::CellRect;
+use super::{CellRect, RATIO};
 use crate::solver::layout::GHOST;
 use crate::solver::real::Real;
 use crate::solver::ssp_rk2::StageInput;
@@ -27,8 +27,10 @@ pub(super) struct Register<R> {
     fine_rect: CellRect,
     /// Per base face: the base step's [(F₁ + F₂) mass, ½ (F₁ + F₂) hu, ½ (F₁ + F₂) hv].
     pub coarse: Vec<[f64; 3]>,
-    /// Per base face: the same, summed over its two fine faces and the two sub-steps.
+    /// Per base face: the same, summed over its two fine faces and the two sub-steps (one
+    /// sub-step of the whole base step counts twice, `fine_weight`: exact, a power of 2).
     pub fine: Vec<[f64; 3]>,
+    fine_weight: f64,
     /// First-stage fluxes of the base faces and of the fine faces.
     first_coarse: Vec<Flux<R>>,
     first_fine: Vec<Flux<R>>,
@@ -56,6 +58,7 @@ impl<R: Real> Register<R> {
             fine_rect,
             coarse: vec![[0.0; 3]; faces],
             fine: vec![[0.0; 3]; faces],
+            fine_weight: 1.0,
             first_coarse: zeros(faces),
             first_fine: zeros(2 * faces),
             second: zeros(2 * faces),
@@ -104,9 +107,10 @@ impl<R: Real> Register<R> {
         self.second = out;
     }
 
-    /// Starts the fine sums of a base step.
-    pub fn clear_fine(&mut self) {
+    /// Starts the fine sums of a base step of `sub_steps` (1 or 2) patch sub-steps.
+    pub fn clear_fine(&mut self, sub_steps: usize) {
         self.fine.fill([0.0; 3]);
+        self.fine_weight = (RATIO / sub_steps) as f64;
     }
 
     /// Adds a fine stage's fluxes (`StageInput` of the patch engine's sub-step).
@@ -129,9 +133,9 @@ impl<R: Real> Register<R> {
         let pairs = self.first_fine.chunks_exact(2).zip(out.chunks_exact(2));
         for (q, (f1, f2)) in pairs.enumerate() {
             let (a, b) = (heun(&f1[0], &f2[0]), heun(&f1[1], &f2[1]));
-            let cq = self.coarse_face(2 * q);
+            let (cq, weight) = (self.coarse_face(2 * q), self.fine_weight);
             for (k, acc) in self.fine[cq].iter_mut().enumerate() {
-                *acc += a[k] + b[k];
+                *acc += weight * (a[k] + b[k]);
             }
         }
         self.second = out;

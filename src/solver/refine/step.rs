@@ -1,8 +1,9 @@
 //! The subcycled step of a refined grid (Berger & Oliger 1984): one base step, two patch
-//! sub-steps of half its length, refluxing and averaging down (module notes in `solver/refine.rs`).
+//! sub-steps of half its length (one of its whole length where the patch's own CFL step
+//! allows it), refluxing and averaging down (module notes in `solver/refine.rs`).
 
-use super::CellRect;
 use super::patch::{self, Patch};
+use super::{CellRect, RATIO};
 use crate::solver::config::SolverConfig;
 use crate::solver::real::Real;
 use crate::solver::ssp_rk2::{Engine, land_on_target};
@@ -40,18 +41,23 @@ impl<R: Real> Refinement<R> {
     }
 
     /// One step of the refined grid, with dt clipped so as not to pass `t_target`: the base
-    /// step of dt and two sub-steps of dt/2 on every patch. Returns dt.
+    /// step of dt and, on every patch, two sub-steps of dt/2, or one of dt where the patch's
+    /// own CFL step is at least dt (under the deposit cap, `numerics.deposit_max_time_step_s`,
+    /// the step a uniform fine grid would take). Returns dt.
     pub fn step(&mut self, base: &mut Engine<R>, t_target: f64) -> Result<f64, SolverError> {
         let t = base.time_s;
         for p in &mut self.patches {
             p.ghosts_at_start(base, t);
         }
         let mut dt = base.begin_step(t_target)?;
+        let mut fine_limits = Vec::with_capacity(self.patches.len());
         for p in &mut self.patches {
             p.engine.swap_team(base);
             let fine = p.engine.begin_step(f64::INFINITY);
             p.engine.swap_team(base);
-            dt = dt.min(2.0 * fine?);
+            let fine = fine?;
+            fine_limits.push(fine);
+            dt = dt.min(2.0 * fine);
         }
         let dt = land_on_target(t, t_target, dt);
         let patches = &mut self.patches;
@@ -60,10 +66,11 @@ impl<R: Real> Refinement<R> {
                 p.register.record_coarse(&input);
             }
         })?;
-        let half = 0.5 * dt;
-        for p in &mut self.patches {
+        for (p, fine) in self.patches.iter_mut().zip(fine_limits) {
+            let sub_steps = if fine >= dt { 1 } else { RATIO };
+            let sub_dt = dt / sub_steps as f64;
             let constant = p.ghosts_at_end(base, dt);
-            p.register.clear_fine();
+            p.register.clear_fine(sub_steps);
             p.engine.swap_team(base);
             // The first sub-step's ghosts of `a` were filled by `begin_step` at w = 0.
             let Patch {
@@ -75,17 +82,20 @@ impl<R: Real> Refinement<R> {
                 ..
             } = p;
             let mut run = || -> Result<(), SolverError> {
-                engine.advance(half, &mut |input| register.record_fine(&input))?;
+                engine.advance(sub_dt, &mut |input| register.record_fine(&input))?;
                 if *observed {
                     let (e, out) = (&*engine, &mut mid_forces.0);
                     wall_faces.forces(e.coeffs(), e.state(), &e.mask, e.layout, out);
                     mid_forces.1 = e.time_s;
                 }
+                if sub_steps == 1 {
+                    return Ok(());
+                }
                 if let Some(g) = &mut engine.ghosts {
                     g.steady = constant;
                 }
                 engine.begin_step(t + dt)?;
-                engine.advance(half, &mut |input| register.record_fine(&input))?;
+                engine.advance(sub_dt, &mut |input| register.record_fine(&input))?;
                 Ok(())
             };
             let result = run();

@@ -1,9 +1,10 @@
 //! A naive reference for the coarse–fine interface: one patch, three base steps of a moving
 //! flow, against a cell-by-cell f64 transcription of the ghost interpolation (minmod in
 //! space, linear in time), the face fluxes through the patch's edge (Kurganov–Tadmor from
-//! the limited reconstruction, written out here from the numerics notes §3), the two
-//! sub-steps of dt/2, the reflux and the averaging down. Only the interior cell update of
-//! each level is the engine's own (the uniform grid's, tested elsewhere).
+//! the limited reconstruction, written out here from the numerics notes §3), the patch's
+//! sub-steps (two of dt/2 where the step is CFL-limited, one of dt under a cap that the
+//! fine grid's CFL step allows), the reflux and the averaging down. Only the interior cell
+//! update of each level is the engine's own (the uniform grid's, tested elsewhere).
 
 use super::patch::Patch;
 use super::{CellRect, Refinement};
@@ -22,7 +23,8 @@ const PATCH: CellRect = CellRect {
 };
 
 /// A periodic 24 × 12 box of 5 mm cells at 35° with a travelling bump, inviscid, the step
-/// fixed at 2e-4 s by the cap (the CFL step is ~10× longer on both levels).
+/// fixed at 2e-4 s by the cap (the CFL step is ~10× longer on both levels; the naive
+/// reference also runs it CFL-limited).
 fn config() -> SolverConfig {
     let (h0, u0) = (4e-3, 0.4);
     let n = NX * NY;
@@ -248,8 +250,21 @@ fn naive_ghosts(
 }
 
 #[test]
-fn interface_matches_a_naive_transcription() {
+fn interface_matches_a_naive_transcription_under_a_cap() {
+    // The cap (2e-4 s) is below the fine grid's CFL step: one sub-step of the whole step.
+    interface_matches(Some(2e-4), 1);
+}
+
+#[test]
+fn interface_matches_a_naive_transcription_cfl_limited() {
+    interface_matches(None, 2);
+}
+
+/// The interface of three base steps with the time-step cap `cap_s` against the naive
+/// transcription, the patch taking `sub_steps` sub-steps per base step.
+fn interface_matches(cap_s: Option<f64>, sub_steps: usize) {
     let mut cfg = config();
+    cfg.numerics.max_time_step_s = cap_s;
     let plain = cfg.clone();
     cfg.refinement = vec![PATCH];
     let mut real_base = base(&plain);
@@ -265,8 +280,15 @@ fn interface_matches_a_naive_transcription() {
         copy_state(&refined.patches[0].engine, &mut naive.engine);
         let t = real_base.time_s;
         let old = naive_base.state().clone();
+        let fine_steps = refined.patches[0].engine.steps;
         let dt = refined.step(&mut real_base, f64::INFINITY).unwrap();
-        assert_eq!(dt, 2e-4);
+        assert_eq!(
+            refined.patches[0].engine.steps - fine_steps,
+            sub_steps as u64
+        );
+        if let Some(cap) = cap_s {
+            assert_eq!(dt, cap);
+        }
         // The base step, with its edge fluxes (mass F₁ + F₂, momenta ½ (F₁ + F₂)).
         let mut coarse = vec![[0.0; 3]; faces.len()];
         naive_base.begin_step(f64::INFINITY).unwrap();
@@ -282,17 +304,17 @@ fn interface_matches_a_naive_transcription() {
                 }
             })
             .unwrap();
-        // The patch: ghosts old + w (new − old), two sub-steps of dt/2, fine edge fluxes.
+        // The patch: ghosts old + w (new − old), the sub-steps, fine edge fluxes.
         let [oh, om, on] = naive_ghosts(&old, &naive_base, &cells, fstride);
         let [nh, nm, nn] = naive_ghosts(naive_base.state(), &naive_base, &cells, fstride);
         let g = naive.engine.ghosts.as_mut().unwrap();
         (g.old, g.new, g.t0_s, g.dt_s, g.steady) = ([oh, om, on], [nh, nm, nn], t, dt, false);
         let mut fine = vec![[0.0; 3]; faces.len()];
-        for _ in 0..2 {
+        for _ in 0..sub_steps {
             naive.engine.begin_step(f64::INFINITY).unwrap();
             naive
                 .engine
-                .advance(0.5 * dt, &mut |inp: StageInput<'_, f64>| {
+                .advance(dt / sub_steps as f64, &mut |inp: StageInput<'_, f64>| {
                     for (c, e) in fine.iter_mut().zip(&faces) {
                         for &k in &e.fine {
                             let s = if e.x { 1 } else { fstride };
@@ -308,6 +330,8 @@ fn interface_matches_a_naive_transcription() {
         // Expected base state: refluxed outside the edge, averaged down under the patch.
         let (bl, fl) = (naive_base.layout, naive.engine.layout);
         let mut want = naive_base.state().clone();
+        // A fine face is half a base face, a sub-step 1/sub_steps of the base step.
+        let fine_share = 0.5 / sub_steps as f64;
         for ((e, c), f) in faces.iter().zip(&coarse).zip(&fine) {
             let lambda = dt
                 / if e.x {
@@ -316,9 +340,9 @@ fn interface_matches_a_naive_transcription() {
                     naive_base.grid.dy
                 };
             let k = e.outside;
-            want.h[k] += e.sign * 0.5 * lambda * (c[0] - 0.25 * f[0]);
-            want.m[k] += e.sign * lambda * (c[1] - 0.25 * f[1]);
-            want.n[k] += e.sign * lambda * (c[2] - 0.25 * f[2]);
+            want.h[k] += e.sign * 0.5 * lambda * (c[0] - fine_share * f[0]);
+            want.m[k] += e.sign * lambda * (c[1] - fine_share * f[1]);
+            want.n[k] += e.sign * lambda * (c[2] - fine_share * f[2]);
         }
         let fs = naive.engine.state();
         for j in PATCH.j0..PATCH.j1 {

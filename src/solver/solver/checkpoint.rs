@@ -32,6 +32,7 @@ impl<R: Real> Solver<R> {
             budget: self.engine.budget,
             peak_forces: self.readings.peak_forces.clone(),
             base_maxima: self.refinement.as_ref().and(self.engine.interior_maxima()),
+            patch_steps: (self.refinement.as_ref()).map(|r| r.engines().map(|e| e.steps).collect()),
         };
         (state, bytes)
     }
@@ -84,9 +85,12 @@ impl<R: Real> Solver<R> {
         self.engine.time_s = state.time_s;
         if let Some(r) = &mut self.refinement {
             r.restore(fine, state.time_s);
-            // A patch takes `RATIO` sub-steps per base step.
-            for e in r.engines_mut() {
-                e.steps = crate::solver::refine::RATIO as u64 * state.steps;
+            // Older checkpoints: every base step took `RATIO` sub-steps.
+            let two = crate::solver::refine::RATIO as u64 * state.steps;
+            for (p, e) in r.engines_mut().enumerate() {
+                e.steps = (state.patch_steps.as_ref())
+                    .and_then(|s| s.get(p).copied())
+                    .unwrap_or(two);
             }
         }
         self.engine.steps = state.steps;
