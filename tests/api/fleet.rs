@@ -134,7 +134,7 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
         tokio::time::sleep(Duration::from_millis(100)).await;
     };
     // Refined by default: each step also updates every patch's 2 × 2 fine cells per base cell
-    // in two sub-steps, named with the patch in the result; the metric and the result's
+    // in one or two sub-steps, the patch named in the result; the metric and the result's
     // `cell_updates` count them.
     let result: serde_json::Value = client
         .get(app.api.url(&format!("/jobs/{id}/results/result")))
@@ -145,6 +145,8 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
         .json()
         .await
         .unwrap();
+    // A patch's fine cells per base step: 4 per base cell in one sub-step (where the patch's
+    // own CFL step allows the whole base step, as ahead of the front) or in each of two.
     let fine: u64 = result["patches"]
         .as_array()
         .expect("patches")
@@ -152,14 +154,24 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
         .map(|p| {
             let b = &p["base_cells"];
             let n = |k: &str| b[k].as_u64().unwrap();
-            8 * (n("i1") - n("i0")) * (n("j1") - n("j0"))
+            4 * (n("i1") - n("i0")) * (n("j1") - n("j0"))
         })
         .sum();
     assert!(fine > 0, "{result}");
     let cells = scenario["domain"]["cells_x"].as_u64().unwrap()
         * scenario["domain"]["cells_y"].as_u64().unwrap();
-    let expected = done["step"].as_u64().expect("steps") * (cells + fine);
-    assert_eq!(result["run"]["cell_updates"], expected, "{result}");
+    let steps = done["step"].as_u64().expect("steps");
+    let updates = result["run"]["cell_updates"]
+        .as_u64()
+        .expect("cell_updates");
+    // Each base step took one or two sub-steps, so the updates lie between the two counts
+    // and differ from the one-sub-step count by whole sub-steps.
+    let (fewest, most) = (steps * (cells + fine), steps * (cells + 2 * fine));
+    assert!(
+        (fewest..=most).contains(&updates),
+        "{updates} not in {fewest}..={most}: {result}"
+    );
+    assert_eq!((updates - fewest) % fine, 0, "{result}");
     let text = client
         .get(format!("{metrics}/metrics"))
         .send()
@@ -168,7 +180,7 @@ async fn metrics_bind_serves_metrics_alone_and_cell_steps_add_up() {
         .text()
         .await
         .unwrap();
-    let line = format!("chuteflow_cell_steps_total {expected}");
+    let line = format!("chuteflow_cell_steps_total {updates}");
     assert!(text.lines().any(|l| l == line), "no {line:?} in\n{text}");
     app.stop().await;
 }
