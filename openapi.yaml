@@ -2229,7 +2229,7 @@ components:
             cell_steps_per_s: { type: number }
             cell_updates:
               type: integer
-              description: Cell updates of the whole run on every grid level (a refinement patch's fine cells once per sub-step; two sub-steps of dt/2 per base step). Absent in results stored before it.
+              description: Cell updates of the whole run on every grid level (a refinement patch's fine cells once per sub-step; two sub-steps of dt/2 per CFL-limited base step, one of dt where the patch's own CFL step allows it). Absent in results stored before it.
             simulated_time_s: { type: number }
             stopped_when_static: { type: boolean }
             skipped_cell_fraction:

@@ -58,7 +58,7 @@ pub struct RunStats {
     /// tiles included; a refined run's patches count their fine cells in each sub-step).
     pub cell_steps_per_s: f64,
     /// Cell updates of the whole run (every level; a patch's fine cells once per sub-step,
-    /// two per base step); absent in results stored before it.
+    /// one or two per base step); absent in results stored before it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cell_updates: Option<u64>,
     /// Share of the cell-steps skipped as exactly static (static-tile skipping).

@@ -299,7 +299,7 @@ impl<R: Real> Solver<R> {
     }
 
     /// Cell updates so far on every level: each engine's steps times its cells (a patch's
-    /// steps are its sub-steps, two per base step).
+    /// steps are its sub-steps, one or two per base step).
     pub fn cell_updates(&self) -> u64 {
         let fine = self.refinement.iter().flat_map(|r| r.engines());
         std::iter::once(&self.engine)

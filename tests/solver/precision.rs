@@ -10,7 +10,7 @@
 //! (`kernel::update::REST_SPEED_M_S`) the deposit vacuum parted by 3 fine cells: f32
 //! rounding brought cells to exact rest that f64 kept crawling far below any resolved
 //! speed, and the two left different static tongues behind the block (docs/validation.md,
-//! "A floor for rest").
+//! "Mirror-exact fluxes, a floor for rest and one sub-step under the cap").
 
 use chuteflow::run::{Advance, RunOf, RunResult};
 use chuteflow::scenario::parse_scenario;

@@ -7,7 +7,8 @@
 //! asymmetry (a uniform lateral velocity of ~1e-11 m/s from the viscous cross term, then the
 //! sides' fluxes summed in a fixed order) that had grown to 0.2 mm of thickness on the centre
 //! line by the steady state, and f32 and f64 runs read different vacuum lengths and forces
-//! (docs/validation.md, "Mirror-exact fluxes"). Tolerance zero: every operation the mirror
+//! (docs/validation.md,
+//! "Mirror-exact fluxes, a floor for rest and one sub-step under the cap"). Tolerance zero: every operation the mirror
 //! maps onto another is written so that it rounds alike (a sum of the two sides' terms, a
 //! product of the two sides' thicknesses, differences before sums).
 

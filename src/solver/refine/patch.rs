@@ -36,6 +36,9 @@ pub(super) struct Patch<R> {
     /// at its start (for the static-tile skipping near the edges).
     last_new: [Vec<R>; 3],
     last_steady: bool,
+    /// Its own CFL step (s) at the start of this base step: one sub-step where it allows the
+    /// whole base step (`step.rs`).
+    pub cfl_step_s: f64,
 }
 
 /// Checks a patch set against the base grid: inside by [`MARGIN`] cells (or the whole
@@ -166,6 +169,7 @@ impl<R: Real> Patch<R> {
             engine,
             last_new: std::array::from_fn(|_| vec![R::ZERO; n]),
             last_steady: false,
+            cfl_step_s: 0.0,
         })
     }
 

@@ -50,14 +50,12 @@ impl<R: Real> Refinement<R> {
             p.ghosts_at_start(base, t);
         }
         let mut dt = base.begin_step(t_target)?;
-        let mut fine_limits = Vec::with_capacity(self.patches.len());
         for p in &mut self.patches {
             p.engine.swap_team(base);
             let fine = p.engine.begin_step(f64::INFINITY);
             p.engine.swap_team(base);
-            let fine = fine?;
-            fine_limits.push(fine);
-            dt = dt.min(2.0 * fine);
+            p.cfl_step_s = fine?;
+            dt = dt.min(2.0 * p.cfl_step_s);
         }
         let dt = land_on_target(t, t_target, dt);
         let patches = &mut self.patches;
@@ -66,8 +64,8 @@ impl<R: Real> Refinement<R> {
                 p.register.record_coarse(&input);
             }
         })?;
-        for (p, fine) in self.patches.iter_mut().zip(fine_limits) {
-            let sub_steps = if fine >= dt { 1 } else { RATIO };
+        for p in &mut self.patches {
+            let sub_steps = if p.cfl_step_s >= dt { 1 } else { RATIO };
             let sub_dt = dt / sub_steps as f64;
             let constant = p.ghosts_at_end(base, dt);
             p.register.clear_fine(sub_steps);
