@@ -2098,10 +2098,11 @@ components:
       description: >-
         The estimated wall time on this server: the scenario's own grid (cells, time step,
         steps) and, with numerics.convergence_levels > 1, its coarse grids.
-      required: [cells, cell_updates_per_step, time_step_s, deposit_time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
+      required: [cells, cell_updates_per_step, deposit_cell_updates_per_step, time_step_s, deposit_time_step_s, estimated_steps, solver_threads, throughput_cell_steps_per_s, setup_seconds, estimated_seconds, convergence_seconds, convergence_levels]
       properties:
         cells: { type: integer, description: "Base-grid cells." }
-        cell_updates_per_step: { type: integer, description: "Cell updates of one step: the base cells and, with numerics.refinement, each patch's 2 × 2 fine cells per base cell in its two sub-steps." }
+        cell_updates_per_step: { type: integer, description: "Cell updates of one step before drainage: the base cells and, with numerics.refinement, each patch's 2 × 2 fine cells per base cell in each of its sub-steps (two where CFL-limited, one where a time-step cap binds on both levels)." }
+        deposit_cell_updates_per_step: { type: integer, description: "The same from the drainage start on, where the deposit cap may leave a patch one sub-step per base step." }
         time_step_s: { type: number, description: "The step before drainage (s)." }
         deposit_time_step_s: { type: number, description: "The step from the drainage start on (s), under deposit_max_time_step_s." }
         estimated_steps: { type: number, description: "Steps to end_time_s: the fed phase at time_step_s, the deposit phase at deposit_time_step_s." }
@@ -2116,11 +2117,12 @@ components:
           items: { $ref: "#/components/schemas/LevelCost" }
     LevelCost:
       type: object
-      required: [cells_x, cells_y, time_step_s, deposit_time_step_s, estimated_steps, estimated_seconds, relative_cost, cell_updates_per_step]
+      required: [cells_x, cells_y, time_step_s, deposit_time_step_s, estimated_steps, estimated_seconds, relative_cost, cell_updates_per_step, deposit_cell_updates_per_step]
       properties:
         cells_x: { type: integer }
         cells_y: { type: integer }
-        cell_updates_per_step: { type: integer, description: "Cell updates of one step on this grid, its refinement patches' fine updates included." }
+        cell_updates_per_step: { type: integer, description: "Cell updates of one step before drainage on this grid, its refinement patches' fine updates included." }
+        deposit_cell_updates_per_step: { type: integer, description: "The same from the drainage start on." }
         time_step_s: { type: number, description: "The grid's own time step: a cap that binds on both grids keeps it equal to the fine grid's." }
         deposit_time_step_s: { type: number, description: "The grid's own step from the drainage start on." }
         estimated_steps: { type: number }

@@ -10,6 +10,7 @@ use serde::Serialize;
 use super::{FieldError, Scenario};
 use crate::solver::config::StepLimits;
 use crate::solver::material::GRAVITY;
+use crate::solver::refine::RATIO;
 
 mod resolution;
 pub use resolution::{
@@ -45,29 +46,58 @@ pub struct TimeSteps {
     pub dt_s: f64,
     /// The step from the drainage start on, also under `deposit_max_time_step_s`.
     pub deposit_dt_s: f64,
+    /// A refinement patch's sub-steps per base step before drainage and from it on: two,
+    /// or one where its own step allows the whole base step (a cap that binds on both
+    /// levels, as the deposit cap does; `solver::refine`).
+    pub patch_sub_steps: [usize; 2],
 }
 
 impl TimeSteps {
-    /// The steps of a valid scenario.
+    /// The steps of a valid scenario: on a refined grid the base step is also at most
+    /// twice the fine grid's (`solver::refine`), whose viscous limit is a quarter of the
+    /// base grid's.
     pub fn of(s: &Scenario) -> TimeSteps {
         let (h0, u0, _) = s.inflow_state();
         let wave = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
         let (dx, dy) = s.domain.cell_size_m();
         let nu = s.material.material().nu(s.zeta());
-        let limits = StepLimits::new(s.numerics.cfl, dx, dy, [wave, wave], nu, THICKENING * h0);
+        let at = |dx: f64, dy: f64| {
+            StepLimits::new(s.numerics.cfl, dx, dy, [wave, wave], nu, THICKENING * h0)
+        };
+        let limits = at(dx, dy);
+        let fine = (!s.refinement_patches().is_empty()).then(|| at(0.5 * dx, 0.5 * dy));
         let cap = s.numerics.max_time_step_s;
+        let phase = |caps: [Option<f64>; 2]| {
+            let base = limits.step_s(caps);
+            let Some(fine) = fine.map(|f| f.step_s(caps)) else {
+                return (base, RATIO);
+            };
+            let dt = base.min(2.0 * fine);
+            (dt, if fine >= dt { 1 } else { RATIO })
+        };
+        let (dt_s, fed) = phase([cap, None]);
+        let (deposit_dt_s, deposit) = phase([cap, s.numerics.deposit_max_time_step_s]);
         TimeSteps {
             limits,
-            dt_s: limits.step_s([cap]),
-            deposit_dt_s: limits.step_s([cap, s.numerics.deposit_max_time_step_s]),
+            dt_s,
+            deposit_dt_s,
+            patch_sub_steps: [fed, deposit],
         }
     }
 
-    /// Steps to `end_time_s`: the pre-drainage step until the drainage starts, the deposit
-    /// step from then on (where a deposit cap binds, it sets the deposit phase's cost).
-    pub fn steps_to_end(&self, s: &Scenario) -> f64 {
+    /// Steps before the drainage and from it on to `end_time_s` (where a deposit cap
+    /// binds, it sets the deposit phase's cost).
+    pub fn phase_steps(&self, s: &Scenario) -> [f64; 2] {
         let deposit = deposit_phase_s(s);
-        (s.schedule.end_time_s - deposit) / self.dt_s + deposit / self.deposit_dt_s
+        [
+            (s.schedule.end_time_s - deposit) / self.dt_s,
+            deposit / self.deposit_dt_s,
+        ]
+    }
+
+    /// Steps to `end_time_s`.
+    pub fn steps_to_end(&self, s: &Scenario) -> f64 {
+        self.phase_steps(s).iter().sum()
     }
 }
 
@@ -76,8 +106,12 @@ impl TimeSteps {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CostEstimate {
     pub cells: usize,
-    /// Cell updates of one step: `cells` and, with refinement, the patches' fine updates.
+    /// Cell updates of one step before drainage: `cells` and, with refinement, the
+    /// patches' fine updates.
     pub cell_updates_per_step: usize,
+    /// The same from the drainage start on (a patch takes one sub-step per base step
+    /// where a cap binds on both levels).
+    pub deposit_cell_updates_per_step: usize,
     /// The step before drainage (s).
     pub time_step_s: f64,
     /// The step from the drainage start on (s), under `deposit_max_time_step_s`.
@@ -110,9 +144,14 @@ pub struct LevelCost {
     pub estimated_seconds: f64,
     /// Its cell-steps over the fine grid's.
     pub relative_cost: f64,
-    /// Cell updates of one step: the cells and a refined grid's fine updates (2 × 2 fine
-    /// cells per patch cell, two sub-steps).
+    /// Cell updates of one step before drainage: the cells and a refined grid's fine
+    /// updates (2 × 2 fine cells per patch cell, one or two sub-steps).
     pub cell_updates_per_step: usize,
+    /// The same from the drainage start on.
+    pub deposit_cell_updates_per_step: usize,
+    /// Cell updates of the whole run on this grid.
+    #[serde(skip)]
+    cell_steps: f64,
 }
 
 /// Rasterising the obstacles at the start of a run on `s`'s grid (cells × obstacle edges).
@@ -125,24 +164,24 @@ impl LevelCost {
     /// from `throughput`.
     fn of(s: &Scenario, throughput: f64) -> LevelCost {
         let dt = TimeSteps::of(s);
-        // Finite even for degenerate inputs (JSON has no infinity).
-        let steps = dt.steps_to_end(s).ceil().min(f64::MAX);
+        // Whole steps in each phase; finite even for degenerate inputs (JSON has no infinity).
+        let phases = dt.phase_steps(s).map(|n| n.ceil().min(f64::MAX));
+        let steps = phases.iter().sum::<f64>().min(f64::MAX);
         let setup = setup_seconds(s);
-        let updates = s.cell_updates_per_step();
+        let [fed, deposit] = dt.patch_sub_steps.map(|n| s.cell_updates_per_step(n));
+        let cell_steps = fed as f64 * phases[0] + deposit as f64 * phases[1];
         LevelCost {
             cells_x: s.domain.cells_x,
             cells_y: s.domain.cells_y,
             time_step_s: dt.dt_s,
             deposit_time_step_s: dt.deposit_dt_s,
             estimated_steps: steps,
-            estimated_seconds: (setup + updates as f64 * steps / throughput).min(f64::MAX),
+            estimated_seconds: (setup + cell_steps / throughput).min(f64::MAX),
             relative_cost: 1.0,
-            cell_updates_per_step: updates,
+            cell_updates_per_step: fed,
+            deposit_cell_updates_per_step: deposit,
+            cell_steps,
         }
-    }
-
-    fn cell_steps(&self) -> f64 {
-        self.cell_updates_per_step as f64 * self.estimated_steps
     }
 }
 
@@ -158,7 +197,7 @@ impl CostEstimate {
             .map(|g| {
                 let level = LevelCost::of(g, throughput);
                 LevelCost {
-                    relative_cost: level.cell_steps() / fine.cell_steps(),
+                    relative_cost: level.cell_steps / fine.cell_steps,
                     ..level
                 }
             })
@@ -168,6 +207,7 @@ impl CostEstimate {
         CostEstimate {
             cells,
             cell_updates_per_step: fine.cell_updates_per_step,
+            deposit_cell_updates_per_step: fine.deposit_cell_updates_per_step,
             time_step_s: fine.time_step_s,
             deposit_time_step_s: fine.deposit_time_step_s,
             estimated_steps: fine.estimated_steps,

@@ -95,10 +95,11 @@ fn vacuum_reach(froude: f64) -> f64 {
 }
 
 impl Scenario {
-    /// Cell updates of one base step: the base cells and every patch's fine updates (what a
-    /// run's cost and throughput count).
-    pub fn cell_updates_per_step(&self) -> usize {
-        crate::solver::refine::cell_updates_per_step(self.cells(), &self.refinement_patches())
+    /// Cell updates of one base step whose patches take `sub_steps` sub-steps: the base cells
+    /// and every patch's fine updates (what a run's cost and throughput count).
+    pub fn cell_updates_per_step(&self, sub_steps: usize) -> usize {
+        let patches = self.refinement_patches();
+        crate::solver::refine::cell_updates_per_step(self.cells(), &patches, sub_steps)
     }
 
     /// The refinement patches of this scenario's base grid (empty for `"none"`).
@@ -199,5 +200,7 @@ mod tests {
             r.i0 < 210 && r.i1 > 219 + 70 && r.j0 < 78 && r.j1 > 102,
             "{r:?}"
         );
+        // Its fine rows end with two scalar cells (`patches_around`).
+        assert_eq!((2 * r.size().0) % 16, 2, "{r:?}");
     }
 }

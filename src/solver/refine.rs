@@ -47,13 +47,14 @@ pub const RATIO: usize = 2;
 /// their slopes, one of buffer (proper nesting).
 pub const MARGIN: usize = 3;
 
-/// Cell updates of one base step on a grid of `base_cells` refined by `patches`: the base
-/// cells and each patch's fine updates (what a run's cost and throughput count).
-pub fn cell_updates_per_step(base_cells: usize, patches: &[CellRect]) -> usize {
+/// Cell updates of one base step on a grid of `base_cells` refined by `patches`, each
+/// taking `sub_steps` (1 or 2) sub-steps: the base cells and each patch's fine updates (what
+/// a run's cost and throughput count).
+pub fn cell_updates_per_step(base_cells: usize, patches: &[CellRect], sub_steps: usize) -> usize {
     base_cells
         + patches
             .iter()
-            .map(CellRect::fine_updates_per_base_step)
+            .map(|p| p.fine_updates_per_base_step(sub_steps))
             .sum::<usize>()
 }
 
@@ -78,11 +79,12 @@ impl CellRect {
         (self.i0..self.i1).contains(&i) && (self.j0..self.j1).contains(&j)
     }
 
-    /// Cell updates of one CFL-limited base step on this patch: its 2 × 2 fine cells per base
-    /// cell, each updated in the two sub-steps of dt/2 (a capped step may take one).
-    pub fn fine_updates_per_base_step(&self) -> usize {
+    /// Cell updates of one base step on this patch: its 2 × 2 fine cells per base cell, each
+    /// updated in every one of `sub_steps` sub-steps (two of dt/2 where CFL-limited, one of
+    /// dt where a cap binds on both levels).
+    pub fn fine_updates_per_base_step(&self, sub_steps: usize) -> usize {
         let (nx, ny) = self.size();
-        RATIO * RATIO * RATIO * nx * ny
+        RATIO * RATIO * sub_steps * nx * ny
     }
 
     /// Are the two at least `gap` cells apart (in x or in y)?

@@ -11,8 +11,10 @@ fn paper() -> Scenario {
     s
 }
 
-/// Refined (the default), a step also updates each patch's 2 × 2 fine cells per base cell
-/// twice: the estimate counts them, and the steps stay the base grid's.
+/// Refined (the default), a step also updates each patch's 2 × 2 fine cells per base cell,
+/// twice where CFL-limited and once where a cap binds on both levels (the paper's 1e-4 s
+/// at 1200 × 360: the fine grid's CFL step is larger): the estimate counts them, and the
+/// steps stay the base grid's.
 #[test]
 fn refined_estimate_counts_the_fine_updates() {
     let uniform = CostEstimate::of(&paper(), 2);
@@ -23,12 +25,35 @@ fn refined_estimate_counts_the_fine_updates() {
     let (nx, ny) = patches[0].size();
     let e = CostEstimate::of(&s, 2);
     assert_eq!(e.cells, uniform.cells);
-    assert_eq!(e.cell_updates_per_step, uniform.cells + 8 * nx * ny);
+    assert_eq!(e.cell_updates_per_step, uniform.cells + 4 * nx * ny);
     assert_eq!(e.estimated_steps, uniform.estimated_steps);
     let ratio = (e.estimated_seconds - e.setup_seconds)
         / (uniform.estimated_seconds - uniform.setup_seconds);
     let expected = e.cell_updates_per_step as f64 / uniform.cells as f64;
     assert!((ratio - expected).abs() < 1e-12, "{ratio} vs {expected}");
+    // CFL-limited before drainage: two sub-steps. Under the deposit cap of 3e-4 s: two at
+    // 1200 × 360 (the fine grid's CFL step, 2.9e-4 s, is below the cap), one at 600 × 180
+    // (5.7e-4 s, above it).
+    s.numerics.max_time_step_s = None;
+    s.schedule.drain_start_s = Some(0.5 * s.schedule.end_time_s);
+    let dt = TimeSteps::of(&s);
+    assert_eq!(dt.patch_sub_steps, [2, 2]);
+    let e = CostEstimate::of(&s, 2);
+    assert_eq!(e.cell_updates_per_step, uniform.cells + 8 * nx * ny);
+    assert_eq!(e.deposit_cell_updates_per_step, e.cell_updates_per_step);
+    (s.domain.cells_x, s.domain.cells_y) = (600, 180);
+    let (nx, ny) = s.refinement_patches()[0].size();
+    let dt = TimeSteps::of(&s);
+    assert_eq!(dt.patch_sub_steps, [2, 1]);
+    assert_eq!(dt.deposit_dt_s, 3e-4);
+    let e = CostEstimate::of(&s, 2);
+    assert_eq!(e.cell_updates_per_step, s.cells() + 8 * nx * ny);
+    assert_eq!(e.deposit_cell_updates_per_step, s.cells() + 4 * nx * ny);
+    let [fed, deposit] = dt.phase_steps(&s).map(f64::ceil);
+    let updates =
+        e.cell_updates_per_step as f64 * fed + e.deposit_cell_updates_per_step as f64 * deposit;
+    let secs = e.estimated_seconds - e.setup_seconds;
+    assert!((secs - updates / 1.2e8).abs() < 1e-9 * secs, "{secs}");
 }
 
 #[test]
@@ -128,16 +153,16 @@ fn a_binding_deposit_cap_counts_at_its_own_step() {
     let e = CostEstimate::of(&s, 2);
     assert_eq!(e.deposit_time_step_s, 3e-4);
     assert!(e.time_step_s > 3e-4, "{e:?}");
-    // 45 s fed at the CFL step, 15 s of deposit at the cap.
+    // 45 s fed at the CFL step, 15 s of deposit at the cap, whole steps in each.
     assert_eq!(
         e.estimated_steps,
-        (45.0 / e.time_step_s + 15.0 / 3e-4).ceil()
+        (45.0 / e.time_step_s).ceil() + (15.0_f64 / 3e-4).ceil()
     );
     let half = e.convergence_levels[0];
     assert_eq!(half.deposit_time_step_s, 3e-4);
     assert_eq!(
         half.estimated_steps,
-        (45.0 / half.time_step_s + 15.0 / 3e-4).ceil()
+        (45.0 / half.time_step_s).ceil() + (15.0_f64 / 3e-4).ceil()
     );
     assert!(
         half.relative_cost > 0.125 + 0.01 && half.relative_cost < 0.25,

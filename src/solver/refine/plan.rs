@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{CellRect, MARGIN};
+use super::{CellRect, MARGIN, RATIO};
 use crate::solver::geometry::{Grid, Obstacle};
 
 /// Settings of the `"obstacles"` refinement.
@@ -74,8 +74,12 @@ pub fn patches_around(
         })
         .filter(|r| r.i1 >= r.i0 + 4 && r.j1 >= r.j0 + 4)
         .collect();
-    // Merge patches that come within the nesting margin of each other.
+    // Merge patches that come within the nesting margin of each other (widened first, so
+    // that a widened patch merges too).
     loop {
+        for r in &mut rects {
+            widen_to_whole_lanes(r, nx);
+        }
         let pair = (0..rects.len())
             .flat_map(|a| (a + 1..rects.len()).map(move |b| (a, b)))
             .find(|&(a, b)| !rects[a].apart(&rects[b], MARGIN));
@@ -92,4 +96,51 @@ pub fn patches_around(
         };
     }
     rects
+}
+
+/// The sweep's loops over a row run 16 lanes at a time and finish with 1 to 16 cells one by
+/// one (a row of a whole number of vectors still ends with 16 scalar cells): a fine row of
+/// 16 k + 2 cells is the cheapest even one. One thread, `chuteflow bench --cells-y 192
+/// --threads 1 --flux central_upwind_contact`: 282 cells 12.1 ns per cell-step, 287 13.0,
+/// 288 10.6, 289 9.6, 290 9.9.
+const LANES: usize = 16;
+
+/// Widens `r` along x so that its fine rows are [`LANES`] k + 2 cells (its base columns 8 k +
+/// 1): upstream first, into the inflow the patch's upstream margin already holds, then
+/// downstream, keeping `MARGIN` from the grid's ends, where the grid has room.
+fn widen_to_whole_lanes(r: &mut CellRect, nx: usize) {
+    let lanes = LANES / RATIO;
+    let want = (r.size().0.max(1) - 1).next_multiple_of(lanes) + 1;
+    if want + 2 * MARGIN > nx {
+        return;
+    }
+    r.i0 = r.i1.saturating_sub(want).max(MARGIN);
+    r.i1 = r.i0 + want;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Columns `i0 .. i1` of a patch after widening on a grid of `nx` columns.
+    fn widened(i0: usize, i1: usize, nx: usize) -> (usize, usize) {
+        let (j0, j1) = (5, 20);
+        let mut r = CellRect { i0, j0, i1, j1 };
+        widen_to_whole_lanes(&mut r, nx);
+        assert_eq!((r.j0, r.j1), (j0, j1));
+        (r.i0, r.i1)
+    }
+
+    #[test]
+    fn widening_keeps_the_region_and_the_margin() {
+        // 13 columns: 17 (fine rows of 34 = 2 × 16 + 2), grown upstream.
+        assert_eq!(widened(10, 23, 100), (6, 23));
+        // At the grid's start: downstream too, keeping MARGIN.
+        assert_eq!(widened(4, 17, 100), (3, 20));
+        // 2 columns: 9.
+        assert_eq!(widened(10, 12, 100), (3, 12));
+        // Already 8 k + 1, or no room: unchanged.
+        assert_eq!(widened(10, 27, 100), (10, 27));
+        assert_eq!(widened(3, 11, 14), (3, 11));
+    }
 }

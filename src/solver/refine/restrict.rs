@@ -71,7 +71,7 @@ impl<R: Real> Patch<R> {
             };
             let keep = if h >= c.h_dry.f64() { keep } else { 0.0 };
             let (m, n) = (m0.f64() + dm, n0.f64() + dn);
-            base.set_cell(k, h, R::of(keep * m), R::of(keep * n));
+            base.set_cell((i, j), h, R::of(keep * m), R::of(keep * n));
         }
     }
 
@@ -80,21 +80,18 @@ impl<R: Real> Patch<R> {
         let r = self.rect;
         let (bl, fl) = (base.layout, self.engine.layout);
         let fine = self.engine.state();
-        let sum = |f: &dyn Fn(usize) -> f64, i: usize, j: usize| {
-            let (k0, k1) = (fl.idx(2 * i, 2 * j), fl.idx(2 * i, 2 * j + 1));
-            ((f(k0) + f(k0 + 1)) + (f(k1) + f(k1 + 1))) * 0.25
-        };
         for j in r.j0..r.j1 {
+            let fj = j - r.j0;
             for i in r.i0..r.i1 {
-                let k = bl.idx(i, j);
-                if base.mask[k] == R::ZERO {
+                if base.mask[bl.idx(i, j)] == R::ZERO {
                     continue;
                 }
-                let (fi, fj) = (i - r.i0, j - r.j0);
-                let h = sum(&|k| fine.thickness(k), fi, fj);
-                let m = sum(&|k| fine.m[k].f64(), fi, fj);
-                let n = sum(&|k| fine.n[k].f64(), fi, fj);
-                base.set_cell(k, h, R::of(m), R::of(n));
+                let fi = i - r.i0;
+                let (k0, k1) = (fl.idx(2 * fi, 2 * fj), fl.idx(2 * fi, 2 * fj + 1));
+                let h = mean_of_four(k0, k1, |k| fine.thickness(k));
+                let m = mean_of_four(k0, k1, |k| fine.m[k].f64());
+                let n = mean_of_four(k0, k1, |k| fine.n[k].f64());
+                base.set_cell((i, j), h, R::of(m), R::of(n));
             }
         }
     }
@@ -112,6 +109,13 @@ impl<R: Real> Patch<R> {
         }
         v * base.grid.dx * base.grid.dy
     }
+}
+
+/// The mean of `f` over the fine cells `k0`, `k0 + 1` (one row) and `k1`, `k1 + 1` (the row
+/// above), summed pairwise.
+#[inline(always)]
+fn mean_of_four(k0: usize, k1: usize, f: impl Fn(usize) -> f64) -> f64 {
+    ((f(k0) + f(k0 + 1)) + (f(k1) + f(k1 + 1))) * 0.25
 }
 
 /// The part of an impulse (dm, dn) (m²/s) on a cell at rest of thickness `h_m` that static

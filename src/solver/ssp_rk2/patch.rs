@@ -128,11 +128,12 @@ impl<R: Real> Engine<R> {
             .collect();
     }
 
-    /// Overwrites interior cell `k` (padded index) of the current state with thickness
-    /// `h_m` (compensated) and momenta `m`, `n`, and its velocity; if anything changed, its
-    /// tile counts as moving in this step and the wave-speed maxima take it in, so the next
-    /// step's skipping and time step stay exact. Returns whether it changed.
-    pub(crate) fn set_cell(&mut self, k: usize, h_m: f64, m: R, n: R) -> bool {
+    /// Overwrites interior cell (i, j) of the current state with thickness `h_m`
+    /// (compensated) and momenta `m`, `n`, and its velocity; if anything changed, its tile
+    /// counts as moving in this step and the wave-speed maxima take it in, so the next step's
+    /// skipping and time step stay exact. Returns whether it changed.
+    pub(crate) fn set_cell(&mut self, (i, j): (usize, usize), h_m: f64, m: R, n: R) -> bool {
+        let k = self.layout.idx(i, j);
         let (hi, lo) = R::split(h_m);
         let a = &mut self.a;
         if a.h[k] == hi && a.h_lo[k] == lo && a.m[k] == m && a.n[k] == n {
@@ -147,7 +148,6 @@ impl<R: Real> Engine<R> {
                 *x = x.max(y.f64());
             }
         }
-        let (i, j) = self.layout.cell_of(k);
         self.tiles.mark_active(i / TILE_W, j / TILE_H);
         true
     }
