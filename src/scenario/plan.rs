@@ -2,21 +2,21 @@
 //! this machine, and whether it fits a server's limits. The API's dry run and job creation,
 //! the offline commands and every study member plan through here, so the rules cannot drift.
 //!
-//! The time step is the solver's own rule ([`StepLimits`]), applied to the inflow state with
-//! safety factors for what the flow does near the obstacle.
+//! The time steps are the solver's own rule on each level (`steps.rs`).
 
 use serde::Serialize;
 
 use super::{FieldError, Scenario};
 use crate::solver::config::StepLimits;
-use crate::solver::material::GRAVITY;
-use crate::solver::refine::RATIO;
 
 mod resolution;
+mod steps;
 pub use resolution::{
     CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT, DEAD_ZONE_CELLS_WARNING, Resolution,
     VACUUM_CELLS_WARNING,
 };
+use steps::deposit_phase_s;
+pub use steps::{THICKENING, TimeSteps, WAVE_SPEED_SAFETY};
 
 /// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
 /// benchmark's 1.2e8 cell-steps/s on 2 threads of this machine (its medians are 1.28–1.41e8,
@@ -31,76 +31,6 @@ pub const RASTER_TESTS_PER_S: f64 = 3.0e8;
 pub const MAX_SETUP_S: f64 = 2.0;
 /// Most time steps a job may need (the paper's case needs 6e5).
 pub const MAX_STEPS: f64 = 1e9;
-/// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
-pub const WAVE_SPEED_SAFETY: f64 = 1.5;
-/// Thickness near the obstacle relative to the inflow's, for the viscous time-step limit
-/// (the paper's cases reach 3–4 h0 against the block).
-pub const THICKENING: f64 = 4.0;
-
-/// The time steps a scenario will take (s).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TimeSteps {
-    /// The solver's limits at the thickened, faster inflow state.
-    pub limits: StepLimits,
-    /// The step before drainage: the smaller limit under `max_time_step_s`.
-    pub dt_s: f64,
-    /// The step from the drainage start on, also under `deposit_max_time_step_s`.
-    pub deposit_dt_s: f64,
-    /// A refinement patch's sub-steps per base step before drainage and from it on: two,
-    /// or one where its own step allows the whole base step (a cap that binds on both
-    /// levels, as the deposit cap does; `solver::refine`).
-    pub patch_sub_steps: [usize; 2],
-}
-
-impl TimeSteps {
-    /// The steps of a valid scenario: on a refined grid the base step is also at most
-    /// twice the fine grid's (`solver::refine`), whose viscous limit is a quarter of the
-    /// base grid's.
-    pub fn of(s: &Scenario) -> TimeSteps {
-        let (h0, u0, _) = s.inflow_state();
-        let wave = WAVE_SPEED_SAFETY * (u0.abs() + (GRAVITY * h0 * s.zeta().cos()).sqrt());
-        let (dx, dy) = s.domain.cell_size_m();
-        let nu = s.material.material().nu(s.zeta());
-        let at = |dx: f64, dy: f64| {
-            StepLimits::new(s.numerics.cfl, dx, dy, [wave, wave], nu, THICKENING * h0)
-        };
-        let limits = at(dx, dy);
-        let fine = (!s.refinement_patches().is_empty()).then(|| at(0.5 * dx, 0.5 * dy));
-        let cap = s.numerics.max_time_step_s;
-        let phase = |caps: [Option<f64>; 2]| {
-            let base = limits.step_s(caps);
-            let Some(fine) = fine.map(|f| f.step_s(caps)) else {
-                return (base, RATIO);
-            };
-            let dt = base.min(2.0 * fine);
-            (dt, if fine >= dt { 1 } else { RATIO })
-        };
-        let (dt_s, fed) = phase([cap, None]);
-        let (deposit_dt_s, deposit) = phase([cap, s.numerics.deposit_max_time_step_s]);
-        TimeSteps {
-            limits,
-            dt_s,
-            deposit_dt_s,
-            patch_sub_steps: [fed, deposit],
-        }
-    }
-
-    /// Steps before the drainage and from it on to `end_time_s` (where a deposit cap
-    /// binds, it sets the deposit phase's cost).
-    pub fn phase_steps(&self, s: &Scenario) -> [f64; 2] {
-        let deposit = deposit_phase_s(s);
-        [
-            (s.schedule.end_time_s - deposit) / self.dt_s,
-            deposit / self.deposit_dt_s,
-        ]
-    }
-
-    /// Steps to `end_time_s`.
-    pub fn steps_to_end(&self, s: &Scenario) -> f64 {
-        self.phase_steps(s).iter().sum()
-    }
-}
-
 /// What a scenario costs on a server with `solver_threads` threads per job: its own grid
 /// (the top-level members) plus, with `numerics.convergence_levels` > 1, the coarse grids.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -392,14 +322,6 @@ pub fn accept(json: &serde_json::Value, limits: &Limits) -> Result<Scenario, Vec
 
 fn problem(pointer: &str, reason: String) -> FieldError {
     FieldError::new(pointer, reason)
-}
-
-/// Duration of the deposit phase (s): from the drainage start to the end.
-fn deposit_phase_s(s: &Scenario) -> f64 {
-    let end = s.schedule.end_time_s;
-    s.schedule
-        .drain_start_s
-        .map_or(0.0, |start| (end - start).max(0.0))
 }
 
 /// A time-step cap so small that its phase alone needs more than [`MAX_STEPS`] steps.
