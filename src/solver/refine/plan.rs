@@ -78,7 +78,7 @@ pub fn patches_around(
     // that a widened patch merges too).
     loop {
         for r in &mut rects {
-            widen_to_whole_lanes(r, nx);
+            widen_to_cheap_rows(r, nx);
         }
         let pair = (0..rects.len())
             .flat_map(|a| (a + 1..rects.len()).map(move |b| (a, b)))
@@ -108,7 +108,7 @@ const LANES: usize = 16;
 /// Widens `r` along x so that its fine rows are [`LANES`] k + 2 cells (its base columns 8 k +
 /// 1): upstream first, into the inflow the patch's upstream margin already holds, then
 /// downstream, keeping `MARGIN` from the grid's ends, where the grid has room.
-fn widen_to_whole_lanes(r: &mut CellRect, nx: usize) {
+fn widen_to_cheap_rows(r: &mut CellRect, nx: usize) {
     let lanes = LANES / RATIO;
     let want = (r.size().0.max(1) - 1).next_multiple_of(lanes) + 1;
     if want + 2 * MARGIN > nx {
@@ -126,7 +126,7 @@ mod tests {
     fn widened(i0: usize, i1: usize, nx: usize) -> (usize, usize) {
         let (j0, j1) = (5, 20);
         let mut r = CellRect { i0, j0, i1, j1 };
-        widen_to_whole_lanes(&mut r, nx);
+        widen_to_cheap_rows(&mut r, nx);
         assert_eq!((r.j0, r.j1), (j0, j1));
         (r.i0, r.i1)
     }
