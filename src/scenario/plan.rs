@@ -98,7 +98,9 @@ impl LevelCost {
         let phases = dt.phase_steps(s).map(|n| n.ceil().min(f64::MAX));
         let steps = phases.iter().sum::<f64>().min(f64::MAX);
         let setup = setup_seconds(s);
-        let [fed, deposit] = dt.patch_sub_steps.map(|n| s.cell_updates_per_step(n));
+        let patches = s.refinement_patches();
+        let [fed, deposit] = (dt.patch_sub_steps)
+            .map(|n| crate::solver::refine::cell_updates_per_step(s.cells(), &patches, n));
         let cell_steps = fed as f64 * phases[0] + deposit as f64 * phases[1];
         LevelCost {
             cells_x: s.domain.cells_x,

@@ -95,13 +95,6 @@ fn vacuum_reach(froude: f64) -> f64 {
 }
 
 impl Scenario {
-    /// Cell updates of one base step whose patches take `sub_steps` sub-steps: the base cells
-    /// and every patch's fine updates (what a run's cost and throughput count).
-    pub fn cell_updates_per_step(&self, sub_steps: usize) -> usize {
-        let patches = self.refinement_patches();
-        crate::solver::refine::cell_updates_per_step(self.cells(), &patches, sub_steps)
-    }
-
     /// The refinement patches of this scenario's base grid (empty for `"none"`).
     pub fn refinement_patches(&self) -> Vec<CellRect> {
         let RefinementSpec::Obstacles(settings) = self.numerics.refinement else {

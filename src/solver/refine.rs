@@ -43,6 +43,19 @@ use serde::{Deserialize, Serialize};
 /// sub-steps per CFL-limited base step (`step.rs`).
 pub const RATIO: usize = 2;
 
+/// The longest base step a patch whose own CFL step is `patch_step_s` allows (s): `RATIO`
+/// sub-steps of its own step (Berger & Oliger subcycling).
+pub fn base_step_allowed_s(patch_step_s: f64) -> f64 {
+    RATIO as f64 * patch_step_s
+}
+
+/// A patch's sub-steps in a base step of `dt_s`: one of the whole step where its own CFL step
+/// `patch_step_s` allows it (a cap that binds on both levels, as the deposit cap), else
+/// `RATIO`.
+pub fn sub_steps(patch_step_s: f64, dt_s: f64) -> usize {
+    if patch_step_s >= dt_s { 1 } else { RATIO }
+}
+
 /// Base cells a partial patch keeps from every domain edge: one for its ghost cells, one for
 /// their slopes, one of buffer (proper nesting).
 pub const MARGIN: usize = 3;

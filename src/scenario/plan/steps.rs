@@ -5,7 +5,7 @@
 use super::Scenario;
 use crate::solver::config::StepLimits;
 use crate::solver::material::GRAVITY;
-use crate::solver::refine::RATIO;
+use crate::solver::refine::{self, RATIO};
 
 /// Wave speeds near the obstacle exceed the inflow's (the flow thickens there).
 pub const WAVE_SPEED_SAFETY: f64 = 1.5;
@@ -48,8 +48,8 @@ impl TimeSteps {
             let Some(fine) = fine.map(|f| f.step_s(caps)) else {
                 return (base, RATIO);
             };
-            let dt = base.min(2.0 * fine);
-            (dt, if fine >= dt { 1 } else { RATIO })
+            let dt = base.min(refine::base_step_allowed_s(fine));
+            (dt, refine::sub_steps(fine, dt))
         };
         let (dt_s, fed) = phase([cap, None]);
         let (deposit_dt_s, deposit) = phase([cap, s.numerics.deposit_max_time_step_s]);

@@ -22,10 +22,9 @@ use crate::solver::real::Real;
 /// ~1e-16, so an f32 run stopped cells that an f64 run kept crawling (at the supercritical
 /// steady state the f64 run had cells at 7e-16 m/s, the f32 run none below 1.8e-5 m/s), and
 /// the two left different static piles: their forces 2.7 % apart, 0.03 % with the floor
-/// (docs/validation.md,
-/// "Mirror-exact fluxes, a floor for rest and one sub-step under the cap"). The floor lies far below every speed the model
-/// resolves (the dead zone's creep is 4e-6 m/s and more, the reported static threshold
-/// 1 mm/s).
+/// (docs/validation.md, "Mirror-exact fluxes, a floor for rest and one sub-step under the
+/// cap"). The floor lies far below every speed the model resolves (the dead zone's creep is
+/// 4e-6 m/s and more, the reported static threshold 1 mm/s).
 pub const REST_SPEED_M_S: f64 = 1e-12;
 
 /// Inputs of the cell update of one row.

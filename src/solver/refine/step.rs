@@ -3,7 +3,7 @@
 //! allows it), refluxing and averaging down (module notes in `solver/refine.rs`).
 
 use super::patch::{self, Patch};
-use super::{CellRect, RATIO};
+use super::{CellRect, base_step_allowed_s, sub_steps};
 use crate::solver::config::SolverConfig;
 use crate::solver::real::Real;
 use crate::solver::ssp_rk2::{Engine, land_on_target};
@@ -55,7 +55,7 @@ impl<R: Real> Refinement<R> {
             let fine = p.engine.begin_step(f64::INFINITY);
             p.engine.swap_team(base);
             p.cfl_step_s = fine?;
-            dt = dt.min(2.0 * p.cfl_step_s);
+            dt = dt.min(base_step_allowed_s(p.cfl_step_s));
         }
         let dt = land_on_target(t, t_target, dt);
         let patches = &mut self.patches;
@@ -65,7 +65,7 @@ impl<R: Real> Refinement<R> {
             }
         })?;
         for p in &mut self.patches {
-            let sub_steps = if p.cfl_step_s >= dt { 1 } else { RATIO };
+            let sub_steps = sub_steps(p.cfl_step_s, dt);
             let sub_dt = dt / sub_steps as f64;
             let constant = p.ghosts_at_end(base, dt);
             p.register.clear_fine(sub_steps);

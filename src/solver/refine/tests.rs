@@ -295,9 +295,7 @@ fn interface_matches(cap_s: Option<f64>, sub_steps: usize) {
         naive_base
             .advance(dt, &mut |inp: StageInput<'_, f64>| {
                 for (c, e) in coarse.iter_mut().zip(&faces) {
-                    let w = if inp.second { 1.0 } else { 0.0 };
                     let f = face_flux(inp.view.st, e.k, e.s, e.x);
-                    let _ = w;
                     c[0] += f[0];
                     c[1] += 0.5 * f[1];
                     c[2] += 0.5 * f[2];
