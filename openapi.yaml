@@ -2107,7 +2107,7 @@ components:
         deposit_time_step_s: { type: number, description: "The step from the drainage start on (s), under deposit_max_time_step_s." }
         estimated_steps: { type: number, description: "Steps to end_time_s: the fed phase at time_step_s, the deposit phase at deposit_time_step_s." }
         solver_threads: { type: integer }
-        throughput_cell_steps_per_s: { type: number }
+        throughput_cell_steps_per_s: { type: number, description: "The scenario's own grid's cell updates over its estimated solving time: the estimate's model of this machine's speed (time per cell update and per grid row, each further thread's share, a patch's serial interface work; docs/performance.md). Static tiles the run will skip count in full, so the estimate errs high." }
         setup_seconds: { type: number, description: "Rasterising the obstacles (s)." }
         estimated_seconds: { type: number, description: "Set-up and solving, the coarse convergence grids included (s)." }
         convergence_seconds: { type: number, description: "The coarse convergence grids' part of estimated_seconds (0 without them)." }

@@ -8,9 +8,11 @@ runs in f64, with the CFL number moved by 1e-3 and with the precursor twice as t
   python3 scripts/default_study.py run --out DIR [--binary target/release/chuteflow]
           [--threads 2] [--only NAME,NAME]
   python3 scripts/default_study.py report DIR
+  python3 scripts/default_study.py time-to-answer DIR
 
 `run` skips runs whose result.json exists (resumable); `--only` runs the named variants
-(`default`, `kt_refined`, `uniform_kt`, `f64`, `cfl_up`, `cfl_down`, `precursor`, and
+(`default`, `kt_refined`, `uniform_kt`, `uniform_kt_600`, `uniform_contact`,
+`uniform_contact_600`, `f64`, `cfl_up`, `cfl_down`, `precursor`, and
 `kt_f64`, `kt_cfl_up`, `kt_precursor`) of both cases. Interleave the timed pairs in one sitting: the machine's speed drifts.
 """
 import argparse
@@ -37,6 +39,10 @@ VARIANTS = {
     "default": ({}, (600, 180), "f32"),
     "kt_refined": ({"flux": "kurganov_tadmor"}, (600, 180), "f32"),
     "uniform_kt": ({"flux": "kurganov_tadmor", "refinement": "none"}, (1200, 360), "f32"),
+    # The time-to-answer table's other uniform grids: both fluxes at 3.33 and 1.67 mm.
+    "uniform_kt_600": ({"flux": "kurganov_tadmor", "refinement": "none"}, (600, 180), "f32"),
+    "uniform_contact_600": ({"refinement": "none"}, (600, 180), "f32"),
+    "uniform_contact": ({"refinement": "none"}, (1200, 360), "f32"),
     "f64": ({}, (600, 180), "f64"),
     "cfl_up": ({"cfl": 0.251}, (600, 180), "f32"),
     "cfl_down": ({"cfl": 0.249}, (600, 180), "f32"),
@@ -147,6 +153,47 @@ def report(args):
             print(f"Default's wall time / uniform 1200 x 360 KT: {ratio:.2f}.")
 
 
+# The time-to-answer table: each grid and flux, its work, its wall time and its errors
+# against the 0.83 mm values (TARGETS, and the steady force of docs/validation.md).
+TIME_TO_ANSWER = ["uniform_kt_600", "uniform_contact_600", "kt_refined", "default",
+                  "uniform_kt", "uniform_contact"]
+FORCE_TARGETS = {"supercritical": 0.1217, "subcritical": 0.0594}
+
+
+def time_to_answer(args):
+    for case in CASES:
+        rows = []
+        for v in TIME_TO_ANSWER:
+            p = Path(args.dir) / f"{case}_{v}" / "result.json"
+            if not p.exists():
+                continue
+            r = json.loads(p.read_text())
+            sc = json.loads((p.parent / "scenario.json").read_text())
+            n = sc["numerics"]
+            grid = f"{sc['domain']['cells_x']} x {sc['domain']['cells_y']}"
+            refined = n["refinement"] != "none"
+            run_ = r["run"]
+            errs = []
+            for k, t in TARGETS[case].items():
+                x = reading(r, "steady", k)
+                errs.append(f"{100 * (x / t - 1):+.1f} %" if x else "—")
+            f = reading(r, "loads", "force_x_n")
+            errs.append(f"{100 * (f / FORCE_TARGETS[case] - 1):+.1f} %" if f else "—")
+            worst = max((abs(float(e.split()[0])) for e in errs if e != "—"), default=0.0)
+            flux = "contact" if n["flux"] == "central_upwind_contact" else "Kurganov–Tadmor"
+            rows.append([f"{grid}{' refined' if refined else ''}", flux,
+                         f"{run_['cell_updates']:.3g}" if "cell_updates" in run_ else "—",
+                         f"{run_['wall_time_s']:.1f}", *errs, f"{worst:.1f} %"])
+        if not rows:
+            continue
+        print(f"\n### {case}: time to answer\n")
+        print("| grid | flux | cell updates | wall time (s) | dead zone | vacuum | h_stag | "
+              "steady F_x | worst |")
+        print("|---" * 9 + "|")
+        for row in rows:
+            print("| " + " | ".join(row) + " |")
+
+
 def main():
     ap = argparse.ArgumentParser()
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -155,10 +202,10 @@ def main():
     r.add_argument("--binary", default=str(ROOT / "target" / "release" / "chuteflow"))
     r.add_argument("--threads", default=2, type=int)
     r.add_argument("--only")
-    p = sub.add_parser("report")
-    p.add_argument("dir")
+    for name in ("report", "time-to-answer"):
+        sub.add_parser(name).add_argument("dir")
     args = ap.parse_args()
-    (run if args.cmd == "run" else report)(args)
+    {"run": run, "report": report, "time-to-answer": time_to_answer}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ use crate::encodings::{self, encode_npy};
 use crate::run::{
     Advance, PeakReport, Progress, RunOf, RunResult, attach_convergence, series_table,
 };
+use crate::scenario::plan::CostEstimate;
 use crate::scenario::{FieldError, Scenario, parse_scenario};
 use crate::solver::config::SolverConfig;
 use crate::solver::{CpuLevel, Fields, Real};
@@ -62,6 +63,14 @@ fn solve<R: Real>(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
     std::fs::create_dir_all(&snapshots)
         .with_context(|| format!("cannot create {}", snapshots.display()))?;
 
+    let estimate = CostEstimate::of(scenario, threads);
+    eprintln!(
+        "estimated {:.1} s on {threads} threads ({:.3e} cell updates; the dry run's cost \
+         estimate)",
+        estimate.estimated_seconds,
+        estimate.throughput_cell_steps_per_s
+            * (estimate.estimated_seconds - estimate.setup_seconds - estimate.convergence_seconds)
+    );
     let mut run = RunOf::<R>::new(scenario, threads)?;
     run.set_cpu_level(level)?;
     let grain = scenario.material.material().grain_diameter_m;

@@ -10,18 +10,18 @@ use super::{FieldError, Scenario};
 use crate::solver::config::StepLimits;
 
 mod resolution;
+mod speed;
 mod steps;
 pub use resolution::{
     CONTACT_DEAD_ZONE_CELLS_FOR_5_PERCENT, DEAD_ZONE_CELLS_WARNING, Resolution,
     VACUUM_CELLS_WARNING,
 };
+pub use speed::{
+    CELL_UPDATE_S, INTERFACE_PER_COVERED_CELL_S, ROW_UPDATE_S, THREAD_EFFICIENCY, base_step_s,
+};
 use steps::deposit_phase_s;
 pub use steps::{THICKENING, TimeSteps, WAVE_SPEED_SAFETY};
 
-/// Solver throughput assumed by cost estimates, per solver thread (cell-steps/s): the
-/// benchmark's 1.2e8 cell-steps/s on 2 threads of this machine (its medians are 1.28–1.41e8,
-/// docs/performance.md), shared evenly.
-pub const THROUGHPUT_PER_THREAD: f64 = 6.0e7;
 /// Obstacle set-up throughput (cell × edge tests per second): the solver's solid mask tests
 /// every cell against every obstacle edge, on one thread (issue 15: 4e5 cells × 5e4
 /// vertices took 66 s here).
@@ -48,6 +48,8 @@ pub struct CostEstimate {
     pub deposit_time_step_s: f64,
     pub estimated_steps: f64,
     pub solver_threads: usize,
+    /// The scenario's own grid's cell updates over its estimated solving time (`speed.rs`'s
+    /// model of this machine: rows, cells, threads and a patch's interface work).
     pub throughput_cell_steps_per_s: f64,
     /// Rasterising the obstacles at the start (cells × obstacle edges).
     pub setup_seconds: f64,
@@ -79,9 +81,11 @@ pub struct LevelCost {
     pub cell_updates_per_step: usize,
     /// The same from the drainage start on.
     pub deposit_cell_updates_per_step: usize,
-    /// Cell updates of the whole run on this grid.
+    /// Cell updates of the whole run on this grid, and the seconds solving them takes.
     #[serde(skip)]
     cell_steps: f64,
+    #[serde(skip)]
+    solve_seconds: f64,
 }
 
 /// Rasterising the obstacles at the start of a run on `s`'s grid (cells × obstacle edges).
@@ -91,8 +95,8 @@ fn setup_seconds(s: &Scenario) -> f64 {
 
 impl LevelCost {
     /// Steps to `end_time_s` at the grid's own steps ([`TimeSteps::steps_to_end`]), seconds
-    /// from `throughput`.
-    fn of(s: &Scenario, throughput: f64) -> LevelCost {
+    /// from the speed of `solver_threads` threads ([`base_step_s`]).
+    fn of(s: &Scenario, solver_threads: usize) -> LevelCost {
         let dt = TimeSteps::of(s);
         // Whole steps in each phase; finite even for degenerate inputs (JSON has no infinity).
         let phases = dt.phase_steps(s).map(|n| n.ceil().min(f64::MAX));
@@ -102,13 +106,18 @@ impl LevelCost {
         let [fed, deposit] = (dt.patch_sub_steps)
             .map(|n| crate::solver::refine::cell_updates_per_step(s.cells(), &patches, n));
         let cell_steps = fed as f64 * phases[0] + deposit as f64 * phases[1];
+        let grid = (s.domain.cells_x, s.domain.cells_y);
+        let solve: f64 = (phases.iter().zip(dt.patch_sub_steps))
+            .map(|(n, sub)| n * base_step_s(grid, &patches, sub, solver_threads))
+            .sum();
         LevelCost {
             cells_x: s.domain.cells_x,
             cells_y: s.domain.cells_y,
             time_step_s: dt.dt_s,
             deposit_time_step_s: dt.deposit_dt_s,
             estimated_steps: steps,
-            estimated_seconds: (setup + cell_steps / throughput).min(f64::MAX),
+            estimated_seconds: (setup + solve).min(f64::MAX),
+            solve_seconds: solve,
             relative_cost: 1.0,
             cell_updates_per_step: fed,
             deposit_cell_updates_per_step: deposit,
@@ -118,16 +127,15 @@ impl LevelCost {
 }
 
 impl CostEstimate {
-    /// Every grid's steps to `end_time_s` at its own steps, seconds from the benchmark
-    /// throughput.
+    /// Every grid's steps to `end_time_s` at its own steps, seconds from the speed model of
+    /// `speed.rs`.
     pub fn of(s: &Scenario, solver_threads: usize) -> CostEstimate {
-        let throughput = THROUGHPUT_PER_THREAD * solver_threads as f64;
         let grids = s.convergence_grids();
-        let fine = LevelCost::of(&grids[0], throughput);
+        let fine = LevelCost::of(&grids[0], solver_threads);
         let coarse: Vec<LevelCost> = grids[1..]
             .iter()
             .map(|g| {
-                let level = LevelCost::of(g, throughput);
+                let level = LevelCost::of(g, solver_threads);
                 LevelCost {
                     relative_cost: level.cell_steps / fine.cell_steps,
                     ..level
@@ -144,7 +152,11 @@ impl CostEstimate {
             deposit_time_step_s: fine.deposit_time_step_s,
             estimated_steps: fine.estimated_steps,
             solver_threads,
-            throughput_cell_steps_per_s: throughput,
+            throughput_cell_steps_per_s: if fine.solve_seconds > 0.0 {
+                (fine.cell_steps / fine.solve_seconds).min(f64::MAX)
+            } else {
+                0.0
+            },
             setup_seconds: setup_seconds(s),
             estimated_seconds: (fine.estimated_seconds + convergence_seconds).min(f64::MAX),
             convergence_seconds,

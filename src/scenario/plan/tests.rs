@@ -27,10 +27,14 @@ fn refined_estimate_counts_the_fine_updates() {
     assert_eq!(e.cells, uniform.cells);
     assert_eq!(e.cell_updates_per_step, uniform.cells + 4 * nx * ny);
     assert_eq!(e.estimated_steps, uniform.estimated_steps);
-    let ratio = (e.estimated_seconds - e.setup_seconds)
-        / (uniform.estimated_seconds - uniform.setup_seconds);
-    let expected = e.cell_updates_per_step as f64 / uniform.cells as f64;
-    assert!((ratio - expected).abs() < 1e-12, "{ratio} vs {expected}");
+    let grid = (s.domain.cells_x, s.domain.cells_y);
+    let secs = e.estimated_seconds - e.setup_seconds;
+    let expected = e.estimated_steps * base_step_s(grid, &patches, 1, 2);
+    assert!(
+        (secs - expected).abs() < 1e-9 * secs,
+        "{secs} vs {expected}"
+    );
+    assert!(secs > uniform.estimated_seconds - uniform.setup_seconds);
     // CFL-limited before drainage: two sub-steps. Under the deposit cap of 3e-4 s: two at
     // 1200 × 360 (the fine grid's CFL step, 2.9e-4 s, is below the cap), one at 600 × 180
     // (5.7e-4 s, above it).
@@ -50,10 +54,18 @@ fn refined_estimate_counts_the_fine_updates() {
     assert_eq!(e.cell_updates_per_step, s.cells() + 8 * nx * ny);
     assert_eq!(e.deposit_cell_updates_per_step, s.cells() + 4 * nx * ny);
     let [fed, deposit] = dt.phase_steps(&s).map(f64::ceil);
+    let patches = s.refinement_patches();
+    let grid = (600, 180);
+    let secs = e.estimated_seconds - e.setup_seconds;
+    let expected =
+        fed * base_step_s(grid, &patches, 2, 2) + deposit * base_step_s(grid, &patches, 1, 2);
+    assert!(
+        (secs - expected).abs() < 1e-9 * secs,
+        "{secs} vs {expected}"
+    );
     let updates =
         e.cell_updates_per_step as f64 * fed + e.deposit_cell_updates_per_step as f64 * deposit;
-    let secs = e.estimated_seconds - e.setup_seconds;
-    assert!((secs - updates / 1.2e8).abs() < 1e-9 * secs, "{secs}");
+    assert!((e.throughput_cell_steps_per_s - updates / secs).abs() < 1e-6 * updates / secs);
 }
 
 #[test]
@@ -62,7 +74,8 @@ fn paper_case_estimate() {
     // The paper's cap of 1e-4 s binds at 1200 × 360: 6e5 steps of 432 000 cells.
     assert_eq!(e.estimated_steps, 600_000.0);
     let secs = e.estimated_seconds - e.setup_seconds;
-    assert!((secs - 432_000.0 * 6e5 / 1.2e8).abs() < 1e-6, "{secs}");
+    let step = 360.0 * (ROW_UPDATE_S + 1200.0 * CELL_UPDATE_S) / (2.0 * THREAD_EFFICIENCY);
+    assert!((secs - 6e5 * step).abs() < 1e-6, "{secs}");
     assert!(e.convergence_levels.is_empty() && e.convergence_seconds == 0.0);
     assert_eq!(e.level_shares(), vec![1.0]);
 }
@@ -90,10 +103,13 @@ fn capped_coarse_levels_cost_a_quarter() {
     );
     let extra = e.estimated_seconds - fine.estimated_seconds;
     assert!((extra - e.convergence_seconds).abs() < 1e-9 * e.estimated_seconds);
-    assert!(
-        (e.convergence_seconds / (fine.estimated_seconds - fine.setup_seconds) - 0.3125).abs()
-            < 1e-3
-    );
+    // The same steps on a quarter and a sixteenth of the cells, but in shorter rows, which
+    // cost more per cell: above the cell-steps' 0.3125.
+    let step = |nx, ny| base_step_s((nx, ny), &[], 2, 2);
+    let expected = (step(600, 180) + step(300, 90)) / step(1200, 360);
+    let share = e.convergence_seconds / (fine.estimated_seconds - fine.setup_seconds);
+    assert!((share - expected).abs() < 1e-3, "{share} vs {expected}");
+    assert!(share > 0.3125 + 0.01, "{share}");
     let shares = e.level_shares();
     assert!(
         (shares.iter().sum::<f64>() - 1.0).abs() < 1e-12,
