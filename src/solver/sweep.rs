@@ -171,7 +171,7 @@ impl<'a, R> SharedOutput<'a, R> {
     /// No other live slice may overlap these cells.
     #[allow(clippy::mut_from_ref)]
     #[inline(always)]
-    unsafe fn cells(&self, start: usize, len: usize) -> [&mut [R]; 6] {
+    pub unsafe fn cells(&self, start: usize, len: usize) -> [&mut [R]; 6] {
         assert!(start + len <= self.len);
         // SAFETY: in bounds (checked above); exclusive by the caller's contract.
         [self.h, self.h_lo, self.m, self.n, self.u, self.v]

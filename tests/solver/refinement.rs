@@ -301,6 +301,25 @@ fn refined_checkpoint_resumes_bit_for_bit() {
     }
 }
 
+/// One thread, two and three agree bit for bit on a refined grid, whose patch's averaging
+/// down is shared among the base grid's team in blocks of rows (`Engine::set_cells`; 28
+/// patch rows make 4 blocks): base and patch fields and time after 200 base steps.
+#[test]
+fn refined_runs_agree_on_any_number_of_threads() {
+    let mut cfg = bump_box(48, 40);
+    cfg.refinement = vec![rect(10, 6, 34, 34)];
+    let run = |threads| {
+        let mut s = Solver::<f32>::with_threads(&cfg, threads).unwrap();
+        s.run_steps(200).unwrap();
+        (s.fields(), s.patch_fields(0), s.time_s())
+    };
+    let one = run(1);
+    assert!(one.2 > 0.0);
+    for threads in [2, 3] {
+        assert!(run(threads) == one, "{threads} threads part from one");
+    }
+}
+
 /// The stream of `exact.rs`'s reflected-shock test (h0 = 2.6 mm, Fr 2.35, frictionless,
 /// inviscid) into a full-width wall at x = 0.9 m on `nx` cells over 1 m (40 periodic rows),
 /// refined over the base columns `patch` (rows 3 .. 37) if given; the L1 error of h on a

@@ -75,25 +75,19 @@ impl<R: Real> Patch<R> {
         }
     }
 
-    /// Sets the fluid base cells under the patch to the mean of their fine cells.
+    /// Sets the fluid base cells under the patch to the mean of their fine cells (on the
+    /// base engine's team, [`Engine::set_cells`]).
     pub fn average_down(&self, base: &mut Engine<R>) {
         let r = self.rect;
-        let (bl, fl) = (base.layout, self.engine.layout);
-        let fine = self.engine.state();
-        for j in r.j0..r.j1 {
-            let fj = j - r.j0;
-            for i in r.i0..r.i1 {
-                if base.mask[bl.idx(i, j)] == R::ZERO {
-                    continue;
-                }
-                let fi = i - r.i0;
-                let (k0, k1) = (fl.idx(2 * fi, 2 * fj), fl.idx(2 * fi, 2 * fj + 1));
-                let h = mean_of_four(k0, k1, |k| fine.thickness(k));
-                let m = mean_of_four(k0, k1, |k| fine.m[k].f64());
-                let n = mean_of_four(k0, k1, |k| fine.n[k].f64());
-                base.set_cell((i, j), h, R::of(m), R::of(n));
-            }
-        }
+        let (fl, fine) = (self.engine.layout, self.engine.state());
+        base.set_cells(r.j0..r.j1, r.i0..r.i1, |i, j| {
+            let (fi, fj) = (i - r.i0, j - r.j0);
+            let (k0, k1) = (fl.idx(2 * fi, 2 * fj), fl.idx(2 * fi, 2 * fj + 1));
+            let h = mean_of_four(k0, k1, |k| fine.thickness(k));
+            let m = mean_of_four(k0, k1, |k| fine.m[k].f64());
+            let n = mean_of_four(k0, k1, |k| fine.n[k].f64());
+            (h, R::of(m), R::of(n))
+        });
     }
 
     /// Volume (m³) the base grid holds under the patch (what the fine cells replace in the

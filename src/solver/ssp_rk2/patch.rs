@@ -4,11 +4,13 @@
 //! averaging down) that keep the velocities, wave-speed maxima and static-tile plan exact,
 //! and a team of threads shared between the levels.
 
+use std::ops::Range;
+
 use super::Engine;
 use crate::solver::kernel::{self, Coeffs};
 use crate::solver::layout::State;
 use crate::solver::real::Real;
-use crate::solver::sweep::View;
+use crate::solver::sweep::{SharedOutput, View};
 use crate::solver::tiles::{TILE_H, TILE_W};
 
 /// Ghost values of a refinement patch, set after the ordinary boundary fill: for each
@@ -134,22 +136,55 @@ impl<R: Real> Engine<R> {
     /// skipping and time step stay exact. Returns whether it changed.
     pub(crate) fn set_cell(&mut self, (i, j): (usize, usize), h_m: f64, m: R, n: R) -> bool {
         let k = self.layout.idx(i, j);
-        let (hi, lo) = R::split(h_m);
         let a = &mut self.a;
-        if a.h[k] == hi && a.h_lo[k] == lo && a.m[k] == m && a.n[k] == n {
+        let [u, v] = &mut self.vel[0];
+        let cell = [&mut a.h, &mut a.h_lo, &mut a.m, &mut a.n, u, v].map(|x| &mut x[k]);
+        let mut maxima = [0.0; 3];
+        if !overwrite(&self.base, cell, (h_m, m, n), &mut maxima) {
             return false;
         }
-        (a.h[k], a.h_lo[k], a.m[k], a.n[k]) = (hi, lo, m, n);
-        let (u, v) = kernel::cell_velocity(&self.base, hi, m, n);
-        (self.vel[0][0][k], self.vel[0][1][k]) = (u, v);
-        if let Some(mx) = &mut self.interior_maxima {
-            let [sx, sy] = kernel::wave_speeds(&self.base, hi, u, v);
-            for (x, y) in mx.iter_mut().zip([sx, sy, hi]) {
-                *x = x.max(y.f64());
-            }
-        }
+        widen(&mut self.interior_maxima, maxima);
         self.tiles.mark_active(i / TILE_W, j / TILE_H);
         true
+    }
+
+    /// [`Engine::set_cell`] on every fluid cell (i, j) of `rows` × `cols` (interior
+    /// indices) with the values `value(i, j)`, the rows shared among the engine's team
+    /// (averaging down a patch: 2.6–2.8 s of the supercritical default's 29 s when done on the
+    /// calling thread alone). Each cell is written as `set_cell` writes it and the maxima are
+    /// order-free, so the result is the same on any number of threads.
+    pub(crate) fn set_cells(
+        &mut self,
+        rows: Range<usize>,
+        cols: Range<usize>,
+        value: impl Fn(usize, usize) -> (f64, R, R) + Sync,
+    ) {
+        let (layout, c, tiles, mask) = (self.layout, &self.base, &self.tiles, &self.mask);
+        let [u, v] = &mut self.vel[0];
+        let out = SharedOutput::new(&mut self.a, u, v);
+        let items = rows.len().div_ceil(SET_CELLS_ROWS);
+        let block = |_: usize, item: usize| {
+            let mut maxima = [0.0; 3];
+            let j0 = rows.start + item * SET_CELLS_ROWS;
+            for j in j0..(j0 + SET_CELLS_ROWS).min(rows.end) {
+                let start = layout.idx(cols.start, j);
+                // SAFETY: each item writes its own rows, within the state's padded arrays.
+                let mut row = unsafe { out.cells(start, cols.len()) };
+                for (q, i) in cols.clone().enumerate() {
+                    if mask[start + q] == R::ZERO {
+                        continue;
+                    }
+                    let cell = row.each_mut().map(|x| &mut x[q]);
+                    if overwrite(c, cell, value(i, j), &mut maxima) {
+                        tiles.mark_active(i / TILE_W, j / TILE_H);
+                    }
+                }
+            }
+            maxima
+        };
+        let max3 = |a: [f64; 3], b: [f64; 3]| std::array::from_fn(|k| a[k].max(b[k]));
+        let maxima = self.team.fold(items, [0.0; 3], block, max3);
+        widen(&mut self.interior_maxima, maxima);
     }
 
     /// The interior's wave-speed maxima for the next step: the last stage's, widened by
@@ -170,5 +205,41 @@ impl<R: Real> Engine<R> {
     /// Adds `dv_m3` (m³) to the clamp volume of the budget (a reflux that went negative).
     pub(crate) fn add_clamp(&mut self, dv_m3: f64) {
         self.budget.clamp_m3 += dv_m3;
+    }
+}
+
+/// Rows of one task of [`Engine::set_cells`] (a patch's 92 base rows make 12).
+const SET_CELLS_ROWS: usize = 8;
+
+/// One cell's overwrite by [`Engine::set_cell`]: `cell` is its (h, h_lo, hu, hv, u, v), the
+/// new values the thickness `h_m` (split into the compensated pair) and the momenta. If any
+/// differs, writes them and the velocity and widens `maxima` by the cell's wave speeds and
+/// thickness; returns whether it did.
+#[inline(always)]
+fn overwrite<R: Real>(
+    c: &Coeffs<R>,
+    [h, h_lo, hu, hv, u, v]: [&mut R; 6],
+    (h_m, m, n): (f64, R, R),
+    maxima: &mut [f64; 3],
+) -> bool {
+    let (hi, lo) = R::split(h_m);
+    if *h == hi && *h_lo == lo && *hu == m && *hv == n {
+        return false;
+    }
+    (*h, *h_lo, *hu, *hv) = (hi, lo, m, n);
+    (*u, *v) = kernel::cell_velocity(c, hi, m, n);
+    let [sx, sy] = kernel::wave_speeds(c, hi, *u, *v);
+    for (x, y) in maxima.iter_mut().zip([sx, sy, hi]) {
+        *x = x.max(y.f64());
+    }
+    true
+}
+
+/// Widens the interior maxima, where known, by `by`.
+fn widen(maxima: &mut Option<[f64; 3]>, by: [f64; 3]) {
+    if let Some(mx) = maxima {
+        for (x, y) in mx.iter_mut().zip(by) {
+            *x = x.max(y);
+        }
     }
 }
