@@ -14,11 +14,11 @@ pub const CELL_UPDATE_S: f64 = 7.0e-9;
 /// Sweep time per grid row and step on one thread (s): a row's set-up and its loops' scalar
 /// remainders, which make a short row dear per cell (the same fit: 1.1 µs).
 pub const ROW_UPDATE_S: f64 = 1.1e-6;
-/// Serial work per base step for each base cell under a patch (s): its ghost values, flux
-/// registers, refluxing and averaging down, on the calling thread while the others wait
-/// (the supercritical default's profile: about 6.5 s of its 29.5 s over 18 166 base steps
-/// with 15 600 base cells under the patch).
-pub const INTERFACE_PER_COVERED_CELL_S: f64 = 2.3e-8;
+/// Interface work per base step for each base cell under a patch (s): its ghost values and
+/// flux registers on the calling thread while the others wait, refluxing, and averaging
+/// down on the team (the supercritical default timed by section: 1.0 + 2.2 + 0.1 + 1.8 s
+/// over 18 166 base steps with 15 600 base cells under the patch, docs/performance.md).
+pub const INTERFACE_PER_COVERED_CELL_S: f64 = 1.8e-8;
 /// Each solver thread's share of one thread's sweep speed when several run: the uniform
 /// 1200 × 360 run is 1.55 × faster on 2 threads than on 1.
 pub const THREAD_EFFICIENCY: f64 = 0.775;
