@@ -173,13 +173,11 @@ def time_to_answer(args):
             grid = f"{sc['domain']['cells_x']} x {sc['domain']['cells_y']}"
             refined = n["refinement"] != "none"
             run_ = r["run"]
-            errs = []
-            for k, t in TARGETS[case].items():
-                x = reading(r, "steady", k)
-                errs.append(f"{100 * (x / t - 1):+.1f} %" if x else "—")
-            f = reading(r, "loads", "force_x_n")
-            errs.append(f"{100 * (f / FORCE_TARGETS[case] - 1):+.1f} %" if f else "—")
-            worst = max((abs(float(e.split()[0])) for e in errs if e != "—"), default=0.0)
+            pairs = [(reading(r, "steady", k), t) for k, t in TARGETS[case].items()]
+            pairs.append((reading(r, "loads", "force_x_n"), FORCE_TARGETS[case]))
+            errors = [100 * (x / t - 1) if x else None for x, t in pairs]
+            errs = [f"{e:+.1f} %" if e is not None else "—" for e in errors]
+            worst = max((abs(e) for e in errors if e is not None), default=0.0)
             flux = "contact" if n["flux"] == "central_upwind_contact" else "Kurganov–Tadmor"
             rows.append([f"{grid}{' refined' if refined else ''}", flux,
                          f"{run_['cell_updates']:.3g}" if "cell_updates" in run_ else "—",

@@ -67,9 +67,7 @@ fn solve<R: Real>(args: &RunArgs, scenario: &Scenario) -> anyhow::Result<()> {
     eprintln!(
         "estimated {:.1} s on {threads} threads ({:.3e} cell updates; the dry run's cost \
          estimate)",
-        estimate.estimated_seconds,
-        estimate.throughput_cell_steps_per_s
-            * (estimate.estimated_seconds - estimate.setup_seconds - estimate.convergence_seconds)
+        estimate.estimated_seconds, estimate.cell_updates
     );
     let mut run = RunOf::<R>::new(scenario, threads)?;
     run.set_cpu_level(level)?;

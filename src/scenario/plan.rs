@@ -51,6 +51,9 @@ pub struct CostEstimate {
     /// The scenario's own grid's cell updates over its estimated solving time (`speed.rs`'s
     /// model of this machine: rows, cells, threads and a patch's interface work).
     pub throughput_cell_steps_per_s: f64,
+    /// The scenario's own grid's cell updates to `end_time_s`, the fine updates included.
+    #[serde(skip)]
+    pub cell_updates: f64,
     /// Rasterising the obstacles at the start (cells × obstacle edges).
     pub setup_seconds: f64,
     /// Set-up and solving, the coarse convergence levels included.
@@ -157,6 +160,7 @@ impl CostEstimate {
             } else {
                 0.0
             },
+            cell_updates: fine.cell_steps,
             setup_seconds: setup_seconds(s),
             estimated_seconds: (fine.estimated_seconds + convergence_seconds).min(f64::MAX),
             convergence_seconds,

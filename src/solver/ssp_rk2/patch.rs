@@ -133,19 +133,17 @@ impl<R: Real> Engine<R> {
     /// Overwrites interior cell (i, j) of the current state with thickness `h_m`
     /// (compensated) and momenta `m`, `n`, and its velocity; if anything changed, its tile
     /// counts as moving in this step and the wave-speed maxima take it in, so the next step's
-    /// skipping and time step stay exact. Returns whether it changed.
-    pub(crate) fn set_cell(&mut self, (i, j): (usize, usize), h_m: f64, m: R, n: R) -> bool {
+    /// skipping and time step stay exact.
+    pub(crate) fn set_cell(&mut self, (i, j): (usize, usize), h_m: f64, m: R, n: R) {
         let k = self.layout.idx(i, j);
         let a = &mut self.a;
         let [u, v] = &mut self.vel[0];
         let cell = [&mut a.h, &mut a.h_lo, &mut a.m, &mut a.n, u, v].map(|x| &mut x[k]);
         let mut maxima = [0.0; 3];
-        if !overwrite(&self.base, cell, (h_m, m, n), &mut maxima) {
-            return false;
+        if overwrite(&self.base, cell, (h_m, m, n), &mut maxima) {
+            widen(&mut self.interior_maxima, maxima);
+            self.tiles.mark_active(i / TILE_W, j / TILE_H);
         }
-        widen(&mut self.interior_maxima, maxima);
-        self.tiles.mark_active(i / TILE_W, j / TILE_H);
-        true
     }
 
     /// [`Engine::set_cell`] on every fluid cell (i, j) of `rows` × `cols` (interior
@@ -182,7 +180,6 @@ impl<R: Real> Engine<R> {
             }
             maxima
         };
-        let max3 = |a: [f64; 3], b: [f64; 3]| std::array::from_fn(|k| a[k].max(b[k]));
         let maxima = self.team.fold(items, [0.0; 3], block, max3);
         widen(&mut self.interior_maxima, maxima);
     }
@@ -238,8 +235,11 @@ fn overwrite<R: Real>(
 /// Widens the interior maxima, where known, by `by`.
 fn widen(maxima: &mut Option<[f64; 3]>, by: [f64; 3]) {
     if let Some(mx) = maxima {
-        for (x, y) in mx.iter_mut().zip(by) {
-            *x = x.max(y);
-        }
+        *mx = max3(*mx, by);
     }
+}
+
+/// The elementwise larger of two maxima.
+fn max3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|k| a[k].max(b[k]))
 }
